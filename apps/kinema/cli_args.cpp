@@ -1,0 +1,55 @@
+#include "apps/kinema/cli_args.hpp"
+
+namespace kinema::cli {
+
+Args::Args(int argc, char** argv) : args_(argv, argv + argc), used_(args_.size(), false) {}
+
+bool Args::flag(const std::string& name) {
+  const std::string want = (name.size() == 1 ? "-" : "--") + name;
+  for (size_t i = 0; i < args_.size(); ++i) {
+    if (!used_[i] && args_[i] == want) {
+      used_[i] = true;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool Args::value(const std::string& name, std::string& out) {
+  const std::string want = "--" + name;
+  for (size_t i = 0; i < args_.size(); ++i) {
+    if (used_[i]) continue;
+    if (args_[i] == want) {
+      used_[i] = true;
+      if (i + 1 >= args_.size()) {
+        error_ = "option " + want + " needs a value";
+        return false;
+      }
+      used_[i + 1] = true;
+      out = args_[i + 1];
+      return true;
+    }
+    if (args_[i].compare(0, want.size() + 1, want + "=") == 0) {
+      used_[i] = true;
+      out = args_[i].substr(want.size() + 1);
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> Args::positional() {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < args_.size(); ++i) {
+    if (used_[i]) continue;
+    const std::string& a = args_[i];
+    if (a.size() > 1 && a[0] == '-') {
+      if (error_.empty()) error_ = "unknown option " + a;
+      continue;
+    }
+    out.push_back(a);
+  }
+  return out;
+}
+
+}  // namespace kinema::cli

@@ -1,0 +1,51 @@
+// kinema — command-line driver of the motion-sensing engine.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+
+#include "apps/kinema/commands.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: kinema COMMAND [ARGS]\n"
+    "\n"
+    "commands:\n"
+    "  events [FILE|-]     run the pipeline over a labelled log, JSON Lines on stdout\n"
+    "  attitude [FILE|-]   fused attitude per IMU sample, CSV on stdout\n"
+    "  simulate SCENARIO   write a simulated labelled log with its truth\n"
+    "  eval attitude DIR   score the attitude filter on recordings with truth\n"
+    "\n"
+    "'kinema COMMAND --help' describes each. Exit status: 0 success, 1 bad input,\n"
+    "2 bad usage.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace kinema::cli;
+  if (argc < 2) {
+    std::fputs(kUsage, stderr);
+    return kExitUsage;
+  }
+  const char* cmd = argv[1];
+  if (std::strcmp(cmd, "--help") == 0 || std::strcmp(cmd, "-h") == 0 || std::strcmp(cmd, "help") == 0) {
+    std::fputs(kUsage, stdout);
+    return kExitOk;
+  }
+  if (std::strcmp(cmd, "--version") == 0) {
+    std::printf("kinema %s\n", KINEMA_VERSION);
+    return kExitOk;
+  }
+  // The host side catches what libraries throw here, at the boundary.
+  try {
+    if (std::strcmp(cmd, "events") == 0) return cmd_events(argc - 2, argv + 2);
+    if (std::strcmp(cmd, "attitude") == 0) return cmd_attitude(argc - 2, argv + 2);
+    if (std::strcmp(cmd, "simulate") == 0) return cmd_simulate(argc - 2, argv + 2);
+    if (std::strcmp(cmd, "eval") == 0) return cmd_eval(argc - 2, argv + 2);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kinema %s: %s\n", cmd, e.what());
+    return kExitBadInput;
+  }
+  std::fprintf(stderr, "kinema: unknown command '%s'\n\n%s", cmd, kUsage);
+  return kExitUsage;
+}

@@ -1,0 +1,65 @@
+#include "apps/kinema/replay.hpp"
+
+#include <cstdlib>
+
+namespace kinema::cli {
+
+PipelineSettings settings_for(const log::LabelledLogReader& reader, PipelineSettings base) {
+  if (base.imu_rate_hz <= 0.0f) {
+    const std::string rate = reader.meta("rate_hz");
+    char* end = nullptr;
+    const double rate_hz = std::strtod(rate.c_str(), &end);
+    if (!rate.empty() && end != nullptr && *end == '\0' && rate_hz > 0.0) {
+      base.imu_rate_hz = static_cast<float>(rate_hz);
+    }
+  }
+  return base;
+}
+
+void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHooks& hooks) {
+  Event events[Pipeline::kQueueCapacity];
+  const auto drain = [&] {
+    size_t n;
+    while ((n = pipeline.poll(events, Pipeline::kQueueCapacity)) > 0) {
+      if (hooks.on_event) {
+        for (size_t i = 0; i < n; ++i) hooks.on_event(events[i]);
+      }
+    }
+  };
+  log::LogRow row;
+  bool pending_mag = false;
+  Vec3 pending_mag_ut;
+  while (reader.next(row)) {
+    if (row.has_pressure) {
+      BaroSample b;
+      b.t_us = row.t_us;
+      b.pressure_hpa = static_cast<float>(row.pressure_hpa);
+      pipeline.push_baro(b);
+    }
+    bool imu_pushed = false;
+    if (row.has_accel) {
+      ImuSample s;
+      s.t_us = row.t_us;
+      s.accel_mps2 = row.accel_mps2;
+      s.has_gyro = row.has_gyro;
+      if (row.has_gyro) s.gyro_rps = row.gyro_rps;
+      if (row.has_mag) {
+        s.has_mag = true;
+        s.mag_ut = row.mag_ut;
+      } else if (pending_mag) {
+        s.has_mag = true;
+        s.mag_ut = pending_mag_ut;
+      }
+      pending_mag = false;
+      imu_pushed = pipeline.push_imu(s);
+    } else if (row.has_mag) {
+      pending_mag = true;
+      pending_mag_ut = row.mag_ut;
+    }
+    drain();
+    if (hooks.on_row) hooks.on_row(row, imu_pushed);
+  }
+  drain();
+}
+
+}  // namespace kinema::cli

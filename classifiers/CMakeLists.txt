@@ -1,0 +1,1 @@
+# classifiers/: inference in the core, training on the host (later issues).

@@ -1,0 +1,335 @@
+#include "engine/attitude_filter.hpp"
+
+#include <cmath>
+
+namespace kinema {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+constexpr float kDegToRad = kPi / 180.0f;
+/// Below this half-angle the exponential map uses its Taylor series (error < 1e-9).
+constexpr float kSeriesHalfAngle_rad = 0.02f;
+/// Accelerometer and field vectors shorter than this carry no direction.
+constexpr float kMinVectorNorm = 1e-6f;
+
+float wrap_pi(float a_rad) {
+  while (a_rad > kPi) a_rad -= 2.0f * kPi;
+  while (a_rad < -kPi) a_rad += 2.0f * kPi;
+  return a_rad;
+}
+
+/// q * exp(w dt / 2): integrates a constant body rate over dt.
+Quat integrate_rate(const Quat& q, const Vec3& w_rps, float dt_s) {
+  const float half_angle_sq = 0.25f * w_rps.norm_sq() * dt_s * dt_s;
+  float c, s_over_angle;  // cos(h), sin(h)/|w| with h = |w| dt / 2
+  if (half_angle_sq < kSeriesHalfAngle_rad * kSeriesHalfAngle_rad) {
+    c = 1.0f - 0.5f * half_angle_sq + half_angle_sq * half_angle_sq / 24.0f;
+    s_over_angle = 0.5f * dt_s * (1.0f - half_angle_sq / 6.0f);
+  } else {
+    const float h = std::sqrt(half_angle_sq);
+    c = std::cos(h);
+    s_over_angle = std::sin(h) / h * 0.5f * dt_s;
+  }
+  const Quat dq{c, w_rps.x * s_over_angle, w_rps.y * s_over_angle, w_rps.z * s_over_angle};
+  return (q * dq).normalized();
+}
+
+/// The rotation that turns the unit vector a onto +z by the shortest arc.
+Quat rotation_to_up(const Vec3& a) {
+  const float one_plus_z = 1.0f + a.z;
+  if (one_plus_z < kMinVectorNorm) return {0.0f, 1.0f, 0.0f, 0.0f};  // upside down: half turn about x
+  const float w = std::sqrt(0.5f * one_plus_z);
+  const float k = 0.5f / w;  // = 1 / sqrt(2 (1 + a_z))
+  return {w, a.y * k, -a.x * k, 0.0f};
+}
+
+Quat rotation_about_z(float angle_rad) {
+  return {std::cos(0.5f * angle_rad), 0.0f, 0.0f, std::sin(0.5f * angle_rad)};
+}
+
+}  // namespace
+
+AttitudeFilter::AttitudeFilter(const AttitudeFilterSettings& settings) : settings_(settings) {
+  configure_coefficients();
+  reset(false);
+}
+
+void AttitudeFilter::set_sample_period(float dt_s) {
+  if (!(dt_s > 0.0f)) return;
+  dt_s_ = dt_s;
+  configure_coefficients();
+}
+
+void AttitudeFilter::configure_coefficients() {
+  const float dt = dt_s_;
+  const bool was = initialised_;
+  // Butterworth2::configure resets the filter; keep the present value when
+  // running so that a rate change does not throw away the attitude.
+  const Vec3 acc_keep = accel_lp_.value();
+  accel_lp_.configure(settings_.tau_accel_s, dt);
+  bias_lp_.configure(settings_.tau_accel_s, dt);
+  rest_gyro_lp_.configure(settings_.rest_filter_tau_s, dt);
+  rest_accel_lp_.configure(settings_.rest_filter_tau_s, dt);
+  if (was) accel_lp_.update(acc_keep);
+
+  k_mag_ = 1.0f - std::exp(-dt / settings_.tau_mag_s);
+  k_mag_ref_ = 1.0f - std::exp(-dt / settings_.mag_ref_tau_s);
+  mag_norm_lp_.configure(settings_.mag_current_tau_s, dt);
+  mag_dip_lp_.configure(settings_.mag_current_tau_s, dt);
+
+  const float sigma_init = settings_.bias_sigma_init_dps * kDegToRad;
+  p_init_ = sigma_init * sigma_init;
+  p_process_ = p_init_ * dt / settings_.bias_forgetting_time_s;
+  // Sigmas are for one second's worth of observations: per-sample variance
+  // scales with the number of samples in a second.
+  const auto per_sample = [dt](float sigma_dps) {
+    const float s = sigma_dps * kDegToRad;
+    return s * s / dt;
+  };
+  r_motion_ = per_sample(settings_.bias_sigma_motion_dps);
+  r_vertical_ = per_sample(settings_.bias_sigma_vertical_dps);
+  r_rest_ = per_sample(settings_.bias_sigma_rest_dps);
+  bias_clip_rps_ = settings_.bias_clip_dps * kDegToRad;
+  rest_th_gyro_sq_ = settings_.rest_threshold_gyro_dps * kDegToRad;
+  rest_th_gyro_sq_ *= rest_th_gyro_sq_;
+  rest_th_accel_sq_ = settings_.rest_threshold_accel_mps2 * settings_.rest_threshold_accel_mps2;
+}
+
+void AttitudeFilter::reset(bool keep_bias) {
+  q_gyro_ = Quat::identity();
+  q_incl_ = Quat::identity();
+  heading_rad_ = 0.0f;
+  initialised_ = false;
+  accel_lp_.reset();
+  bias_lp_.reset();
+  rest_gyro_lp_.reset();
+  rest_accel_lp_.reset();
+  rest_time_s_ = 0.0f;
+  rest_ = false;
+  if (!keep_bias) {
+    bias_rps_ = Vec3{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) P_[i][j] = i == j ? p_init_ : 0.0f;
+  }
+  k_mag_init_ = 1.0f;
+  mag_norm_lp_.reset();
+  mag_dip_lp_.reset();
+  mag_ref_norm_ut_ = mag_ref_dip_rad_ = 0.0f;
+  mag_cand_norm_ut_ = mag_cand_dip_rad_ = mag_cand_time_s_ = 0.0f;
+  mag_undisturbed_time_s_ = 0.0f;
+  mag_disturbed_ = false;
+  mag_seen_ = false;
+}
+
+void AttitudeFilter::update(const Vec3& gyro_rps, const Vec3& accel_mps2, const Vec3* mag_ut,
+                            float dt_s) {
+  update_rest(gyro_rps, accel_mps2);
+  const Vec3 rate_rps = gyro_rps - bias_rps_;
+  if (initialised_) q_gyro_ = integrate_rate(q_gyro_, rate_rps, dt_s);
+  update_accel(accel_mps2);
+  if (mag_ut != nullptr && settings_.use_magnetometer) update_mag(*mag_ut, rate_rps.norm());
+  initialised_ = true;
+}
+
+void AttitudeFilter::update_without_gyro(const Vec3& accel_mps2, const Vec3* mag_ut, float dt_s) {
+  bias_observable_ = false;
+  update(bias_rps_, accel_mps2, mag_ut, dt_s);  // zero bias-corrected rate
+  bias_observable_ = true;
+}
+
+void AttitudeFilter::update_rest(const Vec3& gyro_rps, const Vec3& accel_mps2) {
+  const Vec3 gyro_lp = rest_gyro_lp_.update(gyro_rps);
+  const Vec3 accel_lp = rest_accel_lp_.update(accel_mps2);
+  const bool still = (gyro_rps - gyro_lp).norm_sq() < rest_th_gyro_sq_ &&
+                     (accel_mps2 - accel_lp).norm_sq() < rest_th_accel_sq_;
+  if (still) {
+    rest_time_s_ += dt_s_;
+    rest_ = rest_time_s_ >= settings_.rest_min_time_s;
+  } else {
+    rest_time_s_ = 0.0f;
+    rest_ = false;
+  }
+}
+
+void AttitudeFilter::update_accel(const Vec3& accel_mps2) {
+  if (accel_mps2.norm_sq() < kMinVectorNorm) return;
+  const Vec3 accel_i = q_gyro_.rotate(accel_mps2);
+  const Vec3 accel_i_lp = accel_lp_.update(accel_i);
+  const Vec3 accel_e = q_incl_.rotate(accel_i_lp).normalized();
+  if (accel_e.norm_sq() < kMinVectorNorm) return;
+  // The low-pass sets the time constant, so the whole remaining inclination
+  // error is corrected each sample (VQF, section 3.2).
+  q_incl_ = (rotation_to_up(accel_e) * q_incl_).normalized();
+  update_bias(accel_e);
+}
+
+void AttitudeFilter::update_bias(const Vec3& accel_e) {
+  if (!bias_observable_) return;
+  const bool use_rest = rest_ && settings_.rest_bias_estimation;
+  const bool use_motion = !rest_ && settings_.motion_bias_estimation && accel_lp_.settled();
+  // Rotation body -> E of the 6-axis attitude, rows R[i].
+  const Quat q6 = q_incl_ * q_gyro_;
+  const Vec3 r0 = q6.rotate_inverse({1, 0, 0});  // row 0 of R = R^T e_x
+  const Vec3 r1 = q6.rotate_inverse({0, 1, 0});
+  const Vec3 bias_e{r0.dot(bias_rps_), r1.dot(bias_rps_), 0.0f};
+  const Vec3 bias_e_lp = bias_lp_.update(bias_e);
+
+  for (int i = 0; i < 3; ++i) P_[i][i] += p_process_;
+  if (!use_rest && !use_motion) return;
+
+  if (use_rest) {
+    // Direct observation of all three axes: e = gyro_lp - b, H = I.
+    const Vec3 e = rest_gyro_lp_.value() - bias_rps_;
+    // S = P + rI; K = P S^-1 (3x3 symmetric inverse by cofactors).
+    float S[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) S[i][j] = P_[i][j] + (i == j ? r_rest_ : 0.0f);
+    const float c00 = S[1][1] * S[2][2] - S[1][2] * S[2][1];
+    const float c01 = S[1][2] * S[2][0] - S[1][0] * S[2][2];
+    const float c02 = S[1][0] * S[2][1] - S[1][1] * S[2][0];
+    const float det = S[0][0] * c00 + S[0][1] * c01 + S[0][2] * c02;
+    if (!(std::fabs(det) > 0.0f)) return;
+    const float inv_det = 1.0f / det;
+    float Si[3][3] = {
+        {c00 * inv_det, (S[0][2] * S[2][1] - S[0][1] * S[2][2]) * inv_det,
+         (S[0][1] * S[1][2] - S[0][2] * S[1][1]) * inv_det},
+        {c01 * inv_det, (S[0][0] * S[2][2] - S[0][2] * S[2][0]) * inv_det,
+         (S[0][2] * S[1][0] - S[0][0] * S[1][2]) * inv_det},
+        {c02 * inv_det, (S[0][1] * S[2][0] - S[0][0] * S[2][1]) * inv_det,
+         (S[0][0] * S[1][1] - S[0][1] * S[1][0]) * inv_det}};
+    float K[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        K[i][j] = P_[i][0] * Si[0][j] + P_[i][1] * Si[1][j] + P_[i][2] * Si[2][j];
+    const float ev[3] = {e.x, e.y, e.z};
+    float db[3];
+    for (int i = 0; i < 3; ++i) db[i] = K[i][0] * ev[0] + K[i][1] * ev[1] + K[i][2] * ev[2];
+    bias_rps_ += Vec3{db[0], db[1], db[2]};
+    float KP[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        KP[i][j] = K[i][0] * P_[0][j] + K[i][1] * P_[1][j] + K[i][2] * P_[2][j];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) P_[i][j] -= KP[i][j];
+  } else {
+    // In motion the inclination correction is the drift of the attitude the
+    // bias error causes, seen through the accel low-pass; adding the same
+    // low-pass of R*b gives a delay-matched observation of R*b in the two
+    // horizontal axes (VQF, section 3.4). H = rows 0,1 of R.
+    const float inv_dt = 1.0f / dt_s_;
+    const float y0 = -accel_e.y * inv_dt + bias_e_lp.x;
+    const float y1 = accel_e.x * inv_dt + bias_e_lp.y;
+    const float e[2] = {y0 - bias_e.x, y1 - bias_e.y};
+    const float H[2][3] = {{r0.x, r0.y, r0.z}, {r1.x, r1.y, r1.z}};
+    float PHt[3][2];
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 2; ++k)
+        PHt[i][k] = P_[i][0] * H[k][0] + P_[i][1] * H[k][1] + P_[i][2] * H[k][2];
+    float S[2][2];
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        S[a][b] = H[a][0] * PHt[0][b] + H[a][1] * PHt[1][b] + H[a][2] * PHt[2][b] +
+                  (a == b ? r_motion_ : 0.0f);
+    const float det = S[0][0] * S[1][1] - S[0][1] * S[1][0];
+    if (!(std::fabs(det) > 0.0f)) return;
+    const float inv_det = 1.0f / det;
+    const float Si[2][2] = {{S[1][1] * inv_det, -S[0][1] * inv_det},
+                            {-S[1][0] * inv_det, S[0][0] * inv_det}};
+    float K[3][2];
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 2; ++k) K[i][k] = PHt[i][0] * Si[0][k] + PHt[i][1] * Si[1][k];
+    bias_rps_ += Vec3{K[0][0] * e[0] + K[0][1] * e[1], K[1][0] * e[0] + K[1][1] * e[1],
+                      K[2][0] * e[0] + K[2][1] * e[1]};
+    // P -= K H P = K (P H^T)^T
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) P_[i][j] -= K[i][0] * PHt[j][0] + K[i][1] * PHt[j][1];
+  }
+  // Keep the estimate and its uncertainty believable.
+  const auto clip = [this](float v) {
+    return v > bias_clip_rps_ ? bias_clip_rps_ : (v < -bias_clip_rps_ ? -bias_clip_rps_ : v);
+  };
+  bias_rps_ = {clip(bias_rps_.x), clip(bias_rps_.y), clip(bias_rps_.z)};
+  for (int i = 0; i < 3; ++i)
+    if (P_[i][i] > p_init_) P_[i][i] = p_init_;
+}
+
+void AttitudeFilter::update_mag(const Vec3& mag_ut, float gyro_norm_rps) {
+  const Quat q6 = q_incl_ * q_gyro_;
+  const Vec3 mag_e = q6.rotate(mag_ut);
+  const float norm_ut = mag_e.norm();
+  if (norm_ut < kMinVectorNorm) return;
+  // Dip: angle of the field below the horizon (positive in the northern hemisphere).
+  const float dip_rad = -std::asin(mag_e.z / norm_ut);
+  const float norm_lp = mag_norm_lp_.update(norm_ut);
+  const float dip_lp = mag_dip_lp_.update(dip_rad);
+  const float dip_th_rad = settings_.mag_dip_threshold_deg * kDegToRad;
+
+  if (!mag_seen_) {
+    mag_seen_ = true;
+    mag_ref_norm_ut_ = mag_cand_norm_ut_ = norm_lp;
+    mag_ref_dip_rad_ = mag_cand_dip_rad_ = dip_lp;
+  }
+  const auto matches = [&](float ref_norm, float ref_dip) {
+    return std::fabs(norm_lp - ref_norm) < settings_.mag_norm_threshold * ref_norm &&
+           std::fabs(dip_lp - ref_dip) < dip_th_rad;
+  };
+
+  if (matches(mag_ref_norm_ut_, mag_ref_dip_rad_)) {
+    mag_disturbed_ = false;
+    mag_undisturbed_time_s_ += dt_s_;
+    mag_ref_norm_ut_ += k_mag_ref_ * (norm_lp - mag_ref_norm_ut_);
+    mag_ref_dip_rad_ += k_mag_ref_ * (dip_lp - mag_ref_dip_rad_);
+    mag_cand_norm_ut_ = norm_lp;
+    mag_cand_dip_rad_ = dip_lp;
+    mag_cand_time_s_ = 0.0f;
+  } else {
+    mag_disturbed_ = true;
+    mag_undisturbed_time_s_ = 0.0f;
+    if (matches(mag_cand_norm_ut_, mag_cand_dip_rad_)) {
+      mag_cand_norm_ut_ += k_mag_ref_ * (norm_lp - mag_cand_norm_ut_);
+      mag_cand_dip_rad_ += k_mag_ref_ * (dip_lp - mag_cand_dip_rad_);
+      if (gyro_norm_rps >= settings_.mag_new_min_gyro_dps * kDegToRad) mag_cand_time_s_ += dt_s_;
+      if (mag_cand_time_s_ >= settings_.mag_new_time_s) {
+        // A field that stayed the same from many directions is the new normal.
+        mag_ref_norm_ut_ = mag_cand_norm_ut_;
+        mag_ref_dip_rad_ = mag_cand_dip_rad_;
+        mag_disturbed_ = false;
+        mag_undisturbed_time_s_ = settings_.mag_min_undisturbed_time_s;
+      }
+    } else {
+      mag_cand_norm_ut_ = norm_lp;
+      mag_cand_dip_rad_ = dip_lp;
+      mag_cand_time_s_ = 0.0f;
+    }
+  }
+
+  const bool first = k_mag_init_ > 0.0f;
+  if (!first && (mag_disturbed_ || mag_undisturbed_time_s_ < settings_.mag_min_undisturbed_time_s))
+    return;
+  const float heading_meas_rad = std::atan2(mag_e.x, mag_e.y);
+  float k = k_mag_;
+  if (first) {
+    // Average the first samples (gains 1, 1/2, 1/3, ...) until that is slower
+    // than the regular gain: the heading is known from the first sample on.
+    if (k_mag_init_ > k) k = k_mag_init_;
+    k_mag_init_ = k_mag_init_ / (k_mag_init_ + 1.0f);
+    if (k_mag_init_ < k_mag_) k_mag_init_ = 0.0f;
+  }
+  heading_rad_ = wrap_pi(heading_rad_ + k * wrap_pi(heading_meas_rad - heading_rad_));
+}
+
+Quat AttitudeFilter::quaternion_6d() const { return q_incl_ * q_gyro_; }
+
+Quat AttitudeFilter::quaternion() const {
+  if (!settings_.use_magnetometer || !mag_seen_) return quaternion_6d();
+  return rotation_about_z(heading_rad_) * (q_incl_ * q_gyro_);
+}
+
+float AttitudeFilter::bias_sigma_rps() const {
+  float p = P_[0][0];
+  if (P_[1][1] > p) p = P_[1][1];
+  if (P_[2][2] > p) p = P_[2][2];
+  return std::sqrt(p);
+}
+
+}  // namespace kinema

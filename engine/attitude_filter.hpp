@@ -1,0 +1,167 @@
+// kinema — attitude fusion: gyroscope integration corrected toward gravity and
+// magnetic north, with online gyroscope-bias estimation, rest detection and
+// rejection of magnetic disturbances.
+//
+// Structure (after Laidig & Seel, "VQF", Information Fusion 91, 2023, and the
+// seed document's "Sensor Fusion Basics"): three factors make the attitude,
+//   q = rotz(heading_rad) * q_incl * q_gyro
+// q_gyro integrates the bias-corrected gyroscope into a quasi-inertial frame
+// I; the accelerometer is low-passed in I (so linear accelerations average out
+// without lagging the attitude) and q_incl turns that filtered vector to "up";
+// the magnetometer's horizontal direction in that frame drives heading_rad.
+// The bias is a 3-state Kalman filter fed at rest by the low-passed gyroscope
+// and in motion by the inclination corrections.
+//
+// Core rules: float state, fixed size, no heap, no exceptions, O(1) per sample.
+#pragma once
+#include <cstdint>
+
+#include "engine/lowpass.hpp"
+#include "engine/quaternion.hpp"
+#include "engine/vec3.hpp"
+
+namespace kinema {
+
+/// Every tunable of the filter, SI units unless the name says otherwise.
+struct AttitudeFilterSettings {
+  /// Use the magnetometer when a sample carries one (false: 6-axis "game
+  /// rotation vector" mode, heading free). Default true.
+  bool use_magnetometer = true;
+
+  /// Time constant of the accelerometer low-pass that sets how fast the
+  /// inclination follows gravity, s. Default 3.0.
+  float tau_accel_s = 3.0f;
+  /// Time constant of the heading correction toward magnetic north, s. Default 9.0.
+  float tau_mag_s = 9.0f;
+
+  // --- gyroscope bias -------------------------------------------------------
+  /// Estimate the bias while moving, from the inclination corrections. Default true.
+  bool motion_bias_estimation = true;
+  /// Estimate the bias at rest, from the low-passed gyroscope. Default true.
+  bool rest_bias_estimation = true;
+  /// Standard deviation of the initial bias uncertainty, deg/s. Default 0.5.
+  float bias_sigma_init_dps = 0.5f;
+  /// Time in which the bias uncertainty grows back to bias_sigma_init_dps when
+  /// nothing observes it (process noise of the bias random walk), s. Default 100.
+  float bias_forgetting_time_s = 100.0f;
+  /// Largest bias magnitude believed per axis, deg/s. Default 2.0.
+  float bias_clip_dps = 2.0f;
+  /// Measurement noise of the in-motion bias observation, deg/s. Default 0.1.
+  float bias_sigma_motion_dps = 0.1f;
+  /// Same for the axis along gravity, which the accelerometer cannot observe
+  /// (a large value keeps it nearly unchanged), deg/s. Default 0.03 relative
+  /// weight in VQF; here an absolute noise of 10.
+  float bias_sigma_vertical_dps = 10.0f;
+  /// Measurement noise of the at-rest bias observation, deg/s. Default 0.03.
+  float bias_sigma_rest_dps = 0.03f;
+
+  // --- rest detection -------------------------------------------------------
+  /// Time the signals must stay within the thresholds to declare rest, s. Default 1.5.
+  float rest_min_time_s = 1.5f;
+  /// Time constant of the low-pass the deviations are measured against, s. Default 0.5.
+  float rest_filter_tau_s = 0.5f;
+  /// Largest gyroscope deviation from its low-pass at rest, deg/s. Default 2.0.
+  float rest_threshold_gyro_dps = 2.0f;
+  /// Largest accelerometer deviation from its low-pass at rest, m/s^2. Default 0.5.
+  float rest_threshold_accel_mps2 = 0.5f;
+
+  // --- magnetic disturbance rejection ---------------------------------------
+  /// Time constant of the low-pass on the field's norm and dip, s. Default 0.05.
+  float mag_current_tau_s = 0.05f;
+  /// Time constant with which the reference norm and dip follow an
+  /// undisturbed field, s. Default 20.
+  float mag_ref_tau_s = 20.0f;
+  /// Largest relative deviation of the field norm from the reference. Default 0.1.
+  float mag_norm_threshold = 0.1f;
+  /// Largest deviation of the dip angle from the reference, deg. Default 10.
+  float mag_dip_threshold_deg = 10.0f;
+  /// Time a new, steady field must be seen (while turning) to become the
+  /// reference, s. Default 20.
+  float mag_new_time_s = 20.0f;
+  /// Same, for the very first reference, s. Default 5.
+  float mag_new_first_time_s = 5.0f;
+  /// Rotation rate above which time counts toward accepting a new field, deg/s.
+  /// A field that stays the same while the device turns is homogeneous; one
+  /// carried with the device (a magnet attached to it) is not. Default 20.
+  float mag_new_min_gyro_dps = 20.0f;
+  /// Undisturbed time needed before corrections resume after a disturbance, s. Default 0.5.
+  float mag_min_undisturbed_time_s = 0.5f;
+};
+
+class AttitudeFilter {
+ public:
+  explicit AttitudeFilter(const AttitudeFilterSettings& settings = {});
+
+  /// Sets the nominal sample period of the IMU; recomputes filter coefficients
+  /// without touching the attitude. Call before the first update.
+  void set_sample_period(float dt_s);
+  float sample_period_s() const { return dt_s_; }
+
+  /// One IMU sample. `dt_s` is the time since the previous sample (the
+  /// gyroscope is integrated over it); `mag_ut` may be null.
+  void update(const Vec3& gyro_rps, const Vec3& accel_mps2, const Vec3* mag_ut, float dt_s);
+  /// Accelerometer-only devices: the inclination follows the low-passed
+  /// accelerometer and no bias is estimated (nothing observes it).
+  void update_without_gyro(const Vec3& accel_mps2, const Vec3* mag_ut, float dt_s);
+
+  /// Back to the initial state (attitude unknown, bias kept if keep_bias).
+  void reset(bool keep_bias = true);
+
+  /// Device -> ENU attitude: 9-axis when the magnetometer is used, else 6-axis.
+  Quat quaternion() const;
+  /// Device -> world attitude without magnetometer heading (game rotation vector).
+  Quat quaternion_6d() const;
+  Vec3 bias_rps() const { return bias_rps_; }
+  /// Standard deviation of the bias estimate (largest axis), rad/s.
+  float bias_sigma_rps() const;
+  bool at_rest() const { return rest_; }
+  /// How long the signals have been still (counts before rest is declared), s.
+  float still_time_s() const { return rest_time_s_; }
+  bool mag_disturbed() const { return mag_disturbed_; }
+  bool initialised() const { return initialised_; }
+  const AttitudeFilterSettings& settings() const { return settings_; }
+
+ private:
+  void update_rest(const Vec3& gyro_rps, const Vec3& accel_mps2);
+  void update_accel(const Vec3& accel_mps2);
+  void update_bias(const Vec3& accel_earth_unit);
+  void update_mag(const Vec3& mag_ut, float gyro_norm_rps);
+  void configure_coefficients();
+
+  AttitudeFilterSettings settings_;
+  float dt_s_ = 0.01f;
+
+  // attitude factors
+  Quat q_gyro_, q_incl_;
+  float heading_rad_ = 0.0f;
+  bool initialised_ = false;
+  Butterworth2 accel_lp_;
+
+  // bias Kalman filter (rad/s), P as a symmetric 3x3
+  Vec3 bias_rps_;
+  float P_[3][3] = {};
+  Butterworth2 bias_lp_;  ///< R * bias through the accel low-pass, for a delay-matched measurement
+  float p_init_ = 0.0f, p_process_ = 0.0f;
+  float r_motion_ = 0.0f, r_vertical_ = 0.0f, r_rest_ = 0.0f;
+  float bias_clip_rps_ = 0.0f;
+
+  // rest detection
+  Butterworth2 rest_gyro_lp_, rest_accel_lp_;
+  float rest_time_s_ = 0.0f;
+  bool rest_ = false;
+  float rest_th_gyro_sq_ = 0.0f, rest_th_accel_sq_ = 0.0f;
+
+  // magnetometer
+  float k_mag_ = 0.0f;
+  float k_mag_init_ = 1.0f;  ///< averaging gain for the first samples (1, 1/2, 1/3, ...)
+  Lowpass1 mag_norm_lp_, mag_dip_lp_;
+  float mag_ref_norm_ut_ = 0.0f, mag_ref_dip_rad_ = 0.0f;
+  float mag_cand_norm_ut_ = 0.0f, mag_cand_dip_rad_ = 0.0f, mag_cand_time_s_ = 0.0f;
+  float mag_undisturbed_time_s_ = 0.0f;
+  float k_mag_ref_ = 0.0f;
+  bool mag_disturbed_ = false;
+  bool mag_seen_ = false;
+  bool bias_observable_ = true;  ///< false while fed without a gyroscope
+};
+
+}  // namespace kinema

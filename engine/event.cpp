@@ -1,0 +1,39 @@
+#include "engine/event.hpp"
+
+namespace kinema {
+
+const char* event_class_name(EventClass c) {
+  switch (c) {
+    case EventClass::kGap: return "GAP";
+    case EventClass::kRest: return "REST";
+    case EventClass::kMotion: return "MOTION";
+    case EventClass::kError: return "ERROR";
+    case EventClass::kStep: return "STEP";
+    case EventClass::kActivity: return "ACTIVITY";
+    case EventClass::kGesture: return "GESTURE";
+    case EventClass::kVertical: return "VERTICAL";
+    case EventClass::kFloor: return "FLOOR";
+  }
+  return "UNKNOWN";
+}
+
+const char* sensor_name(SensorId s) {
+  switch (s) {
+    case SensorId::kImu: return "imu";
+    case SensorId::kMag: return "mag";
+    case SensorId::kBaro: return "baro";
+  }
+  return "unknown";
+}
+
+const char* error_code_name(ErrorCode c) {
+  switch (c) {
+    case ErrorCode::kNonFinite: return "non_finite";
+    case ErrorCode::kTimeBackwards: return "time_backwards";
+    case ErrorCode::kOutOfRange: return "out_of_range";
+    case ErrorCode::kQueueOverflow: return "queue_overflow";
+  }
+  return "unknown";
+}
+
+}  // namespace kinema

@@ -1,0 +1,207 @@
+#include "engine/pipeline.hpp"
+
+#include <cmath>
+
+#include "engine/attitude.hpp"
+
+namespace kinema {
+namespace {
+
+constexpr float kMicrosPerSecond = 1e6f;
+/// Weight of a new interval in the running mean of the sampling interval.
+constexpr float kIntervalMeanWeight = 0.01f;
+/// Relative change of the measured rate that re-tunes the filter coefficients.
+constexpr float kRateRetuneFraction = 0.1f;
+/// Barometers run slowly and often irregularly: learn their interval faster.
+constexpr float kBaroIntervalMeanWeight = 0.1f;
+
+bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+}  // namespace
+
+Pipeline::Pipeline(const PipelineSettings& settings)
+    : settings_(settings), filter_(settings.attitude) {
+  const float rate_hz = settings_.imu_rate_hz > 0.0f ? settings_.imu_rate_hz : settings_.fallback_rate_hz;
+  rate_known_ = settings_.imu_rate_hz > 0.0f;
+  filter_.set_sample_period(1.0f / rate_hz);
+  mean_interval_us_ = kMicrosPerSecond / rate_hz;
+  baro_interval_us_ = static_cast<float>(settings_.baro_nominal_period_us);
+}
+
+bool Pipeline::add_detector(Detector* d) {
+  if (d == nullptr || detector_count_ == kMaxDetectors) return false;
+  detectors_[detector_count_++] = d;
+  return true;
+}
+
+void Pipeline::set_callback(Callback cb, void* context) {
+  callback_ = cb;
+  callback_context_ = context;
+}
+
+void Pipeline::emit(const Event& e) {
+  ++stats_.events;
+  if (callback_ != nullptr) {
+    callback_(e, callback_context_);
+  } else {
+    queue_.push(e);
+  }
+}
+
+void Pipeline::emit_error(int64_t t_us, SensorId sensor, ErrorCode code) {
+  ++stats_.rejected;
+  Event e;
+  e.cls = EventClass::kError;
+  e.t_us = t_us;
+  // A refused sample is not processed, so its error is emitted "now": at the
+  // latest accepted time, keeping t_emit monotonic.
+  e.t_emit_us = last_t_us_ > t_us ? last_t_us_ : t_us;
+  e.error = ErrorPayload{sensor, code, 1};
+  emit(e);
+}
+
+void Pipeline::emit_gap(int64_t t_us, SensorId sensor, int64_t duration_us) {
+  ++stats_.gaps;
+  Event e;
+  e.cls = EventClass::kGap;
+  e.t_us = t_us - duration_us;  // the hole began after the previous sample
+  e.t_emit_us = t_us;
+  e.gap = GapPayload{sensor, duration_us};
+  emit(e);
+  for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->on_gap(t_us);
+}
+
+void Pipeline::touch_time(int64_t t_us) {
+  t_emit_us_ = t_us;
+  if (t_us > last_t_us_) last_t_us_ = t_us;
+}
+
+void Pipeline::track_imu_rate(int64_t interval_us) {
+  const float interval = static_cast<float>(interval_us);
+  if (!rate_known_) {
+    // The first interval tells the rate; tune the filters to it at once.
+    mean_interval_us_ = interval;
+    rate_known_ = true;
+    filter_.set_sample_period(interval / kMicrosPerSecond);
+    return;
+  }
+  mean_interval_us_ += kIntervalMeanWeight * (interval - mean_interval_us_);
+  const float tuned_us = filter_.sample_period_s() * kMicrosPerSecond;
+  if (std::fabs(mean_interval_us_ - tuned_us) > kRateRetuneFraction * tuned_us)
+    filter_.set_sample_period(mean_interval_us_ / kMicrosPerSecond);
+}
+
+bool Pipeline::push_imu(const ImuSample& s) {
+  if (!finite(s.accel_mps2) || (s.has_gyro && !finite(s.gyro_rps))) {
+    emit_error(s.t_us, SensorId::kImu, ErrorCode::kNonFinite);
+    return false;
+  }
+  if (s.accel_mps2.norm() > settings_.max_accel_mps2 ||
+      (s.has_gyro && s.gyro_rps.norm() > settings_.max_gyro_rps)) {
+    emit_error(s.t_us, SensorId::kImu, ErrorCode::kOutOfRange);
+    return false;
+  }
+  if (imu_seen_ && s.t_us <= last_imu_.t_us) {
+    emit_error(s.t_us, SensorId::kImu, ErrorCode::kTimeBackwards);
+    return false;
+  }
+  touch_time(s.t_us);
+  const bool mag_ok = s.has_mag && finite(s.mag_ut);
+  if (s.has_mag && !mag_ok) emit_error(s.t_us, SensorId::kMag, ErrorCode::kNonFinite);
+
+  float dt_s = filter_.sample_period_s();
+  if (imu_seen_) {
+    const int64_t interval_us = s.t_us - last_imu_.t_us;
+    const float gap_limit_us = settings_.gap_periods * mean_interval_us_;
+    if (static_cast<float>(interval_us) > gap_limit_us) {
+      emit_gap(s.t_us, SensorId::kImu, interval_us);
+      // The motion inside the hole is unknown: integrate one nominal period,
+      // and after a long hole start the attitude afresh from this sample.
+      if (interval_us >= settings_.attitude_reset_gap_us) filter_.reset(true);
+    } else {
+      track_imu_rate(interval_us);
+      dt_s = static_cast<float>(interval_us) / kMicrosPerSecond;
+    }
+  }
+
+  const Vec3* mag = mag_ok ? &s.mag_ut : nullptr;
+  if (s.has_gyro) {
+    filter_.update(s.gyro_rps, s.accel_mps2, mag, dt_s);
+  } else {
+    filter_.update_without_gyro(s.accel_mps2, mag, dt_s);
+  }
+  last_imu_ = s;
+  imu_seen_ = true;
+  ++stats_.imu_samples;
+
+  frame_.sample = &last_imu_;
+  frame_.dt_s = dt_s;
+  frame_.attitude = filter_.quaternion();
+  frame_.gravity_device_mps2 = gravity_in_device(frame_.attitude);
+  frame_.linear_accel_world_mps2 = linear_accel_world(frame_.attitude, s.accel_mps2);
+  frame_.at_rest = filter_.at_rest();
+  frame_.fused = s.has_gyro;
+
+  if (settings_.emit_rest_motion && frame_.at_rest != rest_reported_) {
+    rest_reported_ = frame_.at_rest;
+    Event e;
+    e.cls = frame_.at_rest ? EventClass::kRest : EventClass::kMotion;
+    // Rest is declared after a still period; it began when that period did.
+    const int64_t still_us = static_cast<int64_t>(filter_.still_time_s() * kMicrosPerSecond);
+    e.t_us = frame_.at_rest ? s.t_us - still_us : s.t_us;
+    e.t_emit_us = s.t_us;
+    emit(e);
+  }
+  for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->on_imu(frame_, *this);
+  return true;
+}
+
+bool Pipeline::push_baro(const BaroSample& s) {
+  if (!std::isfinite(s.pressure_hpa)) {
+    emit_error(s.t_us, SensorId::kBaro, ErrorCode::kNonFinite);
+    return false;
+  }
+  if (s.pressure_hpa < settings_.min_pressure_hpa || s.pressure_hpa > settings_.max_pressure_hpa) {
+    emit_error(s.t_us, SensorId::kBaro, ErrorCode::kOutOfRange);
+    return false;
+  }
+  if (baro_seen_ && s.t_us <= last_baro_t_us_) {
+    emit_error(s.t_us, SensorId::kBaro, ErrorCode::kTimeBackwards);
+    return false;
+  }
+  touch_time(s.t_us);
+  if (baro_seen_) {
+    const int64_t interval_us = s.t_us - last_baro_t_us_;
+    if (static_cast<float>(interval_us) > settings_.gap_periods * baro_interval_us_) {
+      emit_gap(s.t_us, SensorId::kBaro, interval_us);
+    } else {
+      baro_interval_us_ +=
+          kBaroIntervalMeanWeight * (static_cast<float>(interval_us) - baro_interval_us_);
+    }
+  }
+  last_baro_t_us_ = s.t_us;
+  baro_seen_ = true;
+  last_pressure_hpa_ = s.pressure_hpa;
+  altitude_m_ = pressure_altitude_m(s.pressure_hpa, settings_.altitude);
+  ++stats_.baro_samples;
+  for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->on_baro(s, altitude_m_, *this);
+  return true;
+}
+
+size_t Pipeline::poll(Event* out, size_t max_events) {
+  return queue_.drain(out, max_events, last_t_us_);
+}
+
+void Pipeline::reset() {
+  filter_.reset(true);
+  queue_.clear();
+  for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->reset();
+  imu_seen_ = false;
+  baro_seen_ = false;
+  rest_reported_ = false;
+  last_t_us_ = 0;
+  stats_ = PipelineStats{};
+  frame_ = ImuFrame{};
+}
+
+}  // namespace kinema

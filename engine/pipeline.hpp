@@ -1,0 +1,130 @@
+// kinema — the streaming pipeline: the one object a caller feeds samples to
+// and takes events from. It checks each sample (finite, in time order), finds
+// gaps in each sensor's stream, runs the attitude filter, reports rest and
+// motion, computes barometric altitude, and hands the fused state to the
+// detectors riding on it.
+//
+// Core rules: all memory is inside the object (no heap), nothing throws, and
+// the work per sample is bounded by the number of detectors (at most
+// kMaxDetectors).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "engine/altitude.hpp"
+#include "engine/attitude_filter.hpp"
+#include "engine/detector.hpp"
+#include "engine/event.hpp"
+#include "engine/event_queue.hpp"
+#include "engine/samples.hpp"
+
+namespace kinema {
+
+struct PipelineSettings {
+  AttitudeFilterSettings attitude;
+  AltitudeSettings altitude;
+  /// Nominal IMU rate, Hz; 0 = measure it from the stream. Default 0.
+  float imu_rate_hz = 0.0f;
+  /// Rate assumed until the stream has shown its own, Hz. Default 100.
+  float fallback_rate_hz = 100.0f;
+  /// A sample interval longer than this many nominal periods is a gap. Default 5.
+  float gap_periods = 5.0f;
+  /// A gap at least this long restarts the attitude from the next sample (the
+  /// gyroscope bias is kept): integrating across it would be a guess, us.
+  /// Default 1 s.
+  int64_t attitude_reset_gap_us = 1000000;
+  /// Nominal barometer interval used for its gap check until measured, us; a
+  /// barometer interval longer than gap_periods of it is a gap. Default 1 s,
+  /// so that a 1 Hz barometer needs no setting.
+  int64_t baro_nominal_period_us = 1000000;
+  /// Accelerometer magnitudes above this are implausible (sensor fault), m/s^2.
+  /// Default 320 (about 32 g, beyond any consumer accelerometer range).
+  float max_accel_mps2 = 320.0f;
+  /// Gyroscope magnitudes above this are implausible, rad/s. Default 70 (4000 deg/s).
+  float max_gyro_rps = 70.0f;
+  /// Barometer readings outside [min, max] are implausible, hPa. Default 100..1200.
+  float min_pressure_hpa = 100.0f;
+  float max_pressure_hpa = 1200.0f;
+  /// Emit REST and MOTION events. Default true.
+  bool emit_rest_motion = true;
+};
+
+/// Counters for the END summary and for firmware diagnostics.
+struct PipelineStats {
+  uint64_t imu_samples = 0;   ///< accepted IMU samples
+  uint64_t baro_samples = 0;  ///< accepted barometer samples
+  uint64_t rejected = 0;      ///< samples refused (non-finite, out of range, out of order)
+  uint64_t gaps = 0;
+  uint64_t events = 0;        ///< events emitted (queued or delivered)
+};
+
+class Pipeline final : private EventSink {
+ public:
+  static constexpr size_t kMaxDetectors = 8;
+  static constexpr size_t kQueueCapacity = 64;
+  using Callback = void (*)(const Event& e, void* context);
+
+  explicit Pipeline(const PipelineSettings& settings = {});
+
+  /// Adds a detector (not owned; must outlive the pipeline). False when full.
+  bool add_detector(Detector* d);
+  /// With a callback, events are delivered as they happen instead of queued.
+  void set_callback(Callback cb, void* context);
+
+  /// Feed one sample; false when it was refused (an ERROR event says why).
+  bool push_imu(const ImuSample& s);
+  bool push_baro(const BaroSample& s);
+
+  /// Moves up to max_events queued events into out; returns how many.
+  size_t poll(Event* out, size_t max_events);
+
+  /// Forget everything but the settings and the gyroscope bias.
+  void reset();
+
+  // --- state -----------------------------------------------------------------
+  const AttitudeFilter& attitude_filter() const { return filter_; }
+  Quat attitude() const { return filter_.quaternion(); }
+  const ImuFrame& last_frame() const { return frame_; }
+  bool at_rest() const { return filter_.at_rest(); }
+  bool has_altitude() const { return baro_seen_; }
+  float altitude_m() const { return altitude_m_; }
+  float last_pressure_hpa() const { return last_pressure_hpa_; }
+  int64_t last_t_us() const { return last_t_us_; }
+  const PipelineStats& stats() const { return stats_; }
+  const PipelineSettings& settings() const { return settings_; }
+  float imu_period_s() const { return filter_.sample_period_s(); }
+
+ private:
+  void emit(const Event& e) override;
+  void emit_error(int64_t t_us, SensorId sensor, ErrorCode code);
+  void emit_gap(int64_t t_us, SensorId sensor, int64_t duration_us);
+  void track_imu_rate(int64_t interval_us);
+  void touch_time(int64_t t_us);
+
+  PipelineSettings settings_;
+  AttitudeFilter filter_;
+  EventQueue<kQueueCapacity> queue_;
+  Callback callback_ = nullptr;
+  void* callback_context_ = nullptr;
+  Detector* detectors_[kMaxDetectors] = {};
+  size_t detector_count_ = 0;
+
+  ImuFrame frame_;
+  ImuSample last_imu_;
+  bool imu_seen_ = false;
+  bool rate_known_ = false;
+  float mean_interval_us_ = 0.0f;  ///< running mean of regular IMU intervals
+  bool rest_reported_ = false;
+  int64_t t_emit_us_ = 0;          ///< time of the sample being processed
+  int64_t last_t_us_ = 0;          ///< latest accepted sample of any sensor
+
+  bool baro_seen_ = false;
+  int64_t last_baro_t_us_ = 0;
+  float baro_interval_us_ = 0.0f;
+  float altitude_m_ = 0.0f;
+  float last_pressure_hpa_ = 0.0f;
+
+  PipelineStats stats_;
+};
+
+}  // namespace kinema

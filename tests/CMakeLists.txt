@@ -1,0 +1,54 @@
+# Every tests/<layer>/*_test.cpp is one GoogleTest executable registered with
+# CTest; tests get KINEMA_DATA_DIR (../shared/data) and KINEMA_BINARY (the CLI).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(KINEMA_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Labelled recordings")
+
+function(kinema_layer_tests layer)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    set(target ${layer}_${name})
+    add_executable(${target} ${src})
+    target_compile_options(${target} PRIVATE ${KINEMA_WARNINGS})
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${target} PRIVATE
+      KINEMA_DATA_DIR="${KINEMA_DATA_DIR}"
+      KINEMA_BINARY="$<TARGET_FILE:kinema>"
+      KINEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+  endforeach()
+endfunction()
+
+kinema_layer_tests(engine engine)
+kinema_layer_tests(drivers drivers engine)
+kinema_layer_tests(apps kinema_app drivers engine)
+# Evaluations on the real recordings (label "eval"); they skip without data.
+kinema_layer_tests(eval kinema_app drivers engine)
+foreach(layer apps eval)
+  file(GLOB _t CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  foreach(src ${_t})
+    get_filename_component(name ${src} NAME_WE)
+    add_dependencies(${layer}_${name} kinema)
+  endforeach()
+endforeach()
+
+if(KINEMA_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)
+  add_executable(kinema_bench ${bench_sources})
+  target_compile_options(kinema_bench PRIVATE ${KINEMA_WARNINGS})
+  target_include_directories(kinema_bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(kinema_bench PRIVATE KINEMA_DATA_DIR="${KINEMA_DATA_DIR}")
+  target_link_libraries(kinema_bench PRIVATE drivers engine benchmark::benchmark benchmark::benchmark_main)
+endif()
+
+if(KINEMA_FUZZ)
+  add_executable(reader_fuzz fuzz/reader_fuzz.cpp)
+  target_include_directories(reader_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(reader_fuzz PRIVATE drivers engine)
+endif()
