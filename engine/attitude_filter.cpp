@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "engine/attitude.hpp"
+
 namespace kinema {
 namespace {
 
@@ -87,7 +89,6 @@ void AttitudeFilter::configure_coefficients() {
     return s * s / dt;
   };
   r_motion_ = per_sample(settings_.bias_sigma_motion_dps);
-  r_vertical_ = per_sample(settings_.bias_sigma_vertical_dps);
   r_rest_ = per_sample(settings_.bias_sigma_rest_dps);
   bias_clip_rps_ = settings_.bias_clip_dps * kDegToRad;
   rest_th_gyro_sq_ = settings_.rest_threshold_gyro_dps * kDegToRad;
@@ -98,6 +99,7 @@ void AttitudeFilter::configure_coefficients() {
 void AttitudeFilter::reset(bool keep_bias) {
   q_gyro_ = Quat::identity();
   q_incl_ = Quat::identity();
+  rate_rps_ = Vec3{};
   heading_rad_ = 0.0f;
   initialised_ = false;
   accel_lp_.reset();
@@ -126,6 +128,7 @@ void AttitudeFilter::update(const Vec3& gyro_rps, const Vec3& accel_mps2, const 
   update_rest(gyro_rps, accel_mps2);
   const Vec3 rate_rps = gyro_rps - bias_rps_;
   if (initialised_) q_gyro_ = integrate_rate(q_gyro_, rate_rps, dt_s);
+  rate_rps_ = rate_rps;
   update_accel(accel_mps2);
   if (mag_ut != nullptr && settings_.use_magnetometer) update_mag(*mag_ut, rate_rps.norm());
   initialised_ = true;
@@ -140,7 +143,14 @@ void AttitudeFilter::update_without_gyro(const Vec3& accel_mps2, const Vec3* mag
 void AttitudeFilter::update_rest(const Vec3& gyro_rps, const Vec3& accel_mps2) {
   const Vec3 gyro_lp = rest_gyro_lp_.update(gyro_rps);
   const Vec3 accel_lp = rest_accel_lp_.update(accel_mps2);
-  const bool still = (gyro_rps - gyro_lp).norm_sq() < rest_th_gyro_sq_ &&
+  // A steady rotation keeps the gyroscope close to its low-pass too; a rate no
+  // bias could explain is motion (VQF, rest detection), or it would be learnt
+  // as bias.
+  const bool rate_is_bias_sized = std::fabs(gyro_lp.x) <= bias_clip_rps_ &&
+                                  std::fabs(gyro_lp.y) <= bias_clip_rps_ &&
+                                  std::fabs(gyro_lp.z) <= bias_clip_rps_;
+  const bool still = rate_is_bias_sized &&
+                     (gyro_rps - gyro_lp).norm_sq() < rest_th_gyro_sq_ &&
                      (accel_mps2 - accel_lp).norm_sq() < rest_th_accel_sq_;
   if (still) {
     rest_time_s_ += dt_s_;
@@ -318,11 +328,15 @@ void AttitudeFilter::update_mag(const Vec3& mag_ut, float gyro_norm_rps) {
   heading_rad_ = wrap_pi(heading_rad_ + k * wrap_pi(heading_meas_rad - heading_rad_));
 }
 
-Quat AttitudeFilter::quaternion_6d() const { return q_incl_ * q_gyro_; }
+Quat AttitudeFilter::quaternion_6d() const {
+  const float lead_s = settings_.latency_compensation_periods * dt_s_;
+  const Quat q6 = q_incl_ * q_gyro_;
+  return lead_s > 0.0f ? integrate_rate(q6, rate_rps_, lead_s) : q6;
+}
 
 Quat AttitudeFilter::quaternion() const {
   if (!settings_.use_magnetometer || !mag_seen_) return quaternion_6d();
-  return rotation_about_z(heading_rad_) * (q_incl_ * q_gyro_);
+  return rotation_about_z(heading_rad_) * quaternion_6d();
 }
 
 float AttitudeFilter::bias_sigma_rps() const {

@@ -34,6 +34,14 @@ struct AttitudeFilterSettings {
   /// Time constant of the heading correction toward magnetic north, s. Default 9.0.
   float tau_mag_s = 9.0f;
 
+  /// The attitude reported for a sample is carried forward along the present
+  /// rotation rate by this many sample periods, to make up for the latency of
+  /// the gyroscope's output (its digital low-pass and sampling delay) behind
+  /// the instant the sample is stamped with. 0 reports the integrated attitude
+  /// as it is. Measured on BROAD (see README, "Attitude accuracy"): half a
+  /// period. Default 0.5.
+  float latency_compensation_periods = 0.5f;
+
   // --- gyroscope bias -------------------------------------------------------
   /// Estimate the bias while moving, from the inclination corrections. Default true.
   bool motion_bias_estimation = true;
@@ -46,12 +54,10 @@ struct AttitudeFilterSettings {
   float bias_forgetting_time_s = 100.0f;
   /// Largest bias magnitude believed per axis, deg/s. Default 2.0.
   float bias_clip_dps = 2.0f;
-  /// Measurement noise of the in-motion bias observation, deg/s. Default 0.1.
-  float bias_sigma_motion_dps = 0.1f;
-  /// Same for the axis along gravity, which the accelerometer cannot observe
-  /// (a large value keeps it nearly unchanged), deg/s. Default 0.03 relative
-  /// weight in VQF; here an absolute noise of 10.
-  float bias_sigma_vertical_dps = 10.0f;
+  /// Measurement noise of the in-motion bias observation (for one second of
+  /// observations), deg/s. Inclination corrections also carry what the
+  /// low-pass left of linear accelerations, so this is large. Default 4.
+  float bias_sigma_motion_dps = 4.0f;
   /// Measurement noise of the at-rest bias observation, deg/s. Default 0.03.
   float bias_sigma_rest_dps = 0.03f;
 
@@ -133,6 +139,7 @@ class AttitudeFilter {
 
   // attitude factors
   Quat q_gyro_, q_incl_;
+  Vec3 rate_rps_;  ///< latest bias-corrected rate, for the latency compensation
   float heading_rad_ = 0.0f;
   bool initialised_ = false;
   Butterworth2 accel_lp_;
@@ -142,7 +149,7 @@ class AttitudeFilter {
   float P_[3][3] = {};
   Butterworth2 bias_lp_;  ///< R * bias through the accel low-pass, for a delay-matched measurement
   float p_init_ = 0.0f, p_process_ = 0.0f;
-  float r_motion_ = 0.0f, r_vertical_ = 0.0f, r_rest_ = 0.0f;
+  float r_motion_ = 0.0f, r_rest_ = 0.0f;
   float bias_clip_rps_ = 0.0f;
 
   // rest detection
