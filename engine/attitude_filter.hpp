@@ -31,8 +31,11 @@ struct AttitudeFilterSettings {
   /// Time constant of the accelerometer low-pass that sets how fast the
   /// inclination follows gravity, s. Default 3.0.
   float tau_accel_s = 3.0f;
-  /// Time constant of the heading correction toward magnetic north, s. Default 9.0.
-  float tau_mag_s = 9.0f;
+  /// Time constant of the heading correction toward magnetic north, s. Slow
+  /// enough to average out field errors that change with the device's
+  /// orientation (uncalibrated soft iron), fast enough to recover from a
+  /// disturbance that slipped through. Default 15.
+  float tau_mag_s = 15.0f;
 
   /// The attitude reported for a sample is carried forward along the present
   /// rotation rate by this many sample periods, to make up for the latency of

@@ -27,9 +27,12 @@ enum class ErrorCode : uint8_t {
   kQueueOverflow,  ///< events were dropped because nobody drained the queue
 };
 
+// Bit-fields pack the sensor id and the duration into one 8-byte word so that
+// an Event stays 32 bytes (the queue holds 64 of them in firmware RAM); 56 bits
+// of microseconds still span 2^55 us, about 1100 years.
 struct GapPayload {
-  SensorId sensor;
-  int64_t duration_us;  ///< time between the samples either side of the hole
+  SensorId sensor : 8;
+  int64_t duration_us : 56;  ///< time between the samples either side of the hole
 };
 struct ErrorPayload {
   SensorId sensor;

@@ -113,7 +113,11 @@ bool Pipeline::push_imu(const ImuSample& s) {
   if (imu_seen_) {
     const int64_t interval_us = s.t_us - last_imu_.t_us;
     const float gap_limit_us = settings_.gap_periods * mean_interval_us_;
-    if (static_cast<float>(interval_us) > gap_limit_us) {
+    // Until the stream has shown its rate, the limit rests on the fallback
+    // guess: a stream slower than it would be all gaps and never teach its
+    // rate. The first interval teaches it unless it is a hole at any rate.
+    const bool learning_rate = !rate_known_ && interval_us < settings_.attitude_reset_gap_us;
+    if (!learning_rate && static_cast<float>(interval_us) > gap_limit_us) {
       emit_gap(s.t_us, SensorId::kImu, interval_us);
       // The motion inside the hole is unknown: integrate one nominal period,
       // and after a long hole start the attitude afresh from this sample.
@@ -146,8 +150,10 @@ bool Pipeline::push_imu(const ImuSample& s) {
     rest_reported_ = frame_.at_rest;
     Event e;
     e.cls = frame_.at_rest ? EventClass::kRest : EventClass::kMotion;
-    // Rest is declared after a still period; it began when that period did.
-    const int64_t still_us = static_cast<int64_t>(filter_.still_time_s() * kMicrosPerSecond);
+    // Rest is declared after a still period; it began at the period's first
+    // sample, whose own interval the still time also counts.
+    const float still_s = filter_.still_time_s() - filter_.sample_period_s();
+    const int64_t still_us = static_cast<int64_t>(still_s * kMicrosPerSecond);
     e.t_us = frame_.at_rest ? s.t_us - still_us : s.t_us;
     e.t_emit_us = s.t_us;
     emit(e);

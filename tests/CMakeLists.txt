@@ -52,3 +52,6 @@ if(KINEMA_FUZZ)
   target_link_options(reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(reader_fuzz PRIVATE drivers engine)
 endif()
+
+# The installed package is usable from another project (headers, config, kinema::engine).
+add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR})

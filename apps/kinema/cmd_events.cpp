@@ -30,13 +30,16 @@ constexpr const char* kHelp =
     "Malformed rows are reported on stderr with file and line, skipped, counted\n"
     "in END's \"skipped\", and also emitted as ERROR events with \"line\".\n";
 
-/// Reader problems arrive as text "FILE:LINE: reason"; recover the line number.
-int64_t line_of(const std::string& message) {
-  const size_t colon2 = message.rfind(": ");
-  if (colon2 == std::string::npos) return 0;
-  const size_t colon1 = message.rfind(':', colon2 - 1);
-  if (colon1 == std::string::npos) return 0;
-  return std::strtoll(message.c_str() + colon1 + 1, nullptr, 10);
+/// Reader problems arrive as text "NAME:LINE: reason (detail)", NAME being the
+/// reader's name(). The line is read right after NAME: the detail may itself
+/// hold ": " (`ax: "abc"`), so searching from the end finds the wrong colon.
+int64_t line_of(const std::string& message, const std::string& name) {
+  if (message.size() <= name.size() || message.compare(0, name.size(), name) != 0 ||
+      message[name.size()] != ':') {
+    return 0;
+  }
+  constexpr int kBase = 10;
+  return std::strtoll(message.c_str() + name.size() + 1, nullptr, kBase);
 }
 
 std::string vec_json(const Vec3& v, double scale = 1.0) {
@@ -81,7 +84,8 @@ int cmd_events(int argc, char** argv) {
     if (!selected[static_cast<int>(EventClass::kError)]) return;
     JsonLine line;
     line.str("class", "ERROR").time("t", last_t_us).time("t_emit", last_t_us)
-        .str("sensor", "input").str("code", "malformed_row").integer("line", line_of(msg))
+        .str("sensor", "input").str("code", "malformed_row")
+        .integer("line", line_of(msg, reader.name()))
         .str("message", msg);
     line.write();
   });

@@ -1,0 +1,441 @@
+// The kinema CLI as a user sees it: the built binary is run through the shell
+// with its stdout, stderr and exit status captured, on simulated logs and on
+// hand-written malformed ones, in a fresh temporary directory per test.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Exit statuses of the CLI contract (apps/kinema/commands.hpp).
+constexpr int kExitOk = 0;
+constexpr int kExitBadInput = 1;
+constexpr int kExitUsage = 2;
+
+constexpr int kEventProtocol = 1;
+const std::string kAttitudeHeader = "t,qw,qx,qy,qz,gravx,gravy,gravz,linx,liny,linz,azimuth,pitch,roll";
+
+/// Standard gravity; the still scenario lies flat, screen up, so the reaction
+/// to gravity reads +g on device z.
+constexpr double kGravityMps2 = 9.80665;
+/// Allowed gravity error of the flat device, m/s^2: about 1 deg of tilt, well
+/// above the simulated accelerometer bias and misalignment.
+constexpr double kGravityTolMps2 = 0.2;
+/// Quaternions are printed with 7 decimals; their norm may be off by a few of those.
+constexpr double kUnitNormTol = 1e-5;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << path;
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, sep)) parts.push_back(part);
+  // getline drops a trailing empty cell ("a,b," has three cells).
+  if (!text.empty() && text.back() == sep && sep != '\n') parts.emplace_back();
+  return parts;
+}
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// ---------------------------------------------------------------------------
+// A minimal look into the flat JSON objects of `kinema events`.
+
+/// True for one JSON object on one line that names its class.
+bool looks_like_event(const std::string& line) {
+  return line.size() >= 2 && line.front() == '{' && line.back() == '}' &&
+         line.find("\"class\":\"") != std::string::npos;
+}
+
+/// The raw text of a scalar field ("REST" for a string, "1.5" for a number);
+/// empty when absent. Nested arrays are not needed by these tests.
+std::string field(const std::string& line, const std::string& key) {
+  const std::string pattern = "\"" + key + "\":";
+  const size_t at = line.find(pattern);
+  if (at == std::string::npos) return "";
+  size_t begin = at + pattern.size();
+  if (line[begin] == '"') {
+    ++begin;
+    return line.substr(begin, line.find('"', begin) - begin);
+  }
+  return line.substr(begin, line.find_first_of(",}", begin) - begin);
+}
+
+double number(const std::string& line, const std::string& key) {
+  const std::string text = field(line, key);
+  return text.empty() ? std::nan("") : std::strtod(text.c_str(), nullptr);
+}
+
+// ---------------------------------------------------------------------------
+// A labelled log as the tests need it: header and rows split into cells.
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    return -1;
+  }
+  /// Rows whose cell in `name` is filled (IMU rows for "ax", barometer rows for "p").
+  size_t rows_with(const std::string& name) const {
+    const int c = column(name);
+    size_t n = 0;
+    for (const auto& r : rows) n += (c >= 0 && !r[static_cast<size_t>(c)].empty()) ? 1 : 0;
+    return n;
+  }
+};
+
+/// Parses CSV text, skipping '#' metadata lines before the header.
+Table parse_csv(const std::string& text) {
+  Table t;
+  for (const std::string& line : split(text, '\n')) {
+    if (t.header.empty()) {
+      if (!line.empty() && line[0] != '#') t.header = split(line, ',');
+      continue;
+    }
+    if (!line.empty()) t.rows.push_back(split(line, ','));
+  }
+  return t;
+}
+
+// ---------------------------------------------------------------------------
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("kinema_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);  // kept for a look when a test failed
+  }
+
+  fs::path path(const std::string& name) const { return dir_ / name; }
+
+  /// Runs `kinema ARGS` through the shell (ARGS may redirect stdin) and
+  /// captures stdout, stderr and the exit status.
+  RunResult run(const std::string& args) const {
+    const fs::path out = path(".stdout"), err = path(".stderr");
+    const std::string cmd = std::string("'") + KINEMA_BINARY + "' " + args + " >" + quoted(out) +
+                            " 2>" + quoted(err);
+    const int status = std::system(cmd.c_str());
+    RunResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = read_text(out);
+    r.err = read_text(err);
+    return r;
+  }
+
+  /// Writes a simulated log; the test fails when the simulator does.
+  fs::path simulate(const std::string& scenario, const std::string& file_name) const {
+    const fs::path p = path(file_name);
+    const RunResult r = run("simulate " + scenario + " --out " + quoted(p));
+    EXPECT_EQ(r.exit_code, kExitOk) << r.err;
+    return p;
+  }
+
+  /// Checks the stream invariants of `kinema events` output and returns its
+  /// lines: VERSION first, END last, every line an object, t_emit never
+  /// going back.
+  static std::vector<std::string> check_event_stream(const std::string& out) {
+    const std::vector<std::string> lines = split(out, '\n');
+    EXPECT_GE(lines.size(), 2u) << out;
+    if (lines.size() < 2) return lines;
+    EXPECT_EQ(lines.front(), std::string("{\"class\":\"VERSION\",\"release\":\"") + KINEMA_VERSION +
+                                 "\",\"proto\":" + std::to_string(kEventProtocol) + "}");
+    EXPECT_EQ(field(lines.back(), "class"), "END") << lines.back();
+    double previous_t_emit_s = -INFINITY;
+    for (size_t i = 1; i < lines.size(); ++i) {
+      const std::string& line = lines[i];
+      EXPECT_TRUE(looks_like_event(line)) << "line " << i + 1 << ": " << line;
+      const double t_s = number(line, "t"), t_emit_s = number(line, "t_emit");
+      EXPECT_FALSE(std::isnan(t_s)) << line;
+      EXPECT_FALSE(std::isnan(t_emit_s)) << line;
+      EXPECT_LE(t_s, t_emit_s) << "an event cannot be emitted before it happened: " << line;
+      EXPECT_GE(t_emit_s, previous_t_emit_s) << line;
+      previous_t_emit_s = t_emit_s;
+    }
+    return lines;
+  }
+
+  static std::vector<std::string> classes(const std::vector<std::string>& lines) {
+    std::vector<std::string> out;
+    for (const std::string& l : lines) out.push_back(field(l, "class"));
+    return out;
+  }
+
+  static size_t count(const std::vector<std::string>& v, const std::string& what) {
+    return static_cast<size_t>(std::count(v.begin(), v.end(), what));
+  }
+
+  fs::path dir_;
+};
+
+// --- usage ------------------------------------------------------------------
+
+TEST_F(CliTest, HelpExitsZeroWithUsage) {
+  const RunResult top = run("--help");
+  EXPECT_EQ(top.exit_code, kExitOk);
+  EXPECT_NE(top.out.find("usage: kinema COMMAND"), std::string::npos) << top.out;
+  for (const std::string cmd : {"events", "attitude", "simulate", "eval"}) {
+    const RunResult r = run(cmd + " --help");
+    EXPECT_EQ(r.exit_code, kExitOk) << cmd << ": " << r.err;
+    EXPECT_NE(r.out.find("usage: kinema " + cmd), std::string::npos) << cmd << ": " << r.out;
+  }
+}
+
+TEST_F(CliTest, BadUsageExitsTwo) {
+  const fs::path log = simulate("still", "still.csv");
+  for (const std::string& args : {std::string(""), std::string("frobnicate"),
+                                 "events --bogus " + quoted(log), "attitude --bogus " + quoted(log),
+                                 "events " + quoted(log) + " " + quoted(log),
+                                 "attitude " + quoted(log) + " " + quoted(log),
+                                 std::string("simulate no_such_scenario"),
+                                 std::string("eval nonsense " + quoted(dir_))}) {
+    const RunResult r = run(args);
+    EXPECT_EQ(r.exit_code, kExitUsage) << "kinema " << args << "\n" << r.err;
+    EXPECT_FALSE(r.err.empty()) << "kinema " << args << " should say why";
+  }
+}
+
+TEST_F(CliTest, MissingFileExitsOneNamingIt) {
+  const fs::path missing = path("no_such_log.csv");
+  for (const std::string cmd : {"events", "attitude"}) {
+    const RunResult r = run(cmd + " " + quoted(missing));
+    EXPECT_EQ(r.exit_code, kExitBadInput) << cmd;
+    EXPECT_NE(r.err.find(missing.string()), std::string::npos) << cmd << ": " << r.err;
+  }
+}
+
+// --- events -------------------------------------------------------------------
+
+TEST_F(CliTest, EventsOnStillLog) {
+  const fs::path log = simulate("still", "still.csv");
+  const Table table = parse_csv(read_text(log));
+  const RunResult r = run("events " + quoted(log));
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  const std::vector<std::string> lines = check_event_stream(r.out);
+  ASSERT_FALSE(lines.empty());
+  const std::string& end = lines.back();
+  // Every row carries an IMU and/or a barometer sample; each one is counted.
+  const size_t imu_rows = table.rows_with("ax"), baro_rows = table.rows_with("p");
+  ASSERT_GT(imu_rows, 0u);
+  EXPECT_EQ(field(end, "imu_samples"), std::to_string(imu_rows)) << end;
+  EXPECT_EQ(field(end, "baro_samples"), std::to_string(baro_rows)) << end;
+  EXPECT_EQ(field(end, "samples"), std::to_string(imu_rows + baro_rows)) << end;
+  EXPECT_EQ(field(end, "skipped"), "0") << end;
+  EXPECT_EQ(field(end, "rest"), "true") << end;
+  EXPECT_GE(count(classes(lines), "REST"), 1u) << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST_F(CliTest, EventsOnlyFiltersClasses) {
+  // rotate_x rests, turns and rests again: REST and MOTION both occur.
+  const fs::path log = simulate("rotate_x", "rotate.csv");
+  const std::vector<std::string> all = classes(check_event_stream(run("events " + quoted(log)).out));
+  ASSERT_GE(count(all, "MOTION"), 1u);
+  ASSERT_GE(count(all, "REST"), 1u);
+
+  for (const std::string only : {"--only REST", "--only=rest"}) {
+    const RunResult r = run("events " + only + " " + quoted(log));
+    ASSERT_EQ(r.exit_code, kExitOk) << only << ": " << r.err;
+    const std::vector<std::string> kept = classes(check_event_stream(r.out));
+    EXPECT_EQ(count(kept, "REST"), count(all, "REST")) << only;
+    EXPECT_EQ(count(kept, "REST") + 2, kept.size()) << only << ": only REST, VERSION and END\n" << r.out;
+  }
+  const RunResult bogus = run("events --only REST,BOGUS " + quoted(log));
+  EXPECT_EQ(bogus.exit_code, kExitUsage);
+  EXPECT_NE(bogus.err.find("BOGUS"), std::string::npos) << bogus.err;
+}
+
+TEST_F(CliTest, EventsSameFromFileStdinAndGzip) {
+  // The simulator is deterministic: the same scenario gives the same samples
+  // whether written plain or gzipped, so the event streams must match exactly.
+  const fs::path plain = simulate("rotate_z", "rotate.csv");
+  const fs::path gz = simulate("rotate_z", "rotate.csv.gz");
+  const RunResult from_file = run("events " + quoted(plain));
+  ASSERT_EQ(from_file.exit_code, kExitOk) << from_file.err;
+  check_event_stream(from_file.out);
+  for (const std::string& args : {"events - <" + quoted(plain), "events <" + quoted(plain),
+                                 "events " + quoted(gz), "events - <" + quoted(gz)}) {
+    const RunResult r = run(args);
+    EXPECT_EQ(r.exit_code, kExitOk) << args << ": " << r.err;
+    EXPECT_EQ(r.out, from_file.out) << args;
+  }
+}
+
+TEST_F(CliTest, EventsReportMalformedRows) {
+  // Good rows around one of each kind of bad row; line numbers are 1-based
+  // and count the header.
+  constexpr double kPeriodS = 0.01;
+  constexpr int kGoodRows = 20;
+  struct Bad {
+    int after_good_row;  ///< inserted after this many good rows
+    std::string text;
+  };
+  // Each bad row follows the good row it names; the first three sit half a
+  // period later, so that their time is fine and only their own fault counts.
+  constexpr double kBetweenRows = 0.5;
+  const auto t_text = [](int good_row, double offset_periods) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4f", (good_row + offset_periods) * kPeriodS);
+    return std::string(buf);
+  };
+  const std::string kRest = ",0,0,9.81,0,0,0";
+  const std::vector<Bad> bad = {
+      {3, t_text(3, kBetweenRows) + ",abc,0,9.81,0,0,0"},  // unparsable number
+      {6, t_text(6, kBetweenRows) + ",0,0,9.81,0,0"},      // one cell short
+      {9, t_text(9, kBetweenRows) + ",0,0,nan,0,0,0"},     // NaN
+      {12, t_text(12, 0.0) + kRest},                       // repeats the previous row's time
+      {15, t_text(13, kBetweenRows) + kRest},              // goes back in time
+  };
+  std::string text = "# format: kinema-log 1\nt,ax,ay,az,gx,gy,gz\n";
+  int line = 2;
+  std::vector<int> bad_lines;
+  size_t next_bad = 0;
+  for (int i = 0; i < kGoodRows; ++i) {
+    text += t_text(i, 0.0) + kRest + "\n";
+    ++line;
+    if (next_bad < bad.size() && bad[next_bad].after_good_row == i) {
+      text += bad[next_bad++].text + "\n";
+      bad_lines.push_back(++line);
+    }
+  }
+  ASSERT_EQ(next_bad, bad.size());
+  const fs::path log = path("malformed.csv");
+  write_text(log, text);
+
+  const RunResult r = run("events " + quoted(log));
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  const std::vector<std::string> lines = check_event_stream(r.out);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(field(lines.back(), "skipped"), std::to_string(bad.size())) << lines.back();
+  EXPECT_EQ(field(lines.back(), "samples"), std::to_string(kGoodRows)) << lines.back();
+  std::vector<int> error_lines;
+  for (const std::string& l : lines) {
+    if (field(l, "class") == "ERROR") error_lines.push_back(std::atoi(field(l, "line").c_str()));
+  }
+  EXPECT_EQ(error_lines, bad_lines);
+  for (const int n : bad_lines) {
+    const std::string where = log.string() + ":" + std::to_string(n) + ":";
+    EXPECT_NE(r.err.find(where), std::string::npos) << where << " not in\n" << r.err;
+  }
+}
+
+// --- attitude -----------------------------------------------------------------
+
+TEST_F(CliTest, AttitudeOfStillLog) {
+  const fs::path log = simulate("still", "still.csv");
+  const Table in = parse_csv(read_text(log));
+  const int t_col = in.column("t"), ax_col = in.column("ax");
+  ASSERT_GE(t_col, 0);
+  ASSERT_GE(ax_col, 0);
+  std::vector<std::string> imu_times;
+  for (const auto& row : in.rows) {
+    if (!row[static_cast<size_t>(ax_col)].empty()) imu_times.push_back(row[static_cast<size_t>(t_col)]);
+  }
+
+  for (const std::string mode : {"", "--6d "}) {
+    const RunResult r = run("attitude " + mode + quoted(log));
+    ASSERT_EQ(r.exit_code, kExitOk) << mode << r.err;
+    const std::vector<std::string> lines = split(r.out, '\n');
+    ASSERT_FALSE(lines.empty());
+    EXPECT_EQ(lines.front(), kAttitudeHeader);
+    const Table out = parse_csv(r.out);
+    ASSERT_EQ(out.rows.size(), imu_times.size()) << mode << "one row per IMU row";
+    const int qw = out.column("qw"), gx = out.column("gravx");
+    ASSERT_GE(qw, 0);
+    ASSERT_GE(gx, 0);
+    for (size_t i = 0; i < out.rows.size(); ++i) {
+      const auto& row = out.rows[i];
+      ASSERT_EQ(row.size(), out.header.size()) << mode << "row " << i;
+      ASSERT_EQ(row[0], imu_times[i]) << mode << "row " << i << ": t must be the input's text";
+      double norm_sq = 0.0;
+      for (int k = 0; k < 4; ++k) {
+        const double q = std::strtod(row[static_cast<size_t>(qw + k)].c_str(), nullptr);
+        norm_sq += q * q;
+      }
+      ASSERT_NEAR(std::sqrt(norm_sq), 1.0, kUnitNormTol) << mode << "row " << i;
+      const double grav[3] = {std::strtod(row[static_cast<size_t>(gx)].c_str(), nullptr),
+                              std::strtod(row[static_cast<size_t>(gx + 1)].c_str(), nullptr),
+                              std::strtod(row[static_cast<size_t>(gx + 2)].c_str(), nullptr)};
+      ASSERT_NEAR(grav[0], 0.0, kGravityTolMps2) << mode << "row " << i;
+      ASSERT_NEAR(grav[1], 0.0, kGravityTolMps2) << mode << "row " << i;
+      ASSERT_NEAR(grav[2], kGravityMps2, kGravityTolMps2) << mode << "row " << i;
+    }
+  }
+}
+
+// --- eval ---------------------------------------------------------------------
+
+TEST_F(CliTest, EvalAttitudeOnSimulatedDir) {
+  const fs::path data = path("logs");
+  fs::create_directories(data);
+  // Rotations have moving rows with truth; one plain, one gzipped.
+  simulate("rotate_x", "logs/turn_x.csv");
+  simulate("rotate_z", "logs/turn_z.csv.gz");
+  const fs::path json = path("eval.json");
+  const RunResult r = run("eval attitude --json " + quoted(json) + " " + quoted(data));
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  EXPECT_NE(r.out.find("\nturn_x "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nturn_z "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nmean (2 trials)"), std::string::npos) << r.out;
+  const std::string j = read_text(json);
+  ASSERT_FALSE(j.empty());
+  EXPECT_EQ(j.front(), '{') << j;
+  EXPECT_EQ(j.substr(j.find_last_not_of('\n')), "}\n") << j;
+  EXPECT_NE(j.find("\"trials\":{"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"mean\":{"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"turn_x\":"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"turn_z\":"), std::string::npos) << j;
+
+  const RunResult six = run("eval attitude --6d " + quoted(data));
+  EXPECT_EQ(six.exit_code, kExitOk) << six.err;
+  EXPECT_NE(six.out.find("\nmean (2 trials)"), std::string::npos) << six.out;
+}
+
+TEST_F(CliTest, EvalAttitudeWithoutRecordingsExitsOne) {
+  const fs::path empty = path("empty");
+  fs::create_directories(empty);
+  const RunResult r = run("eval attitude " + quoted(empty));
+  EXPECT_EQ(r.exit_code, kExitBadInput);
+  EXPECT_NE(r.err.find(empty.string()), std::string::npos) << r.err;
+  // A recording without moving rows cannot be scored either.
+  simulate("still", "empty/still.csv");
+  EXPECT_EQ(run("eval attitude " + quoted(empty)).exit_code, kExitBadInput);
+}
+
+}  // namespace
