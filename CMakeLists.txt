@@ -19,7 +19,10 @@ option(KINEMA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
 set(KINEMA_WARNINGS -Wall -Wextra -Wpedantic)
 if(KINEMA_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # -fno-sanitize=vptr: the core is built with -fno-rtti, and UBSan's vptr check
+  # needs the typeinfo of polymorphic core classes (Pipeline) in the tests.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(KINEMA_FUZZ)
