@@ -1,0 +1,397 @@
+// Tests of engine/pipeline: sample checks and their ERROR events, gaps and
+// the attitude restart, rest and motion, barometric altitude, the event queue
+// and callback delivery, detectors, rate learning and event time order.
+#include "engine/pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "engine/altitude.hpp"
+#include "tests/engine/test_samples.hpp"
+
+namespace kinema {
+namespace {
+
+using test::still_sample;
+using test::to_us;
+
+constexpr float kRate_hz = 100.0f;
+constexpr int64_t kPeriod_us = static_cast<int64_t>(1e6f / kRate_hz);
+constexpr int64_t kBaroPeriod_us = 40000;  // 25 Hz
+constexpr float kSeaLevelish_hpa = 1000.0f;
+
+PipelineSettings fixed_rate() {
+  PipelineSettings s;
+  s.imu_rate_hz = kRate_hz;
+  return s;
+}
+
+std::vector<Event> drain(Pipeline& p) {
+  std::vector<Event> out;
+  Event buf[Pipeline::kQueueCapacity];
+  size_t n;
+  while ((n = p.poll(buf, Pipeline::kQueueCapacity)) > 0) out.insert(out.end(), buf, buf + n);
+  return out;
+}
+
+std::vector<Event> of_class(const std::vector<Event>& events, EventClass cls) {
+  std::vector<Event> out;
+  for (const Event& e : events)
+    if (e.cls == cls) out.push_back(e);
+  return out;
+}
+
+/// Pushes still, level samples every `period_us` in [t0_us, t_end_us); returns the next time.
+int64_t push_still(Pipeline& p, int64_t t0_us, int64_t t_end_us, const Quat& q = Quat::identity(),
+                   int64_t period_us = kPeriod_us) {
+  int64_t t_us = t0_us;
+  for (; t_us < t_end_us; t_us += period_us) EXPECT_TRUE(p.push_imu(still_sample(t_us, q)));
+  return t_us;
+}
+
+TEST(Pipeline, ImuHoleIsAGapFromThePreviousSampleToTheNext) {
+  constexpr int64_t kHole_us = 8 * kPeriod_us;  // > gap_periods (5) nominal periods
+  Pipeline p(fixed_rate());
+  const int64_t t_next = push_still(p, 0, to_us(1.0));
+  const int64_t t_before_us = t_next - kPeriod_us;
+  const int64_t t_after_us = t_before_us + kHole_us;
+  ASSERT_TRUE(p.push_imu(still_sample(t_after_us, Quat::identity())));
+  const std::vector<Event> gaps = of_class(drain(p), EventClass::kGap);
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_EQ(gaps[0].gap.sensor, SensorId::kImu);
+  EXPECT_EQ(gaps[0].gap.duration_us, kHole_us);
+  EXPECT_EQ(gaps[0].t_us, t_before_us);
+  EXPECT_EQ(gaps[0].t_emit_us, t_after_us);
+  EXPECT_EQ(p.stats().gaps, 1u);
+}
+
+TEST(Pipeline, IntervalOfFivePeriodsIsNoGap) {
+  Pipeline p(fixed_rate());
+  const int64_t t_next = push_still(p, 0, to_us(1.0));
+  ASSERT_TRUE(p.push_imu(still_sample(t_next - kPeriod_us + 5 * kPeriod_us, Quat::identity())));
+  EXPECT_TRUE(of_class(drain(p), EventClass::kGap).empty());
+}
+
+TEST(Pipeline, LongHoleRestartsTheAttitudeFromTheNextSample) {
+  constexpr float kTilt_deg = 40.0f;
+  constexpr double kTolerance_deg = 0.05;
+  const Quat tilted = Quat::from_axis_angle({1, 0, 0}, kTilt_deg * kRadPerDeg);
+  const auto error_after_hole = [&](int64_t hole_us) {
+    Pipeline p(fixed_rate());
+    const int64_t t_next = push_still(p, 0, to_us(5.0));
+    p.push_imu(still_sample(t_next - kPeriod_us + hole_us, tilted));
+    return test::attitude_error(p.attitude(), tilted).inclination_deg;
+  };
+  // At least attitude_reset_gap_us: the new accelerometer reading is the attitude.
+  EXPECT_LT(error_after_hole(PipelineSettings{}.attitude_reset_gap_us), kTolerance_deg);
+  // A short gap keeps the attitude, which then follows through the low-pass.
+  EXPECT_GT(error_after_hole(to_us(0.5)), 0.5 * kTilt_deg);
+}
+
+TEST(Pipeline, RepeatedOrBackwardsTimeIsRefused) {
+  Pipeline p(fixed_rate());
+  const int64_t t_next = push_still(p, 0, to_us(0.5));
+  const int64_t t_last = t_next - kPeriod_us;
+  const uint64_t accepted = p.stats().imu_samples;
+  EXPECT_FALSE(p.push_imu(still_sample(t_last, Quat::identity())));
+  EXPECT_FALSE(p.push_imu(still_sample(t_last - 3 * kPeriod_us, Quat::identity())));
+  EXPECT_EQ(p.stats().rejected, 2u);
+  EXPECT_EQ(p.stats().imu_samples, accepted);
+  EXPECT_EQ(p.last_t_us(), t_last);
+  push_still(p, t_next, t_next + to_us(0.1));
+
+  const std::vector<Event> events = drain(p);
+  const std::vector<Event> errors = of_class(events, EventClass::kError);
+  ASSERT_EQ(errors.size(), 2u);
+  for (const Event& e : errors) {
+    EXPECT_EQ(e.error.code, ErrorCode::kTimeBackwards);
+    EXPECT_EQ(e.error.sensor, SensorId::kImu);
+    EXPECT_EQ(e.t_emit_us, t_last);  // "now", not the sample's own past time
+  }
+  EXPECT_EQ(errors[1].t_us, t_last - 3 * kPeriod_us);
+  for (size_t i = 1; i < events.size(); ++i) EXPECT_GE(events[i].t_emit_us, events[i - 1].t_emit_us);
+}
+
+TEST(Pipeline, NonFiniteAndImplausibleImuSamplesAreRefused) {
+  constexpr float kAbsurdGyro_rps = 100.0f;  // > max_gyro_rps (70, i.e. 4000 deg/s)
+  Pipeline p(fixed_rate());
+  const int64_t t_next = push_still(p, 0, to_us(0.5));
+  ImuSample nan_accel = still_sample(t_next, Quat::identity());
+  nan_accel.accel_mps2.y = std::numeric_limits<float>::quiet_NaN();
+  ImuSample fast_gyro = still_sample(t_next, Quat::identity());
+  fast_gyro.gyro_rps = {0.0f, kAbsurdGyro_rps, 0.0f};
+  EXPECT_FALSE(p.push_imu(nan_accel));
+  EXPECT_FALSE(p.push_imu(fast_gyro));
+  EXPECT_EQ(p.stats().rejected, 2u);
+  // The refused samples left no trace: the same time stamp is still free.
+  EXPECT_TRUE(p.push_imu(still_sample(t_next, Quat::identity())));
+
+  const std::vector<Event> errors = of_class(drain(p), EventClass::kError);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0].error.code, ErrorCode::kNonFinite);
+  EXPECT_EQ(errors[1].error.code, ErrorCode::kOutOfRange);
+  EXPECT_EQ(errors[0].t_us, t_next);
+}
+
+TEST(Pipeline, RestAfterStillPeriodThenMotion) {
+  constexpr double kStill_s = 5.0;
+  constexpr float kTurnRate_dps = 60.0f;
+  const float rest_min_time_s = PipelineSettings{}.attitude.rest_min_time_s;
+  Pipeline p(fixed_rate());
+  const int64_t t_move_us = push_still(p, 0, to_us(kStill_s));
+  test::RigidBodyReading turning;
+  turning.rate_rps = {0.0f, 0.0f, kTurnRate_dps * kRadPerDeg};
+  p.push_imu(test::imu_sample(t_move_us, turning));
+
+  const std::vector<Event> events = drain(p);
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].cls, EventClass::kRest);
+  // Still from the first sample on: REST is dated at the start of the still
+  // period and emitted rest_min_time_s later.
+  EXPECT_LE(std::llabs(events[0].t_us - 0), kPeriod_us);
+  EXPECT_LE(std::llabs(events[0].t_emit_us - to_us(rest_min_time_s)), kPeriod_us);
+  EXPECT_EQ(events[1].cls, EventClass::kMotion);
+  EXPECT_EQ(events[1].t_us, t_move_us);
+  EXPECT_EQ(events[1].t_emit_us, t_move_us);
+  EXPECT_FALSE(p.at_rest());
+}
+
+TEST(Pipeline, AltitudeFollowsThePressure) {
+  constexpr float kPressures_hpa[] = {kSeaLevelish_hpa, 999.5f, 998.8f, 1001.2f};
+  Pipeline p(fixed_rate());
+  EXPECT_FALSE(p.has_altitude());
+  int64_t t_us = 0;
+  for (const float pressure_hpa : kPressures_hpa) {
+    ASSERT_TRUE(p.push_baro({t_us, pressure_hpa}));
+    EXPECT_TRUE(p.has_altitude());
+    EXPECT_FLOAT_EQ(p.altitude_m(), pressure_altitude_m(pressure_hpa));
+    EXPECT_EQ(p.last_pressure_hpa(), pressure_hpa);
+    t_us += kBaroPeriod_us;
+  }
+  EXPECT_EQ(p.stats().baro_samples, std::size(kPressures_hpa));
+}
+
+TEST(Pipeline, AltitudeUsesTheReferencePressure) {
+  PipelineSettings s = fixed_rate();
+  s.altitude.reference_pressure_hpa = kSeaLevelish_hpa;
+  Pipeline p(s);
+  ASSERT_TRUE(p.push_baro({0, kSeaLevelish_hpa}));
+  EXPECT_NEAR(p.altitude_m(), 0.0f, 1e-3f);
+}
+
+TEST(Pipeline, BarometerHoleIsAGap) {
+  constexpr int64_t kBaroPeriod1Hz_us = 1000000;  // baro_nominal_period_us default
+  constexpr int64_t kHole_us = 6 * kBaroPeriod1Hz_us;
+  Pipeline p(fixed_rate());
+  int64_t t_us = 0;
+  for (int i = 0; i < 5; ++i, t_us += kBaroPeriod1Hz_us) ASSERT_TRUE(p.push_baro({t_us, kSeaLevelish_hpa}));
+  const int64_t t_before_us = t_us - kBaroPeriod1Hz_us;
+  ASSERT_TRUE(p.push_baro({t_before_us + kHole_us, kSeaLevelish_hpa}));
+  const std::vector<Event> gaps = of_class(drain(p), EventClass::kGap);
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_EQ(gaps[0].gap.sensor, SensorId::kBaro);
+  EXPECT_EQ(gaps[0].gap.duration_us, kHole_us);
+  EXPECT_EQ(gaps[0].t_us, t_before_us);
+}
+
+TEST(Pipeline, ImpossiblePressuresAreRefused) {
+  Pipeline p(fixed_rate());
+  ASSERT_TRUE(p.push_baro({0, kSeaLevelish_hpa}));
+  const float altitude_m = p.altitude_m();
+  EXPECT_FALSE(p.push_baro({kBaroPeriod_us, 0.0f}));
+  EXPECT_FALSE(p.push_baro({kBaroPeriod_us, -5.0f}));
+  EXPECT_FALSE(p.push_baro({kBaroPeriod_us, std::numeric_limits<float>::quiet_NaN()}));
+  EXPECT_FALSE(p.push_baro({kBaroPeriod_us, std::numeric_limits<float>::infinity()}));
+  EXPECT_EQ(p.altitude_m(), altitude_m);
+  EXPECT_EQ(p.stats().rejected, 4u);
+  const std::vector<Event> errors = of_class(drain(p), EventClass::kError);
+  ASSERT_EQ(errors.size(), 4u);
+  EXPECT_EQ(errors[0].error.code, ErrorCode::kOutOfRange);
+  EXPECT_EQ(errors[1].error.code, ErrorCode::kOutOfRange);
+  EXPECT_EQ(errors[2].error.code, ErrorCode::kNonFinite);
+  EXPECT_EQ(errors[3].error.code, ErrorCode::kNonFinite);
+  for (const Event& e : errors) EXPECT_EQ(e.error.sensor, SensorId::kBaro);
+}
+
+TEST(Pipeline, QueueOverflowIsReportedFirst) {
+  constexpr size_t kExtra = 6;
+  constexpr size_t kPushed = Pipeline::kQueueCapacity + kExtra;
+  Pipeline p(fixed_rate());
+  ImuSample bad = still_sample(0, Quat::identity());
+  bad.accel_mps2.x = std::numeric_limits<float>::quiet_NaN();
+  for (size_t i = 0; i < kPushed; ++i) p.push_imu(bad);  // one ERROR each, never polled
+  EXPECT_EQ(p.stats().events, kPushed);
+  const std::vector<Event> events = drain(p);
+  ASSERT_EQ(events.size(), Pipeline::kQueueCapacity + 1);
+  EXPECT_EQ(events[0].cls, EventClass::kError);
+  EXPECT_EQ(events[0].error.code, ErrorCode::kQueueOverflow);
+  EXPECT_EQ(events[0].error.count, kExtra);
+  for (size_t i = 1; i < events.size(); ++i) EXPECT_EQ(events[i].error.code, ErrorCode::kNonFinite);
+  EXPECT_TRUE(drain(p).empty());
+}
+
+TEST(Pipeline, CallbackDeliversAtOnceAndQueuesNothing) {
+  struct Received { std::vector<Event> events; };
+  Received received;
+  Pipeline p(fixed_rate());
+  p.set_callback([](const Event& e, void* ctx) { static_cast<Received*>(ctx)->events.push_back(e); },
+                 &received);
+  ImuSample bad = still_sample(0, Quat::identity());
+  bad.gyro_rps.z = std::numeric_limits<float>::infinity();
+  p.push_imu(bad);
+  ASSERT_EQ(received.events.size(), 1u);
+  EXPECT_EQ(received.events[0].error.code, ErrorCode::kNonFinite);
+  push_still(p, 0, to_us(2.0));  // REST arrives through the callback too
+  EXPECT_EQ(of_class(received.events, EventClass::kRest).size(), 1u);
+  Event out[Pipeline::kQueueCapacity];
+  EXPECT_EQ(p.poll(out, Pipeline::kQueueCapacity), 0u);
+}
+
+/// Counts what the pipeline hands it and emits a STEP every kStepEvery samples.
+class CountingDetector final : public Detector {
+ public:
+  static constexpr int kStepEvery = 10;
+  void on_imu(const ImuFrame& frame, EventSink& sink) override {
+    ++imu_calls;
+    last_t_us = frame.sample->t_us;
+    if (imu_calls % kStepEvery == 0) {
+      Event e;
+      e.cls = EventClass::kStep;
+      e.t_us = e.t_emit_us = frame.sample->t_us;
+      sink.emit(e);
+    }
+  }
+  void on_gap(int64_t t_us) override { gap_times_us.push_back(t_us); }
+  void reset() override { ++resets; }
+
+  int imu_calls = 0, resets = 0;
+  int64_t last_t_us = -1;
+  std::vector<int64_t> gap_times_us;
+};
+
+TEST(Pipeline, DetectorSeesEveryAcceptedSampleAndEveryGap) {
+  constexpr int kSamples = 100;
+  constexpr int64_t kHole_us = 10 * kPeriod_us;
+  CountingDetector d;
+  Pipeline p(fixed_rate());
+  ASSERT_TRUE(p.add_detector(&d));
+  const int64_t t_next = push_still(p, 0, kSamples * kPeriod_us);
+  ImuSample bad = still_sample(t_next, Quat::identity());
+  bad.accel_mps2.z = std::numeric_limits<float>::quiet_NaN();
+  p.push_imu(bad);                                     // refused: not seen
+  p.push_imu(still_sample(0, Quat::identity()));       // refused: not seen
+  const int64_t t_after_hole = t_next - kPeriod_us + kHole_us;
+  p.push_imu(still_sample(t_after_hole, Quat::identity()));
+  EXPECT_EQ(d.imu_calls, kSamples + 1);
+  EXPECT_EQ(d.last_t_us, t_after_hole);
+  ASSERT_EQ(d.gap_times_us.size(), 1u);
+  EXPECT_EQ(d.gap_times_us[0], t_after_hole);
+  EXPECT_EQ(of_class(drain(p), EventClass::kStep).size(),
+            static_cast<size_t>((kSamples + 1) / CountingDetector::kStepEvery));
+  p.reset();
+  EXPECT_EQ(d.resets, 1);
+}
+
+TEST(Pipeline, DetectorSlotsAreBounded) {
+  CountingDetector d[Pipeline::kMaxDetectors + 1];
+  Pipeline p;
+  for (size_t i = 0; i < Pipeline::kMaxDetectors; ++i) EXPECT_TRUE(p.add_detector(&d[i]));
+  EXPECT_FALSE(p.add_detector(&d[Pipeline::kMaxDetectors]));
+  EXPECT_FALSE(p.add_detector(nullptr));
+}
+
+/// Nominal times t_k = k T plus Gaussian jitter of `jitter_fraction` T,
+/// clipped to 3 sigma (as the simulator does).
+std::vector<int64_t> jittered_times_us(double period_s, int n, double jitter_fraction, uint64_t seed) {
+  constexpr double kClipSigmas = 3.0;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, jitter_fraction);
+  std::vector<int64_t> times(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const double j = std::fmax(-kClipSigmas * jitter_fraction, std::fmin(kClipSigmas * jitter_fraction, normal(rng)));
+    times[static_cast<size_t>(k)] = to_us((k + j) * period_s);
+  }
+  return times;
+}
+
+TEST(Pipeline, NominalRateIsLearntFromTheStream) {
+  constexpr double kTrueRate_hz = 285.7;  // BROAD's rate, not the 100 Hz fallback
+  constexpr double kJitter = 0.02;
+  constexpr int kSamples = 2000;
+  // The period is taken from the first interval and re-tuned when the running
+  // mean drifts more than 10 % away, so it is right to within that.
+  constexpr double kTolerance = 0.1;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    Pipeline p;  // imu_rate_hz = 0: measure it
+    const std::vector<int64_t> times = jittered_times_us(1.0 / kTrueRate_hz, kSamples, kJitter, seed);
+    for (const int64_t t_us : times) ASSERT_TRUE(p.push_imu(still_sample(t_us, Quat::identity())));
+    EXPECT_NEAR(p.imu_period_s() * kTrueRate_hz, 1.0, kTolerance) << "seed " << seed;
+    EXPECT_EQ(p.stats().gaps, 0u) << "seed " << seed;
+  }
+}
+
+TEST(Pipeline, SlowStreamRateIsLearntWithoutGaps) {
+  // Slower than fallback_rate_hz / gap_periods (20 Hz): the first interval
+  // must teach the rate, not be taken for a hole.
+  constexpr double kSlowRate_hz = 10.0;
+  constexpr int kSamples = 50;
+  constexpr double kTolerance = 0.01;
+  Pipeline p;
+  const int64_t period_us = to_us(1.0 / kSlowRate_hz);
+  push_still(p, 0, kSamples * period_us, Quat::identity(), period_us);
+  EXPECT_EQ(p.stats().gaps, 0u);
+  EXPECT_NEAR(p.imu_period_s() * kSlowRate_hz, 1.0, kTolerance);
+}
+
+TEST(Pipeline, EmitTimesNeverGoBackwardsInAMixedStream) {
+  constexpr double kRun_s = 20.0;
+  constexpr double kJitter = 0.02;
+  constexpr uint64_t kSeed = 7;
+  constexpr double kMoveStart_s = 4.0, kMoveEnd_s = 8.0, kHoleStart_s = 12.0, kHoleEnd_s = 12.5;
+  constexpr float kWobble_rps = 1.0f;
+  constexpr double kWobble_hz = 2.0;
+  Pipeline p;
+  const int imu_n = static_cast<int>(kRun_s * kRate_hz);
+  const int baro_n = static_cast<int>(kRun_s * 1e6 / kBaroPeriod_us);
+  const std::vector<int64_t> imu_t = jittered_times_us(1.0 / kRate_hz, imu_n, kJitter, kSeed);
+  const std::vector<int64_t> baro_t = jittered_times_us(kBaroPeriod_us / 1e6, baro_n, kJitter, kSeed + 1);
+  std::vector<Event> events;
+  size_t i = 0, b = 0;
+  while (i < imu_t.size() || b < baro_t.size()) {
+    const bool take_baro = b < baro_t.size() && (i == imu_t.size() || baro_t[b] < imu_t[i]);
+    const int64_t t_us = take_baro ? baro_t[b] : imu_t[i];
+    const double t_s = static_cast<double>(t_us) / test::kMicrosPerSecond;
+    if (take_baro) {
+      ++b;
+      p.push_baro({t_us, kSeaLevelish_hpa - static_cast<float>(0.01 * t_s)});
+      if (b % 50 == 0) p.push_baro({t_us, -1.0f});  // a refused reading now and then
+    } else {
+      ++i;
+      if (t_s >= kHoleStart_s && t_s < kHoleEnd_s) continue;
+      test::RigidBodyReading r;
+      const bool moving = t_s >= kMoveStart_s && t_s < kMoveEnd_s;
+      r.rate_rps = {moving ? kWobble_rps * static_cast<float>(std::sin(2.0 * kPi_rad * kWobble_hz * t_s)) : 0.0f,
+                    0.0f, 0.0f};
+      p.push_imu(test::imu_sample(t_us, r));
+      if (i % 97 == 0) p.push_imu(test::imu_sample(t_us - kPeriod_us, r));  // out of order
+    }
+    const std::vector<Event> polled = drain(p);
+    events.insert(events.end(), polled.begin(), polled.end());
+  }
+  // The stream exercised every kind of event the pipeline emits itself.
+  EXPECT_FALSE(of_class(events, EventClass::kRest).empty());
+  EXPECT_FALSE(of_class(events, EventClass::kMotion).empty());
+  EXPECT_FALSE(of_class(events, EventClass::kGap).empty());
+  EXPECT_FALSE(of_class(events, EventClass::kError).empty());
+  for (size_t k = 1; k < events.size(); ++k)
+    EXPECT_GE(events[k].t_emit_us, events[k - 1].t_emit_us) << "event " << k;
+  for (const Event& e : events) EXPECT_LE(e.t_us, e.t_emit_us);
+}
+
+}  // namespace
+}  // namespace kinema
