@@ -36,4 +36,38 @@ const char* error_code_name(ErrorCode c) {
   return "unknown";
 }
 
+const char* gesture_kind_name(GestureKind k) {
+  return k == GestureKind::kShake ? "shake" : "flick";
+}
+
+const char* direction_name(Direction d) {
+  switch (d) {
+    case Direction::kPosX: return "+x";
+    case Direction::kNegX: return "-x";
+    case Direction::kPosY: return "+y";
+    case Direction::kNegY: return "-y";
+    case Direction::kPosZ: return "+z";
+    case Direction::kNegZ: return "-z";
+  }
+  return "?";
+}
+
+const char* vertical_state_name(VerticalState s) {
+  switch (s) {
+    case VerticalState::kLevel: return "level";
+    case VerticalState::kAscending: return "ascending";
+    case VerticalState::kDescending: return "descending";
+  }
+  return "?";
+}
+
+const char* vertical_via_name(VerticalVia v) {
+  switch (v) {
+    case VerticalVia::kUnknown: return "unknown";
+    case VerticalVia::kStairs: return "stairs";
+    case VerticalVia::kElevator: return "elevator";
+  }
+  return "?";
+}
+
 }  // namespace kinema

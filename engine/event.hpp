@@ -40,6 +40,42 @@ struct ErrorPayload {
   uint32_t count;  ///< for kQueueOverflow: events dropped
 };
 
+// Payloads of the detector events (features/, classifiers/). Each fits in
+// 8 bytes so that the event stays 32 bytes.
+struct StepPayload {
+  uint32_t count;     ///< running total, this step included
+  float cadence_spm;  ///< steps per minute around this step
+};
+
+enum class GestureKind : uint8_t { kShake, kFlick };
+/// Device-frame axis and sign of a flick: +x, -x, +y, -y, +z, -z.
+enum class Direction : uint8_t { kPosX, kNegX, kPosY, kNegY, kPosZ, kNegZ };
+struct GesturePayload {
+  GestureKind kind;
+  Direction direction;   ///< flicks only
+  uint16_t duration_ms;  ///< shakes: length of the episode
+  float intensity;       ///< shakes: RMS high-passed acceleration, m/s^2
+};
+
+enum class VerticalState : uint8_t { kLevel, kAscending, kDescending };
+enum class VerticalVia : uint8_t { kUnknown, kStairs, kElevator };
+struct VerticalPayload {
+  VerticalState state;
+  VerticalVia via;
+  int16_t vertical_speed_mmps;  ///< fused vertical speed, mm/s (up positive)
+  float altitude_m;             ///< fused altitude at t
+};
+struct FloorPayload {
+  int8_t delta;  ///< floors changed: +1 up, -1 down
+  VerticalVia via;
+  float altitude_m;
+};
+
+struct ActivityPayload {
+  uint16_t label;    ///< index into the model's label table
+  float confidence;  ///< 0..1
+};
+
 struct Event {
   EventClass cls = EventClass::kError;
   int64_t t_us = 0;       ///< when the thing happened
@@ -47,6 +83,11 @@ struct Event {
   union {
     GapPayload gap;
     ErrorPayload error;
+    StepPayload step;
+    GesturePayload gesture;
+    VerticalPayload vertical;
+    FloorPayload floor;
+    ActivityPayload activity;
   };
   Event() : gap{SensorId::kImu, 0} {}
 };
@@ -54,5 +95,9 @@ struct Event {
 const char* event_class_name(EventClass c);
 const char* sensor_name(SensorId s);
 const char* error_code_name(ErrorCode c);
+const char* gesture_kind_name(GestureKind k);
+const char* direction_name(Direction d);  ///< "+x", "-x", ...
+const char* vertical_state_name(VerticalState s);
+const char* vertical_via_name(VerticalVia v);
 
 }  // namespace kinema

@@ -23,6 +23,8 @@ function(kinema_layer_tests layer)
 endfunction()
 
 kinema_layer_tests(engine engine)
+kinema_layer_tests(features features engine)
+kinema_layer_tests(classifiers classifiers features engine)
 kinema_layer_tests(drivers drivers engine)
 kinema_layer_tests(apps kinema_app drivers engine)
 # Evaluations on the real recordings (label "eval"); they skip without data.

@@ -132,6 +132,7 @@ int cmd_eval(int argc, char** argv) {
     return kExitOk;
   }
   if (kind == "attitude") return eval_attitude(args);
+  // other evaluations: one line each, declared in apps/kinema/commands.hpp
   std::fprintf(stderr, "kinema eval: unknown evaluation '%s'\n%s", kind.c_str(), kHelp);
   return kExitUsage;
 }

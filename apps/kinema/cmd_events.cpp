@@ -1,8 +1,10 @@
 // `kinema events`: the pipeline over a recording, as JSON Lines.
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
+#include "apps/embedded/motion_engine.hpp"
 #include "apps/kinema/cli_args.hpp"
 #include "apps/kinema/commands.hpp"
 #include "apps/kinema/event_json.hpp"
@@ -95,7 +97,11 @@ int cmd_events(int argc, char** argv) {
   }
   PipelineSettings settings = settings_for(reader, {});
   settings.attitude.use_magnetometer = !six_axis;
-  Pipeline pipeline(settings);
+  MotionEngineSettings engine_settings;
+  engine_settings.pipeline = settings;
+  // Detector state can be large for a stack; the host keeps the engine on the heap.
+  auto engine = std::make_unique<MotionEngine>(engine_settings);
+  Pipeline& pipeline = engine->pipeline();
 
   JsonLine version;
   version.str("class", "VERSION").str("release", KINEMA_VERSION).integer("proto", kEventProtocol);
@@ -128,6 +134,7 @@ int cmd_events(int argc, char** argv) {
       .raw("gyro_bias_dps", vec_json(pipeline.attitude_filter().bias_rps(), kDegPerRad))
       .boolean("mag_disturbed", pipeline.attitude_filter().mag_disturbed());
   if (pipeline.has_altitude()) end.num("altitude_m", pipeline.altitude_m(), 3);
+  // detectors' final state: one block per detector
   end.write();
   if (!reader.error().empty()) {
     std::fprintf(stderr, "kinema events: %s\n", reader.error().c_str());

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
     if (std::strcmp(cmd, "attitude") == 0) return cmd_attitude(argc - 2, argv + 2);
     if (std::strcmp(cmd, "simulate") == 0) return cmd_simulate(argc - 2, argv + 2);
     if (std::strcmp(cmd, "eval") == 0) return cmd_eval(argc - 2, argv + 2);
+    // further commands: one line each, declared in apps/kinema/commands.hpp
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kinema %s: %s\n", cmd, e.what());
     return kExitBadInput;
