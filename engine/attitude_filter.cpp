@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/attitude.hpp"
+#include "engine/fast_math.hpp"
 
 namespace kinema {
 namespace {
@@ -14,13 +15,9 @@ constexpr float kSeriesHalfAngle_rad = 0.02f;
 /// Accelerometer and field vectors shorter than this carry no direction.
 constexpr float kMinVectorNorm = 1e-6f;
 
-float wrap_pi(float a_rad) {
-  while (a_rad > kPi) a_rad -= 2.0f * kPi;
-  while (a_rad < -kPi) a_rad += 2.0f * kPi;
-  return a_rad;
-}
-
-/// q * exp(w dt / 2): integrates a constant body rate over dt.
+/// q * exp(w dt / 2): integrates a constant body rate over dt. The series
+/// branch keeps |dq| = 1 to float precision, so a product of unit
+/// quaternions only needs the cheap first-order renormalisation.
 Quat integrate_rate(const Quat& q, const Vec3& w_rps, float dt_s) {
   const float half_angle_sq = 0.25f * w_rps.norm_sq() * dt_s * dt_s;
   float c, s_over_angle;  // cos(h), sin(h)/|w| with h = |w| dt / 2
@@ -33,7 +30,21 @@ Quat integrate_rate(const Quat& q, const Vec3& w_rps, float dt_s) {
     s_over_angle = std::sin(h) / h * 0.5f * dt_s;
   }
   const Quat dq{c, w_rps.x * s_over_angle, w_rps.y * s_over_angle, w_rps.z * s_over_angle};
-  return (q * dq).normalized();
+  return fast::renormalize(q * dq);
+}
+
+/// Rows of the rotation matrix of a unit quaternion (seed, "Quaternion <=>
+/// Rotation Matrix"): R v = q v q^-1.
+struct Rows {
+  Vec3 r0, r1, r2;
+};
+Rows rotation_rows(const Quat& q) {
+  const float xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;
+  const float xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z;
+  const float wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
+  return {{1.0f - 2.0f * (yy + zz), 2.0f * (xy - wz), 2.0f * (xz + wy)},
+          {2.0f * (xy + wz), 1.0f - 2.0f * (xx + zz), 2.0f * (yz - wx)},
+          {2.0f * (xz - wy), 2.0f * (yz + wx), 1.0f - 2.0f * (xx + yy)}};
 }
 
 /// The rotation that turns the unit vector a onto +z by the shortest arc.
@@ -43,10 +54,6 @@ Quat rotation_to_up(const Vec3& a) {
   const float w = std::sqrt(0.5f * one_plus_z);
   const float k = 0.5f / w;  // = 1 / sqrt(2 (1 + a_z))
   return {w, a.y * k, -a.x * k, 0.0f};
-}
-
-Quat rotation_about_z(float angle_rad) {
-  return {std::cos(0.5f * angle_rad), 0.0f, 0.0f, std::sin(0.5f * angle_rad)};
 }
 
 }  // namespace
@@ -64,32 +71,38 @@ void AttitudeFilter::set_sample_period(float dt_s) {
 
 void AttitudeFilter::configure_coefficients() {
   const float dt = dt_s_;
+  slow_every_ = 1;
+  if (settings_.slow_loop_rate_hz > 0.0f) {
+    slow_every_ = static_cast<int>(std::lround(1.0f / (dt * settings_.slow_loop_rate_hz)));
+    if (slow_every_ < 1) slow_every_ = 1;
+  }
+  const float dt_slow = dt_slow_s_ = dt * static_cast<float>(slow_every_);
   const bool was = initialised_;
   // Butterworth2::configure resets the filter; keep the present value when
   // running so that a rate change does not throw away the attitude.
   const Vec3 acc_keep = accel_lp_.value();
-  accel_lp_.configure(settings_.tau_accel_s, dt);
-  bias_lp_.configure(settings_.tau_accel_s, dt);
+  accel_lp_.configure(settings_.tau_accel_s, dt_slow);
+  bias_lp_.configure(settings_.tau_accel_s, dt_slow);
   rest_gyro_lp_.configure(settings_.rest_filter_tau_s, dt);
   rest_accel_lp_.configure(settings_.rest_filter_tau_s, dt);
   if (was) accel_lp_.update(acc_keep);
 
-  k_mag_ = 1.0f - std::exp(-dt / settings_.tau_mag_s);
-  k_mag_ref_ = 1.0f - std::exp(-dt / settings_.mag_ref_tau_s);
-  mag_norm_lp_.configure(settings_.mag_current_tau_s, dt);
-  mag_dip_lp_.configure(settings_.mag_current_tau_s, dt);
+  k_mag_ = 1.0f - std::exp(-dt_slow / settings_.tau_mag_s);
+  k_mag_ref_ = 1.0f - std::exp(-dt_slow / settings_.mag_ref_tau_s);
+  mag_norm_lp_.configure(settings_.mag_current_tau_s, dt_slow);
+  mag_dip_lp_.configure(settings_.mag_current_tau_s, dt_slow);
 
   const float sigma_init = settings_.bias_sigma_init_dps * kDegToRad;
   p_init_ = sigma_init * sigma_init;
-  p_process_ = p_init_ * dt / settings_.bias_forgetting_time_s;
-  // Sigmas are for one second's worth of observations: per-sample variance
-  // scales with the number of samples in a second.
-  const auto per_sample = [dt](float sigma_dps) {
+  p_process_ = p_init_ * dt_slow / settings_.bias_forgetting_time_s;
+  // Sigmas are for one second's worth of observations: the variance of one
+  // slow-loop observation scales with the number of them in a second.
+  const auto per_update = [dt_slow](float sigma_dps) {
     const float s = sigma_dps * kDegToRad;
-    return s * s / dt;
+    return s * s / dt_slow;
   };
-  r_motion_ = per_sample(settings_.bias_sigma_motion_dps);
-  r_rest_ = per_sample(settings_.bias_sigma_rest_dps);
+  r_motion_ = per_update(settings_.bias_sigma_motion_dps);
+  r_rest_ = per_update(settings_.bias_sigma_rest_dps);
   bias_clip_rps_ = settings_.bias_clip_dps * kDegToRad;
   rest_th_gyro_sq_ = settings_.rest_threshold_gyro_dps * kDegToRad;
   rest_th_gyro_sq_ *= rest_th_gyro_sq_;
@@ -99,8 +112,10 @@ void AttitudeFilter::configure_coefficients() {
 void AttitudeFilter::reset(bool keep_bias) {
   q_gyro_ = Quat::identity();
   q_incl_ = Quat::identity();
+  q6_ = Quat::identity();
   rate_rps_ = Vec3{};
-  heading_rad_ = 0.0f;
+  heading_c_ = 1.0f;
+  heading_s_ = 0.0f;
   initialised_ = false;
   accel_lp_.reset();
   bias_lp_.reset();
@@ -108,6 +123,10 @@ void AttitudeFilter::reset(bool keep_bias) {
   rest_accel_lp_.reset();
   rest_time_s_ = 0.0f;
   rest_ = false;
+  slow_count_ = 0;
+  accel_e_err_ = accel_i_sum_ = Vec3{};
+  accel_count_ = 0;
+  mag_pending_ = false;
   if (!keep_bias) {
     bias_rps_ = Vec3{};
     for (int i = 0; i < 3; ++i)
@@ -129,9 +148,31 @@ void AttitudeFilter::update(const Vec3& gyro_rps, const Vec3& accel_mps2, const 
   const Vec3 rate_rps = gyro_rps - bias_rps_;
   if (initialised_) q_gyro_ = integrate_rate(q_gyro_, rate_rps, dt_s);
   rate_rps_ = rate_rps;
-  update_accel(accel_mps2);
-  if (mag_ut != nullptr && settings_.use_magnetometer) update_mag(*mag_ut, rate_rps.norm());
+  // The fast loop only moves the accelerometer into I; its low-pass (a time
+  // constant of seconds) and every correction run in the slow loop on the
+  // mean of the samples since its last run.
+  if (accel_mps2.norm_sq() >= kMinVectorNorm) {
+    accel_i_sum_ += q_gyro_.rotate(accel_mps2);
+    ++accel_count_;
+  }
+  if (mag_ut != nullptr && settings_.use_magnetometer) {
+    last_mag_ut_ = *mag_ut;
+    mag_pending_ = true;
+  }
+  if (++slow_count_ >= slow_every_ || !initialised_) update_slow_loop(rate_rps.norm());
+  q6_ = q_incl_ * q_gyro_;
   initialised_ = true;
+}
+
+void AttitudeFilter::update_slow_loop(float gyro_norm_rps) {
+  if (accel_count_ > 0) update_accel(accel_i_sum_ * (1.0f / static_cast<float>(accel_count_)));
+  update_bias();
+  if (mag_pending_) update_mag(last_mag_ut_, gyro_norm_rps);
+  mag_pending_ = false;
+  accel_e_err_ = Vec3{};
+  accel_i_sum_ = Vec3{};
+  accel_count_ = 0;
+  slow_count_ = 0;
 }
 
 void AttitudeFilter::update_without_gyro(const Vec3& accel_mps2, const Vec3* mag_ut, float dt_s) {
@@ -161,26 +202,25 @@ void AttitudeFilter::update_rest(const Vec3& gyro_rps, const Vec3& accel_mps2) {
   }
 }
 
-void AttitudeFilter::update_accel(const Vec3& accel_mps2) {
-  if (accel_mps2.norm_sq() < kMinVectorNorm) return;
-  const Vec3 accel_i = q_gyro_.rotate(accel_mps2);
+void AttitudeFilter::update_accel(const Vec3& accel_i) {
   const Vec3 accel_i_lp = accel_lp_.update(accel_i);
   const Vec3 accel_e = q_incl_.rotate(accel_i_lp).normalized();
   if (accel_e.norm_sq() < kMinVectorNorm) return;
   // The low-pass sets the time constant, so the whole remaining inclination
   // error is corrected each sample (VQF, section 3.2).
-  q_incl_ = (rotation_to_up(accel_e) * q_incl_).normalized();
-  update_bias(accel_e);
+  q_incl_ = fast::renormalize(rotation_to_up(accel_e) * q_incl_);
+  q6_ = q_incl_ * q_gyro_;
+  accel_e_err_ = accel_e;
 }
 
-void AttitudeFilter::update_bias(const Vec3& accel_e) {
+void AttitudeFilter::update_bias() {
   if (!bias_observable_) return;
   const bool use_rest = rest_ && settings_.rest_bias_estimation;
   const bool use_motion = !rest_ && settings_.motion_bias_estimation && accel_lp_.settled();
   // Rotation body -> E of the 6-axis attitude, rows R[i].
-  const Quat q6 = q_incl_ * q_gyro_;
-  const Vec3 r0 = q6.rotate_inverse({1, 0, 0});  // row 0 of R = R^T e_x
-  const Vec3 r1 = q6.rotate_inverse({0, 1, 0});
+  const Rows R = rotation_rows(q6_);
+  const Vec3& r0 = R.r0;
+  const Vec3& r1 = R.r1;
   const Vec3 bias_e{r0.dot(bias_rps_), r1.dot(bias_rps_), 0.0f};
   const Vec3 bias_e_lp = bias_lp_.update(bias_e);
 
@@ -225,10 +265,11 @@ void AttitudeFilter::update_bias(const Vec3& accel_e) {
     // In motion the inclination correction is the drift of the attitude the
     // bias error causes, seen through the accel low-pass; adding the same
     // low-pass of R*b gives a delay-matched observation of R*b in the two
-    // horizontal axes (VQF, section 3.4). H = rows 0,1 of R.
-    const float inv_dt = 1.0f / dt_s_;
-    const float y0 = -accel_e.y * inv_dt + bias_e_lp.x;
-    const float y1 = accel_e.x * inv_dt + bias_e_lp.y;
+    // horizontal axes (VQF, section 3.4). H = rows 0,1 of R. The slow loop
+    // sees the corrections of all samples since its last run.
+    const float inv_span_s = 1.0f / (static_cast<float>(slow_count_ > 0 ? slow_count_ : 1) * dt_s_);
+    const float y0 = -accel_e_err_.y * inv_span_s + bias_e_lp.x;
+    const float y1 = accel_e_err_.x * inv_span_s + bias_e_lp.y;
     const float e[2] = {y0 - bias_e.x, y1 - bias_e.y};
     const float H[2][3] = {{r0.x, r0.y, r0.z}, {r1.x, r1.y, r1.z}};
     float PHt[3][2];
@@ -264,12 +305,12 @@ void AttitudeFilter::update_bias(const Vec3& accel_e) {
 }
 
 void AttitudeFilter::update_mag(const Vec3& mag_ut, float gyro_norm_rps) {
-  const Quat q6 = q_incl_ * q_gyro_;
-  const Vec3 mag_e = q6.rotate(mag_ut);
+  const Rows R = rotation_rows(q6_);
+  const Vec3 mag_e{R.r0.dot(mag_ut), R.r1.dot(mag_ut), R.r2.dot(mag_ut)};
   const float norm_ut = mag_e.norm();
   if (norm_ut < kMinVectorNorm) return;
   // Dip: angle of the field below the horizon (positive in the northern hemisphere).
-  const float dip_rad = -std::asin(mag_e.z / norm_ut);
+  const float dip_rad = -fast::asin(mag_e.z / norm_ut);
   const float norm_lp = mag_norm_lp_.update(norm_ut);
   const float dip_lp = mag_dip_lp_.update(dip_rad);
   const float dip_th_rad = settings_.mag_dip_threshold_deg * kDegToRad;
@@ -286,7 +327,7 @@ void AttitudeFilter::update_mag(const Vec3& mag_ut, float gyro_norm_rps) {
 
   if (matches(mag_ref_norm_ut_, mag_ref_dip_rad_)) {
     mag_disturbed_ = false;
-    mag_undisturbed_time_s_ += dt_s_;
+    mag_undisturbed_time_s_ += dt_slow_s_;
     mag_ref_norm_ut_ += k_mag_ref_ * (norm_lp - mag_ref_norm_ut_);
     mag_ref_dip_rad_ += k_mag_ref_ * (dip_lp - mag_ref_dip_rad_);
     mag_cand_norm_ut_ = norm_lp;
@@ -298,7 +339,7 @@ void AttitudeFilter::update_mag(const Vec3& mag_ut, float gyro_norm_rps) {
     if (matches(mag_cand_norm_ut_, mag_cand_dip_rad_)) {
       mag_cand_norm_ut_ += k_mag_ref_ * (norm_lp - mag_cand_norm_ut_);
       mag_cand_dip_rad_ += k_mag_ref_ * (dip_lp - mag_cand_dip_rad_);
-      if (gyro_norm_rps >= settings_.mag_new_min_gyro_dps * kDegToRad) mag_cand_time_s_ += dt_s_;
+      if (gyro_norm_rps >= settings_.mag_new_min_gyro_dps * kDegToRad) mag_cand_time_s_ += dt_slow_s_;
       if (mag_cand_time_s_ >= settings_.mag_new_time_s) {
         // A field that stayed the same from many directions is the new normal.
         mag_ref_norm_ut_ = mag_cand_norm_ut_;
@@ -316,28 +357,53 @@ void AttitudeFilter::update_mag(const Vec3& mag_ut, float gyro_norm_rps) {
   const bool first = k_mag_init_ > 0.0f;
   if (!first && (mag_disturbed_ || mag_undisturbed_time_s_ < settings_.mag_min_undisturbed_time_s))
     return;
-  const float heading_meas_rad = std::atan2(mag_e.x, mag_e.y);
+  // Heading error without trigonometry of the heading itself: rotate the
+  // field's horizontal part by -heading (full-angle cos/sin from the stored
+  // half-angle ones) and take its azimuth.
+  const float cos_h = heading_c_ * heading_c_ - heading_s_ * heading_s_;
+  const float sin_h = 2.0f * heading_c_ * heading_s_;
+  const float err_sin = mag_e.x * cos_h - mag_e.y * sin_h;
+  const float err_cos = mag_e.y * cos_h + mag_e.x * sin_h;
   float k = k_mag_;
+  float err_rad;
   if (first) {
     // Average the first samples (gains 1, 1/2, 1/3, ...) until that is slower
     // than the regular gain: the heading is known from the first sample on.
     if (k_mag_init_ > k) k = k_mag_init_;
     k_mag_init_ = k_mag_init_ / (k_mag_init_ + 1.0f);
     if (k_mag_init_ < k_mag_) k_mag_init_ = 0.0f;
+    err_rad = std::atan2(err_sin, err_cos);
+  } else {
+    err_rad = fast::atan2(err_sin, err_cos);
   }
-  heading_rad_ = wrap_pi(heading_rad_ + k * wrap_pi(heading_meas_rad - heading_rad_));
+  // Turn the half-angle (cos, sin) pair by k * err / 2.
+  const float half_step_rad = 0.5f * k * err_rad;
+  const float c = std::fabs(half_step_rad) < kSeriesHalfAngle_rad
+                      ? 1.0f - 0.5f * half_step_rad * half_step_rad
+                      : std::cos(half_step_rad);
+  const float s = std::fabs(half_step_rad) < kSeriesHalfAngle_rad ? half_step_rad
+                                                                   : std::sin(half_step_rad);
+  const float hc = heading_c_ * c - heading_s_ * s;
+  const float hs = heading_s_ * c + heading_c_ * s;
+  const float renorm = 1.5f - 0.5f * (hc * hc + hs * hs);
+  heading_c_ = hc * renorm;
+  heading_s_ = hs * renorm;
 }
 
 Quat AttitudeFilter::quaternion_6d() const {
-  const float lead_s = settings_.latency_compensation_periods * dt_s_;
-  const Quat q6 = q_incl_ * q_gyro_;
-  return lead_s > 0.0f ? integrate_rate(q6, rate_rps_, lead_s) : q6;
+  // First order is enough for the lead: at 10 rad/s and 2 ms its error is 1e-4 deg.
+  const float half_lead_s = 0.5f * settings_.latency_compensation_periods * dt_s_;
+  if (!(half_lead_s > 0.0f)) return q6_;
+  const Vec3 h = rate_rps_ * half_lead_s;
+  return q6_ * Quat{1.0f, h.x, h.y, h.z};
 }
 
 Quat AttitudeFilter::quaternion() const {
   if (!settings_.use_magnetometer || !mag_seen_) return quaternion_6d();
-  return rotation_about_z(heading_rad_) * quaternion_6d();
+  return Quat{heading_c_, 0.0f, 0.0f, heading_s_} * quaternion_6d();
 }
+
+float AttitudeFilter::heading_rad() const { return 2.0f * std::atan2(heading_s_, heading_c_); }
 
 float AttitudeFilter::bias_sigma_rps() const {
   float p = P_[0][0];

@@ -45,6 +45,12 @@ struct AttitudeFilterSettings {
   /// period. Default 0.5.
   float latency_compensation_periods = 0.5f;
 
+  /// Rate of the slow loop, Hz: the bias estimate and the magnetometer
+  /// heading change over tens of seconds, so they run on the corrections
+  /// collected since their last run, not on every sample (at most the IMU
+  /// rate; 0 = every sample). Default 50.
+  float slow_loop_rate_hz = 50.0f;
+
   // --- gyroscope bias -------------------------------------------------------
   /// Estimate the bias while moving, from the inclination corrections. Default true.
   bool motion_bias_estimation = true;
@@ -127,23 +133,37 @@ class AttitudeFilter {
   /// How long the signals have been still (counts before rest is declared), s.
   float still_time_s() const { return rest_time_s_; }
   bool mag_disturbed() const { return mag_disturbed_; }
+  /// Heading correction angle (rotation about world z), rad.
+  float heading_rad() const;
   bool initialised() const { return initialised_; }
   const AttitudeFilterSettings& settings() const { return settings_; }
 
  private:
   void update_rest(const Vec3& gyro_rps, const Vec3& accel_mps2);
-  void update_accel(const Vec3& accel_mps2);
-  void update_bias(const Vec3& accel_earth_unit);
+  void update_accel(const Vec3& accel_i_mps2);
+  void update_slow_loop(float gyro_norm_rps);
+  void update_bias();
   void update_mag(const Vec3& mag_ut, float gyro_norm_rps);
   void configure_coefficients();
 
   AttitudeFilterSettings settings_;
   float dt_s_ = 0.01f;
+  float dt_slow_s_ = 0.01f;  ///< period of the slow loop
+  int slow_every_ = 1;       ///< IMU samples per slow-loop run
+  int slow_count_ = 0;       ///< samples since the last run
+  Vec3 accel_i_sum_;         ///< accelerometer in I, summed since then
+  int accel_count_ = 0;
+  Vec3 accel_e_err_;         ///< the slow loop's last inclination error (before correction)
+  Vec3 last_mag_ut_;
+  bool mag_pending_ = false;
 
   // attitude factors
   Quat q_gyro_, q_incl_;
+  Quat q6_;  ///< q_incl_ * q_gyro_, formed once per sample
   Vec3 rate_rps_;  ///< latest bias-corrected rate, for the latency compensation
-  float heading_rad_ = 0.0f;
+  /// cos and sin of half the heading: the heading factor is the quaternion
+  /// [heading_c_, 0, 0, heading_s_], so no trigonometry is needed per sample.
+  float heading_c_ = 1.0f, heading_s_ = 0.0f;
   bool initialised_ = false;
   Butterworth2 accel_lp_;
 
