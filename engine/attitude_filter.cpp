@@ -165,7 +165,11 @@ void AttitudeFilter::update(const Vec3& gyro_rps, const Vec3& accel_mps2, const 
 }
 
 void AttitudeFilter::update_slow_loop(float gyro_norm_rps) {
-  if (accel_count_ > 0) update_accel(accel_i_sum_ * (1.0f / static_cast<float>(accel_count_)));
+  if (accel_count_ > 0) {
+    const Vec3 accel_i_mean = accel_i_sum_ * (1.0f / static_cast<float>(accel_count_));
+    accel_block_norm_mps2_ = accel_i_mean.norm();
+    update_accel(accel_i_mean);
+  }
   update_bias();
   if (mag_pending_) update_mag(last_mag_ut_, gyro_norm_rps);
   mag_pending_ = false;
@@ -216,7 +220,13 @@ void AttitudeFilter::update_accel(const Vec3& accel_i) {
 void AttitudeFilter::update_bias() {
   if (!bias_observable_) return;
   const bool use_rest = rest_ && settings_.rest_bias_estimation;
-  const bool use_motion = !rest_ && settings_.motion_bias_estimation && accel_lp_.settled();
+  // High linear acceleration: the inclination correction then carries more
+  // motion than bias, so it does not feed the bias estimate.
+  const bool accel_quiet = settings_.bias_accel_reject_mps2 <= 0.0f ||
+                           std::fabs(accel_block_norm_mps2_ - kStandardGravity_mps2) <=
+                               settings_.bias_accel_reject_mps2;
+  const bool use_motion =
+      !rest_ && settings_.motion_bias_estimation && accel_lp_.settled() && accel_quiet;
   // Rotation body -> E of the 6-axis attitude, rows R[i].
   const Rows R = rotation_rows(q6_);
   const Vec3& r0 = R.r0;

@@ -67,6 +67,12 @@ struct AttitudeFilterSettings {
   /// observations), deg/s. Inclination corrections also carry what the
   /// low-pass left of linear accelerations, so this is large. Default 4.
   float bias_sigma_motion_dps = 4.0f;
+  /// The in-motion bias estimate skips slow-loop blocks whose mean
+  /// acceleration differs from gravity by more than this, m/s^2 (high linear
+  /// acceleration); 0 = never skip. On BROAD 1..6 m/s^2 all give the same
+  /// figures within 0.01 deg; it protects the bias during running and jumps.
+  /// Default 3.
+  float bias_accel_reject_mps2 = 3.0f;
   /// Measurement noise of the at-rest bias observation, deg/s. Default 0.03.
   float bias_sigma_rest_dps = 0.03f;
 
@@ -153,6 +159,7 @@ class AttitudeFilter {
   int slow_count_ = 0;       ///< samples since the last run
   Vec3 accel_i_sum_;         ///< accelerometer in I, summed since then
   int accel_count_ = 0;
+  float accel_block_norm_mps2_ = 0.0f;  ///< |mean accel| of the last slow-loop block
   Vec3 accel_e_err_;         ///< the slow loop's last inclination error (before correction)
   Vec3 last_mag_ut_;
   bool mag_pending_ = false;
