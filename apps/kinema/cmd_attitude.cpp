@@ -18,7 +18,9 @@ constexpr const char* kHelp =
     "q: device -> East-North-Up quaternion; grav: the reaction to gravity in the\n"
     "device frame (m/s^2; reads +9.81 on z lying flat); lin: linear acceleration\n"
     "in the device frame (m/s^2); azimuth, pitch, roll: Android getOrientation()\n"
-    "angles in degrees (azimuth clockwise from north in [0,360)).\n"
+    "angles in degrees (azimuth clockwise from north in [0,360)). A sample the\n"
+    "engine refuses (non-finite, implausible, out of order) keeps its row, with\n"
+    "the attitude as it stands and empty lin cells.\n"
     "\n"
     "  --6d   ignore the magnetometer (game rotation vector: heading free)\n";
 
@@ -55,17 +57,20 @@ int cmd_attitude(int argc, char** argv) {
   ReplayHooks hooks;
   hooks.on_row = [&](const log::LogRow& row, bool imu_pushed) {
     if (!row.has_accel) return;
-    // A refused sample still gets its row (the scorers pair rows one to one):
-    // it carries the attitude as it stands.
-    (void)imu_pushed;
+    // A refused sample still gets its row (the scorers pair rows one to one)
+    // with the attitude as it stands, but no linear acceleration: its
+    // accelerometer reading was not believed.
     const Quat q = pipeline.attitude();
     const Vec3 grav = gravity_in_device(q);
-    const Vec3 lin = linear_accel_device(q, row.accel_mps2);
     const AndroidOrientation o = android_orientation(q);
-    std::fprintf(stdout, "%.*s,%.7f,%.7f,%.7f,%.7f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.3f\n",
+    char lin[96] = ",,";
+    if (imu_pushed) {
+      const Vec3 l = linear_accel_device(q, row.accel_mps2);
+      std::snprintf(lin, sizeof lin, "%.5f,%.5f,%.5f", l.x, l.y, l.z);
+    }
+    std::fprintf(stdout, "%.*s,%.7f,%.7f,%.7f,%.7f,%.5f,%.5f,%.5f,%s,%.3f,%.3f,%.3f\n",
                  static_cast<int>(row.t_text.size()), row.t_text.data(), q.w, q.x, q.y, q.z,
-                 grav.x, grav.y, grav.z, lin.x, lin.y, lin.z, o.azimuth_deg, o.pitch_deg,
-                 o.roll_deg);
+                 grav.x, grav.y, grav.z, lin, o.azimuth_deg, o.pitch_deg, o.roll_deg);
   };
   replay(reader, pipeline, hooks);
   std::fflush(stdout);
