@@ -96,8 +96,8 @@ bool Pipeline::push_imu(const ImuSample& s) {
     emit_error(s.t_us, SensorId::kImu, ErrorCode::kNonFinite);
     return false;
   }
-  if (s.accel_mps2.norm() > settings_.max_accel_mps2 ||
-      (s.has_gyro && s.gyro_rps.norm() > settings_.max_gyro_rps)) {
+  if (s.accel_mps2.norm_sq() > settings_.max_accel_mps2 * settings_.max_accel_mps2 ||
+      (s.has_gyro && s.gyro_rps.norm_sq() > settings_.max_gyro_rps * settings_.max_gyro_rps)) {
     emit_error(s.t_us, SensorId::kImu, ErrorCode::kOutOfRange);
     return false;
   }
