@@ -5,3 +5,6 @@ kinema_core_library(engine
   attitude_filter.cpp
   pipeline.cpp
 )
+target_compile_definitions(engine PUBLIC
+  KINEMA_WITH_MAG=$<BOOL:${KINEMA_WITH_MAG}>
+  KINEMA_EVENT_QUEUE_CAPACITY=${KINEMA_EVENT_QUEUE_CAPACITY})

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/attitude.hpp"
+#include "engine/config.hpp"
 #include "engine/fast_math.hpp"
 
 namespace kinema {
@@ -155,7 +156,7 @@ void AttitudeFilter::update(const Vec3& gyro_rps, const Vec3& accel_mps2, const 
     accel_i_sum_ += q_gyro_.rotate(accel_mps2);
     ++accel_count_;
   }
-  if (mag_ut != nullptr && settings_.use_magnetometer) {
+  if (KINEMA_WITH_MAG && mag_ut != nullptr && settings_.use_magnetometer) {
     last_mag_ut_ = *mag_ut;
     mag_pending_ = true;
   }
@@ -171,7 +172,7 @@ void AttitudeFilter::update_slow_loop(float gyro_norm_rps) {
     update_accel(accel_i_mean);
   }
   update_bias();
-  if (mag_pending_) update_mag(last_mag_ut_, gyro_norm_rps);
+  if (KINEMA_WITH_MAG && mag_pending_) update_mag(last_mag_ut_, gyro_norm_rps);
   mag_pending_ = false;
   accel_e_err_ = Vec3{};
   accel_i_sum_ = Vec3{};

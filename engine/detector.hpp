@@ -36,6 +36,9 @@ class Detector {
   virtual void on_baro(const BaroSample& /*sample*/, float /*altitude_m*/, EventSink& /*sink*/) {}
   /// A hole in the stream: drop whatever depends on continuity.
   virtual void on_gap(int64_t /*t_us*/) {}
+  /// The stream ended (end of a recording, device closed): close whatever
+  /// episode is still open, emitting through the sink.
+  virtual void on_end(int64_t /*t_us*/, EventSink& /*sink*/) {}
   virtual void reset() = 0;
 
  protected:

@@ -15,6 +15,14 @@ constexpr float kRateRetuneFraction = 0.1f;
 /// Barometers run slowly and often irregularly: learn their interval faster.
 constexpr float kBaroIntervalMeanWeight = 0.1f;
 
+/// Microseconds as float through int32: the Cortex-M4F converts int32 in
+/// hardware but int64 through a libgcc routine. Intervals beyond 35 minutes
+/// are gaps whatever their exact length.
+float us_to_float(int64_t us) {
+  constexpr int64_t kMax = 2147483647;
+  return static_cast<float>(static_cast<int32_t>(us > kMax ? kMax : (us < -kMax ? -kMax : us)));
+}
+
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 }  // namespace
@@ -25,7 +33,7 @@ Pipeline::Pipeline(const PipelineSettings& settings)
   rate_known_ = settings_.imu_rate_hz > 0.0f;
   filter_.set_sample_period(1.0f / rate_hz);
   mean_interval_us_ = kMicrosPerSecond / rate_hz;
-  baro_interval_us_ = static_cast<float>(settings_.baro_nominal_period_us);
+  baro_interval_us_ = us_to_float(settings_.baro_nominal_period_us);
 }
 
 bool Pipeline::add_detector(Detector* d) {
@@ -77,7 +85,7 @@ void Pipeline::touch_time(int64_t t_us) {
 }
 
 void Pipeline::track_imu_rate(int64_t interval_us) {
-  const float interval = static_cast<float>(interval_us);
+  const float interval = us_to_float(interval_us);
   if (!rate_known_) {
     // The first interval tells the rate; tune the filters to it at once.
     mean_interval_us_ = interval;
@@ -117,14 +125,14 @@ bool Pipeline::push_imu(const ImuSample& s) {
     // guess: a stream slower than it would be all gaps and never teach its
     // rate. The first interval teaches it unless it is a hole at any rate.
     const bool learning_rate = !rate_known_ && interval_us < settings_.attitude_reset_gap_us;
-    if (!learning_rate && static_cast<float>(interval_us) > gap_limit_us) {
+    if (!learning_rate && us_to_float(interval_us) > gap_limit_us) {
       emit_gap(s.t_us, SensorId::kImu, interval_us);
       // The motion inside the hole is unknown: integrate one nominal period,
       // and after a long hole start the attitude afresh from this sample.
       if (interval_us >= settings_.attitude_reset_gap_us) filter_.reset(true);
     } else {
       track_imu_rate(interval_us);
-      dt_s = static_cast<float>(interval_us) / kMicrosPerSecond;
+      dt_s = us_to_float(interval_us) / kMicrosPerSecond;
     }
   }
 
@@ -153,7 +161,7 @@ bool Pipeline::push_imu(const ImuSample& s) {
     // Rest is declared after a still period; it began at the period's first
     // sample, whose own interval the still time also counts.
     const float still_s = filter_.still_time_s() - filter_.sample_period_s();
-    const int64_t still_us = static_cast<int64_t>(still_s * kMicrosPerSecond);
+    const int64_t still_us = static_cast<int32_t>(still_s * kMicrosPerSecond);
     e.t_us = frame_.at_rest ? s.t_us - still_us : s.t_us;
     e.t_emit_us = s.t_us;
     emit(e);
@@ -178,11 +186,11 @@ bool Pipeline::push_baro(const BaroSample& s) {
   touch_time(s.t_us);
   if (baro_seen_) {
     const int64_t interval_us = s.t_us - last_baro_t_us_;
-    if (static_cast<float>(interval_us) > settings_.gap_periods * baro_interval_us_) {
+    if (us_to_float(interval_us) > settings_.gap_periods * baro_interval_us_) {
       emit_gap(s.t_us, SensorId::kBaro, interval_us);
     } else {
       baro_interval_us_ +=
-          kBaroIntervalMeanWeight * (static_cast<float>(interval_us) - baro_interval_us_);
+          kBaroIntervalMeanWeight * (us_to_float(interval_us) - baro_interval_us_);
     }
   }
   last_baro_t_us_ = s.t_us;
@@ -196,6 +204,11 @@ bool Pipeline::push_baro(const BaroSample& s) {
 
 size_t Pipeline::poll(Event* out, size_t max_events) {
   return queue_.drain(out, max_events, last_t_us_);
+}
+
+void Pipeline::finish() {
+  t_emit_us_ = last_t_us_;
+  for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->on_end(last_t_us_, *this);
 }
 
 void Pipeline::reset() {

@@ -13,6 +13,7 @@
 
 #include "engine/altitude.hpp"
 #include "engine/attitude_filter.hpp"
+#include "engine/config.hpp"
 #include "engine/detector.hpp"
 #include "engine/event.hpp"
 #include "engine/event_queue.hpp"
@@ -61,7 +62,7 @@ struct PipelineStats {
 class Pipeline final : private EventSink {
  public:
   static constexpr size_t kMaxDetectors = 8;
-  static constexpr size_t kQueueCapacity = 64;
+  static constexpr size_t kQueueCapacity = KINEMA_EVENT_QUEUE_CAPACITY;
   using Callback = void (*)(const Event& e, void* context);
 
   explicit Pipeline(const PipelineSettings& settings = {});
@@ -77,6 +78,11 @@ class Pipeline final : private EventSink {
 
   /// Moves up to max_events queued events into out; returns how many.
   size_t poll(Event* out, size_t max_events);
+
+  /// The stream has ended: detectors close their open episodes (their events
+  /// are emitted at the last sample's time). Samples may follow; they start a
+  /// new stream for the detectors.
+  void finish();
 
   /// Forget everything but the settings and the gyroscope bias.
   void reset();

@@ -59,6 +59,7 @@ void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHook
     drain();
     if (hooks.on_row) hooks.on_row(row, imu_pushed);
   }
+  pipeline.finish();
   drain();
 }
 
