@@ -6,7 +6,12 @@ project(kinema VERSION 0.1.0 LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Position-independent code for the host's static libraries (they may end up
+# in shared objects); bare-metal firmware (cmake/arm-none-eabi.cmake) links
+# at fixed addresses and would only pay for a GOT.
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -16,6 +21,9 @@ option(KINEMA_TESTS "Build the tests" ON)
 option(KINEMA_BENCHMARKS "Build the Google Benchmark target" ON)
 option(KINEMA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(KINEMA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+# Core configuration (engine/config.hpp); the detector options are in apps/.
+option(KINEMA_WITH_MAG "Use magnetometer readings (off: 6-axis attitude only)" ON)
+set(KINEMA_EVENT_QUEUE_CAPACITY 64 CACHE STRING "Events the pipeline holds between two polls")
 
 set(KINEMA_WARNINGS -Wall -Wextra -Wpedantic)
 if(KINEMA_SANITIZE)
@@ -41,11 +49,13 @@ add_subdirectory(classifiers)
 if(KINEMA_HOST)
   find_package(ZLIB REQUIRED)
   add_subdirectory(drivers)
-  add_subdirectory(apps)
-  if(KINEMA_TESTS)
-    enable_testing()
-    add_subdirectory(tests)
-  endif()
+endif()
+# apps/ builds only the embedded engine, its C API and the firmware without
+# KINEMA_HOST (cross builds: cmake/arm-none-eabi.cmake).
+add_subdirectory(apps)
+if(KINEMA_HOST AND KINEMA_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
 endif()
 
 # Installation: headers, static libraries and a CMake package config so that
