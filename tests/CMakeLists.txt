@@ -25,7 +25,7 @@ endfunction()
 kinema_layer_tests(engine engine)
 kinema_layer_tests(features features engine)
 kinema_layer_tests(classifiers classifiers features engine)
-kinema_layer_tests(drivers drivers engine)
+kinema_layer_tests(drivers drivers features engine)
 kinema_layer_tests(apps kinema_app drivers engine)
 # Evaluations on the real recordings (label "eval"); they skip without data.
 kinema_layer_tests(eval kinema_app drivers engine)
@@ -44,7 +44,7 @@ if(KINEMA_BENCHMARKS)
   target_compile_options(kinema_bench PRIVATE ${KINEMA_WARNINGS})
   target_include_directories(kinema_bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(kinema_bench PRIVATE KINEMA_DATA_DIR="${KINEMA_DATA_DIR}")
-  target_link_libraries(kinema_bench PRIVATE drivers engine benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(kinema_bench PRIVATE drivers features engine benchmark::benchmark benchmark::benchmark_main)
 endif()
 
 if(KINEMA_FUZZ)
@@ -57,3 +57,18 @@ endif()
 
 # The installed package is usable from another project (headers, config, kinema::engine).
 add_test(NAME install_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR})
+
+# The C API from C (tests/apps/capi_test.c: C99, only apps/embedded/kinema.h).
+add_executable(apps_capi_test apps/capi_test.c)
+set_target_properties(apps_capi_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(apps_capi_test PRIVATE ${KINEMA_WARNINGS})
+target_include_directories(apps_capi_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(apps_capi_test PRIVATE embedded m)
+add_test(NAME apps_capi_test COMMAND apps_capi_test)
+set_tests_properties(apps_capi_test PROPERTIES LABELS apps)
+
+# The firmware under QEMU against its host twin (skips without the cross
+# compiler or qemu-system-arm); cross-builds into firmware-arm{,-pedometer}.
+add_test(NAME firmware_qemu
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/firmware_qemu_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(firmware_qemu PROPERTIES LABELS firmware SKIP_RETURN_CODE 77 TIMEOUT 1200)

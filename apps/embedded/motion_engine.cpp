@@ -5,6 +5,18 @@ namespace kinema {
 MotionEngine::MotionEngine(const MotionEngineSettings& settings)
     : settings_(settings), pipeline_(settings.pipeline) {
   // detectors: pipeline_.add_detector(&member);
+#if KINEMA_WITH_ACTIVITY
+  pipeline_.add_detector(&activity_);
+#endif
+#if KINEMA_WITH_GESTURES
+  pipeline_.add_detector(&gestures_);
+#endif
+#if KINEMA_WITH_VERTICAL
+  pipeline_.add_detector(&vertical_);
+#endif
+#if KINEMA_WITH_STEPS
+  pipeline_.add_detector(&steps_);
+#endif
 }
 
 }  // namespace kinema

@@ -9,11 +9,63 @@
 #pragma once
 #include "engine/pipeline.hpp"
 
+// build configuration: what a product leaves out at compile time. Each
+// KINEMA_WITH_* is 1 (compiled in) or 0; CMake sets them from the options of
+// the same name (apps/CMakeLists.txt, all ON by default); a build without
+// CMake gets everything. A detector's #include, settings field, accessor,
+// member and add_detector line sit inside `#if KINEMA_WITH_<NAME>`, and code
+// outside the core (C API, CLI) tests the same macro before using them.
+// MAG and BARO are inputs: without them the C API drops magnetometer readings
+// and barometer samples (so the barometric code is not linked).
+#ifndef KINEMA_WITH_STEPS
+#define KINEMA_WITH_STEPS 1
+#endif
+#ifndef KINEMA_WITH_GESTURES
+#define KINEMA_WITH_GESTURES 1
+#endif
+#ifndef KINEMA_WITH_VERTICAL
+#define KINEMA_WITH_VERTICAL 1
+#endif
+#ifndef KINEMA_WITH_ACTIVITY
+#define KINEMA_WITH_ACTIVITY 1
+#endif
+#ifndef KINEMA_WITH_MAG
+#define KINEMA_WITH_MAG 1
+#endif
+#ifndef KINEMA_WITH_BARO
+#define KINEMA_WITH_BARO 1
+#endif
+#if KINEMA_WITH_STEPS
+#include "features/step_detector.hpp"
+#endif
+#if KINEMA_WITH_GESTURES
+#include "features/gesture_detector.hpp"
+#endif
+#if KINEMA_WITH_VERTICAL
+#include "features/vertical_motion.hpp"
+#endif
+#if KINEMA_WITH_ACTIVITY
+#include "classifiers/activity_classifier.hpp"
+#endif
+
 namespace kinema {
 
 struct MotionEngineSettings {
   PipelineSettings pipeline;
   // detector settings: one field per detector
+#if KINEMA_WITH_ACTIVITY
+  /// The model comes in here (activity.model): flash data or a host loader's.
+  ActivityClassifierSettings activity;
+#endif
+#if KINEMA_WITH_GESTURES
+  GestureDetectorSettings gestures;
+#endif
+#if KINEMA_WITH_VERTICAL
+  VerticalMotionSettings vertical;
+#endif
+#if KINEMA_WITH_STEPS
+  StepDetectorSettings steps;
+#endif
 };
 
 class MotionEngine {
@@ -31,11 +83,39 @@ class MotionEngine {
   const Pipeline& pipeline() const { return pipeline_; }
   const MotionEngineSettings& settings() const { return settings_; }
   // detector accessors: one per detector
+#if KINEMA_WITH_ACTIVITY
+  ActivityClassifier& activity() { return activity_; }
+  const ActivityClassifier& activity() const { return activity_; }
+#endif
+#if KINEMA_WITH_GESTURES
+  GestureDetector& gestures() { return gestures_; }
+  const GestureDetector& gestures() const { return gestures_; }
+#endif
+#if KINEMA_WITH_VERTICAL
+  VerticalMotion& vertical() { return vertical_; }
+  const VerticalMotion& vertical() const { return vertical_; }
+#endif
+#if KINEMA_WITH_STEPS
+  StepDetector& steps() { return steps_; }
+  const StepDetector& steps() const { return steps_; }
+#endif
 
  private:
   MotionEngineSettings settings_;
   Pipeline pipeline_;
   // detector members: one per detector
+#if KINEMA_WITH_ACTIVITY
+  ActivityClassifier activity_{settings_.activity};
+#endif
+#if KINEMA_WITH_GESTURES
+  GestureDetector gestures_{settings_.gestures};
+#endif
+#if KINEMA_WITH_VERTICAL
+  VerticalMotion vertical_{settings_.vertical};
+#endif
+#if KINEMA_WITH_STEPS
+  StepDetector steps_{settings_.steps};
+#endif
 };
 
 }  // namespace kinema

@@ -15,6 +15,10 @@ namespace {
 
 constexpr const char* kHelp =
     "usage: kinema eval attitude [--6d] [--json FILE] DIR\n"
+    "       kinema eval gestures [--walk DIR2] [--json FILE] DIR\n"
+    "       kinema eval vertical [--json FILE] DIR|FILE\n"
+    "       kinema eval steps [--json FILE] DIR   (see kinema eval steps --help)\n"
+    "       kinema eval activity DIR --model FILE [--device NAME] [--settle S] [--json FILE]\n"
     "\n"
     "Runs the attitude filter over every recording with true_q* in DIR (from\n"
     "the first sample, no alignment, default settings) and prints per trial\n"
@@ -133,6 +137,10 @@ int cmd_eval(int argc, char** argv) {
   }
   if (kind == "attitude") return eval_attitude(args);
   // other evaluations: one line each, declared in apps/kinema/commands.hpp
+  if (kind == "gestures") return eval_gestures(args);
+  if (kind == "vertical") return eval_vertical(args);
+  if (kind == "steps") return eval_steps(argc - 1, argv + 1);
+  if (kind == "activity") return eval_activity(args);
   std::fprintf(stderr, "kinema eval: unknown evaluation '%s'\n%s", kind.c_str(), kHelp);
   return kExitUsage;
 }

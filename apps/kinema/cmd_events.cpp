@@ -5,7 +5,9 @@
 #include <string>
 
 #include "apps/embedded/motion_engine.hpp"
+#include "apps/kinema/activity_models.hpp"
 #include "apps/kinema/cli_args.hpp"
+#include "apps/kinema/device_input.hpp"
 #include "apps/kinema/commands.hpp"
 #include "apps/kinema/event_json.hpp"
 #include "apps/kinema/json_writer.hpp"
@@ -17,6 +19,8 @@ namespace {
 
 constexpr const char* kHelp =
     "usage: kinema events [--6d] [--only CLASSES] [FILE|-]\n"
+    "       kinema events [--6d] [--only CLASSES] --device SPEC [--baro SPEC] [--drdy CHIP:LINE]\n"
+    "                     [--duration S]\n"
     "\n"
     "Runs the pipeline over a labelled log (.csv or .csv.gz; '-' or nothing =\n"
     "stdin) and writes one JSON object per line to stdout, flushed per line:\n"
@@ -28,9 +32,20 @@ constexpr const char* kHelp =
     "  --6d            ignore the magnetometer (heading free)\n"
     "  --only CLASSES  comma-separated classes to emit (GAP,REST,MOTION,ERROR,...);\n"
     "                  VERSION and END are always written\n"
+    "  --model FILE    activity model (from `kinema train activity`); default: the\n"
+    "                  built-in hapt-waist model. ACTIVITY events carry \"label\"\n"
+    "                  (the model's label) and \"confidence\"; END the current one\n"
     "\n"
     "Malformed rows are reported on stderr with file and line, skipped, counted\n"
-    "in END's \"skipped\", and also emitted as ERROR events with \"line\".\n";
+    "in END's \"skipped\", and also emitted as ERROR events with \"line\".\n"
+    "\n"
+    "With --device the samples come from a sensor on this machine, until\n"
+    "--duration or Ctrl-C (END is written either way). Device faults are ERROR\n"
+    "events with \"sensor\", \"code\" (io_error, device_lost, fifo_overflow,\n"
+    "stalled, bad_data, config, time_adjusted, gave_up), \"message\" and, when\n"
+    "known, \"lost_s\"; the device is retried with back-off; END counts them\n"
+    "in \"issues\".\n"
+    "\n";
 
 /// Reader problems arrive as text "NAME:LINE: reason (detail)", NAME being the
 /// reader's name(). The line is read right after NAME: the detail may itself
@@ -56,9 +71,12 @@ int cmd_events(int argc, char** argv) {
   Args args(argc, argv);
   if (args.help()) {
     std::fputs(kHelp, stdout);
+    std::fputs(kDeviceOptionsHelp, stdout);
     return kExitOk;
   }
   const bool six_axis = args.flag("6d");
+  std::string model_path;
+  args.value("model", model_path);
   std::string only;
   bool selected[16];
   for (bool& s : selected) s = true;
@@ -69,7 +87,17 @@ int cmd_events(int argc, char** argv) {
       return kExitUsage;
     }
   }
+  DeviceArgs device;
+  std::string device_error;
+  if (!take_device_args(args, device, device_error)) {
+    std::fprintf(stderr, "kinema events: %s\n%s", device_error.c_str(), kHelp);
+    return kExitUsage;
+  }
   const std::vector<std::string> files = args.positional();
+  if (device.present && !files.empty()) {
+    std::fprintf(stderr, "kinema events: give a FILE or --device, not both\n%s", kHelp);
+    return kExitUsage;
+  }
   if (!args.error().empty() || files.size() > 1) {
     std::fprintf(stderr, "kinema events: %s\n%s",
                  args.error().empty() ? "give at most one FILE" : args.error().c_str(), kHelp);
@@ -91,14 +119,29 @@ int cmd_events(int argc, char** argv) {
         .str("message", msg);
     line.write();
   });
-  if (!reader.open(path)) {
+  // The device path (drivers/source/): a sensor here instead of a log.
+  std::unique_ptr<source::SampleSource> dev;
+  if (device.present) {
+    int code = kExitOk;
+    dev = open_cli_device(device, "kinema events", code);
+    if (!dev) return code;
+  } else if (!reader.open(path)) {
     std::fprintf(stderr, "kinema events: %s\n", reader.error().c_str());
     return kExitBadInput;
   }
-  PipelineSettings settings = settings_for(reader, {});
+  PipelineSettings settings = dev ? settings_for(*dev, {}) : settings_for(reader, {});
   settings.attitude.use_magnetometer = !six_axis;
   MotionEngineSettings engine_settings;
   engine_settings.pipeline = settings;
+#if KINEMA_WITH_ACTIVITY
+  std::unique_ptr<training::HostActivityModel> model_file;
+  std::string model_error;
+  engine_settings.activity.model = select_activity_model(model_path, model_file, model_error);
+  if (engine_settings.activity.model == nullptr) {
+    std::fprintf(stderr, "kinema events: %s\n", model_error.c_str());
+    return kExitBadInput;
+  }
+#endif
   // Detector state can be large for a stack; the host keeps the engine on the heap.
   auto engine = std::make_unique<MotionEngine>(engine_settings);
   Pipeline& pipeline = engine->pipeline();
@@ -113,9 +156,27 @@ int cmd_events(int argc, char** argv) {
     if (!selected[static_cast<int>(e.cls)]) return;
     JsonLine line;
     event_to_json(e, line);
+#if KINEMA_WITH_ACTIVITY
+    if (e.cls == EventClass::kActivity) {
+      const char* label = engine->activity().label(e.activity.label);
+      line.str("label", label != nullptr ? label : "");
+    }
+#endif
     line.write();
   };
-  replay(reader, pipeline, hooks);
+  if (dev) {
+    SourceReplayHooks device_hooks;
+    device_hooks.on_event = hooks.on_event;
+    device_hooks.on_issue = [&](const source::SourceIssue& issue) {
+      if (++messages <= kMaxStderrMessages) std::fprintf(stderr, "kinema events: %s\n", issue.message.c_str());
+      if (selected[static_cast<int>(EventClass::kError)]) write_issue_json(issue);
+    };
+    DurationLimit limit(device.duration_s);
+    device_hooks.keep_going = [&](int64_t t_us) { return limit.keep_going(t_us); };
+    replay_source(*dev, pipeline, device_hooks);
+  } else {
+    replay(reader, pipeline, hooks);
+  }
 
   const PipelineStats& st = pipeline.stats();
   const Quat q = pipeline.attitude();
@@ -133,9 +194,47 @@ int cmd_events(int argc, char** argv) {
       .raw("attitude", quat)
       .raw("gyro_bias_dps", vec_json(pipeline.attitude_filter().bias_rps(), kDegPerRad))
       .boolean("mag_disturbed", pipeline.attitude_filter().mag_disturbed());
+  if (dev) end.integer("issues", static_cast<int64_t>(dev->stats().issues));
+  // The fused altitude where the vertical-motion detector has one, else the barometric one.
+#if KINEMA_WITH_VERTICAL
+  if (engine->vertical().has_altitude()) {
+    end.num("altitude_m", engine->vertical().altitude_m(), 3);
+  } else if (pipeline.has_altitude()) {
+    end.num("altitude_m", pipeline.altitude_m(), 3);
+  }
+#else
   if (pipeline.has_altitude()) end.num("altitude_m", pipeline.altitude_m(), 3);
+#endif
   // detectors' final state: one block per detector
+#if KINEMA_WITH_ACTIVITY
+  if (engine->activity().current() != ActivityClassifier::kNone) {
+    end.str("activity", engine->activity().label(engine->activity().current()))
+        .num("activity_confidence", engine->activity().current_confidence(), 3);
+  }
+#endif
+#if KINEMA_WITH_GESTURES
+  end.integer("shakes", engine->gestures().shakes()).integer("flicks", engine->gestures().flicks());
+#endif
+#if KINEMA_WITH_VERTICAL
+  if (engine->vertical().has_altitude()) {
+    end.str("vertical_state", vertical_state_name(engine->vertical().state()))
+        .str("via", vertical_via_name(engine->vertical().via()))
+        .num("vertical_speed_mps", engine->vertical().vertical_speed_mps(), 3)
+        .integer("floors", engine->vertical().floors());
+  }
+#endif
+#if KINEMA_WITH_STEPS
+  {
+    const StepCounterState& steps = engine->steps().state();
+    end.integer("steps", steps.total).num("cadence_spm", steps.cadence_spm, 1)
+        .num("distance_m", steps.distance_m, 2);
+  }
+#endif
   end.write();
+  if (dev && !dev->error().empty()) {
+    std::fprintf(stderr, "kinema events: %s\n", dev->error().c_str());
+    return kExitBadInput;
+  }
   if (!reader.error().empty()) {
     std::fprintf(stderr, "kinema events: %s\n", reader.error().c_str());
     return kExitBadInput;

@@ -14,4 +14,17 @@ int cmd_attitude(int argc, char** argv);
 int cmd_simulate(int argc, char** argv);
 int cmd_eval(int argc, char** argv);
 
+class Args;
+/// `kinema eval gestures` and `kinema eval vertical` (apps/kinema/eval_*.cpp).
+int eval_gestures(Args& args);
+int eval_vertical(Args& args);
+int eval_steps(int argc, char** argv);
+int cmd_pedometer(int argc, char** argv);
+/// Activity classification (apps/kinema/cmd_train.cpp, eval_activity.cpp, cmd_export_model.cpp).
+int cmd_train(int argc, char** argv);
+int cmd_export_model(int argc, char** argv);
+int eval_activity(Args& args);
+/// `kinema devices` (apps/kinema/cmd_devices.cpp): sensors on this machine.
+int cmd_devices(int argc, char** argv);
+
 }  // namespace kinema::cli

@@ -15,6 +15,14 @@ constexpr const char* kUsage =
     "  attitude [FILE|-]   fused attitude per IMU sample, CSV on stdout\n"
     "  simulate SCENARIO   write a simulated labelled log with its truth\n"
     "  eval attitude DIR   score the attitude filter on recordings with truth\n"
+    "  eval steps DIR      score the step counter (accuracy, step F1, delays, false steps)\n"
+    "  pedometer [FILE|-]  count steps with a live display, summary and --plot\n"
+    "  eval gestures DIR   score shake and flick detection (one gesture per file)\n"
+    "  eval vertical DIR   score stairs/lift detection and altitude change\n"
+    "  eval activity DIR --model FILE   score activity classification row by row\n"
+    "  train activity DIR --out FILE    train an activity model (OpenCV), CV by subject\n"
+    "  export-model FILE --out NAME.inc an activity model as C++ constant data\n"
+    "  devices             list the IMUs, barometers and GPIO lines found here\n"
     "\n"
     "'kinema COMMAND --help' describes each. Exit status: 0 success, 1 bad input,\n"
     "2 bad usage.\n";
@@ -43,6 +51,10 @@ int main(int argc, char** argv) {
     if (std::strcmp(cmd, "simulate") == 0) return cmd_simulate(argc - 2, argv + 2);
     if (std::strcmp(cmd, "eval") == 0) return cmd_eval(argc - 2, argv + 2);
     // further commands: one line each, declared in apps/kinema/commands.hpp
+    if (std::strcmp(cmd, "devices") == 0) return cmd_devices(argc - 2, argv + 2);
+    if (std::strcmp(cmd, "pedometer") == 0) return cmd_pedometer(argc - 2, argv + 2);
+    if (std::strcmp(cmd, "train") == 0) return cmd_train(argc - 2, argv + 2);
+    if (std::strcmp(cmd, "export-model") == 0) return cmd_export_model(argc - 2, argv + 2);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kinema %s: %s\n", cmd, e.what());
     return kExitBadInput;

@@ -63,4 +63,33 @@ void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHook
   drain();
 }
 
+PipelineSettings settings_for(const source::SampleSource& src, PipelineSettings base) {
+  if (base.imu_rate_hz <= 0.0f && src.imu_rate_hz() > 0.0f) base.imu_rate_hz = src.imu_rate_hz();
+  return base;
+}
+
+void replay_source(source::SampleSource& src, Pipeline& pipeline, const SourceReplayHooks& hooks) {
+  Event events[Pipeline::kQueueCapacity];
+  const auto drain = [&] {
+    size_t n;
+    while ((n = pipeline.poll(events, Pipeline::kQueueCapacity)) > 0) {
+      if (hooks.on_event) {
+        for (size_t i = 0; i < n; ++i) hooks.on_event(events[i]);
+      }
+    }
+  };
+  source::SourceItem item;
+  while (src.next(item)) {
+    if (item.kind == source::SourceItem::Kind::kIssue) {
+      if (hooks.on_issue) hooks.on_issue(item.issue);
+      continue;
+    }
+    if (item.kind == source::SourceItem::Kind::kImu) pipeline.push_imu(item.imu);
+    if (item.kind == source::SourceItem::Kind::kBaro) pipeline.push_baro(item.baro);
+    drain();
+    if (hooks.keep_going && !hooks.keep_going(item.t_us())) break;
+  }
+  drain();
+}
+
 }  // namespace kinema::cli

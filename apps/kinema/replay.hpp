@@ -6,6 +6,7 @@
 #include <string>
 
 #include "drivers/log/labelled_log.hpp"
+#include "drivers/source/sample_source.hpp"
 #include "engine/pipeline.hpp"
 
 namespace kinema::cli {
@@ -25,5 +26,22 @@ struct ReplayHooks {
 /// Reads every row of an open reader into the pipeline. Magnetometer readings
 /// in rows of their own ride on the next IMU sample.
 void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHooks& hooks);
+
+/// Settings for a sample source (a device, or a log read as a source): the
+/// defaults, with the nominal rate the source reports when it knows one.
+PipelineSettings settings_for(const source::SampleSource& src, PipelineSettings base);
+
+struct SourceReplayHooks {
+  /// Every event, in emission order.
+  std::function<void(const Event& e)> on_event;
+  /// Every issue the source reports (device faults, malformed log rows).
+  std::function<void(const source::SourceIssue& issue)> on_issue;
+  /// Asked after each sample with its time; false stops the replay (--duration).
+  std::function<bool(int64_t t_us)> keep_going;
+};
+
+/// The device path next to replay(): every item of a SampleSource into the
+/// pipeline, until the source ends or keep_going says stop.
+void replay_source(source::SampleSource& src, Pipeline& pipeline, const SourceReplayHooks& hooks);
 
 }  // namespace kinema::cli

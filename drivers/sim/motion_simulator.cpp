@@ -21,6 +21,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr double kUsPerS = 1e6;
+constexpr double kSecondsPerHour = 3600.0;
 
 // ---------------------------------------------------------------- math ----
 
@@ -549,6 +550,151 @@ Scenario make_lift(double /*t_end_s*/) {
   return s;
 }
 
+// ---------------------------------------------- stairs and lift variants ----
+// Hand-held phone (the shake/lift pose) carried by a walker: every leg of a
+// route is a run of steps on the level or on stairs, or a lift ride, or a
+// wait. The body rises and falls with each step (a bounce lowest at heel
+// strike, with a heel-strike jolt, as walk_pocket), moves forward along
+// world y at the step length per step, and on stairs climbs one riser per
+// step along a raised-cosine profile. Labels: walking, stairs_up,
+// stairs_down, elevator_up, elevator_down, waiting, still; event step at
+// each heel strike.
+namespace route {
+constexpr double kStepLength_m = 0.6;      // level step
+constexpr double kTread_m = 0.28;          // stair step forward
+constexpr double kRiser_m = 0.17;          // 20 risers per 3.4 m floor
+constexpr double kBounce_m = 0.025;        // body bounce +-2.5 cm, lowest at heel strike
+constexpr double kJolt_m = 0.003;          // heel-strike dip (a few m/s^2 spike)
+constexpr double kJoltWidth_s = 0.03;
+constexpr double kJoltReach = 12.0;        // as walk::kJoltReach
+constexpr double kHandSway_deg = 4.0;      // the hand's small roll with each step
+constexpr double kRestBefore_s = 5.0;
+constexpr double kRestAfter_s = 5.0;
+constexpr char kWalking[] = "walking";
+constexpr char kWaiting[] = "waiting";
+constexpr char kStairsUp[] = "stairs_up";
+constexpr char kStairsDown[] = "stairs_down";
+constexpr char kElevatorUp[] = "elevator_up";
+constexpr char kElevatorDown[] = "elevator_down";
+
+enum class Leg { kRest, kWalk, kStairs, kLift };
+struct LegSpec {
+  Leg kind;
+  double amount;   ///< steps (walk, stairs: signed, + up) or metres (lift, + up) or seconds (rest)
+  double rate;     ///< steps/s (walk, stairs) or cruise m/s (lift)
+  double ramp_s;   ///< lift speed ramp, s
+  const char* label;
+};
+
+/// A route: the legs one after the other from t = kRestBefore_s.
+Scenario make_route(const char* name, const std::string& description, const std::vector<LegSpec>& legs) {
+  Scenario s;
+  struct Step { double t_s; double rise_m; double forward_m; double period_s; };
+  std::vector<Step> steps;
+  std::vector<SmoothMove> rides;
+  double t = kRestBefore_s;
+  for (const LegSpec& leg : legs) {
+    double t_end = t;
+    if (leg.kind == Leg::kRest) {
+      t_end = t + leg.amount;
+    } else if (leg.kind == Leg::kLift) {
+      const double travel_s = std::fabs(leg.amount) / leg.rate + leg.ramp_s;
+      rides.push_back({t, travel_s, leg.ramp_s, leg.amount});
+      t_end = t + travel_s;
+    } else {
+      const int n = static_cast<int>(std::lround(std::fabs(leg.amount)));
+      const double period_s = 1.0 / leg.rate;
+      const double sign = leg.amount < 0.0 ? -1.0 : 1.0;
+      for (int k = 0; k < n; ++k) {
+        const bool stairs = leg.kind == Leg::kStairs;
+        steps.push_back({t + (k + 0.5) * period_s, stairs ? sign * kRiser_m : 0.0,
+                         stairs ? kTread_m : kStepLength_m, period_s});
+      }
+      t_end = t + n * period_s;
+    }
+    s.segments.push_back({t, t_end, leg.label, leg.kind != Leg::kRest});
+    t = t_end;
+  }
+  // Whole seconds, so that every rate gives a whole number of samples.
+  const double duration_s = std::ceil(t + kRestAfter_s);
+  s.info = {name, "hand", description, duration_s};
+  const DQ base = hand_attitude();
+  s.pose = [steps, rides, base](double t_s) {
+    double z = hand::kHeight_m, y = 0.0, roll = 0.0;
+    for (const Step& st : steps) {
+      // Rise and forward motion over the step centred on its heel strike.
+      const double u = (t_s - (st.t_s - 0.5 * st.period_s)) / st.period_s;
+      const double f = u <= 0.0 ? 0.0 : (u >= 1.0 ? 1.0 : u - std::sin(2.0 * kPi * u) / (2.0 * kPi));
+      z += st.rise_m * f;
+      y += st.forward_m * f;
+      if (u > 0.0 && u < 1.0) {
+        z -= kBounce_m * 0.5 * (1.0 + std::cos(2.0 * kPi * (u - 0.5)));
+        roll += kHandSway_deg * kDegToRad * std::sin(2.0 * kPi * u);
+      }
+      const double w = (t_s - st.t_s) / kJoltWidth_s;
+      if (std::fabs(w) < kJoltReach) z -= kJolt_m * std::exp(-0.5 * w * w);
+    }
+    for (const SmoothMove& ride : rides) z += ride.value(t_s);
+    return Pose{base * DQ::axis_angle(kAxes[1], roll), {0.0, y, z}};
+  };
+  for (const Step& st : steps) s.events.push_back({st.t_s, kStepEvent});
+  return s;
+}
+}  // namespace route
+
+// stairs_up / stairs_down: two floors of 3.4 m (40 risers of 0.17 m) at 1.6
+// (down 1.8) steps/s, a landing of 4 level steps after each flight of 10; a
+// short walk before and after.
+Scenario make_stairs(double /*t_end_s*/, bool up) {
+  using namespace route;
+  const double sign = up ? 1.0 : -1.0;
+  const double rate = up ? 1.6 : 1.8;  // people go down stairs a little faster
+  const char* label = up ? kStairsUp : kStairsDown;
+  std::vector<LegSpec> legs = {{Leg::kWalk, 6, 1.8, 0.0, kWalking}};
+  for (int flight = 0; flight < 4; ++flight) {
+    legs.push_back({Leg::kStairs, sign * 10, rate, 0.0, label});
+    if (flight < 3) legs.push_back({Leg::kWalk, 4, 1.6, 0.0, label});
+  }
+  legs.push_back({Leg::kWalk, 6, 1.8, 0.0, kWalking});
+  return make_route(up ? "stairs_up" : "stairs_down",
+                    std::string("phone hand-held (35 deg pitch) by a walker; rest 0-5 s; 6 level steps "
+                                "(0.6 m, 1.8 steps/s); then ") + (up ? "up" : "down") +
+                        " two floors of stairs (6.8 m): 4 flights of 10 risers (0.17 m, tread 0.28 m) at " +
+                        (up ? "1.6" : "1.8") + " steps/s with landings of 4 level steps (label " + label +
+                        " over flights and landings); 6 level steps; rest 5 s; body bounce +-2.5 cm and "
+                        "a heel-strike jolt at each step (event step), hand roll +-4 deg",
+                    legs);
+}
+
+// lift_tall: walk into the lift, wait for the doors, ride up 9 tall floors fast,
+// wait for the doors, walk out.
+Scenario make_lift_tall(double /*t_end_s*/) {
+  using namespace route;
+  return make_route("lift_tall",
+                    "phone hand-held (35 deg pitch); rest 0-5 s; 5 steps into the lift (1.8 steps/s); "
+                    "6 s waiting for the doors; up 31.5 m (9 floors of 3.5 m) at 2.5 m/s cruise with 3 s "
+                    "raised-cosine speed ramps, label elevator_up; 6 s waiting; 5 steps out; rest 5 s (to a whole second)",
+                    {{Leg::kWalk, 5, 1.8, 0.0, kWalking},
+                     {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
+                     {Leg::kLift, 31.5, 2.5, 3.0, kElevatorUp},
+                     {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
+                     {Leg::kWalk, 5, 1.8, 0.0, kWalking}});
+}
+
+// lift_slow: one floor down in an old, slow lift, with the same doors.
+Scenario make_lift_slow(double /*t_end_s*/) {
+  using namespace route;
+  return make_route("lift_slow",
+                    "phone hand-held (35 deg pitch); rest 0-5 s; 5 steps into the lift (1.8 steps/s); "
+                    "6 s waiting for the doors; down 3.4 m (one floor) at 0.5 m/s cruise with 2 s "
+                    "raised-cosine speed ramps, label elevator_down; 6 s waiting; 5 steps out; rest 5 s (to a whole second)",
+                    {{Leg::kWalk, 5, 1.8, 0.0, kWalking},
+                     {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
+                     {Leg::kLift, -3.4, 0.5, 2.0, kElevatorDown},
+                     {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
+                     {Leg::kWalk, 5, 1.8, 0.0, kWalking}});
+}
+
 struct ScenarioEntry {
   const char* name;
   std::function<Scenario(double t_end_s)> make;
@@ -563,6 +709,10 @@ const std::vector<ScenarioEntry>& scenario_table() {
       {"walk_pocket", make_walk},
       {"shake", make_shake},
       {"lift", make_lift},
+      {"stairs_up", [](double t) { return make_stairs(t, true); }},
+      {"stairs_down", [](double t) { return make_stairs(t, false); }},
+      {"lift_tall", make_lift_tall},
+      {"lift_slow", make_lift_slow},
   };
   return table;
 }
@@ -768,7 +918,8 @@ struct MotionSimulator::Impl {
       const double dt_s = static_cast<double>(t_us - last_baro_us) / kUsPerS;
       last_baro_us = t_us;
       baro_drift_hpa += errors.baro_drift_hpa_per_sqrt_s * std::sqrt(dt_s) * baro_rng.normal();
-      double p = f.true_pressure_hpa + baro_drift_hpa + errors.baro_noise_hpa * baro_rng.normal();
+      double p = f.true_pressure_hpa + baro_drift_hpa + errors.baro_noise_hpa * baro_rng.normal() +
+                 errors.baro_trend_hpa_per_h * static_cast<double>(t_us) / (kUsPerS * kSecondsPerHour);
       if (errors.baro_quantum_hpa > 0.0)
         p = std::round(p / errors.baro_quantum_hpa) * errors.baro_quantum_hpa;
       r.has_pressure = true;

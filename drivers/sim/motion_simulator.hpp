@@ -103,6 +103,9 @@ struct SensorErrors {
   /// Default 0.002 (~0.015 hPa over a minute).
   double baro_drift_hpa_per_sqrt_s = 0.002;
 
+  /// Barometer trend (weather: a front passing changes the pressure by about
+  /// 1 hPa per hour), added linearly from t = 0, hPa per hour. Default 0.
+  double baro_trend_hpa_per_h = 0.0;
   /// Sample-time jitter: standard deviation of each sample's time about its
   /// nominal instant, as a fraction of the sample period; clipped to 3 sigma.
   /// At most 0.1 (so that times stay strictly increasing). Default 0.02.
@@ -161,7 +164,7 @@ struct SimFrame {
 };
 
 /// The scenario names, a CLI contract: still, rotate_x, rotate_y, rotate_z,
-/// walk_pocket, shake, lift.
+/// walk_pocket, shake, lift, stairs_up, stairs_down, lift_tall, lift_slow.
 std::vector<std::string> scenario_names();
 /// Description of a scenario; false when the name is unknown.
 bool scenario_info(const std::string& name, ScenarioInfo* info);

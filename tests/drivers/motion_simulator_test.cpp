@@ -50,7 +50,8 @@ Vec3 world_field(const EarthModel& e) {
 
 TEST(MotionSimulator, ScenarioTable) {
   const std::vector<std::string> expected = {"still", "rotate_x", "rotate_y", "rotate_z",
-                                             "walk_pocket", "shake", "lift"};
+                                             "walk_pocket", "shake", "lift", "stairs_up",
+                                             "stairs_down", "lift_tall", "lift_slow"};
   EXPECT_EQ(scenario_names(), expected);
   for (const std::string& name : expected) {
     ScenarioInfo info;

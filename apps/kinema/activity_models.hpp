@@ -1,0 +1,22 @@
+// kinema CLI — which activity model a command runs: a model file given with
+// --model, or the default compiled into the binary (models/hapt-waist.inc:
+// the six everyday activities, phone on the waist; see models/README.md).
+#pragma once
+#include <memory>
+#include <string>
+
+#include "classifiers/activity_model.hpp"
+#include "classifiers/training/activity_model_file.hpp"
+
+namespace kinema::cli {
+
+/// The built-in default model (constant data, as firmware holds it).
+const ActivityModel& default_activity_model();
+
+/// `path` empty: the default. Else the file, kept alive by `holder`; nullptr
+/// with `error` when it cannot be loaded.
+const ActivityModel* select_activity_model(const std::string& path,
+                                           std::unique_ptr<training::HostActivityModel>& holder,
+                                           std::string& error);
+
+}  // namespace kinema::cli

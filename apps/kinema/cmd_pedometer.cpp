@@ -1,0 +1,199 @@
+// `kinema pedometer`: the step counter as a person sees it — a recording
+// replayed at real time (or faster) with a live display, a summary, and
+// optionally a picture of the run.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "apps/kinema/cli_args.hpp"
+#include "apps/kinema/commands.hpp"
+#include "apps/kinema/json_writer.hpp"
+#include "apps/kinema/step_plot.hpp"
+#include "apps/kinema/step_score.hpp"
+
+#if KINEMA_WITH_STEPS
+namespace kinema::cli {
+namespace {
+
+constexpr const char* kHelp =
+    "usage: kinema pedometer [FILE|-] [--speed N | --fast] [--plot FILE.png] [--json] [--height-m H]\n"
+    "\n"
+    "Counts steps in a labelled log (.csv or .csv.gz; '-' or nothing = stdin),\n"
+    "replayed at real time (--speed N: N times faster; --fast: as fast as it\n"
+    "reads). On a terminal the display (steps, cadence, distance, elapsed time,\n"
+    "walking or not) updates in place; otherwise one line per step:\n"
+    "  step N t=SECONDS cadence_spm=C distance_m=D\n"
+    "At the end a summary (with the true count and accuracy when the file has\n"
+    "event=step rows or '# true_steps:'); --json writes it as one JSON object\n"
+    "instead of the text (and no per-step lines).\n"
+    "\n"
+    "  --plot FILE.png  a picture: step signal, detected and true steps, cadence\n"
+    "  --height-m H     user height for the stride model, m (default 1.70)\n";
+
+constexpr double kMinHeightM = 0.5, kMaxHeightM = 2.5;
+/// The in-place display is redrawn at most this often (wall clock), s.
+constexpr double kDisplayPeriodS = 0.1;
+/// Cadence samples for the plot, s of recording time.
+constexpr double kCadenceSampleS = 0.1;
+/// The replay sleeps only when it is this far ahead of the clock, s.
+constexpr double kMinSleepS = 0.005;
+
+bool parse_positive(const std::string& text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return !text.empty() && end != nullptr && *end == '\0' && out > 0.0;
+}
+
+std::string clock_text(double s) {
+  char tmp[32];
+  const int total = static_cast<int>(s);
+  std::snprintf(tmp, sizeof tmp, "%02d:%02d", total / 60, total % 60);
+  return tmp;
+}
+
+}  // namespace
+
+int cmd_pedometer(int argc, char** argv) {
+  Args args(argc, argv);
+  if (args.help()) {
+    std::fputs(kHelp, stdout);
+    return kExitOk;
+  }
+  const bool fast = args.flag("fast");
+  const bool json = args.flag("json");
+  std::string speed_text, plot_path, height_text;
+  double speed = 1.0, height_m = 0.0;
+  const bool has_speed = args.value("speed", speed_text);
+  args.value("plot", plot_path);
+  const bool has_height = args.value("height-m", height_text);
+  const std::vector<std::string> files = args.positional();
+  std::string usage_error = args.error();
+  if (usage_error.empty() && files.size() > 1) usage_error = "give at most one FILE";
+  if (usage_error.empty() && has_speed && (fast || !parse_positive(speed_text, speed))) {
+    usage_error = fast ? "--speed and --fast exclude each other" : "--speed needs a positive number";
+  }
+  if (usage_error.empty() && has_height &&
+      (!parse_positive(height_text, height_m) || height_m < kMinHeightM || height_m > kMaxHeightM)) {
+    usage_error = "--height-m needs a height in metres, 0.5 to 2.5";
+  }
+  if (!usage_error.empty()) {
+    std::fprintf(stderr, "kinema pedometer: %s\n%s", usage_error.c_str(), kHelp);
+    return kExitUsage;
+  }
+  const std::string path = files.empty() ? "-" : files[0];
+  log::LabelledLogReader reader;
+  if (!reader.open(path)) {
+    std::fprintf(stderr, "kinema pedometer: %s\n", reader.error().c_str());
+    return kExitBadInput;
+  }
+  MotionEngineSettings settings;
+  if (has_height) settings.steps.user_height_m = static_cast<float>(height_m);
+
+  const bool tty = !json && isatty(STDOUT_FILENO);
+  const bool plain = !json && !tty;
+  StepPlotData plot;
+  plot.title = "kinema pedometer: " + (reader.meta("trial").empty() ? path : reader.meta("trial"));
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point wall0 = Clock::now();
+  Clock::time_point last_draw = wall0 - std::chrono::seconds(1);
+  bool first = true;
+  double t0_s = 0.0, now_s = 0.0, next_cadence_s = 0.0;
+  StepCounterState state;
+  const MotionEngine* engine_seen = nullptr;  ///< set at the first row, before any event
+
+  const auto draw = [&](bool force) {
+    if (!tty) return;
+    const Clock::time_point wall = Clock::now();
+    if (!force && std::chrono::duration<double>(wall - last_draw).count() < kDisplayPeriodS) return;
+    last_draw = wall;
+    std::printf("\r\033[K steps %6u   cadence %5.1f spm   distance %7.1f m   elapsed %s   %s", state.total,
+                state.cadence_spm, state.distance_m, clock_text(now_s - t0_s).c_str(),
+                state.walking ? "walking" : "not walking");
+    std::fflush(stdout);
+  };
+  const eval::StepRowHook on_row = [&](const log::LogRow& row, const MotionEngine& engine) {
+    if (first) {
+      t0_s = row.t_s;
+      next_cadence_s = row.t_s;
+    }
+    first = false;
+    now_s = row.t_s;
+    engine_seen = &engine;
+    state = engine.steps().state();
+    if (!plot_path.empty() && row.has_accel) {
+      plot.t_s.push_back(row.t_s);
+      plot.signal_mps2.push_back(engine.steps().signal_mps2());
+      if (row.t_s >= next_cadence_s) {
+        plot.cadence_t_s.push_back(row.t_s);
+        plot.cadence_spm.push_back(state.cadence_spm);
+        next_cadence_s = row.t_s + kCadenceSampleS;
+      }
+    }
+    if (!fast) {
+      const double ahead_s = (row.t_s - t0_s) / speed - std::chrono::duration<double>(Clock::now() - wall0).count();
+      if (ahead_s > kMinSleepS) std::this_thread::sleep_for(std::chrono::duration<double>(ahead_s));
+    }
+    draw(false);
+  };
+  const eval::StepEventHook on_event = [&](const Event& e) {
+    if (!plain || e.cls != EventClass::kStep) return;
+    if (engine_seen != nullptr) state = engine_seen->steps().state();
+    std::printf("step %u t=%.3f cadence_spm=%.1f distance_m=%.2f\n", e.step.count, e.t_us * 1e-6,
+                e.step.cadence_spm, state.distance_m);
+    std::fflush(stdout);
+  };
+  eval::StepRun run = eval::run_steps(reader, settings, on_row, on_event);
+  state = run.final_state;
+  draw(true);
+  if (tty) std::fputs("\n", stdout);
+  if (!run.ok) {
+    std::fprintf(stderr, "kinema pedometer: %s\n", run.error.c_str());
+    return kExitBadInput;
+  }
+  const eval::StepScore score = eval::score_steps(run);
+  double cadence_sum = 0.0;
+  for (const eval::DetectedStep& d : run.detected) cadence_sum += d.cadence_spm;
+  const double mean_cadence = run.detected.empty() ? 0.0 : cadence_sum / static_cast<double>(run.detected.size());
+  if (json) {
+    JsonLine j;
+    j.str("class", "SUMMARY").integer("steps", state.total).num("distance_m", state.distance_m, 2)
+        .num("mean_cadence_spm", mean_cadence, 1).num("duration_s", run.duration_s, 3)
+        .integer("walks", state.walks).integer("step_events", static_cast<int64_t>(run.detected.size()))
+        .num("height_m", settings.steps.user_height_m, 2);
+    if (score.has_accuracy) j.integer("true_steps", run.true_steps).num("accuracy", score.accuracy, 4).num("f1", score.f1, 4);
+    if (!score.delays_s.empty()) j.num("delay_median_s", score.delay_median_s, 3).num("delay_p95_s", score.delay_p95_s, 3);
+    j.write();
+  } else {
+    std::printf("summary: %u steps, %.1f m, mean cadence %.1f spm, %u walk(s), %s of recording\n", state.total,
+                state.distance_m, mean_cadence, state.walks, clock_text(run.duration_s).c_str());
+    if (score.has_accuracy) {
+      std::printf("truth: %lld steps, accuracy %.4f, step F1 %.4f\n", static_cast<long long>(run.true_steps),
+                  score.accuracy, score.f1);
+    }
+  }
+  if (!plot_path.empty()) {
+    plot.true_t_s = run.true_t_s;
+    for (const eval::DetectedStep& d : run.detected) plot.detected_t_s.push_back(d.t_s);
+    std::string error;
+    if (!write_step_plot(plot, plot_path, &error)) {
+      std::fprintf(stderr, "kinema pedometer: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace kinema::cli
+#else
+namespace kinema::cli {
+int cmd_pedometer(int /*argc*/, char** /*argv*/) {
+  std::fputs("kinema: built without the step detector (KINEMA_WITH_STEPS=0)\n", stderr);
+  return kExitUsage;
+}
+}  // namespace kinema::cli
+#endif  // KINEMA_WITH_STEPS

@@ -1,0 +1,330 @@
+// `kinema train activity DIR --out FILE`: trains an activity model on the
+// labelled logs in DIR with OpenCV, cross-validated by subject.
+//
+// Windows come from the core's own features (features/activity_features), so
+// training sees exactly what the firmware computes; a window's label is the
+// row's label at its centre. Subjects (`# subject:`) are dealt into K folds;
+// each model type is trained on K-1 folds and scored on the held-out one both
+// per window (OpenCV's prediction) and, for the exportable types, row by row
+// through the core classifier with its hysteresis, exactly as `kinema eval
+// activity` scores. The type with the best row-by-row macro F1 (accuracy on
+// ties) is trained on everything and written.
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "apps/kinema/activity_score.hpp"
+#include "apps/kinema/attitude_score.hpp"
+#include "apps/kinema/cli_args.hpp"
+#include "apps/kinema/commands.hpp"
+#include "classifiers/training/activity_trainer.hpp"
+#include "drivers/log/labelled_log.hpp"
+
+namespace kinema::cli {
+namespace {
+
+constexpr const char* kHelp =
+    "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
+    "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
+    "         [--rate HZ] [--settle S] [--max-files N]\n"
+    "\n"
+    "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
+    "`label`), reports subject-wise K-fold cross-validation (`# subject:`) for\n"
+    "each model type, and writes the best exportable one (by row-by-row CV\n"
+    "macro F1) to FILE, with its label set and feature configuration.\n"
+    "\n"
+    "  --device NAME     only files whose `# device:` is NAME (phone, watch)\n"
+    "  --classes LIST    classes to learn (default: every label in the data)\n"
+    "  --types LIST      model types to cross-validate (default rtrees,boost,mlp,svm)\n"
+    "  --folds K         folds (default 5; subjects dealt round-robin)\n"
+    "  --window S        window length, s (default 2.56)\n"
+    "  --hop S           hop, s (default 0.32)\n"
+    "  --rate HZ         internal feature rate, Hz (default 50)\n"
+    "  --settle S        scoring: seconds left out after a true change (default 2)\n"
+    "  --trees N         random trees: forest size (default 40)\n"
+    "  --confirm N, --smooth N  classifier hysteresis in the CV (defaults: the classifier's)\n"
+    "  --max-files N     use only the first N files (quick runs, tests)\n";
+
+struct FileData {
+  std::string path;
+  std::string subject;
+  int fold = 0;
+  eval::TruthRows truth;
+  training::TrainingSet windows;  ///< labelled windows only
+};
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start <= s.size()) {
+    size_t end = s.find(',', start);
+    if (end == std::string::npos) end = s.size();
+    if (end > start) out.push_back(s.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+bool parse_float(const std::string& s, float& out) {
+  char* end = nullptr;
+  out = std::strtof(s.c_str(), &end);
+  return !s.empty() && end != nullptr && *end == '\0' && out > 0.0f;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct CvResult {
+  training::ModelType type;
+  double window_accuracy = 0.0;
+  bool rows_scored = false;
+  double accuracy = 0.0, macro_f1 = 0.0, latency_s = 0.0;
+  double train_s = 0.0;
+  uint32_t model_bytes = 0;  ///< of the last fold's model
+};
+
+int train_activity(Args& args) {
+  std::string out_path, device, classes_arg, types_arg = "rtrees,boost,mlp,svm", value;
+  args.value("out", out_path);
+  args.value("device", device);
+  args.value("classes", classes_arg);
+  args.value("types", types_arg);
+  int folds = 5;
+  size_t max_files = 0;
+  double settle_s = 2.0;
+  ActivityFeatureSettings fs;
+  training::TrainParams params;
+  if (args.value("folds", value)) folds = std::atoi(value.c_str());
+  if (args.value("max-files", value)) max_files = static_cast<size_t>(std::atol(value.c_str()));
+  if (args.value("settle", value)) settle_s = std::atof(value.c_str());
+  if (args.value("trees", value)) params.rtrees_trees = std::atoi(value.c_str());
+  ActivityClassifierSettings decision;  // hysteresis used in the row-by-row CV
+  if (args.value("confirm", value)) decision.confirm_windows = std::atoi(value.c_str());
+  if (args.value("smooth", value)) decision.smoothing_windows = std::atoi(value.c_str());
+  bool bad = false;
+  if (args.value("window", value)) bad |= !parse_float(value, fs.window_s);
+  if (args.value("hop", value)) bad |= !parse_float(value, fs.hop_s);
+  if (args.value("rate", value)) bad |= !parse_float(value, fs.rate_hz);
+  const std::vector<std::string> pos = args.positional();
+  if (!args.error().empty() || pos.size() != 1 || out_path.empty() || bad || folds < 2 ||
+      params.rtrees_trees < 1) {
+    std::fprintf(stderr, "kinema train activity: %s\n%s",
+                 !args.error().empty() ? args.error().c_str()
+                 : bad || folds < 2   ? "bad option value"
+                                      : "give DIR and --out FILE",
+                 kHelp);
+    return kExitUsage;
+  }
+  std::vector<training::ModelType> types;
+  for (const std::string& t : split_list(types_arg)) {
+    training::ModelType mt;
+    if (!training::parse_model_type(t, mt)) {
+      std::fprintf(stderr, "kinema train activity: unknown model type '%s'\n", t.c_str());
+      return kExitUsage;
+    }
+    types.push_back(mt);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+
+  // 1. Windows of every file, from the core's features.
+  std::vector<std::string> paths = eval::list_recordings(pos[0]);
+  std::vector<FileData> files;
+  std::vector<std::vector<eval::RecordedWindow>> raw;
+  std::set<std::string> seen_labels;
+  for (const std::string& p : paths) {
+    if (max_files > 0 && files.size() >= max_files) break;
+    FileData fd;
+    fd.path = p;
+    std::string error;
+    if (!eval::read_truth_rows(p, fd.truth, error)) {
+      std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+    if (!device.empty() && fd.truth.device != device) continue;
+    fd.subject = fd.truth.subject.empty() ? p : fd.truth.subject;
+    std::vector<eval::RecordedWindow> w;
+    if (!eval::record_windows(p, fs, w, error)) {
+      std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+    for (const auto& x : w) {
+      if (!x.label.empty()) seen_labels.insert(x.label);
+    }
+    raw.push_back(std::move(w));
+    files.push_back(std::move(fd));
+  }
+  if (files.empty()) {
+    std::fprintf(stderr, "kinema train activity: no recordings%s in %s\n",
+                 device.empty() ? "" : (" of device " + device).c_str(), pos[0].c_str());
+    return kExitBadInput;
+  }
+  std::vector<std::string> labels =
+      classes_arg.empty() ? std::vector<std::string>(seen_labels.begin(), seen_labels.end()) : split_list(classes_arg);
+  if (labels.size() < 2 || labels.size() > static_cast<size_t>(kMaxActivityClasses)) {
+    std::fprintf(stderr, "kinema train activity: need 2..%d classes, have %zu\n", kMaxActivityClasses, labels.size());
+    return kExitBadInput;
+  }
+  std::map<std::string, int> label_index;
+  for (size_t i = 0; i < labels.size(); ++i) label_index[labels[i]] = static_cast<int>(i);
+  std::set<std::string> subjects;
+  for (const FileData& f : files) subjects.insert(f.subject);
+  std::map<std::string, int> subject_fold;
+  int k = 0;
+  for (const std::string& s : subjects) subject_fold[s] = k++ % folds;
+  size_t total_windows = 0;
+  for (size_t i = 0; i < files.size(); ++i) {
+    files[i].fold = subject_fold[files[i].subject];
+    files[i].windows.feature_count = ActivityFeatures::kFeatureCount;
+    for (const auto& w : raw[i]) {
+      const auto it = label_index.find(w.label);
+      if (it == label_index.end()) continue;
+      files[i].windows.x.insert(files[i].windows.x.end(), w.features, w.features + ActivityFeatures::kFeatureCount);
+      files[i].windows.y.push_back(it->second);
+    }
+    total_windows += files[i].windows.rows();
+  }
+  raw.clear();
+  ActivityFeatures probe(fs);
+  ActivityFeatureConfig config;
+  config.version = kActivityFeatureVersion;
+  config.feature_count = ActivityFeatures::kFeatureCount;
+  config.rate_hz = probe.settings().rate_hz;
+  config.hop_s = probe.hop_ticks() * probe.tick_period_s();
+  config.window_s = probe.window_ticks() * probe.tick_period_s();
+  std::printf("# %zu files, %zu subjects, %zu labelled windows (%.2f s every %.2f s at %g Hz), %zu classes, "
+              "%d folds by subject; settle %.2f s\n",
+              files.size(), subjects.size(), total_windows, config.window_s, config.hop_s, config.rate_hz,
+              labels.size(), folds, settle_s);
+  std::fflush(stdout);
+
+  // 2. Cross-validation per type.
+  const auto gather = [&](int fold, bool held_out) {
+    training::TrainingSet set;
+    set.feature_count = ActivityFeatures::kFeatureCount;
+    for (const FileData& f : files) {
+      if ((f.fold == fold) != held_out) continue;
+      set.x.insert(set.x.end(), f.windows.x.begin(), f.windows.x.end());
+      set.y.insert(set.y.end(), f.windows.y.begin(), f.windows.y.end());
+    }
+    return set;
+  };
+  std::vector<CvResult> results;
+  for (training::ModelType type : types) {
+    CvResult r;
+    r.type = type;
+    eval::ActivityScore score(labels);
+    uint64_t win_correct = 0, win_total = 0;
+    const auto t_type = std::chrono::steady_clock::now();
+    for (int fold = 0; fold < folds; ++fold) {
+      const training::TrainingSet train = gather(fold, false);
+      if (train.rows() == 0) continue;
+      auto model = training::train_model(type, train, static_cast<int>(labels.size()), params);
+      for (const FileData& f : files) {
+        if (f.fold != fold) continue;
+        for (size_t i = 0; i < f.windows.rows(); ++i) {
+          win_correct += model->predict(f.windows.row(i)) == f.windows.y[i];
+          ++win_total;
+        }
+      }
+      if (!model->exportable()) continue;
+      auto core = model->export_model(labels, config);
+      ActivityClassifierSettings cs = decision;
+      cs.model = &core->view();
+      r.model_bytes = activity_model_bytes(*cs.model);
+      for (const FileData& f : files) {
+        if (f.fold != fold) continue;
+        std::vector<eval::ActivityMark> events;
+        std::string error;
+        if (!eval::run_activity(f.path, cs, events, error)) {
+          std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
+          return kExitBadInput;
+        }
+        score.add_file(f.truth, std::move(events), settle_s);
+      }
+      r.rows_scored = true;
+    }
+    r.train_s = seconds_since(t_type);
+    r.window_accuracy = win_total ? static_cast<double>(win_correct) / win_total : 0.0;
+    if (r.rows_scored) {
+      r.accuracy = score.accuracy();
+      r.macro_f1 = score.macro_f1();
+      r.latency_s = score.median_latency_s();
+      std::printf("# cv %-6s windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | %.0f s\n",
+                  training::model_type_name(type), r.window_accuracy, r.accuracy, r.macro_f1, r.latency_s,
+                  r.model_bytes, r.train_s);
+      std::printf("%s", eval::format_activity_report(score).c_str());
+    } else {
+      std::printf("# cv %-6s windows %.4f | not exportable to the core | %.0f s\n", training::model_type_name(type),
+                  r.window_accuracy, r.train_s);
+    }
+    std::fflush(stdout);
+    results.push_back(r);
+  }
+
+  // 3. The best exportable type, trained on everything.
+  const CvResult* best = nullptr;
+  for (const CvResult& r : results) {
+    if (!r.rows_scored) continue;
+    if (best == nullptr || r.macro_f1 > best->macro_f1 ||
+        (r.macro_f1 == best->macro_f1 && r.accuracy > best->accuracy)) {
+      best = &r;
+    }
+  }
+  if (best == nullptr) {
+    std::fprintf(stderr, "kinema train activity: no exportable model type among --types\n");
+    return kExitUsage;
+  }
+  training::TrainingSet all = gather(-1, false);
+  auto final_model = training::train_model(best->type, all, static_cast<int>(labels.size()), params);
+  auto core = final_model->export_model(labels, config);
+  char line[256];
+  std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", pos[0].c_str(),
+                device.empty() ? "" : ", device ", device.c_str(), files.size(), subjects.size(), all.rows());
+  core->comments.push_back(line);
+  for (const CvResult& r : results) {
+    if (r.rows_scored) {
+      std::snprintf(line, sizeof line,
+                    "# cv %s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; windows %.4f",
+                    training::model_type_name(r.type), folds, settle_s, r.accuracy, r.macro_f1, r.window_accuracy);
+    } else {
+      std::snprintf(line, sizeof line, "# cv %s (%d folds by subject): windows %.4f; not exportable",
+                    training::model_type_name(r.type), folds, r.window_accuracy);
+    }
+    core->comments.push_back(line);
+  }
+  std::snprintf(line, sizeof line, "# chosen: %s (best row-by-row CV macro F1)", training::model_type_name(best->type));
+  core->comments.push_back(line);
+  std::string error;
+  if (!training::save_activity_model(*core, out_path, error)) {
+    std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
+    return kExitBadInput;
+  }
+  std::printf("# wrote %s: %s, %zu classes, %u bytes; %.0f s in all\n", out_path.c_str(),
+              training::model_type_name(best->type), labels.size(), activity_model_bytes(core->view()),
+              seconds_since(t0));
+  return kExitOk;
+}
+
+}  // namespace
+
+int cmd_train(int argc, char** argv) {
+  if (argc < 1 || std::string(argv[0]) == "--help" || std::string(argv[0]) == "-h") {
+    std::fputs(kHelp, argc < 1 ? stderr : stdout);
+    return argc < 1 ? kExitUsage : kExitOk;
+  }
+  const std::string kind = argv[0];
+  Args args(argc - 1, argv + 1);
+  if (args.help()) {
+    std::fputs(kHelp, stdout);
+    return kExitOk;
+  }
+  if (kind == "activity") return train_activity(args);
+  std::fprintf(stderr, "kinema train: unknown kind '%s'\n%s", kind.c_str(), kHelp);
+  return kExitUsage;
+}
+
+}  // namespace kinema::cli

@@ -1,0 +1,95 @@
+// `kinema eval activity DIR --model FILE`: the activity classifier over every
+// recording in DIR, scored row by row (apps/kinema/activity_score.hpp, the
+// rules of ../shared/tools/score_activity.py).
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "apps/kinema/activity_score.hpp"
+#include "apps/kinema/attitude_score.hpp"
+#include "apps/kinema/cli_args.hpp"
+#include "apps/kinema/commands.hpp"
+#include "classifiers/training/activity_model_file.hpp"
+
+namespace kinema::cli {
+namespace {
+
+constexpr const char* kHelp =
+    "usage: kinema eval activity DIR --model FILE [--device NAME] [--settle S] [--json FILE]\n"
+    "\n"
+    "Runs the activity classifier with the model FILE over every recording in DIR\n"
+    "(only those whose `# device:` is NAME with --device) and scores it row by row\n"
+    "against the rows' `label`, over rows labelled with one of the model's classes,\n"
+    "leaving out S seconds after each true change (default 2): accuracy, macro F1,\n"
+    "per-class F1, confusion matrix, and the median decision latency (t_emit of the\n"
+    "first event reporting a new true label, minus the change). --json FILE writes\n"
+    "the same as JSON. --confirm N, --smooth N override the classifier's hysteresis.\n";
+
+}  // namespace
+
+int eval_activity(Args& args) {
+  std::string model_path, device, json_path, value;
+  args.value("model", model_path);
+  args.value("device", device);
+  args.value("json", json_path);
+  double settle_s = 2.0;
+  if (args.value("settle", value)) settle_s = std::atof(value.c_str());
+  std::string confirm, smooth;
+  const bool has_confirm = args.value("confirm", confirm), has_smooth = args.value("smooth", smooth);
+  const std::vector<std::string> pos = args.positional();
+  if (!args.error().empty() || pos.size() != 1 || model_path.empty() || settle_s < 0.0) {
+    std::fprintf(stderr, "kinema eval activity: %s\n%s",
+                 args.error().empty() ? "give DIR and --model FILE" : args.error().c_str(), kHelp);
+    return kExitUsage;
+  }
+  std::string error;
+  auto model = training::load_activity_model(model_path, error);
+  if (!model) {
+    std::fprintf(stderr, "kinema eval activity: %s\n", error.c_str());
+    return kExitBadInput;
+  }
+  ActivityClassifierSettings cs;
+  cs.model = &model->view();
+  if (has_confirm) cs.confirm_windows = std::atoi(confirm.c_str());
+  if (has_smooth) cs.smoothing_windows = std::atoi(smooth.c_str());
+  eval::ActivityScore score(model->labels);
+  size_t scored_files = 0;
+  for (const std::string& path : eval::list_recordings(pos[0])) {
+    eval::TruthRows truth;
+    if (!eval::read_truth_rows(path, truth, error)) {
+      std::fprintf(stderr, "kinema eval activity: %s: skipped (%s)\n", path.c_str(), error.c_str());
+      continue;
+    }
+    if (!device.empty() && truth.device != device) continue;
+    std::vector<eval::ActivityMark> events;
+    if (!eval::run_activity(path, cs, events, error)) {
+      std::fprintf(stderr, "kinema eval activity: %s: skipped (%s)\n", path.c_str(), error.c_str());
+      continue;
+    }
+    score.add_file(truth, std::move(events), settle_s);
+    ++scored_files;
+  }
+  if (scored_files == 0) {
+    std::fprintf(stderr, "kinema eval activity: no recordings%s in %s\n",
+                 device.empty() ? "" : (" of device " + device).c_str(), pos[0].c_str());
+    return kExitBadInput;
+  }
+  std::printf("files: %zu  settle: %g s  model: %s (%u bytes)\n", scored_files, settle_s, model_path.c_str(),
+              activity_model_bytes(model->view()));
+  std::fputs(eval::format_activity_report(score).c_str(), stdout);
+  if (!json_path.empty()) {
+    std::FILE* f = std::fopen(json_path.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "kinema eval activity: cannot write %s\n", json_path.c_str());
+      return kExitBadInput;
+    }
+    char head[64];
+    std::snprintf(head, sizeof head, "{\"files\":%zu,\"settle\":%g,\"score\":", scored_files, settle_s);
+    std::fputs((head + eval::activity_score_json(score) + "}\n").c_str(), f);
+    std::fclose(f);
+  }
+  return kExitOk;
+}
+
+}  // namespace kinema::cli

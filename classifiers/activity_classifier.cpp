@@ -1,0 +1,137 @@
+#include "classifiers/activity_classifier.hpp"
+
+namespace kinema {
+namespace {
+constexpr float kUsPerS = 1e6f;
+}  // namespace
+
+ActivityClassifier::ActivityClassifier(const ActivityClassifierSettings& settings) { configure(settings); }
+
+void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
+  settings_ = settings;
+  if (settings_.confirm_windows < 1) settings_.confirm_windows = 1;
+  if (settings_.smoothing_windows < 1) settings_.smoothing_windows = 1;
+  if (settings_.smoothing_windows > kMaxSmoothingWindows) settings_.smoothing_windows = kMaxSmoothingWindows;
+  model_ = nullptr;
+  const ActivityModel* m = settings.model;
+  if (m != nullptr && m->features.version == kActivityFeatureVersion &&
+      activity_model_valid(*m, ActivityFeatures::kFeatureCount)) {
+    model_ = m;
+    ActivityFeatureSettings fs;
+    fs.rate_hz = m->features.rate_hz;
+    fs.window_s = m->features.window_s;
+    fs.hop_s = m->features.hop_s;
+    features_.configure(fs);
+  }
+  hop_us_ = static_cast<int64_t>(features_.hop_ticks()) *
+            static_cast<int64_t>(features_.tick_period_s() * kUsPerS + 0.5f);
+  // A moving average over S windows lags its input by (S - 1) / 2 hops.
+  smoothing_delay_us_ = (settings_.smoothing_windows - 1) * hop_us_ / 2;
+  reset();
+}
+
+void ActivityClassifier::reset() {
+  features_.reset();
+  restart_decision();
+}
+
+void ActivityClassifier::restart_decision() {
+  history_head_ = 0;
+  history_fill_ = 0;
+  for (float& p : smoothed_) p = 0.0f;
+  current_ = kNone;
+  current_confidence_ = 0.0f;
+  candidate_ = kNone;
+  run_ = 0;
+  run_confidence_sum_ = 0.0f;
+  run_start_us_ = 0;
+  last_report_us_ = 0;
+  windows_ = 0;
+}
+
+// The pipeline reports holes of 5 sample periods, which bursty phones (spsw)
+// produce all the time; the features interpolate across holes up to
+// ActivityFeatureSettings::max_interval_s and restart beyond (on_imu below
+// notices), so a gap by itself changes nothing here.
+void ActivityClassifier::on_gap(int64_t /*t_us*/) {}
+
+const char* ActivityClassifier::label(int index) const {
+  if (model_ == nullptr || index < 0 || index >= model_->class_count) return nullptr;
+  return model_->labels[index];
+}
+
+void ActivityClassifier::on_imu(const ImuFrame& frame, EventSink& sink) {
+  if (model_ == nullptr) return;
+  const bool completed = features_.on_imu(frame);
+  if (features_.stream_start_us() != stream_start_us_) {
+    // The features restarted (first frame, or a hole too long to bridge).
+    restart_decision();
+    stream_start_us_ = features_.stream_start_us();
+  }
+  if (completed) classify(features_.window(), frame.sample->t_us, sink);
+}
+
+void ActivityClassifier::on_baro(const BaroSample& sample, float altitude_m, EventSink& /*sink*/) {
+  if (model_ == nullptr) return;
+  features_.on_baro(sample.t_us, altitude_m);
+}
+
+void ActivityClassifier::emit(int64_t t_us, int64_t t_emit_us, int label, float confidence, EventSink& sink) {
+  Event e;
+  e.cls = EventClass::kActivity;
+  e.t_us = t_us;
+  e.t_emit_us = t_emit_us;
+  e.activity.label = static_cast<uint16_t>(label);
+  e.activity.confidence = confidence;
+  sink.emit(e);
+  last_report_us_ = t_emit_us;
+}
+
+void ActivityClassifier::classify(const ActivityWindow& w, int64_t t_emit_us, EventSink& sink) {
+  const int k = model_->class_count;
+  ++windows_;
+  float* slot = history_[history_head_];
+  activity_model_predict(*model_, w.features, slot);
+  history_head_ = (history_head_ + 1) % settings_.smoothing_windows;
+  if (history_fill_ < settings_.smoothing_windows) ++history_fill_;
+  for (int c = 0; c < k; ++c) smoothed_[c] = 0.0f;
+  for (int h = 0; h < history_fill_; ++h) {
+    for (int c = 0; c < k; ++c) smoothed_[c] += history_[h][c];
+  }
+  int best = 0;
+  for (int c = 0; c < k; ++c) {
+    smoothed_[c] /= static_cast<float>(history_fill_);
+    if (smoothed_[c] > smoothed_[best]) best = c;
+  }
+  // Where this window's activity is judged to start if it wins (see header).
+  const int64_t boundary_us = w.t_centre_us - hop_us_ / 2 - smoothing_delay_us_;
+  if (best == current_) {
+    candidate_ = kNone;
+    run_ = 0;
+    current_confidence_ = smoothed_[best];
+    const float interval_s = settings_.report_interval_s;
+    if (interval_s > 0.0f && static_cast<float>(t_emit_us - last_report_us_) >= interval_s * kUsPerS) {
+      // Dated no later than any change still to come can be, so that the
+      // events stay in time order.
+      emit(boundary_us, t_emit_us, current_, current_confidence_, sink);
+    }
+    return;
+  }
+  if (best != candidate_) {
+    candidate_ = best;
+    run_ = 0;
+    run_confidence_sum_ = 0.0f;
+    run_start_us_ = current_ == kNone ? features_.stream_start_us() : boundary_us;
+  }
+  ++run_;
+  run_confidence_sum_ += smoothed_[best];
+  if (run_ >= settings_.confirm_windows) {
+    current_ = best;
+    current_confidence_ = run_confidence_sum_ / static_cast<float>(run_);
+    candidate_ = kNone;
+    run_ = 0;
+    emit(run_start_us_, t_emit_us, current_, current_confidence_, sink);
+  }
+}
+
+}  // namespace kinema

@@ -1,0 +1,94 @@
+// kinema — activity classifier: ActivityFeatures windows through an
+// ActivityModel, with hysteresis, as ACTIVITY events.
+//
+// Each window's class probabilities are averaged over the last
+// `smoothing_windows` windows; a class other than the reported one must then
+// win `confirm_windows` windows in a row before it is reported (against
+// flicker). The event's `t` is when the new activity is judged to have
+// started: half a hop before the centre of the first window it won (the
+// midpoint between the last window of the old activity and the first of the
+// new one), moved back by the smoothing's own delay; the very first
+// activity after a start or a hole the features cannot bridge is dated to the first sample, since its
+// windows cover the stream from there. `t_emit` is the sample that completed
+// the deciding window, so t_emit - t is the decision latency.
+//
+// Core rules: fixed-size state, no heap; the model is not owned (flash data
+// or a host loader's arrays) and must outlive the classifier.
+#pragma once
+#include <cstdint>
+
+#include "classifiers/activity_model.hpp"
+#include "engine/detector.hpp"
+#include "features/activity_features.hpp"
+
+namespace kinema {
+
+struct ActivityClassifierSettings {
+  /// The model; nullptr (or a model that does not fit the features) = no events.
+  /// Default nullptr.
+  const ActivityModel* model = nullptr;
+  /// Windows in a row a new activity must win before it is reported. Default 2.
+  int confirm_windows = 2;
+  /// Windows whose class probabilities are averaged (1 = none), at most
+  /// kMaxSmoothingWindows. Default 1.
+  int smoothing_windows = 1;
+  /// Also emit the current activity every this many seconds (0 = only on
+  /// changes), s. Default 0.
+  float report_interval_s = 0.0f;
+};
+
+class ActivityClassifier final : public Detector {
+ public:
+  static constexpr int kMaxSmoothingWindows = 8;
+  static constexpr int kNone = -1;
+
+  explicit ActivityClassifier(const ActivityClassifierSettings& settings = {});
+  void configure(const ActivityClassifierSettings& settings);
+
+  void on_imu(const ImuFrame& frame, EventSink& sink) override;
+  void on_baro(const BaroSample& sample, float altitude_m, EventSink& sink) override;
+  void on_gap(int64_t t_us) override;
+  void reset() override;
+
+  /// False when there is no (usable) model.
+  bool enabled() const { return model_ != nullptr; }
+  const ActivityModel* model() const { return model_; }
+  /// Index of the reported activity, or kNone before the first decision.
+  int current() const { return current_; }
+  float current_confidence() const { return current_confidence_; }
+  /// Label text of a class index, or nullptr.
+  const char* label(int index) const;
+  /// Windows evaluated since the last reset.
+  uint32_t windows() const { return windows_; }
+  const ActivityFeatures& features() const { return features_; }
+  /// Probabilities of the latest window (smoothed), class_count values.
+  const float* probabilities() const { return smoothed_; }
+
+ private:
+  void classify(const ActivityWindow& w, int64_t t_emit_us, EventSink& sink);
+  void restart_decision();
+  void emit(int64_t t_us, int64_t t_emit_us, int label, float confidence, EventSink& sink);
+
+  ActivityClassifierSettings settings_;
+  const ActivityModel* model_ = nullptr;
+  ActivityFeatures features_;
+  int64_t hop_us_ = 0;
+  int64_t smoothing_delay_us_ = 0;
+
+  float history_[kMaxSmoothingWindows][kMaxActivityClasses];
+  int history_head_ = 0;
+  int history_fill_ = 0;
+  float smoothed_[kMaxActivityClasses];
+
+  int current_ = kNone;
+  float current_confidence_ = 0.0f;
+  int candidate_ = kNone;
+  int run_ = 0;
+  float run_confidence_sum_ = 0.0f;
+  int64_t run_start_us_ = 0;
+  int64_t last_report_us_ = 0;
+  uint32_t windows_ = 0;
+  int64_t stream_start_us_ = INT64_MIN;  ///< features' stream start seen last
+};
+
+}  // namespace kinema

@@ -1,0 +1,227 @@
+// kinema — the compact activity model the core evaluates.
+//
+// A model is plain data: structs of const pointers and sizes, so that a
+// trained model can be constant data in flash (classifiers/training/ writes it
+// as C++ source) or arrays a host loader owns. Three forms, all exported from
+// OpenCV's ml module and checked against it (tests/apps/activity_model_test):
+//   * kForest: random trees (cv::ml::RTrees); each tree's leaf holds a class
+//     index; the probability of a class is its share of the votes.
+//   * kBoost: one-vs-rest boosted trees (cv::ml::Boost, Real AdaBoost, one
+//     binary ensemble per class); a leaf holds a weak response, a class's
+//     score F is the sum over its trees (half the log-odds), p = softmax(2 F).
+//   * kMlp: a multilayer perceptron (cv::ml::ANN_MLP, symmetric sigmoid
+//     f(x) = beta (1 - e^-ax) / (1 + e^-ax) on every layer, OpenCV's input and
+//     output scaling); scaled outputs (trained on one-hot 0/1) clamped to [0, 1] and normalised.
+// Trees are flat arrays in pre-order: a node's left child is the next node,
+// its right child `right` nodes further on.
+//
+// Core rules: no heap, no exceptions; evaluation is bounded by the model's
+// size (tree depth, layer widths).
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+namespace kinema {
+
+constexpr int kMaxActivityClasses = 16;
+constexpr int kMaxMlpWidth = 128;  ///< widest MLP layer the core evaluates
+constexpr int kMaxMlpLayers = 4;   ///< weight layers (hidden layers + output)
+
+enum class ActivityModelKind : uint8_t { kForest, kBoost, kMlp };
+
+/// How the features were computed: must match features/activity_features.
+struct ActivityFeatureConfig {
+  uint16_t version = 0;        ///< kActivityFeatureVersion at training
+  uint16_t feature_count = 0;  ///< ActivityFeatures::kFeatureCount at training
+  float rate_hz = 0.0f;        ///< internal rate, Hz
+  float window_s = 0.0f;       ///< window length, s
+  float hop_s = 0.0f;          ///< hop, s
+};
+
+struct ActivityTreeNode {
+  int16_t feature;  ///< feature index compared; kLeaf for a leaf
+  uint16_t right;   ///< offset from this node to its right child (left = next node)
+  float value;      ///< split: go left when x[feature] <= value; leaf: class index or response
+  static constexpr int16_t kLeaf = -1;
+};
+
+struct ActivityModel {
+  ActivityModelKind kind = ActivityModelKind::kForest;
+  ActivityFeatureConfig features;
+  uint16_t class_count = 0;
+  const char* const* labels = nullptr;  ///< class_count label strings (the data's, verbatim)
+
+  // kForest, kBoost
+  uint16_t tree_count = 0;
+  const uint32_t* tree_offsets = nullptr;  ///< first node of each tree
+  const ActivityTreeNode* nodes = nullptr;
+  uint32_t node_count = 0;
+  const uint16_t* tree_class = nullptr;    ///< kBoost: the class each tree scores
+
+  // kMlp: layer_sizes[0] inputs ... layer_sizes[layer_count] outputs; layer l's
+  // weights are (in + 1) x out, row-major, the last row the bias.
+  uint8_t layer_count = 0;
+  const uint16_t* layer_sizes = nullptr;
+  const float* weights = nullptr;
+  uint32_t weight_count = 0;
+  const float* input_scale = nullptr;   ///< 2 per input: x' = x * scale + shift
+  const float* output_scale = nullptr;  ///< 2 per output: y' = y * scale + shift
+  float activation_alpha = 0.0f;
+  float activation_beta = 0.0f;
+};
+
+/// Size of the model's arrays in bytes (what it costs in flash).
+inline uint32_t activity_model_bytes(const ActivityModel& m) {
+  uint32_t bytes = static_cast<uint32_t>(sizeof(ActivityModel));
+  for (uint16_t i = 0; i < m.class_count && m.labels != nullptr; ++i) {
+    uint32_t n = 1;
+    for (const char* c = m.labels[i]; *c != '\0'; ++c) ++n;
+    bytes += n + static_cast<uint32_t>(sizeof(const char*));
+  }
+  bytes += m.tree_count * static_cast<uint32_t>(sizeof(uint32_t));
+  bytes += m.node_count * static_cast<uint32_t>(sizeof(ActivityTreeNode));
+  if (m.tree_class != nullptr) bytes += m.tree_count * static_cast<uint32_t>(sizeof(uint16_t));
+  if (m.kind == ActivityModelKind::kMlp && m.layer_sizes != nullptr) {
+    bytes += (m.layer_count + 1u) * static_cast<uint32_t>(sizeof(uint16_t));
+    bytes += m.weight_count * static_cast<uint32_t>(sizeof(float));
+    bytes += 2u * (m.layer_sizes[0] + m.layer_sizes[m.layer_count]) * static_cast<uint32_t>(sizeof(float));
+  }
+  return bytes;
+}
+
+/// Checks every index a model holds, once (a loader or the classifier calls
+/// it), so that evaluation needs no checks. False names nothing: the host
+/// loader gives the reason.
+inline bool activity_model_valid(const ActivityModel& m, uint16_t feature_count) {
+  if (m.class_count == 0 || m.class_count > kMaxActivityClasses || m.labels == nullptr) return false;
+  if (m.features.feature_count != feature_count) return false;
+  for (uint16_t i = 0; i < m.class_count; ++i) {
+    if (m.labels[i] == nullptr) return false;
+  }
+  if (m.kind == ActivityModelKind::kMlp) {
+    if (m.layer_count == 0 || m.layer_count > kMaxMlpLayers || m.layer_sizes == nullptr ||
+        m.weights == nullptr || m.input_scale == nullptr || m.output_scale == nullptr) {
+      return false;
+    }
+    if (m.layer_sizes[0] != feature_count || m.layer_sizes[m.layer_count] != m.class_count) return false;
+    uint32_t need = 0;
+    for (uint8_t l = 0; l < m.layer_count; ++l) {
+      if (m.layer_sizes[l] == 0 || m.layer_sizes[l] > kMaxMlpWidth || m.layer_sizes[l + 1] == 0 ||
+          m.layer_sizes[l + 1] > kMaxMlpWidth) {
+        return false;
+      }
+      need += (m.layer_sizes[l] + 1u) * m.layer_sizes[l + 1];
+    }
+    return need == m.weight_count;
+  }
+  if (m.tree_count == 0 || m.tree_offsets == nullptr || m.nodes == nullptr) return false;
+  if (m.kind == ActivityModelKind::kBoost && m.tree_class == nullptr) return false;
+  for (uint16_t t = 0; t < m.tree_count; ++t) {
+    const uint32_t begin = m.tree_offsets[t];
+    const uint32_t end = t + 1 < m.tree_count ? m.tree_offsets[t + 1] : m.node_count;
+    if (begin >= end || end > m.node_count) return false;
+    if (m.kind == ActivityModelKind::kBoost && m.tree_class[t] >= m.class_count) return false;
+    for (uint32_t i = begin; i < end; ++i) {
+      const ActivityTreeNode& n = m.nodes[i];
+      if (n.feature == ActivityTreeNode::kLeaf) {
+        if (m.kind == ActivityModelKind::kForest &&
+            !(n.value >= 0.0f && n.value < static_cast<float>(m.class_count))) {
+          return false;
+        }
+        continue;
+      }
+      // A split needs both children inside its tree; pre-order puts them after it.
+      if (n.feature < 0 || n.feature >= static_cast<int16_t>(feature_count)) return false;
+      if (i + 1 >= end || n.right < 2 || i + n.right >= end) return false;
+    }
+  }
+  return true;
+}
+
+/// Leaf of one tree for the feature vector x.
+inline const ActivityTreeNode& activity_tree_leaf(const ActivityTreeNode* node, const float* x) {
+  while (node->feature != ActivityTreeNode::kLeaf) {
+    node += x[node->feature] <= node->value ? 1 : node->right;
+  }
+  return *node;
+}
+
+/// Class probabilities (class_count values into `probs`) of a valid model for
+/// the feature vector x; returns the most probable class.
+inline uint16_t activity_model_predict(const ActivityModel& m, const float* x, float* probs) {
+  const uint16_t k = m.class_count;
+  for (uint16_t c = 0; c < k; ++c) probs[c] = 0.0f;
+  if (m.kind == ActivityModelKind::kMlp) {
+    float a[kMaxMlpWidth], b[kMaxMlpWidth];
+    for (uint16_t i = 0; i < m.layer_sizes[0]; ++i) a[i] = x[i] * m.input_scale[2 * i] + m.input_scale[2 * i + 1];
+    const float* w = m.weights;
+    float* in = a;
+    float* out = b;
+    for (uint8_t l = 0; l < m.layer_count; ++l) {
+      const uint16_t n_in = m.layer_sizes[l], n_out = m.layer_sizes[l + 1];
+      for (uint16_t j = 0; j < n_out; ++j) out[j] = w[n_in * n_out + j];  // bias row
+      for (uint16_t i = 0; i < n_in; ++i) {
+        const float xi = in[i];
+        const float* row = w + i * n_out;
+        for (uint16_t j = 0; j < n_out; ++j) out[j] += xi * row[j];
+      }
+      // beta (1 - e^-ax) / (1 + e^-ax) = beta tanh(ax / 2), without overflow.
+      for (uint16_t j = 0; j < n_out; ++j) out[j] = m.activation_beta * std::tanh(0.5f * m.activation_alpha * out[j]);
+      w += (n_in + 1) * n_out;
+      float* t = in;
+      in = out;
+      out = t;
+    }
+    // Trained on one-hot 0/1 targets: the scaled output estimates the
+    // probability; clamp to [0, 1] and normalise.
+    float sum = 0.0f;
+    for (uint16_t c = 0; c < k; ++c) {
+      const float y = in[c] * m.output_scale[2 * c] + m.output_scale[2 * c + 1];
+      probs[c] = y < 0.0f ? 0.0f : (y > 1.0f ? 1.0f : y);
+      sum += probs[c];
+    }
+    uint16_t best = 0;
+    for (uint16_t c = 1; c < k; ++c) {
+      // argmax on the raw outputs: the clamped ones may tie.
+      if (in[c] * m.output_scale[2 * c] + m.output_scale[2 * c + 1] >
+          in[best] * m.output_scale[2 * best] + m.output_scale[2 * best + 1]) {
+        best = c;
+      }
+    }
+    if (sum > 0.0f) {
+      for (uint16_t c = 0; c < k; ++c) probs[c] /= sum;
+    } else {
+      probs[best] = 1.0f;  // every output at or below 0: the least negative wins outright
+    }
+    return best;
+  }
+  for (uint16_t t = 0; t < m.tree_count; ++t) {
+    const ActivityTreeNode& leaf = activity_tree_leaf(m.nodes + m.tree_offsets[t], x);
+    if (m.kind == ActivityModelKind::kForest) {
+      probs[static_cast<uint16_t>(leaf.value)] += 1.0f;
+    } else {
+      probs[m.tree_class[t]] += leaf.value;
+    }
+  }
+  uint16_t best = 0;
+  for (uint16_t c = 1; c < k; ++c) {
+    if (probs[c] > probs[best]) best = c;  // ties: the lower class, as OpenCV's vote
+  }
+  if (m.kind == ActivityModelKind::kForest) {
+    const float inv = 1.0f / static_cast<float>(m.tree_count);
+    for (uint16_t c = 0; c < k; ++c) probs[c] *= inv;
+  } else {
+    // Softmax of 2F (F: half the log-odds of each class against the rest),
+    // shifted by the best score so that exp() cannot overflow.
+    const float top = probs[best];
+    float sum = 0.0f;
+    for (uint16_t c = 0; c < k; ++c) {
+      probs[c] = std::exp(2.0f * (probs[c] - top));
+      sum += probs[c];
+    }
+    for (uint16_t c = 0; c < k; ++c) probs[c] /= sum;
+  }
+  return best;
+}
+
+}  // namespace kinema

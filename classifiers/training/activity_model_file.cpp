@@ -1,0 +1,270 @@
+#include "classifiers/training/activity_model_file.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "features/activity_features.hpp"
+
+namespace kinema::training {
+namespace {
+
+constexpr const char* kMagic = "kinema-activity-model";
+constexpr int kFormatVersion = 1;
+constexpr int kFloatDigits = 9;  ///< round-trips every float
+
+const char* kind_name(ActivityModelKind k) {
+  switch (k) {
+    case ActivityModelKind::kForest: return "forest";
+    case ActivityModelKind::kBoost: return "boost";
+    case ActivityModelKind::kMlp: return "mlp";
+  }
+  return "?";
+}
+
+std::string fmt(float v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*g", kFloatDigits, static_cast<double>(v));
+  return buf;
+}
+
+/// A float literal for C++ source: "50" would be an int, "50f" no literal at all.
+std::string cfloat(float v) {
+  std::string s = fmt(v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s + "f";
+}
+
+template <typename T>
+bool read_n(std::istringstream& in, size_t n, std::vector<T>& out) {
+  out.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    double v;
+    if (!(in >> v)) return false;
+    out[i] = static_cast<T>(v);
+  }
+  return true;
+}
+
+}  // namespace
+
+const ActivityModel& HostActivityModel::view() {
+  label_ptrs_.clear();
+  for (const std::string& l : labels) label_ptrs_.push_back(l.c_str());
+  view_ = ActivityModel{};
+  view_.kind = kind;
+  view_.features = features;
+  view_.class_count = static_cast<uint16_t>(labels.size());
+  view_.labels = label_ptrs_.data();
+  view_.tree_count = static_cast<uint16_t>(tree_offsets.size());
+  view_.tree_offsets = tree_offsets.data();
+  view_.nodes = nodes.data();
+  view_.node_count = static_cast<uint32_t>(nodes.size());
+  view_.tree_class = tree_class.empty() ? nullptr : tree_class.data();
+  view_.layer_count = layer_sizes.empty() ? 0 : static_cast<uint8_t>(layer_sizes.size() - 1);
+  view_.layer_sizes = layer_sizes.empty() ? nullptr : layer_sizes.data();
+  view_.weights = weights.data();
+  view_.weight_count = static_cast<uint32_t>(weights.size());
+  view_.input_scale = input_scale.data();
+  view_.output_scale = output_scale.data();
+  view_.activation_alpha = activation_alpha;
+  view_.activation_beta = activation_beta;
+  return view_;
+}
+
+std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, std::string& error) {
+  std::ifstream f(path);
+  if (!f) {
+    error = path + ": cannot open";
+    return nullptr;
+  }
+  auto m = std::make_unique<HostActivityModel>();
+  std::string line;
+  int line_no = 0;
+  bool magic = false, ended = false;
+  size_t pending_nodes = 0;
+  const auto fail = [&](const std::string& why) {
+    error = path + ":" + std::to_string(line_no) + ": " + why;
+    return nullptr;
+  };
+  while (std::getline(f, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      m->comments.push_back(line);
+      continue;
+    }
+    std::istringstream in(line);
+    std::string key;
+    in >> key;
+    if (!magic) {
+      int version = 0;
+      if (key != kMagic || !(in >> version) || version != kFormatVersion) return fail("not a kinema activity model (version 1)");
+      magic = true;
+      continue;
+    }
+    if (key == "node") {
+      double feature, right, value;
+      if (pending_nodes == 0 || !(in >> feature >> right >> value)) return fail("bad or surplus 'node F R V'");
+      m->nodes.push_back(ActivityTreeNode{static_cast<int16_t>(feature), static_cast<uint16_t>(right),
+                                          static_cast<float>(value)});
+      --pending_nodes;
+      continue;
+    }
+    if (key == "kind") {
+      std::string k;
+      in >> k;
+      if (k == "forest") m->kind = ActivityModelKind::kForest;
+      else if (k == "boost") m->kind = ActivityModelKind::kBoost;
+      else if (k == "mlp") m->kind = ActivityModelKind::kMlp;
+      else return fail("unknown kind '" + k + "'");
+    } else if (key == "features") {
+      ActivityFeatureConfig& c = m->features;
+      if (!(in >> c.version >> c.feature_count >> c.rate_hz >> c.window_s >> c.hop_s)) return fail("bad features line");
+    } else if (key == "labels") {
+      size_t n = 0;
+      if (!(in >> n) || n == 0 || n > static_cast<size_t>(kMaxActivityClasses)) return fail("bad label count");
+      m->labels.resize(n);
+      for (std::string& l : m->labels) {
+        if (!(in >> l)) return fail("too few labels");
+      }
+    } else if (key == "trees") {
+      size_t trees = 0;
+      if (!(in >> trees >> pending_nodes) || trees == 0 || pending_nodes == 0) return fail("bad trees line");
+      m->tree_offsets.resize(trees);
+      m->nodes.reserve(pending_nodes);
+    } else if (key == "offsets") {
+      if (!read_n(in, m->tree_offsets.size(), m->tree_offsets)) return fail("bad offsets");
+    } else if (key == "classes") {
+      if (!read_n(in, m->tree_offsets.size(), m->tree_class)) return fail("bad tree classes");
+    } else if (key == "mlp") {
+      size_t layers = 0;
+      if (!(in >> layers) || layers == 0 || layers > static_cast<size_t>(kMaxMlpLayers)) return fail("bad mlp line");
+      if (!read_n(in, layers + 1, m->layer_sizes)) return fail("bad layer sizes");
+    } else if (key == "activation") {
+      if (!(in >> m->activation_alpha >> m->activation_beta)) return fail("bad activation");
+    } else if (key == "input_scale") {
+      if (m->layer_sizes.empty() || !read_n(in, 2u * m->layer_sizes.front(), m->input_scale)) return fail("bad input_scale");
+    } else if (key == "output_scale") {
+      if (m->layer_sizes.empty() || !read_n(in, 2u * m->layer_sizes.back(), m->output_scale)) return fail("bad output_scale");
+    } else if (key == "weights") {
+      size_t n = 0;
+      for (size_t l = 0; l + 1 < m->layer_sizes.size(); ++l) n += (m->layer_sizes[l] + 1u) * m->layer_sizes[l + 1];
+      if (!read_n(in, n, m->weights)) return fail("bad weights");
+    } else if (key == "end") {
+      ended = true;
+      break;
+    } else {
+      return fail("unknown record '" + key + "'");
+    }
+  }
+  if (!magic) return fail("empty file");
+  if (!ended || pending_nodes > 0) return fail("truncated (no 'end')");
+  if (m->features.version != kActivityFeatureVersion) {
+    return fail("features version " + std::to_string(m->features.version) + ", this build computes " +
+                std::to_string(kActivityFeatureVersion));
+  }
+  if (!activity_model_valid(m->view(), ActivityFeatures::kFeatureCount)) return fail("inconsistent model (indexes, sizes)");
+  return m;
+}
+
+bool save_activity_model(HostActivityModel& m, const std::string& path, std::string& error) {
+  std::ostringstream out;
+  out << kMagic << ' ' << kFormatVersion << '\n';
+  for (const std::string& c : m.comments) out << c << '\n';
+  out << "kind " << kind_name(m.kind) << '\n';
+  const ActivityFeatureConfig& c = m.features;
+  out << "features " << c.version << ' ' << c.feature_count << ' ' << fmt(c.rate_hz) << ' ' << fmt(c.window_s)
+      << ' ' << fmt(c.hop_s) << '\n';
+  out << "labels " << m.labels.size();
+  for (const std::string& l : m.labels) out << ' ' << l;
+  out << '\n';
+  if (m.kind == ActivityModelKind::kMlp) {
+    out << "mlp " << (m.layer_sizes.size() - 1);
+    for (uint16_t s : m.layer_sizes) out << ' ' << s;
+    out << "\nactivation " << fmt(m.activation_alpha) << ' ' << fmt(m.activation_beta) << "\ninput_scale";
+    for (float v : m.input_scale) out << ' ' << fmt(v);
+    out << "\noutput_scale";
+    for (float v : m.output_scale) out << ' ' << fmt(v);
+    out << "\nweights";
+    for (float v : m.weights) out << ' ' << fmt(v);
+    out << '\n';
+  } else {
+    out << "trees " << m.tree_offsets.size() << ' ' << m.nodes.size() << "\noffsets";
+    for (uint32_t o : m.tree_offsets) out << ' ' << o;
+    out << '\n';
+    if (m.kind == ActivityModelKind::kBoost) {
+      out << "classes";
+      for (uint16_t t : m.tree_class) out << ' ' << t;
+      out << '\n';
+    }
+    for (const ActivityTreeNode& n : m.nodes) out << "node " << n.feature << ' ' << n.right << ' ' << fmt(n.value) << '\n';
+  }
+  out << "end\n";
+  std::ofstream f(path);
+  if (!f || !(f << out.str()) || !f.flush()) {
+    error = path + ": cannot write";
+    return false;
+  }
+  return true;
+}
+
+std::string activity_model_source(HostActivityModel& m, const std::string& ns, const std::string& origin) {
+  const ActivityModel& v = m.view();
+  std::ostringstream o;
+  o << "// Generated by `kinema export-model` from " << origin << "; do not edit.\n"
+    << "// " << kind_name(m.kind) << ", " << m.labels.size() << " classes, " << activity_model_bytes(v)
+    << " bytes of model data.\n";
+  for (const std::string& c : m.comments) o << "//" << c.substr(1) << '\n';
+  o << "#pragma once\n#include \"classifiers/activity_model.hpp\"\n\nnamespace " << ns << " {\n\n";
+  o << "inline constexpr const char* kLabels[] = {";
+  for (size_t i = 0; i < m.labels.size(); ++i) o << (i ? ", " : "") << '"' << m.labels[i] << '"';
+  o << "};\n";
+  const auto array = [&](const char* type, const char* name, const auto& values, auto write) {
+    o << "inline constexpr " << type << ' ' << name << "[] = {";
+    for (size_t i = 0; i < values.size(); ++i) {
+      o << (i % 8 == 0 ? "\n    " : " ");
+      write(values[i]);
+      o << ',';
+    }
+    o << "\n};\n";
+  };
+  const auto num = [&](auto x) { o << x; };
+  const auto flt = [&](float x) { o << cfloat(x); };
+  std::string trees = "nullptr", offsets = "nullptr", classes = "nullptr", sizes = "nullptr", weights = "nullptr",
+              in_scale = "nullptr", out_scale = "nullptr";
+  if (m.kind == ActivityModelKind::kMlp) {
+    array("uint16_t", "kLayerSizes", m.layer_sizes, num);
+    array("float", "kWeights", m.weights, flt);
+    array("float", "kInputScale", m.input_scale, flt);
+    array("float", "kOutputScale", m.output_scale, flt);
+    sizes = "kLayerSizes";
+    weights = "kWeights";
+    in_scale = "kInputScale";
+    out_scale = "kOutputScale";
+  } else {
+    array("uint32_t", "kTreeOffsets", m.tree_offsets, num);
+    array("kinema::ActivityTreeNode", "kNodes", m.nodes, [&](const ActivityTreeNode& n) {
+      o << '{' << n.feature << ", " << n.right << ", " << cfloat(n.value) << '}';
+    });
+    trees = "kNodes";
+    offsets = "kTreeOffsets";
+    if (m.kind == ActivityModelKind::kBoost) {
+      array("uint16_t", "kTreeClass", m.tree_class, num);
+      classes = "kTreeClass";
+    }
+  }
+  static const char* const kKindNames[] = {"kForest", "kBoost", "kMlp"};
+  o << "\ninline constexpr kinema::ActivityModel kModel = {\n"
+    << "    kinema::ActivityModelKind::" << kKindNames[static_cast<int>(m.kind)] << ",\n"
+    << "    {" << v.features.version << ", " << v.features.feature_count << ", " << cfloat(v.features.rate_hz) << ", "
+    << cfloat(v.features.window_s) << ", " << cfloat(v.features.hop_s) << "},\n"
+    << "    " << v.class_count << ", kLabels,\n"
+    << "    " << v.tree_count << ", " << offsets << ", " << trees << ", " << v.node_count << ", " << classes << ",\n"
+    << "    " << static_cast<int>(v.layer_count) << ", " << sizes << ", " << weights << ", " << v.weight_count << ", "
+    << in_scale << ", " << out_scale << ", " << cfloat(v.activation_alpha) << ", " << cfloat(v.activation_beta) << ",\n"
+    << "};\n\n}  // namespace " << ns << '\n';
+  return o.str();
+}
+
+}  // namespace kinema::training

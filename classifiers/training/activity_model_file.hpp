@@ -1,0 +1,62 @@
+// kinema training (host) — an activity model owned on the host: the arrays
+// behind an ActivityModel view, the model file (text, `.kam`) that carries
+// the label set verbatim and the feature configuration, and the C++ constant
+// data a firmware build compiles in (`kinema export-model`).
+//
+// Model file, one record per line, '#' lines are comments (kept verbatim):
+//   kinema-activity-model 1
+//   kind forest|boost|mlp
+//   features VERSION COUNT RATE_HZ WINDOW_S HOP_S
+//   labels N LABEL...
+//   trees T NODES            (forest, boost) then `offsets O...`, for boost
+//                            `classes C...`, then NODES lines `node F R V`
+//   mlp L SIZE...            (mlp) then `activation ALPHA BETA`,
+//                            `input_scale ...`, `output_scale ...`, `weights ...`
+//   end
+// Floats are written with 9 significant digits, which float round-trips.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "classifiers/activity_model.hpp"
+
+namespace kinema::training {
+
+class HostActivityModel {
+ public:
+  HostActivityModel() = default;
+  HostActivityModel(const HostActivityModel&) = delete;
+  HostActivityModel& operator=(const HostActivityModel&) = delete;
+
+  ActivityModelKind kind = ActivityModelKind::kForest;
+  ActivityFeatureConfig features;
+  std::vector<std::string> labels;
+  std::vector<uint32_t> tree_offsets;
+  std::vector<ActivityTreeNode> nodes;
+  std::vector<uint16_t> tree_class;
+  std::vector<uint16_t> layer_sizes;
+  std::vector<float> weights, input_scale, output_scale;
+  float activation_alpha = 0.0f, activation_beta = 0.0f;
+  std::vector<std::string> comments;  ///< '#' lines: provenance, CV figures
+
+  /// The core view of the arrays above; valid while this object lives and
+  /// is not changed (call again after a change).
+  const ActivityModel& view();
+
+ private:
+  std::vector<const char*> label_ptrs_;
+  ActivityModel view_;
+};
+
+/// Reads a model file; nullptr with `error` set when it is not one or does not
+/// pass activity_model_valid for the current features.
+std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, std::string& error);
+bool save_activity_model(HostActivityModel& model, const std::string& path, std::string& error);
+/// C++ source defining `NAMESPACE::kModel` (a constexpr-initialised
+/// kinema::ActivityModel) and its arrays; for firmware and the default model.
+std::string activity_model_source(HostActivityModel& model, const std::string& name_space,
+                                  const std::string& origin);
+
+}  // namespace kinema::training

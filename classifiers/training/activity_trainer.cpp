@@ -1,0 +1,277 @@
+#include "classifiers/training/activity_trainer.hpp"
+
+#include <cmath>
+#include <functional>
+#include <opencv2/core.hpp>
+#include <opencv2/ml.hpp>
+#include <stdexcept>
+
+namespace kinema::training {
+namespace {
+
+using cv::Mat;
+using cv::Ptr;
+
+/// Smallest feature spread used for standardisation (constant features).
+constexpr double kMinStd = 1e-6;
+constexpr double kMlpEpsilon = 1e-5;
+
+Mat samples_of(const TrainingSet& d) {
+  return Mat(static_cast<int>(d.rows()), d.feature_count, CV_32F, const_cast<float*>(d.x.data())).clone();
+}
+
+/// Flattens the OpenCV trees under `roots` into pre-order core nodes.
+void flatten_trees(const cv::ml::DTrees& trees, HostActivityModel& out, const std::function<int(int)>& tree_class) {
+  const std::vector<int>& roots = trees.getRoots();
+  const std::vector<cv::ml::DTrees::Node>& nodes = trees.getNodes();
+  const std::vector<cv::ml::DTrees::Split>& splits = trees.getSplits();
+  std::function<void(int)> emit = [&](int idx) {
+    const cv::ml::DTrees::Node& n = nodes[idx];
+    const size_t at = out.nodes.size();
+    if (n.split < 0) {
+      out.nodes.push_back(ActivityTreeNode{ActivityTreeNode::kLeaf, 0, static_cast<float>(n.value)});
+      return;
+    }
+    const cv::ml::DTrees::Split& s = splits[n.split];
+    // OpenCV goes left when x <= c, right otherwise; `inversed` swaps them.
+    const int left = s.inversed ? n.right : n.left;
+    const int right = s.inversed ? n.left : n.right;
+    out.nodes.push_back(ActivityTreeNode{static_cast<int16_t>(s.varIdx), 0, s.c});
+    emit(left);
+    const size_t offset = out.nodes.size() - at;
+    if (offset > UINT16_MAX) throw std::runtime_error("tree too large for the core's 16-bit child offsets");
+    out.nodes[at].right = static_cast<uint16_t>(offset);
+    emit(right);
+  };
+  for (size_t t = 0; t < roots.size(); ++t) {
+    out.tree_offsets.push_back(static_cast<uint32_t>(out.nodes.size()));
+    if (tree_class) out.tree_class.push_back(static_cast<uint16_t>(tree_class(static_cast<int>(t))));
+    emit(roots[t]);
+  }
+}
+
+std::unique_ptr<HostActivityModel> base_model(ActivityModelKind kind, const std::vector<std::string>& labels,
+                                              const ActivityFeatureConfig& features) {
+  auto m = std::make_unique<HostActivityModel>();
+  m->kind = kind;
+  m->labels = labels;
+  m->features = features;
+  return m;
+}
+
+class RTreesModel final : public TrainedModel {
+ public:
+  RTreesModel(const TrainingSet& d, const TrainParams& p) {
+    model_ = cv::ml::RTrees::create();
+    model_->setMaxDepth(p.rtrees_max_depth);
+    model_->setMinSampleCount(p.rtrees_min_samples);
+    model_->setActiveVarCount(0);  // sqrt(features), Breiman's default
+    model_->setCalculateVarImportance(false);
+    model_->setUseSurrogates(false);
+    model_->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, p.rtrees_trees, 0));
+    Mat responses(static_cast<int>(d.rows()), 1, CV_32S, const_cast<int*>(d.y.data()));
+    cv::theRNG().state = p.seed;
+    model_->train(cv::ml::TrainData::create(samples_of(d), cv::ml::ROW_SAMPLE, responses.clone()));
+  }
+  int predict(const float* x) const override {
+    Mat s(1, static_cast<int>(model_->getVarCount()), CV_32F, const_cast<float*>(x));
+    return static_cast<int>(std::lround(model_->predict(s)));
+  }
+  bool exportable() const override { return true; }
+  std::unique_ptr<HostActivityModel> export_model(const std::vector<std::string>& labels,
+                                                  const ActivityFeatureConfig& f) const override {
+    auto m = base_model(ActivityModelKind::kForest, labels, f);
+    flatten_trees(*model_, *m, nullptr);
+    return m;
+  }
+
+ private:
+  Ptr<cv::ml::RTrees> model_;
+};
+
+class BoostModel final : public TrainedModel {
+ public:
+  BoostModel(const TrainingSet& d, int classes, const TrainParams& p) {
+    const Mat samples = samples_of(d);
+    for (int c = 0; c < classes; ++c) {
+      Ptr<cv::ml::Boost> b = cv::ml::Boost::create();
+      b->setBoostType(cv::ml::Boost::REAL);
+      b->setWeakCount(p.boost_weak_count);
+      b->setMaxDepth(p.boost_max_depth);
+      b->setUseSurrogates(false);
+      Mat responses(static_cast<int>(d.rows()), 1, CV_32S);
+      for (size_t i = 0; i < d.rows(); ++i) responses.at<int>(static_cast<int>(i)) = d.y[i] == c ? 1 : 0;
+      b->train(cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, responses));
+      per_class_.push_back(b);
+    }
+  }
+  int predict(const float* x) const override {
+    Mat s(1, per_class_[0]->getVarCount(), CV_32F, const_cast<float*>(x));
+    int best = 0;
+    float best_score = 0.0f;
+    for (size_t c = 0; c < per_class_.size(); ++c) {
+      // The sum of the weak responses needs an output array and PREDICT_SUM
+      // (OpenCV 4.6 returns the class label otherwise).
+      Mat out;
+      per_class_[c]->predict(s, out, cv::ml::StatModel::RAW_OUTPUT | cv::ml::DTrees::PREDICT_SUM);
+      const float score = out.at<float>(0);
+      if (c == 0 || score > best_score) {
+        best = static_cast<int>(c);
+        best_score = score;
+      }
+    }
+    return best;
+  }
+  bool exportable() const override { return true; }
+  std::unique_ptr<HostActivityModel> export_model(const std::vector<std::string>& labels,
+                                                  const ActivityFeatureConfig& f) const override {
+    auto m = base_model(ActivityModelKind::kBoost, labels, f);
+    for (size_t c = 0; c < per_class_.size(); ++c) {
+      flatten_trees(*per_class_[c], *m, [c](int) { return static_cast<int>(c); });
+    }
+    return m;
+  }
+
+ private:
+  std::vector<Ptr<cv::ml::Boost>> per_class_;
+};
+
+class SvmModel final : public TrainedModel {
+ public:
+  SvmModel(const TrainingSet& d, const TrainParams& p) {
+    const size_t stride = d.rows() > p.svm_max_rows ? (d.rows() + p.svm_max_rows - 1) / p.svm_max_rows : 1;
+    TrainingSet sub;
+    sub.feature_count = d.feature_count;
+    for (size_t i = 0; i < d.rows(); i += stride) sub.append(d, i);
+    mean_.assign(d.feature_count, 0.0);
+    inv_std_.assign(d.feature_count, 0.0);
+    for (size_t i = 0; i < sub.rows(); ++i) {
+      for (int j = 0; j < d.feature_count; ++j) mean_[j] += sub.row(i)[j];
+    }
+    for (double& m : mean_) m /= static_cast<double>(sub.rows());
+    for (size_t i = 0; i < sub.rows(); ++i) {
+      for (int j = 0; j < d.feature_count; ++j) inv_std_[j] += std::pow(sub.row(i)[j] - mean_[j], 2);
+    }
+    for (double& s : inv_std_) s = 1.0 / std::max(kMinStd, std::sqrt(s / static_cast<double>(sub.rows())));
+    Mat samples(static_cast<int>(sub.rows()), d.feature_count, CV_32F);
+    for (size_t i = 0; i < sub.rows(); ++i) standardise(sub.row(i), samples.ptr<float>(static_cast<int>(i)));
+    Mat responses(static_cast<int>(sub.rows()), 1, CV_32S, sub.y.data());
+    model_ = cv::ml::SVM::create();
+    model_->setType(cv::ml::SVM::C_SVC);
+    model_->setKernel(cv::ml::SVM::RBF);
+    model_->setC(p.svm_c);
+    model_->setGamma(1.0 / d.feature_count);
+    model_->train(cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, responses.clone()));
+  }
+  int predict(const float* x) const override {
+    Mat s(1, static_cast<int>(mean_.size()), CV_32F);
+    standardise(x, s.ptr<float>(0));
+    return static_cast<int>(std::lround(model_->predict(s)));
+  }
+  bool exportable() const override { return false; }
+  std::unique_ptr<HostActivityModel> export_model(const std::vector<std::string>&,
+                                                  const ActivityFeatureConfig&) const override {
+    return nullptr;
+  }
+
+ private:
+  void standardise(const float* x, float* out) const {
+    for (size_t j = 0; j < mean_.size(); ++j) out[j] = static_cast<float>((x[j] - mean_[j]) * inv_std_[j]);
+  }
+  std::vector<double> mean_, inv_std_;
+  Ptr<cv::ml::SVM> model_;
+};
+
+class MlpModel final : public TrainedModel {
+ public:
+  MlpModel(const TrainingSet& d, int classes, const TrainParams& p) : classes_(classes), params_(p) {
+    model_ = cv::ml::ANN_MLP::create();
+    Mat layers = (cv::Mat_<int>(1, 3) << d.feature_count, p.mlp_hidden, classes);
+    model_->setLayerSizes(layers);
+    model_->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, p.mlp_alpha, p.mlp_beta);
+    model_->setTrainMethod(cv::ml::ANN_MLP::RPROP);
+    model_->setTermCriteria(
+        cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, p.mlp_iterations, kMlpEpsilon));
+    Mat targets = Mat::zeros(static_cast<int>(d.rows()), classes, CV_32F);
+    for (size_t i = 0; i < d.rows(); ++i) targets.at<float>(static_cast<int>(i), d.y[i]) = 1.0f;
+    cv::theRNG().state = p.seed;
+    model_->train(cv::ml::TrainData::create(samples_of(d), cv::ml::ROW_SAMPLE, targets));
+  }
+  int predict(const float* x) const override {
+    Mat s(1, model_->getLayerSizes().at<int>(0), CV_32F, const_cast<float*>(x));
+    Mat out;
+    model_->predict(s, out);
+    cv::Point best;
+    cv::minMaxLoc(out, nullptr, nullptr, nullptr, &best);
+    return best.x;
+  }
+  bool exportable() const override { return true; }
+  std::unique_ptr<HostActivityModel> export_model(const std::vector<std::string>& labels,
+                                                  const ActivityFeatureConfig& f) const override {
+    auto m = base_model(ActivityModelKind::kMlp, labels, f);
+    const Mat sizes = model_->getLayerSizes();
+    const int layers = static_cast<int>(sizes.total());
+    for (int i = 0; i < layers; ++i) m->layer_sizes.push_back(static_cast<uint16_t>(sizes.at<int>(i)));
+    // OpenCV keeps weights[0] = input scaling, weights[1..L-1] the layers,
+    // weights[L] = output scaling (all double).
+    const auto append = [](const Mat& w, std::vector<float>& out) {
+      for (int r = 0; r < w.rows; ++r) {
+        for (int c = 0; c < w.cols; ++c) out.push_back(static_cast<float>(w.at<double>(r, c)));
+      }
+    };
+    append(model_->getWeights(0), m->input_scale);
+    for (int l = 1; l < layers; ++l) append(model_->getWeights(l), m->weights);
+    append(model_->getWeights(layers), m->output_scale);
+    m->activation_alpha = params_.mlp_alpha;
+    m->activation_beta = params_.mlp_beta;
+    (void)classes_;
+    return m;
+  }
+
+ private:
+  int classes_;
+  TrainParams params_;
+  Ptr<cv::ml::ANN_MLP> model_;
+};
+
+}  // namespace
+
+void TrainingSet::append(const TrainingSet& other, size_t i) {
+  const float* r = other.row(i);
+  x.insert(x.end(), r, r + feature_count);
+  y.push_back(other.y[i]);
+}
+
+const char* model_type_name(ModelType t) {
+  switch (t) {
+    case ModelType::kRTrees: return "rtrees";
+    case ModelType::kBoost: return "boost";
+    case ModelType::kSvm: return "svm";
+    case ModelType::kMlp: return "mlp";
+  }
+  return "?";
+}
+
+bool parse_model_type(const std::string& name, ModelType& out) {
+  for (ModelType t : {ModelType::kRTrees, ModelType::kBoost, ModelType::kSvm, ModelType::kMlp}) {
+    if (name == model_type_name(t)) {
+      out = t;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::unique_ptr<TrainedModel> train_model(ModelType type, const TrainingSet& data, int class_count,
+                                          const TrainParams& params) {
+  if (data.rows() == 0) throw std::runtime_error("no training windows");
+  switch (type) {
+    case ModelType::kRTrees: return std::make_unique<RTreesModel>(data, params);
+    case ModelType::kBoost: return std::make_unique<BoostModel>(data, class_count, params);
+    case ModelType::kSvm: return std::make_unique<SvmModel>(data, params);
+    case ModelType::kMlp: return std::make_unique<MlpModel>(data, class_count, params);
+  }
+  return nullptr;
+}
+
+}  // namespace kinema::training

@@ -1,0 +1,65 @@
+// kinema training (host) — fits an activity model with OpenCV's ml module on
+// window feature vectors, predicts with OpenCV (for cross-validation and the
+// core-vs-OpenCV test) and exports what the core can evaluate.
+//
+// Model types: random trees (cv::ml::RTrees), one-vs-rest boosted trees
+// (cv::ml::Boost is binary; Real AdaBoost per class), an RBF support vector
+// machine (cv::ml::SVM on standardised features; cross-validated for
+// comparison, not exportable: its support vectors are far beyond a firmware
+// budget), and a multilayer perceptron (cv::ml::ANN_MLP).
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "classifiers/training/activity_model_file.hpp"
+
+namespace kinema::training {
+
+/// Window feature vectors with their class indices.
+struct TrainingSet {
+  int feature_count = 0;
+  std::vector<float> x;  ///< rows() x feature_count, row-major
+  std::vector<int> y;    ///< class index per row
+  size_t rows() const { return y.size(); }
+  const float* row(size_t i) const { return x.data() + i * static_cast<size_t>(feature_count); }
+  void append(const TrainingSet& other, size_t i);
+};
+
+enum class ModelType { kRTrees, kBoost, kSvm, kMlp };
+const char* model_type_name(ModelType t);  ///< "rtrees", "boost", "svm", "mlp"
+bool parse_model_type(const std::string& name, ModelType& out);
+
+struct TrainParams {
+  int rtrees_trees = 40;       ///< trees in the forest
+  int rtrees_max_depth = 14;   ///< deepest split level
+  int rtrees_min_samples = 5;  ///< a node with fewer samples is a leaf
+  int boost_weak_count = 60;   ///< trees per class
+  int boost_max_depth = 3;
+  double svm_c = 10.0;
+  size_t svm_max_rows = 8000;  ///< training rows kept (even stride): SVM training is O(n^2)
+  int mlp_hidden = 48;
+  int mlp_iterations = 300;
+  float mlp_alpha = 2.0f / 3.0f;  ///< symmetric sigmoid slope (OpenCV's default)
+  float mlp_beta = 1.7159f;       ///< symmetric sigmoid range (OpenCV's default)
+  uint64_t seed = 1;
+};
+
+class TrainedModel {
+ public:
+  virtual ~TrainedModel() = default;
+  /// Class index OpenCV predicts for one feature vector.
+  virtual int predict(const float* x) const = 0;
+  /// Whether export() gives a core model.
+  virtual bool exportable() const = 0;
+  /// The core form (nullptr when not exportable); labels and the feature
+  /// configuration are filled in.
+  virtual std::unique_ptr<HostActivityModel> export_model(const std::vector<std::string>& labels,
+                                                          const ActivityFeatureConfig& features) const = 0;
+};
+
+std::unique_ptr<TrainedModel> train_model(ModelType type, const TrainingSet& data, int class_count,
+                                          const TrainParams& params);
+
+}  // namespace kinema::training

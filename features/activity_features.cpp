@@ -1,0 +1,386 @@
+#include "features/activity_features.hpp"
+
+#include <cmath>
+
+namespace kinema {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+constexpr float kUsPerS = 1e6f;
+/// Keeps log() and the band fractions finite on a perfectly still signal, (m/s^2)^2.
+constexpr float kPowerFloor = 1e-9f;
+/// Dominant-frequency search range, Hz: human gait fundamentals (Pachi & Ji,
+/// "Frequency and velocity of people walking", The Structural Engineer 2005:
+/// 1.6-2.4 Hz walking; wider here for slow shuffles and running).
+constexpr float kGaitMin_hz = 0.6f;
+constexpr float kGaitMax_hz = 3.5f;
+/// Step frequencies of walking, Hz (Pachi & Ji 2005: 1.6-2.4; wider for slow
+/// and brisk walkers): a window in this band updates the posture reference.
+constexpr float kWalkStepMin_hz = 1.2f;
+constexpr float kWalkStepMax_hz = 2.8f;
+/// A gravity estimate shorter than this has no direction (start-up), m/s^2.
+constexpr float kMinGravity_mps2 = 1e-3f;
+
+constexpr const char* kChannelNames[ActivityFeatures::kChannelCount] = {
+    "accel_norm", "lin_vertical", "lin_horizontal", "yaw_rate", "tilt_rate", "up_x",   "up_y", "up_z",
+    "baro_speed", "accel_x",      "accel_y",        "accel_z",  "gyro_x",    "gyro_y", "gyro_z", "jerk"};
+constexpr const char* kStatNames[ActivityFeatures::kStatsPerChannel] = {"mean", "std", "min", "max",
+                                                                        "trend"};
+constexpr const char* kSpectralChannelNames[ActivityFeatures::kSpectralChannels] = {"lin_vertical",
+                                                                                   "lin_horizontal"};
+constexpr const char* kSpectralNames[ActivityFeatures::kSpectralPerChannel] = {
+    "band0", "band1", "band2", "band3", "band4", "dominant_hz", "log_power"};
+
+// "channel.stat" for every feature, built once (host reports only).
+struct FeatureNames {
+  char text[ActivityFeatures::kFeatureCount][32];
+  FeatureNames() {
+    int i = 0;
+    for (const char* c : kChannelNames) {
+      for (const char* s : kStatNames) join(text[i++], c, s);
+    }
+    for (const char* c : kSpectralChannelNames) {
+      for (const char* s : kSpectralNames) join(text[i++], c, s);
+    }
+    join(text[i++], "posture", "tilt_from_gait");
+  }
+  static void join(char* out, const char* a, const char* b) {
+    int n = 0;
+    while (*a != '\0' && n < 30) out[n++] = *a++;
+    out[n++] = '.';
+    while (*b != '\0' && n < 31) out[n++] = *b++;
+    out[n] = '\0';
+  }
+};
+
+}  // namespace
+
+constexpr float ActivityFeatures::kBandEdges_hz[];
+
+const char* ActivityFeatures::feature_name(int i) {
+  static const FeatureNames names;
+  return (i >= 0 && i < kFeatureCount) ? names.text[i] : nullptr;
+}
+
+ActivityFeatures::ActivityFeatures(const ActivityFeatureSettings& settings) { configure(settings); }
+
+void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
+  settings_ = settings;
+  const float rate_hz = settings.rate_hz > 0.0f ? settings.rate_hz : ActivityFeatureSettings{}.rate_hz;
+  settings_.rate_hz = rate_hz;
+  tick_period_s_ = 1.0f / rate_hz;
+  tick_period_us_ = static_cast<int64_t>(std::lround(kUsPerS / rate_hz));
+  block_ticks_ = static_cast<int>(std::lround(settings.hop_s * rate_hz));
+  if (block_ticks_ < 1) block_ticks_ = 1;
+  if (block_ticks_ > kMaxWindowTicks) block_ticks_ = kMaxWindowTicks;
+  blocks_per_window_ = static_cast<int>(std::lround(settings.window_s * rate_hz / block_ticks_));
+  if (blocks_per_window_ < 1) blocks_per_window_ = 1;
+  if (blocks_per_window_ > kMaxBlocks) blocks_per_window_ = kMaxBlocks;
+  while (blocks_per_window_ > 1 && blocks_per_window_ * block_ticks_ > kMaxWindowTicks) --blocks_per_window_;
+  inv_count_[0] = 0.0f;
+  for (int n = 1; n <= kMaxWindowTicks; ++n) inv_count_[n] = 1.0f / static_cast<float>(n);
+
+  for (int k = 0; k < kFftSize / 2; ++k) {
+    const float a = -2.0f * kPi * static_cast<float>(k) / kFftSize;
+    twiddle_[k] = {std::cos(a), std::sin(a)};
+  }
+  const int window = window_ticks();
+  fft_span_ticks_ = window < kFftSize ? window : kFftSize;
+  hann_power_ = 0.0f;
+  for (int i = 0; i < kFftSize; ++i) {
+    // Periodic Hann over the span; zero beyond it (zero padding).
+    hann_[i] = i < fft_span_ticks_
+                   ? 0.5f * (1.0f - std::cos(2.0f * kPi * (i + 0.5f) / fft_span_ticks_))
+                   : 0.0f;
+    hann_power_ += hann_[i] * hann_[i];
+  }
+  const float bin_hz = rate_hz / kFftSize;
+  for (int k = 0; k <= kFftSize / 2; ++k) {
+    const float f_hz = k * bin_hz;
+    bin_band_[k] = kBandCount;
+    for (int b = 0; b < kBandCount && k > 0; ++b) {
+      if (f_hz >= kBandEdges_hz[b] && f_hz < kBandEdges_hz[b + 1]) bin_band_[k] = static_cast<uint8_t>(b);
+    }
+  }
+  gait_bin_lo_ = static_cast<int>(std::ceil(kGaitMin_hz / bin_hz));
+  gait_bin_hi_ = static_cast<int>(std::floor(kGaitMax_hz / bin_hz));
+  if (gait_bin_lo_ < 1) gait_bin_lo_ = 1;
+  if (gait_bin_hi_ > kFftSize / 2) gait_bin_hi_ = kFftSize / 2;
+  if (gait_bin_hi_ < gait_bin_lo_) gait_bin_hi_ = gait_bin_lo_;
+  stream_started_ = false;
+  baro_seen_ = false;
+  baro_speed_mps_ = 0.0f;
+  gait_up_valid_ = false;
+  gait_up_ = Vec3{};
+  reset();
+}
+
+void ActivityFeatures::reset() {
+  have_prev_ = false;
+  stream_started_ = false;
+  block_head_ = 0;
+  block_fill_ = 0;
+  blocks_done_ = 0;
+  ring_head_ = 0;
+  for (auto& ring : spectral_ring_) {
+    for (float& v : ring) v = 0.0f;
+  }
+  for (float& f : features_) f = 0.0f;
+  window_ = ActivityWindow{};
+  window_.features = features_;
+}
+
+void ActivityFeatures::channels_of(const ImuFrame& f, float* out) {
+  const ImuSample& s = *f.sample;
+  out[kAccelNorm] = s.accel_mps2.norm();
+  const Vec3& lin = f.linear_accel_world_mps2;
+  out[kLinVertical] = lin.z;
+  out[kLinHorizontal] = std::sqrt(lin.x * lin.x + lin.y * lin.y);
+  const float g = f.gravity_device_mps2.norm();
+  const Vec3 up = g > kMinGravity_mps2 ? f.gravity_device_mps2 * (1.0f / g) : Vec3{};
+  if (s.has_gyro) {
+    const float yaw = s.gyro_rps.dot(up);
+    out[kYawRate] = yaw;
+    out[kTiltRate] = (s.gyro_rps - up * yaw).norm();
+  } else {
+    out[kYawRate] = 0.0f;
+    out[kTiltRate] = 0.0f;
+  }
+  out[kUpX] = up.x;
+  out[kUpY] = up.y;
+  out[kUpZ] = up.z;
+  out[kBaroSpeed] = baro_speed_mps_;
+  out[kAccelX] = s.accel_mps2.x;
+  out[kAccelY] = s.accel_mps2.y;
+  out[kAccelZ] = s.accel_mps2.z;
+  out[kGyroX] = s.has_gyro ? s.gyro_rps.x : 0.0f;
+  out[kGyroY] = s.has_gyro ? s.gyro_rps.y : 0.0f;
+  out[kGyroZ] = s.has_gyro ? s.gyro_rps.z : 0.0f;
+  out[kJerk] = have_prev_ && f.dt_s > 0.0f ? (lin - prev_lin_mps2_).norm() / f.dt_s : 0.0f;
+  prev_lin_mps2_ = lin;
+}
+
+void ActivityFeatures::on_baro(int64_t t_us, float altitude_m) {
+  if (baro_seen_ && t_us > baro_t_us_) {
+    const float dt_s = static_cast<float>(t_us - baro_t_us_) / kUsPerS;
+    const float raw_mps = (altitude_m - baro_alt_m_) / dt_s;
+    const float tau_s = settings_.baro_speed_tau_s > 0.0f ? settings_.baro_speed_tau_s : dt_s;
+    baro_speed_mps_ += (dt_s / (tau_s + dt_s)) * (raw_mps - baro_speed_mps_);
+  }
+  baro_seen_ = true;
+  baro_t_us_ = t_us;
+  baro_alt_m_ = altitude_m;
+}
+
+bool ActivityFeatures::on_imu(const ImuFrame& frame) {
+  if (frame.sample == nullptr) return false;
+  const int64_t t_us = frame.sample->t_us;
+  float ch[kChannelCount];
+  channels_of(frame, ch);
+  const int64_t max_interval_us = static_cast<int64_t>(settings_.max_interval_s * kUsPerS);
+  if (have_prev_ && (t_us <= prev_t_us_ || t_us - prev_t_us_ > max_interval_us)) {
+    if (t_us <= prev_t_us_) return false;  // the pipeline refuses these; be safe
+    reset();
+  }
+  if (!stream_started_) {
+    stream_started_ = true;
+    stream_start_us_ = t_us;
+  }
+  bool completed = false;
+  if (!have_prev_) {
+    have_prev_ = true;
+    next_tick_us_ = t_us;
+    prev_t_us_ = t_us;
+    for (int c = 0; c < kChannelCount; ++c) prev_ch_[c] = ch[c];
+  }
+  const int64_t span_us = t_us - prev_t_us_;
+  while (next_tick_us_ <= t_us) {
+    float tick[kChannelCount];
+    const float a = span_us > 0 ? static_cast<float>(next_tick_us_ - prev_t_us_) / static_cast<float>(span_us)
+                                : 1.0f;
+    for (int c = 0; c < kChannelCount; ++c) tick[c] = prev_ch_[c] + a * (ch[c] - prev_ch_[c]);
+    last_tick_us_ = next_tick_us_;
+    next_tick_us_ += tick_period_us_;
+    push_tick(tick);
+    if (block_fill_ == 0 && blocks_done_ >= blocks_per_window_) {
+      compute_window();
+      completed = true;
+    }
+  }
+  prev_t_us_ = t_us;
+  for (int c = 0; c < kChannelCount; ++c) prev_ch_[c] = ch[c];
+  return completed;
+}
+
+void ActivityFeatures::push_tick(const float* ch) {
+  Block& b = blocks_[block_head_];
+  const int n = ++block_fill_;
+  if (n == 1) {
+    for (int c = 0; c < kChannelCount; ++c) {
+      b.mean[c] = ch[c];
+      b.m2[c] = 0.0f;
+      b.min[c] = ch[c];
+      b.max[c] = ch[c];
+    }
+  } else {
+    const float inv_n = inv_count_[n];
+    for (int c = 0; c < kChannelCount; ++c) {
+      const float delta = ch[c] - b.mean[c];
+      b.mean[c] += delta * inv_n;
+      b.m2[c] += delta * (ch[c] - b.mean[c]);
+      if (ch[c] < b.min[c]) b.min[c] = ch[c];
+      if (ch[c] > b.max[c]) b.max[c] = ch[c];
+    }
+  }
+  spectral_ring_[0][ring_head_] = ch[kLinVertical];
+  spectral_ring_[1][ring_head_] = ch[kLinHorizontal];
+  ring_head_ = (ring_head_ + 1) & (kMaxWindowTicks - 1);
+  if (n == block_ticks_) {
+    block_fill_ = 0;
+    block_head_ = (block_head_ + 1) % kMaxBlocks;
+    if (blocks_done_ < kMaxBlocks) ++blocks_done_;
+  }
+}
+
+void ActivityFeatures::compute_window() {
+  const int nb = blocks_per_window_;
+  const int first = (block_head_ - nb + kMaxBlocks) % kMaxBlocks;
+  const int half = nb / 2;
+  const float inv_nb = inv_count_[nb];
+  const float inv_half = half > 0 ? inv_count_[half] : 0.0f;
+  const float inv_total = 1.0f / static_cast<float>(nb * block_ticks_);
+  float* out = features_;
+  for (int c = 0; c < kChannelCount; ++c) {
+    float mean = 0.0f, lo = blocks_[first].min[c], hi = blocks_[first].max[c];
+    float first_half = 0.0f, second_half = 0.0f;
+    for (int k = 0; k < nb; ++k) {
+      const Block& b = blocks_[(first + k) % kMaxBlocks];
+      mean += b.mean[c];
+      if (b.min[c] < lo) lo = b.min[c];
+      if (b.max[c] > hi) hi = b.max[c];
+      if (k < half) first_half += b.mean[c];
+      if (k >= nb - half) second_half += b.mean[c];
+    }
+    mean *= inv_nb;
+    // Chan et al.: M2 = sum of block M2 + n_block * sum of (block mean - mean)^2.
+    float m2 = 0.0f, spread = 0.0f;
+    for (int k = 0; k < nb; ++k) {
+      const Block& b = blocks_[(first + k) % kMaxBlocks];
+      const float d = b.mean[c] - mean;
+      m2 += b.m2[c];
+      spread += d * d;
+    }
+    m2 += spread * static_cast<float>(block_ticks_);
+    const float var = m2 * inv_total;
+    out[0] = mean;
+    out[1] = var > 0.0f ? std::sqrt(var) : 0.0f;
+    out[2] = lo;
+    out[3] = hi;
+    out[4] = (second_half - first_half) * inv_half;
+    out += kStatsPerChannel;
+  }
+  compute_spectrum(out);
+  out += kSpectralChannels * kSpectralPerChannel;
+  // Posture against the walking reference (see the header).
+  const Vec3 up = Vec3{features_[kUpX * kStatsPerChannel], features_[kUpY * kStatsPerChannel],
+                       features_[kUpZ * kStatsPerChannel]}.normalized();
+  const float* vertical_spectrum = features_ + kChannelCount * kStatsPerChannel;
+  const float dominant_hz = vertical_spectrum[kBandCount];
+  const bool walking = features_[kAccelNorm * kStatsPerChannel + 1] >= settings_.gait_min_std_mps2 &&
+                       dominant_hz >= kWalkStepMin_hz && dominant_hz <= kWalkStepMax_hz;
+  if (walking && up.norm_sq() > 0.0f) {
+    gait_up_ = gait_up_valid_ ? (gait_up_ + (up - gait_up_) * settings_.gait_reference_weight).normalized() : up;
+    gait_up_valid_ = true;
+  }
+  if (gait_up_valid_) {
+    float c = up.dot(gait_up_);
+    c = c > 1.0f ? 1.0f : (c < -1.0f ? -1.0f : c);
+    out[0] = std::acos(c);
+  } else {
+    out[0] = kNoReference;
+  }
+  const int64_t window_span_us = static_cast<int64_t>(window_ticks() - 1) * tick_period_us_;
+  window_.t_end_us = last_tick_us_;
+  window_.t_start_us = last_tick_us_ - window_span_us;
+  window_.t_centre_us = last_tick_us_ - window_span_us / 2;
+  window_.features = features_;
+}
+
+void ActivityFeatures::power_spectra(const float* a, const float* b, float* power_a, float* power_b) const {
+  float re[kFftSize], im[kFftSize];
+  float mean_a = 0.0f, mean_b = 0.0f;
+  for (int i = 0; i < fft_span_ticks_; ++i) {
+    mean_a += a[i];
+    mean_b += b[i];
+  }
+  mean_a *= inv_count_[fft_span_ticks_];
+  mean_b *= inv_count_[fft_span_ticks_];
+  // Bit-reversed load: the iterative radix-2 FFT below then works in place.
+  constexpr int kBits = 6;
+  static_assert((1 << kBits) == kFftSize, "kBits must match kFftSize");
+  for (int i = 0; i < kFftSize; ++i) {
+    int r = 0;
+    for (int bit = 0; bit < kBits; ++bit) r |= ((i >> bit) & 1) << (kBits - 1 - bit);
+    const bool in_span = i < fft_span_ticks_;
+    re[r] = in_span ? (a[i] - mean_a) * hann_[i] : 0.0f;
+    im[r] = in_span ? (b[i] - mean_b) * hann_[i] : 0.0f;
+  }
+  for (int m = 2; m <= kFftSize; m <<= 1) {
+    const int half = m >> 1;
+    const int stride = kFftSize / m;
+    for (int k = 0; k < kFftSize; k += m) {
+      for (int j = 0; j < half; ++j) {
+        const Complex w = twiddle_[j * stride];
+        const int p = k + j, q = p + half;
+        const float tr = w.re * re[q] - w.im * im[q];
+        const float ti = w.re * im[q] + w.im * re[q];
+        re[q] = re[p] - tr;
+        im[q] = im[p] - ti;
+        re[p] += tr;
+        im[p] += ti;
+      }
+    }
+  }
+  // Z = A + iB with A, B the spectra of the real signals a and b:
+  // A_k = (Z_k + conj Z_{N-k}) / 2, B_k = (Z_k - conj Z_{N-k}) / 2i.
+  for (int k = 0; k <= kFftSize / 2; ++k) {
+    const int nk = (kFftSize - k) & (kFftSize - 1);
+    const float ar = 0.5f * (re[k] + re[nk]), ai = 0.5f * (im[k] - im[nk]);
+    const float br = 0.5f * (im[k] + im[nk]), bi = -0.5f * (re[k] - re[nk]);
+    power_a[k] = ar * ar + ai * ai;
+    power_b[k] = br * br + bi * bi;
+  }
+}
+
+void ActivityFeatures::compute_spectrum(float* out) {
+  // The span is centred on the window's centre.
+  const int window = window_ticks();
+  const int start_offset = (window - fft_span_ticks_) / 2;
+  const int start = (ring_head_ - window + start_offset + 2 * kMaxWindowTicks) & (kMaxWindowTicks - 1);
+  float a[kFftSize], b[kFftSize];
+  for (int i = 0; i < fft_span_ticks_; ++i) {
+    const int r = (start + i) & (kMaxWindowTicks - 1);
+    a[i] = spectral_ring_[0][r];
+    b[i] = spectral_ring_[1][r];
+  }
+  float power[kSpectralChannels][kFftSize / 2 + 1];
+  power_spectra(a, b, power[0], power[1]);
+  const float bin_hz = settings_.rate_hz / kFftSize;
+  for (int s = 0; s < kSpectralChannels; ++s) {
+    float bands[kBandCount + 1] = {};
+    float total = 0.0f;
+    int peak = gait_bin_lo_;
+    for (int k = 1; k <= kFftSize / 2; ++k) {
+      bands[bin_band_[k]] += power[s][k];
+      total += power[s][k];
+      if (k >= gait_bin_lo_ && k <= gait_bin_hi_ && power[s][k] > power[s][peak]) peak = k;
+    }
+    const float inv_total = 1.0f / (total + kPowerFloor);
+    for (int b = 0; b < kBandCount; ++b) out[b] = bands[b] * inv_total;
+    out[kBandCount] = peak * bin_hz;
+    out[kBandCount + 1] = std::log(total / hann_power_ + kPowerFloor);
+    out += kSpectralPerChannel;
+  }
+}
+
+}  // namespace kinema

@@ -1,0 +1,206 @@
+// kinema — streaming windowed features for activity classification.
+//
+// Every IMU frame is resampled (linear interpolation) onto a fixed internal
+// rate, so that a model trained at one sampling rate runs at any other. Each
+// resampled tick carries kChannelCount orientation-free channels built from
+// the fused state (ImuFrame): acceleration magnitude, vertical and horizontal
+// world-frame linear acceleration, the rotation rate about the vertical (yaw
+// rate = gyro . up) and about horizontal axes (tilt rate), the up direction
+// in the device frame (gravity direction: posture), and the barometer's
+// vertical speed. A window of `window_s` is evaluated every `hop_s`:
+//   * per channel mean, standard deviation, min, max, and the trend (mean of
+//     the window's second half minus its first half: which way a posture
+//     changes, standing up vs sitting down);
+//   * spectra of the vertical and horizontal linear acceleration from one
+//     64-point complex FFT (the two real signals packed as re + i im), Hann
+//     window centred on the window's centre: band power fractions, dominant
+//     frequency (gait cadence) and log total power.
+//
+// Time-domain statistics are kept per hop-long block with Welford's update
+// (Welford 1962; blocks merged as in Chan, Golub & LeVeque 1979), so that the
+// work per tick is O(channels) and a window costs O(blocks), not O(samples),
+// and float sums do not lose the small variance of a still device under the
+// large mean of gravity.
+//
+// Core rules: all state fixed-size inside the object, no heap, float state.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "engine/detector.hpp"
+
+namespace kinema {
+
+/// Feature layout version: bump when the meaning or order of features changes
+/// (a model file records the version it was trained with).
+constexpr uint16_t kActivityFeatureVersion = 1;
+
+struct ActivityFeatureSettings {
+  /// Internal (resampled) rate, Hz. Default 50 (HAPT's rate; half of spsw's).
+  float rate_hz = 50.0f;
+  /// Window length, s; rounded to a whole number of hops, at most
+  /// kMaxBlocks hops and kMaxWindowTicks ticks. Default 2.56 (the HAPT
+  /// papers' window).
+  float window_s = 2.56f;
+  /// Time between two evaluated windows, s; rounded to whole ticks. Default 0.32.
+  float hop_s = 0.32f;
+  /// Time constant of the barometer's vertical speed low-pass, s. Default 1.
+  float baro_speed_tau_s = 1.0f;
+  /// A window counts as walking (and updates the posture reference) when the
+  /// acceleration magnitude's standard deviation is at least this, m/s^2, and
+  /// the vertical acceleration's dominant frequency is a gait cadence.
+  /// Default 1.0 (walking: 1.5-4 m/s^2 at the waist or thigh; standing still: < 0.3).
+  float gait_min_std_mps2 = 1.0f;
+  /// Weight of each walking window in the posture reference (exponential
+  /// average). Default 0.2 (about five windows).
+  float gait_reference_weight = 0.2f;
+  /// An IMU interval longer than this restarts the windows (as on_gap), s.
+  /// Default 0.5: interpolating across a longer hole would invent motion.
+  float max_interval_s = 0.5f;
+};
+
+/// One evaluated window.
+struct ActivityWindow {
+  int64_t t_start_us = 0;   ///< time of the window's first tick
+  int64_t t_centre_us = 0;  ///< time of the window's centre
+  int64_t t_end_us = 0;     ///< time of its last tick
+  const float* features = nullptr;  ///< kFeatureCount values (valid until the next update)
+};
+
+class ActivityFeatures {
+ public:
+  // Channels of a tick (see the header comment).
+  enum Channel : uint8_t {
+    kAccelNorm,      ///< |accel|, m/s^2
+    kLinVertical,    ///< world-frame linear acceleration, up component, m/s^2
+    kLinHorizontal,  ///< world-frame linear acceleration, horizontal magnitude, m/s^2
+    kYawRate,        ///< gyro . up (device frame), rad/s; 0 without gyroscope
+    kTiltRate,       ///< |gyro - (gyro . up) up|, rad/s; 0 without gyroscope
+    kUpX,            ///< up direction (unit) in the device frame, x
+    kUpY,
+    kUpZ,
+    kBaroSpeed,      ///< vertical speed from the barometer, m/s; 0 without one
+    kAccelX,         ///< device-frame accelerometer, m/s^2 (meaningful where the mount is fixed)
+    kAccelY,
+    kAccelZ,
+    kGyroX,          ///< device-frame gyroscope, rad/s; 0 without gyroscope
+    kGyroY,
+    kGyroZ,
+    kJerk,           ///< |d(linear acceleration)/dt| in the world frame, m/s^3
+    kChannelCount
+  };
+  static constexpr int kStatsPerChannel = 5;  ///< mean, std, min, max, trend
+  static constexpr int kSpectralChannels = 2; ///< vertical, horizontal linear accel
+  /// Band edges of the spectral power fractions, Hz: slow sway, slow and
+  /// normal gait fundamentals, gait harmonics, impacts.
+  static constexpr int kBandCount = 5;
+  static constexpr float kBandEdges_hz[kBandCount + 1] = {0.3f, 1.2f, 2.0f, 3.0f, 5.0f, 12.0f};
+  static constexpr int kSpectralPerChannel = kBandCount + 2;  ///< bands, dominant freq, log power
+  /// Posture feature: the angle between the window's mean up direction and
+  /// the up direction the device had while its wearer last walked (rad;
+  /// kNoReference before any walking). The body is upright when walking, so
+  /// this angle is the trunk's or thigh's tilt whatever the device's mount:
+  /// what tells sitting from standing with a device on the waist or in a pocket.
+  static constexpr int kPostureFeatures = 1;
+  static constexpr float kNoReference = -1.0f;  ///< posture feature before any walking
+  static constexpr int kFeatureCount =
+      kChannelCount * kStatsPerChannel + kSpectralChannels * kSpectralPerChannel + kPostureFeatures;
+
+  static constexpr int kFftSize = 64;          ///< points of the FFT (power of two)
+  static constexpr int kMaxWindowTicks = 128;  ///< longest window, ticks
+  static constexpr int kMaxBlocks = 16;        ///< most hops per window
+
+  explicit ActivityFeatures(const ActivityFeatureSettings& settings = {});
+  void configure(const ActivityFeatureSettings& settings);
+
+  /// Feeds one fused IMU frame; true when a window was completed, then
+  /// window() describes it.
+  bool on_imu(const ImuFrame& frame);
+  /// Barometric altitude (from the pipeline) for the vertical speed channel.
+  void on_baro(int64_t t_us, float altitude_m);
+  /// Forget the windows (a hole in the stream); settings are kept.
+  void reset();
+
+  const ActivityWindow& window() const { return window_; }
+  const ActivityFeatureSettings& settings() const { return settings_; }
+  int window_ticks() const { return block_ticks_ * blocks_per_window_; }
+  int hop_ticks() const { return block_ticks_; }
+  float tick_period_s() const { return tick_period_s_; }
+  /// Time of the first frame since the last reset, us.
+  int64_t stream_start_us() const { return stream_start_us_; }
+
+  /// Name of feature i ("lin_vertical.std", "lin_horizontal.band2", ...), for
+  /// training reports; nullptr out of range.
+  static const char* feature_name(int i);
+
+  /// Power spectra (bins 0..kFftSize/2) of two real kFftSize-point signals,
+  /// Hann-windowed, from one packed complex FFT: what the spectral features
+  /// are made of (exposed for the reference test).
+  void power_spectra(const float* a, const float* b, float* power_a, float* power_b) const;
+
+ private:
+  struct Block {
+    float mean[kChannelCount];
+    float m2[kChannelCount];  ///< sum of squared deviations from the block mean
+    float min[kChannelCount];
+    float max[kChannelCount];
+  };
+  struct Complex {
+    float re, im;
+  };
+
+  void channels_of(const ImuFrame& f, float* out);
+  void push_tick(const float* ch);
+  void compute_window();
+  void compute_spectrum(float* out);
+
+  ActivityFeatureSettings settings_;
+  float tick_period_s_ = 0.0f;
+  int64_t tick_period_us_ = 0;
+  int block_ticks_ = 1;        ///< ticks per block = per hop
+  int blocks_per_window_ = 1;
+  float inv_count_[kMaxWindowTicks + 1];  ///< 1/n for Welford's update
+
+  // Resampling state: the previous frame's channels and time.
+  bool have_prev_ = false;
+  int64_t prev_t_us_ = 0;
+  float prev_ch_[kChannelCount];
+  int64_t next_tick_us_ = 0;
+  int64_t stream_start_us_ = 0;
+  bool stream_started_ = false;
+
+  // Blocks (ring) and the spectral channels' raw ticks (ring).
+  Block blocks_[kMaxBlocks];
+  int block_head_ = 0;         ///< block being filled
+  int block_fill_ = 0;         ///< ticks in it so far
+  int blocks_done_ = 0;        ///< completed blocks since reset (saturates)
+  float spectral_ring_[kSpectralChannels][kMaxWindowTicks];
+  int ring_head_ = 0;          ///< next write position
+  int64_t last_tick_us_ = 0;
+
+  // Jerk: the previous frame's linear acceleration.
+  Vec3 prev_lin_mps2_;
+  // Posture reference (unit up vector while walking), kept across gaps.
+  Vec3 gait_up_;
+  bool gait_up_valid_ = false;
+
+  // Barometer vertical speed.
+  bool baro_seen_ = false;
+  int64_t baro_t_us_ = 0;
+  float baro_alt_m_ = 0.0f;
+  float baro_speed_mps_ = 0.0f;
+
+  // FFT tables. The FFT spans min(window, kFftSize) ticks centred on the
+  // window's centre, Hann-weighted and zero-padded to kFftSize.
+  Complex twiddle_[kFftSize / 2];
+  float hann_[kFftSize];
+  float hann_power_ = 1.0f;    ///< sum of squared window weights
+  int fft_span_ticks_ = kFftSize;
+  uint8_t bin_band_[kFftSize / 2 + 1];  ///< band of each bin; kBandCount = none
+  int gait_bin_lo_ = 1, gait_bin_hi_ = 1;  ///< bins searched for the dominant frequency
+
+  float features_[kFeatureCount];
+  ActivityWindow window_;
+};
+
+}  // namespace kinema

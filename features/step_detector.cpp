@@ -1,0 +1,323 @@
+#include "features/step_detector.hpp"
+
+#include <cmath>
+
+namespace kinema {
+namespace {
+
+constexpr float kUsPerS = 1e6f;
+constexpr float kSPerMin = 60.0f;
+constexpr float kTwoPi = 6.28318530718f;
+constexpr float kRadPerDeg = 0.01745329252f;
+/// Tilt spreads at or above this disable the tilt check, deg.
+constexpr float kTiltCheckOffDeg = 90.0f;
+/// The filters are re-tuned when the mean sampling interval moves by more
+/// than this fraction from the one they were tuned for.
+constexpr float kRetuneFraction = 0.1f;
+/// Time constant of the mean sampling interval, in samples.
+constexpr float kDtAverageSamples = 50.0f;
+
+float seconds(int64_t us) { return static_cast<float>(us) / kUsPerS; }
+float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+}  // namespace
+
+StepDetector::StepDetector(const StepDetectorSettings& settings) : settings_(settings) { reset(); }
+
+void StepDetector::reset() {
+  state_ = StepCounterState{};
+  configured_dt_s_ = mean_dt_s_ = 0.0f;
+  lowpass_.reset();
+  baseline_.reset();
+  signal_ = 0.0f;
+  vertical_energy_ = horizontal_energy_ = 0.0f;
+  gravity_dir_mean_ = Vec3{0.0f, 0.0f, 0.0f};
+  uses_vertical_ = false;
+  in_lobe_ = false;
+  lobe_max_ = valley_ = lobe_valley_ = peak_height_ = 0.0f;
+  lobe_max_t_us_ = 0;
+  run_len_ = 0;
+  interval_s_ = 0.0f;
+  last_emitted_t_us_ = 0;
+  prev_step_t_us_ = 0;
+  ring_head_ = ring_count_ = 0;
+  decim_acc_ = decim_elapsed_s_ = 0.0f;
+  decim_n_ = 0;
+}
+
+void StepDetector::set_user_height_m(float height_m) {
+  if (height_m > 0.0f) settings_.user_height_m = height_m;
+}
+
+void StepDetector::configure_filters(float dt_s) {
+  // Butterworth2 takes a time constant: f_c = sqrt(2) / (2 pi tau).
+  const float tau_s = std::sqrt(2.0f) / (kTwoPi * settings_.lowpass_hz);
+  lowpass_.configure(tau_s, dt_s);
+  baseline_.configure(settings_.baseline_tau_s, dt_s);
+  peak_decay_k_ = std::exp(-dt_s / settings_.peak_height_decay_s);
+  energy_k_ = 1.0f - std::exp(-dt_s / settings_.energy_tau_s);
+  tilt_k_ = 1.0f - std::exp(-dt_s / settings_.tilt_tau_s);
+  min_tilt_resultant_ = std::cos(settings_.max_tilt_spread_deg * kRadPerDeg);
+  // Group delay of a 2nd-order Butterworth at low frequency: sqrt(2) / omega_c,
+  // which is exactly the tau above; the peak is this late behind the step.
+  group_delay_s_ = tau_s;
+  configured_dt_s_ = dt_s;
+}
+
+void StepDetector::end_walk() {
+  state_.walking = false;
+  prev_step_t_us_ = 0;
+  state_.cadence_spm = 0.0f;
+  run_len_ = 0;
+}
+
+void StepDetector::on_gap(int64_t /*t_us*/) {
+  end_walk();
+  in_lobe_ = false;
+  lowpass_.reset();
+  baseline_.reset();
+  ring_count_ = 0;
+  decim_acc_ = decim_elapsed_s_ = 0.0f;
+  decim_n_ = 0;
+}
+
+void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
+  if (frame.sample == nullptr) return;
+  const int64_t now_us = frame.sample->t_us;
+  float dt_s = frame.dt_s;
+  if (!(dt_s > 0.0f)) dt_s = mean_dt_s_ > 0.0f ? mean_dt_s_ : 0.0f;
+  if (!(dt_s > 0.0f)) return;
+  mean_dt_s_ = mean_dt_s_ > 0.0f ? mean_dt_s_ + (dt_s - mean_dt_s_) / kDtAverageSamples : dt_s;
+  if (configured_dt_s_ <= 0.0f || std::fabs(mean_dt_s_ / configured_dt_s_ - 1.0f) > kRetuneFraction) {
+    configure_filters(mean_dt_s_);
+  }
+
+  // 1. Step signal.
+  bool vertical = settings_.signal == StepSignal::kVertical;
+  if (settings_.signal == StepSignal::kAuto) vertical = frame.fused;
+  float x;
+  if (vertical) {
+    // All three world axes go through the filter: the horizontal ones feed the
+    // vertical-dominance check of the walking gate.
+    const Vec3 lin = lowpass_.update(frame.linear_accel_world_mps2);
+    x = lin.z;
+    vertical_energy_ += energy_k_ * (lin.z * lin.z - vertical_energy_);
+    horizontal_energy_ += energy_k_ * (lin.x * lin.x + lin.y * lin.y - horizontal_energy_);
+    const Vec3& g = frame.gravity_device_mps2;
+    const float g_norm = std::sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
+    const Vec3& m = gravity_dir_mean_;
+    if (g_norm > 0.0f && m.x == 0.0f && m.y == 0.0f && m.z == 0.0f) {
+      gravity_dir_mean_ = Vec3{g.x / g_norm, g.y / g_norm, g.z / g_norm};
+    } else if (g_norm > 0.0f) {
+      const float k = tilt_k_ / g_norm;
+      gravity_dir_mean_.x += k * g.x - tilt_k_ * gravity_dir_mean_.x;
+      gravity_dir_mean_.y += k * g.y - tilt_k_ * gravity_dir_mean_.y;
+      gravity_dir_mean_.z += k * g.z - tilt_k_ * gravity_dir_mean_.z;
+    }
+  } else {
+    const Vec3& a = frame.sample->accel_mps2;
+    const float mag = lowpass_.update(Vec3{std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z), 0.0f, 0.0f}).x;
+    x = mag - baseline_.update(mag);
+  }
+  signal_ = x;
+  uses_vertical_ = vertical;
+
+  // Decimated copy for the stride autocorrelation.
+  decim_acc_ += x;
+  ++decim_n_;
+  decim_elapsed_s_ += dt_s;
+  constexpr float kDecimPeriodS = 1.0f / static_cast<float>(kDecimatedRateHz);
+  if (decim_elapsed_s_ >= kDecimPeriodS) {
+    ring_[ring_head_] = decim_acc_ / static_cast<float>(decim_n_);
+    ring_head_ = (ring_head_ + 1) % kRingSize;
+    if (ring_count_ < kRingSize) ++ring_count_;
+    decim_acc_ = 0.0f;
+    decim_n_ = 0;
+    decim_elapsed_s_ -= kDecimPeriodS;
+  }
+
+  // A walk that has gone quiet ends (the display's cadence drops to 0).
+  if (state_.walking &&
+      seconds(now_us - state_.last_step_t_us) >
+          settings_.break_fraction * interval_s_ + settings_.max_emit_delay_s) {
+    end_walk();
+  }
+
+  // A device that starts tumbling is no longer carried by a walker.
+  if (state_.walking && uses_vertical_ && !tilt_ok()) end_walk();
+
+  // 2. Lobes -> candidates.
+  peak_height_ *= peak_decay_k_;
+  const float enter = std::fmax(settings_.min_peak_mps2, settings_.peak_fraction * peak_height_);
+  const float leave = settings_.release_fraction * enter;
+  if (!in_lobe_) {
+    valley_ = std::fmin(valley_, x);
+    if (x > enter) {
+      in_lobe_ = true;
+      lobe_max_ = x;
+      lobe_max_t_us_ = now_us;
+      lobe_valley_ = valley_;
+    }
+    return;
+  }
+  if (x > lobe_max_) {
+    lobe_max_ = x;
+    lobe_max_t_us_ = now_us;
+  }
+  if (x >= leave) return;
+  in_lobe_ = false;
+  valley_ = x;
+  peak_height_ += (lobe_max_ - peak_height_) / settings_.peak_height_tau_steps;
+  Candidate c;
+  c.t_us = lobe_max_t_us_ - static_cast<int64_t>(group_delay_s_ * kUsPerS);
+  c.height = lobe_max_ - lobe_valley_;
+  on_candidate(c, now_us, sink);
+}
+
+void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& sink) {
+  const StepDetectorSettings& s = settings_;
+  const bool height_ok = c.height >= s.min_height_mps2 && c.height <= s.max_height_mps2;
+  if (state_.walking) {
+    const float interval_s = seconds(c.t_us - state_.last_step_t_us);
+    if (interval_s < s.min_step_interval_s || interval_s < s.extra_peak_fraction * interval_s_) return;
+    // Same foot to same foot: the stride must stay near two expected steps.
+    const bool stride_ok = prev_step_t_us_ == 0 ||
+                           std::fabs(seconds(c.t_us - prev_step_t_us_) - 2.0f * interval_s_) <=
+                               s.walking_stride_tolerance * 2.0f * interval_s_;
+    if (height_ok && stride_ok && interval_s <= s.break_fraction * interval_s_ &&
+        interval_s <= s.max_step_interval_s) {
+      interval_s_ += (interval_s - interval_s_) / s.cadence_tau_steps;
+      count_step(c, now_us, sink, true);
+      return;
+    }
+    end_walk();
+  }
+  // Building a run.
+  if (run_len_ > 0) {
+    const float interval_s = seconds(c.t_us - run_[run_len_ - 1].t_us);
+    if (interval_s < s.min_step_interval_s) {
+      if (c.height > run_[run_len_ - 1].height) run_[run_len_ - 1] = c;
+      return;
+    }
+    if (interval_s > s.max_step_interval_s) run_len_ = 0;
+  }
+  if (!height_ok) {
+    run_len_ = 0;
+    return;
+  }
+  if (run_len_ == kMaxRun) {
+    for (int i = 1; i < kMaxRun; ++i) run_[i - 1] = run_[i];
+    --run_len_;
+  }
+  run_[run_len_++] = c;
+  if (!run_is_regular()) return;
+  // Confirmed: the run's last min_regular_steps + 1 candidates are steps.
+  const int n = s.min_regular_steps + 1;
+  const Candidate* steps = run_ + run_len_ - n;
+  interval_s_ = seconds(steps[n - 1].t_us - steps[0].t_us) / static_cast<float>(n - 1);
+  state_.walking = true;
+  ++state_.walks;
+  for (int i = 0; i < n; ++i) {
+    count_step(steps[i], now_us, sink, seconds(now_us - steps[i].t_us) <= s.max_emit_delay_s);
+  }
+  run_len_ = 0;
+}
+
+bool StepDetector::run_is_regular() const {
+  const StepDetectorSettings& s = settings_;
+  const int n = s.min_regular_steps + 1;
+  if (n < 3 || n > kMaxRun || run_len_ < n) return false;
+  const Candidate* c = run_ + run_len_ - n;
+  float hmin = c[0].height, hmax = c[0].height;
+  for (int i = 1; i < n; ++i) {
+    const float interval_s = seconds(c[i].t_us - c[i - 1].t_us);
+    if (interval_s < s.min_step_interval_s || interval_s > s.max_step_interval_s) return false;
+    hmin = std::fmin(hmin, c[i].height);
+    hmax = std::fmax(hmax, c[i].height);
+  }
+  if (hmax > s.max_height_ratio * hmin) return false;
+  // Walking moves the body up and down at every step; a hand waving a device
+  // about moves it as much or more sideways.
+  if (uses_vertical_ && vertical_energy_ < s.min_vertical_to_horizontal * horizontal_energy_) return false;
+  if (uses_vertical_ && !tilt_ok()) return false;
+  // Regularity is judged per stride (same foot to same foot): with the device
+  // on one side of the body (a front pocket) the two steps of a stride can
+  // look, and be spaced, unevenly while the strides stay regular.
+  const int m = n - 2;
+  float strides[kMaxRun];
+  float sorted[kMaxRun];
+  for (int i = 0; i < m; ++i) {
+    strides[i] = seconds(c[i + 2].t_us - c[i].t_us);
+    int j = i;  // insertion sort for the median
+    for (; j > 0 && sorted[j - 1] > strides[i]; --j) sorted[j] = sorted[j - 1];
+    sorted[j] = strides[i];
+  }
+  const float median_s = (m % 2) ? sorted[m / 2] : 0.5f * (sorted[m / 2 - 1] + sorted[m / 2]);
+  for (int i = 0; i < m; ++i) {
+    if (std::fabs(strides[i] - median_s) > s.interval_tolerance * median_s) return false;
+  }
+  for (int i = 1; i < n; ++i) {
+    if (seconds(c[i].t_us - c[i - 1].t_us) < s.min_step_share_of_stride * median_s) return false;
+  }
+  if (s.min_stride_correlation > -1.0f && stride_correlation(median_s) < s.min_stride_correlation) {
+    return false;
+  }
+  return true;
+}
+
+bool StepDetector::tilt_ok() const {
+  if (settings_.max_tilt_spread_deg >= kTiltCheckOffDeg) return true;
+  const Vec3& m = gravity_dir_mean_;
+  return m.x * m.x + m.y * m.y + m.z * m.z >= min_tilt_resultant_ * min_tilt_resultant_;
+}
+
+float StepDetector::stride_correlation(float stride_s) const {
+  const int lag = static_cast<int>(std::lround(stride_s * static_cast<float>(kDecimatedRateHz)));
+  if (lag < 1 || 2 * lag > ring_count_) return -1.0f;
+  // The latest stride against the one before it, means removed.
+  float mean_a = 0.0f, mean_b = 0.0f;
+  const auto at = [this](int back) {  // back = 1: latest sample
+    return ring_[(ring_head_ - back + kRingSize) % kRingSize];
+  };
+  for (int i = 1; i <= lag; ++i) {
+    mean_a += at(i);
+    mean_b += at(i + lag);
+  }
+  mean_a /= static_cast<float>(lag);
+  mean_b /= static_cast<float>(lag);
+  float ab = 0.0f, aa = 0.0f, bb = 0.0f;
+  for (int i = 1; i <= lag; ++i) {
+    const float a = at(i) - mean_a, b = at(i + lag) - mean_b;
+    ab += a * b;
+    aa += a * a;
+    bb += b * b;
+  }
+  const float denom = std::sqrt(aa * bb);
+  return denom > 0.0f ? ab / denom : -1.0f;
+}
+
+void StepDetector::count_step(const Candidate& c, int64_t now_us, EventSink& sink, bool emit) {
+  const StepDetectorSettings& s = settings_;
+  ++state_.total;
+  prev_step_t_us_ = state_.walking && state_.total > 1 ? state_.last_step_t_us : 0;
+  state_.last_step_t_us = c.t_us;
+  state_.cadence_spm = interval_s_ > 0.0f ? kSPerMin / interval_s_ : 0.0f;
+  const float ratio = clampf(
+      s.step_length_per_height * (1.0f + s.step_length_per_spm * (state_.cadence_spm - s.reference_cadence_spm)),
+      s.min_step_length_per_height, s.max_step_length_per_height);
+  state_.distance_m += ratio * s.user_height_m;
+  if (!emit || seconds(now_us - c.t_us) > s.max_emit_delay_s) {
+    ++state_.unemitted;
+    return;
+  }
+  Event e;
+  e.cls = EventClass::kStep;
+  e.t_us = c.t_us;
+  e.t_emit_us = now_us;
+  e.step.count = state_.total;
+  e.step.cadence_spm = state_.cadence_spm;
+  last_emitted_t_us_ = c.t_us;
+  sink.emit(e);
+}
+
+}  // namespace kinema

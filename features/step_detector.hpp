@@ -1,0 +1,232 @@
+// kinema — streaming step detector and step counter.
+//
+// Method (one pass, bounded work per sample, all state inside the object):
+//  1. Step signal: the vertical linear acceleration in the world frame (the
+//     fused attitude's, when a gyroscope is present) or the magnitude of the
+//     acceleration minus its slow mean (accelerometer alone, where the
+//     vertical from the low-passed accelerometer swings with the device).
+//     Low-passed by a 2nd-order Butterworth; the step's time is the peak's
+//     time minus the filter's group delay at low frequency.
+//  2. Step candidates: one per positive lobe of the signal (enters above a
+//     threshold that follows the recent peak heights, leaves below a lower
+//     one), with the lobe's peak time and its height above the preceding
+//     valley; candidates closer than the shortest step interval merge.
+//  3. Walking gate: a run of candidates counts only once it is regular —
+//     `min_regular_steps` consecutive intervals in the step-frequency band,
+//     close to their median, with steady heights, and a periodic signal
+//     (normalised autocorrelation of the decimated signal at one stride lag).
+//     The run's steps so far are then counted at once (retroactively); while
+//     walking, every candidate near the expected interval is a step.
+//  4. Emission: a STEP event for each counted step whose emission is within
+//     `max_emit_delay_s` of its time (the event contract); older buffered
+//     steps are counted (the next event's `count` and the state include them)
+//     but not emitted one by one. See the README section on steps.
+//
+// References: zero-crossing / peak step detectors with adaptive thresholds
+// (Brajdic & Harle, UbiComp 2013, "Walk detection and step counting on
+// unconstrained smartphones"); the Oxford step counter's windowed peak
+// scoring with a minimum number of consecutive steps (Salvi et al., EMBC
+// 2018); autocorrelation of the acceleration over a stride (Rai et al.,
+// "Zee", MobiCom 2012). Stride model: step length = 0.415 x height (the
+// rule of thumb used by pedometer makers, e.g. the ACE's 0.413 / 0.415 for
+// women / men), scaled by cadence (see StepDetectorSettings).
+#pragma once
+#include <cstdint>
+
+#include "engine/detector.hpp"
+#include "engine/lowpass.hpp"
+
+namespace kinema {
+
+/// Which scalar carries the steps.
+enum class StepSignal : uint8_t {
+  kAuto,       ///< vertical world-frame linear acceleration when fused, else magnitude
+  kVertical,   ///< the frame's world-frame vertical linear acceleration
+  kMagnitude,  ///< |accel| minus its slow mean
+};
+
+struct StepDetectorSettings {
+  /// Signal to detect steps in. Default kAuto.
+  StepSignal signal = StepSignal::kAuto;
+  /// Cut-off of the 2nd-order Butterworth low-pass on the signal, Hz. Default
+  /// 3 (steps are 0.5-3.5 Hz; the impact harmonics above are what makes a
+  /// single step show two peaks).
+  float lowpass_hz = 3.0f;
+  /// Time constant of the slow mean removed from the magnitude, s. Default 1.
+  float baseline_tau_s = 1.0f;
+
+  /// Shortest interval between two steps, s. Default 0.2857 (3.5 Hz).
+  float min_step_interval_s = 0.2857f;
+  /// Longest interval between two steps of one walk, s. Default 2 (0.5 Hz).
+  float max_step_interval_s = 2.0f;
+
+  /// A lobe starts when the signal exceeds max(min_peak_mps2,
+  /// peak_fraction x recent peak height) and ends when it falls below
+  /// release_fraction of that threshold. Defaults 0.6 m/s^2, 0.4, 0.0.
+  float min_peak_mps2 = 0.6f;
+  float peak_fraction = 0.4f;
+  float release_fraction = 0.0f;
+  /// Time constant of the recent peak height, in steps. Default 4.
+  float peak_height_tau_steps = 4.0f;
+  /// Between candidates the recent peak height decays with this time
+  /// constant, s, so that one jolt does not blind the detector. Default 3.
+  float peak_height_decay_s = 3.0f;
+
+  /// Walking gate: consecutive regular step intervals before counting (at
+  /// least 2, so that strides can be compared). Default 4.
+  uint8_t min_regular_steps = 4;
+  /// Largest relative deviation of a stride (two steps) from the run's
+  /// median stride. Default 0.25.
+  float interval_tolerance = 0.15f;
+  /// Shortest step interval of the run as a share of its median stride: how
+  /// uneven the two steps of a stride may be. Default 0.25.
+  float min_step_share_of_stride = 0.25f;
+  /// Candidate heights (peak over valley) accepted as steps, m/s^2.
+  /// Defaults 1.0 .. 30 (a controller gesture or a shake is far above).
+  float min_height_mps2 = 1.0f;
+  float max_height_mps2 = 30.0f;
+  /// Largest ratio of the highest to the lowest candidate height in the
+  /// confirming run. Default 4.
+  float max_height_ratio = 4.0f;
+  /// Smallest normalised autocorrelation of the signal at a lag of one stride
+  /// (two steps) for a run to confirm walking; -1 disables. Default 0.3.
+  float min_stride_correlation = 0.5f;
+  /// With the vertical signal (fused attitude): smallest ratio of vertical to
+  /// horizontal linear-acceleration energy (both low-passed as the signal,
+  /// averaged over energy_tau_s) for a run to confirm walking. Default 1.
+  float min_vertical_to_horizontal = 1.0f;
+  /// Averaging time of those energies, s. Default 2.
+  float energy_tau_s = 2.0f;
+  /// With a gyroscope (fused attitude): largest spread of the device's tilt,
+  /// deg — the angle of the mean resultant of the gravity direction in the
+  /// device frame, acos |mean(g / |g|)|, averaged over tilt_tau_s (for a
+  /// sinusoidal swing of amplitude A it is about A / sqrt 2). A device carried
+  /// by a walker keeps its orientation to gravity within a bounded swing (hand,
+  /// waist, pocket thigh swing ~ +-25 deg, wrist arm swing ~ +-35 deg; turns
+  /// change only the heading); a device turned over in the hand does not.
+  /// Measured on HAPT waist / spsw pocket and wrist walking vs the BROAD hand
+  /// motions (README section on steps). Default 30; >= 90 disables.
+  float max_tilt_spread_deg = 30.0f;
+  /// Averaging time of the gravity direction for the tilt spread, s. Default 2.
+  float tilt_tau_s = 2.0f;
+  /// While walking, a candidate closer than this fraction of the expected
+  /// interval after the last step is an extra peak of the same step. Default 0.6.
+  float extra_peak_fraction = 0.6f;
+  /// While walking, an interval longer than this multiple of the expected one
+  /// ends the walk (the candidate starts a new run). Default 1.6.
+  float break_fraction = 1.6f;
+  /// While walking, the largest relative deviation of a stride (this step
+  /// back to the one before the last) from two expected intervals. Default 0.3.
+  float walking_stride_tolerance = 0.3f;
+
+  /// A step is emitted only if its event leaves within this delay of the
+  /// step's time, s (the STEP event contract). Default 0.5.
+  float max_emit_delay_s = 0.5f;
+
+  /// Cadence: exponential average of step intervals over this many steps. Default 4.
+  float cadence_tau_steps = 4.0f;
+  /// User height for the stride model, m. Default 1.70.
+  float user_height_m = 1.70f;
+  /// Step length as a fraction of height at the reference cadence. Default 0.415.
+  float step_length_per_height = 0.415f;
+  /// Cadence at which the step length is step_length_per_height x height, steps/min.
+  /// Default 110 (ordinary walking).
+  float reference_cadence_spm = 110.0f;
+  /// Relative change of step length per step/min of cadence above (or below)
+  /// the reference; people lengthen their steps as they speed up. Default 0.004.
+  float step_length_per_spm = 0.004f;
+  /// Step length limits as fractions of height. Defaults 0.25 .. 0.9.
+  float min_step_length_per_height = 0.25f;
+  float max_step_length_per_height = 0.9f;
+};
+
+/// The counter a firmware caller reads without parsing events.
+struct StepCounterState {
+  uint32_t total = 0;         ///< steps counted since start (or reset)
+  float cadence_spm = 0.0f;   ///< current cadence, steps/min; 0 when not walking
+  float distance_m = 0.0f;    ///< stride-model distance since start
+  bool walking = false;       ///< a regular walk is in progress
+  int64_t last_step_t_us = 0; ///< time of the last counted step
+  uint32_t unemitted = 0;     ///< steps counted without an event of their own
+  uint32_t walks = 0;         ///< walks confirmed (runs of regular steps)
+};
+
+class StepDetector final : public Detector {
+ public:
+  /// Candidate ring: enough for the longest confirming run.
+  static constexpr int kMaxRun = 12;
+  /// Decimated signal ring for the stride autocorrelation: 2 strides of the
+  /// slowest walk (2 x 2 x max interval = 8 s) at kDecimatedRateHz.
+  static constexpr int kDecimatedRateHz = 20;
+  static constexpr int kRingSize = 160;
+
+  explicit StepDetector(const StepDetectorSettings& settings = {});
+
+  void on_imu(const ImuFrame& frame, EventSink& sink) override;
+  void on_gap(int64_t t_us) override;
+  void reset() override;
+
+  const StepCounterState& state() const { return state_; }
+  const StepDetectorSettings& settings() const { return settings_; }
+  /// Changes the stride model's height from the next step on, m.
+  void set_user_height_m(float height_m);
+  /// Current step signal (after filtering), m/s^2: for plots and tests.
+  float signal_mps2() const { return signal_; }
+
+ private:
+  struct Candidate {
+    int64_t t_us = 0;   ///< step time (peak time minus filter delay)
+    float height = 0.0f;
+  };
+  void configure_filters(float dt_s);
+  void on_candidate(const Candidate& c, int64_t now_us, EventSink& sink);
+  bool run_is_regular() const;
+  float stride_correlation(float stride_s) const;
+  void count_step(const Candidate& c, int64_t now_us, EventSink& sink, bool emit);
+  void end_walk();
+
+  StepDetectorSettings settings_;
+  StepCounterState state_;
+
+  // Filters (rate-adaptive: reconfigured when the sampling interval moves).
+  Butterworth2 lowpass_;
+  Lowpass1 baseline_;
+  float configured_dt_s_ = 0.0f;
+  float mean_dt_s_ = 0.0f;
+  float group_delay_s_ = 0.0f;
+  float signal_ = 0.0f;
+  bool uses_vertical_ = false;
+  float energy_k_ = 0.0f;
+  float vertical_energy_ = 0.0f;    ///< EMA of the filtered vertical acceleration squared
+  float horizontal_energy_ = 0.0f;  ///< same, horizontal
+  Vec3 gravity_dir_mean_;           ///< EMA of the unit gravity direction, device frame
+  float tilt_k_ = 0.0f;             ///< per-sample gain of that EMA
+  float min_tilt_resultant_ = 0.0f; ///< cos(max_tilt_spread_deg)
+  bool tilt_ok() const;
+
+  // Lobe tracking.
+  bool in_lobe_ = false;
+  float lobe_max_ = 0.0f;
+  int64_t lobe_max_t_us_ = 0;
+  float valley_ = 0.0f;          ///< lowest signal since the last lobe
+  float lobe_valley_ = 0.0f;     ///< valley before the current lobe
+  float peak_height_ = 0.0f;     ///< recent peak value (EMA over steps, decaying in time)
+  float peak_decay_k_ = 0.0f;    ///< per-sample decay gain of peak_height_
+
+  // Run of candidates (not walking) and walking state.
+  Candidate run_[kMaxRun];
+  int run_len_ = 0;
+  float interval_s_ = 0.0f;      ///< expected step interval while walking
+  int64_t last_emitted_t_us_ = 0;
+  int64_t prev_step_t_us_ = 0;   ///< the step before the last (0: none in this walk)
+
+  // Decimated signal ring for the autocorrelation.
+  float ring_[kRingSize] = {};
+  int ring_head_ = 0;
+  int ring_count_ = 0;
+  float decim_acc_ = 0.0f;
+  int decim_n_ = 0;
+  float decim_elapsed_s_ = 0.0f;
+};
+
+}  // namespace kinema

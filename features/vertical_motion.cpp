@@ -1,0 +1,308 @@
+#include "features/vertical_motion.hpp"
+
+#include <cmath>
+
+#include "engine/altitude.hpp"
+
+namespace kinema {
+namespace {
+
+constexpr float kSecondsPerMicro = 1e-6f;
+constexpr float kMillisPerMetre = 1e3f;
+constexpr float kMaxSpeedMmps = 32767.0f;  // VerticalPayload::vertical_speed_mmps is 16 bits
+/// A change of the sample interval by more than this fraction re-tunes the low-passes.
+constexpr float kRetuneFraction = 0.1f;
+/// Reference pressure for turning the barometer noise into metres (the
+/// formula's slope changes by a few per cent over inhabited altitudes).
+constexpr float kNoiseReferencePressure_hpa = 1000.0f;
+/// Longest prediction step, s: a longer hole is a gap and restarts the filter.
+constexpr float kMaxPredictStep_s = 1.0f;
+
+float seconds_between(int64_t later_us, int64_t earlier_us) {
+  return static_cast<float>(later_us - earlier_us) * kSecondsPerMicro;
+}
+
+}  // namespace
+
+VerticalMotion::VerticalMotion(const VerticalMotionSettings& settings) : settings_(settings) {
+  const float sigma_m = pressure_altitude_m(kNoiseReferencePressure_hpa) -
+                        pressure_altitude_m(kNoiseReferencePressure_hpa + settings_.baro_noise_hpa);
+  baro_var_m2_ = sigma_m * sigma_m;
+  reset();
+}
+
+void VerticalMotion::reset() {
+  initialised_ = false;
+  h_m_ = v_mps_ = 0.0f;
+  p_hh_ = p_hv_ = p_vv_ = 0.0f;
+  last_pressure_hpa_ = 0.0f;
+  last_accepted_us_ = 0;
+  accel_offset_.reset();
+  magnitude_lp_.reset();
+  motion_sq_.reset();
+  speed_lp_.reset();
+  lp_dt_s_ = speed_dt_s_ = 0.0f;
+  motion_sq_mps4_ = 0.0f;
+  imu_seen_ = false;
+  last_imu_us_ = 0;
+  state_ = VerticalState::kLevel;
+  via_ = pending_via_ = VerticalVia::kUnknown;
+  candidate_dir_ = 0;
+  motion_sum_ = motion_time_s_ = 0.0f;
+  holding_ = slow_ = outlier_ = confirming_ = false;
+  last_move_dir_ = 0;
+  level_lp_started_ = false;
+  level_h_m_ = 0.0f;
+  floors_ = 0;
+}
+
+void VerticalMotion::on_gap(int64_t /*t_us*/) {
+  // Keep the altitude (the barometer re-anchors it) but not the speed, which
+  // the hole made unknown; the state machine starts afresh.
+  const int32_t floors = floors_;
+  const float h_m = h_m_;
+  const bool had = initialised_;
+  reset();
+  floors_ = floors;
+  if (had) h_m_ = h_m;
+}
+
+void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
+  const float dt_s = frame.dt_s;
+  if (frame.sample == nullptr || !(dt_s > 0.0f)) return;
+  if (std::fabs(dt_s - lp_dt_s_) > kRetuneFraction * lp_dt_s_) {
+    accel_offset_.configure(settings_.accel_offset_tau_s, dt_s);
+    magnitude_lp_.configure(settings_.motion_highpass_tau_s, dt_s);
+    motion_sq_.configure(settings_.motion_tau_s, dt_s);
+    lp_dt_s_ = dt_s;
+  }
+  imu_seen_ = true;
+  last_imu_us_ = frame.sample->t_us;
+  // Body motion: how much |a| wanders about its slow level (steps, arm swing).
+  const float magnitude = frame.sample->accel_mps2.norm();
+  const float wander = magnitude - magnitude_lp_.update(magnitude);
+  motion_sq_mps4_ = motion_sq_.update(wander * wander);  // its root only where it is used
+  if (!initialised_) return;
+
+  // Predict [h, v] with the vertical acceleration as input; its noise density
+  // grows with the body motion. Without a gyroscope the attitude cannot tell
+  // tilt from acceleration, so the vertical acceleration is unknown: the
+  // filter then assumes none, with the noise of a random acceleration.
+  float a_up = 0.0f;
+  float q = settings_.unfused_accel_noise_mps2 * settings_.unfused_accel_noise_mps2;
+  if (frame.fused) {
+    const float raw_up = frame.linear_accel_world_mps2.z;
+    a_up = raw_up - accel_offset_.update(raw_up);
+    // The sensor's noise and the body's motion are independent: their
+    // variances add.
+    const float per_motion = settings_.accel_noise_per_motion;
+    q = settings_.accel_noise_mps2 * settings_.accel_noise_mps2 + per_motion * per_motion * motion_sq_mps4_;
+  }
+  const float dt2 = dt_s * dt_s;
+  h_m_ += v_mps_ * dt_s + 0.5f * a_up * dt2;
+  v_mps_ += a_up * dt_s;
+  p_hh_ += dt_s * (2.0f * p_hv_ + dt_s * p_vv_) + q * dt2 * dt_s / 3.0f;
+  p_hv_ += dt_s * p_vv_ + q * dt2 * 0.5f;
+  p_vv_ += q * dt_s;
+  update_state(frame.sample->t_us, sink);
+}
+
+void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSink& sink) {
+  if (!std::isfinite(altitude_m)) return;
+  if (initialised_ && sample.pressure_hpa == last_pressure_hpa_ &&
+      seconds_between(sample.t_us, last_accepted_us_) < settings_.repeat_accept_s) {
+    return;  // a held value, not a new reading
+  }
+  if (!initialised_) {
+    initialised_ = true;
+    h_m_ = altitude_m;
+    v_mps_ = 0.0f;
+    p_hh_ = baro_var_m2_;
+    p_hv_ = 0.0f;
+    p_vv_ = settings_.move_speed_mps * settings_.move_speed_mps;
+    floor_ref_m_ = altitude_m;
+  } else if (!imu_seen_) {
+    // No inertial input: predict with zero acceleration from the last reading.
+    const float dt_s = std::fmin(seconds_between(sample.t_us, last_accepted_us_), kMaxPredictStep_s);
+    const float q = settings_.accel_noise_mps2 * settings_.accel_noise_mps2;
+    h_m_ += v_mps_ * dt_s;
+    p_hh_ += dt_s * (2.0f * p_hv_ + dt_s * p_vv_) + q * dt_s * dt_s * dt_s / 3.0f;
+    p_hv_ += dt_s * p_vv_ + q * dt_s * dt_s * 0.5f;
+    p_vv_ += q * dt_s;
+  }
+  last_pressure_hpa_ = sample.pressure_hpa;
+  last_accepted_us_ = sample.t_us;
+  // Correct with the barometric altitude. A reading far outside what the
+  // filter and the barometer's noise allow is a pressure transient (a door,
+  // a gust, a hand over the port), not a climb: no lift moves metres in a
+  // tenth of a second. Readings that stay out for outlier_reset_s are the
+  // new truth (a jump the filter missed): the filter re-anchors there.
+  float innovation = altitude_m - h_m_;
+  float s = p_hh_ + baro_var_m2_;
+  const float gate = settings_.outlier_gate_sigma;
+  if (innovation * innovation > gate * gate * s) {
+    if (!outlier_) {
+      outlier_ = true;
+      outlier_since_us_ = sample.t_us;
+    }
+    if (seconds_between(sample.t_us, outlier_since_us_) < settings_.outlier_reset_s) return;
+    p_hh_ += innovation * innovation;
+    s = p_hh_ + baro_var_m2_;
+  }
+  outlier_ = false;
+  if (holding_) {
+    hold_baro_sum_m_ += altitude_m;
+    ++hold_baro_count_;
+  }
+  const float k_h = p_hh_ / s, k_v = p_hv_ / s;
+  h_m_ += k_h * innovation;
+  v_mps_ += k_v * innovation;
+  p_vv_ -= k_v * p_hv_;
+  p_hv_ -= k_v * p_hh_;
+  p_hh_ -= k_h * p_hh_;
+  if (!imu_seen_) update_state(sample.t_us, sink);
+}
+
+VerticalVia VerticalMotion::classify() const {
+  const float elapsed_s = seconds_between(last_t_us_, candidate_t_us_);
+  if (!(elapsed_s > 0.0f) || !imu_seen_) return VerticalVia::kUnknown;
+  const float mean_rate_mps = std::fabs(h_m_ - candidate_h_m_) / elapsed_s;
+  const float mean_motion = motion_time_s_ > 0.0f ? motion_sum_ / motion_time_s_ : 0.0f;
+  if (mean_rate_mps > settings_.stairs_max_speed_mps) return VerticalVia::kElevator;
+  return mean_motion >= settings_.stairs_min_motion_mps2 ? VerticalVia::kStairs : VerticalVia::kElevator;
+}
+
+void VerticalMotion::emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m) {
+  Event e;
+  e.cls = EventClass::kVertical;
+  e.t_us = t_us;
+  e.t_emit_us = t_emit_us;
+  const float mmps = std::fmax(-kMaxSpeedMmps, std::fmin(kMaxSpeedMmps, v_mps_ * kMillisPerMetre));
+  e.vertical = VerticalPayload{state_, via_, static_cast<int16_t>(mmps), altitude_m};
+  sink.emit(e);
+}
+
+void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
+  const float dt_s = last_t_us_ != 0 ? seconds_between(t_us, last_t_us_) : 0.0f;
+  last_t_us_ = t_us;
+  if (dt_s > 0.0f && std::fabs(dt_s - speed_dt_s_) > kRetuneFraction * speed_dt_s_) {
+    speed_lp_.configure(settings_.speed_tau_s, dt_s);
+    level_k_ = 1.0f - std::exp(-dt_s / settings_.level_altitude_tau_s);
+    speed_dt_s_ = dt_s;
+  }
+  const float v = speed_lp_.update(v_mps_);
+
+  if (state_ == VerticalState::kLevel) {
+    if (confirming_) {
+      // The change must last: a pressure transient (a door, a gust) moves
+      // the altitude by metres and back within a second or two; a climb or
+      // a ride stays where it got to.
+      motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
+      motion_time_s_ += dt_s;
+      if (candidate_dir_ * (h_m_ - candidate_h_m_) >= settings_.confirm_change_m) {
+        if (seconds_between(t_us, confirm_since_us_) >= settings_.confirm_hold_s) {
+          state_ = candidate_dir_ > 0 ? VerticalState::kAscending : VerticalState::kDescending;
+          via_ = classify();
+          pending_via_ = via_;
+          holding_ = slow_ = confirming_ = false;
+          // A pause on a landing does not start the floor count afresh.
+          const bool continues = candidate_dir_ == last_move_dir_ &&
+                                 seconds_between(t_us, last_move_end_us_) <= settings_.floor_continue_s;
+          if (!continues) floor_ref_m_ = candidate_h_m_;
+          emit_vertical(sink, candidate_t_us_, t_us, candidate_h_m_);
+        }
+        return;
+      }
+      confirming_ = false;
+      candidate_dir_ = 0;
+    }
+    const int8_t dir = v > settings_.onset_speed_mps ? 1 : (v < -settings_.onset_speed_mps ? -1 : 0);
+    if (dir != 0) candidate_seen_us_ = t_us;
+    if (dir == 0 && candidate_dir_ != 0 &&
+        seconds_between(t_us, candidate_seen_us_) < settings_.level_hold_s) {
+      return;  // a slow step or a landing inside a move keeps its onset (as the move's end needs the hold)
+    }
+    if (dir == 0) {
+      // The level's own altitude, smoothed: where a climb or descent starts
+      // from (the speed passes the onset only once the move is under way).
+      level_h_m_ = level_lp_started_ ? level_h_m_ + level_k_ * (h_m_ - level_h_m_) : h_m_;
+      level_lp_started_ = true;
+      candidate_dir_ = 0;
+      return;
+    }
+    if (dir != candidate_dir_) {
+      candidate_dir_ = dir;
+      candidate_t_us_ = t_us;
+      candidate_h_m_ = level_lp_started_ ? level_h_m_ : h_m_;
+      motion_sum_ = motion_time_s_ = 0.0f;
+    }
+    motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
+    motion_time_s_ += dt_s;
+    if (dir * (h_m_ - candidate_h_m_) >= settings_.confirm_change_m &&
+        dir * v >= settings_.move_speed_mps) {
+      confirming_ = true;
+      confirm_since_us_ = t_us;
+    }
+    return;
+  }
+
+  const int dir = state_ == VerticalState::kAscending ? 1 : -1;
+  motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
+  motion_time_s_ += dt_s;
+  // Floors: one event per floor height changed since the onset.
+  while (dir * (h_m_ - floor_ref_m_) >= settings_.floor_height_m) {
+    floor_ref_m_ += static_cast<float>(dir) * settings_.floor_height_m;
+    floors_ += dir;
+    Event e;
+    e.cls = EventClass::kFloor;
+    e.t_us = t_us;
+    e.t_emit_us = t_us;
+    e.floor = FloorPayload{static_cast<int8_t>(dir), via_, h_m_};
+    sink.emit(e);
+  }
+  // The move ended where the speed fell below the moving speed for good.
+  if (dir * v >= settings_.move_speed_mps) {
+    slow_ = false;
+  } else if (!slow_) {
+    slow_ = true;
+    slow_since_us_ = t_us;
+    slow_h_m_ = h_m_;
+  }
+  if (dir * v < settings_.level_speed_mps) {
+    if (!holding_) {
+      holding_ = true;
+      hold_start_us_ = t_us;
+      hold_h_m_ = h_m_;
+      hold_baro_sum_m_ = 0.0f;
+      hold_baro_count_ = 0;
+    }
+    if (seconds_between(t_us, hold_start_us_) >= settings_.level_hold_s) {
+      last_move_dir_ = static_cast<int8_t>(dir);
+      last_move_end_us_ = t_us;
+      state_ = VerticalState::kLevel;
+      via_ = pending_via_ = VerticalVia::kUnknown;
+      candidate_dir_ = 0;
+      holding_ = false;
+      level_h_m_ = h_m_;
+      // Reported when the move ended, at the altitude it ended at: the mean
+      // barometric altitude over the hold, when the device was level (the
+      // filter's constant-speed model overshoots a lift's stop a little).
+      const float end_h_m = hold_baro_count_ > 0 ? hold_baro_sum_m_ / static_cast<float>(hold_baro_count_)
+                                                  : (slow_ ? slow_h_m_ : hold_h_m_);
+      emit_vertical(sink, slow_ ? slow_since_us_ : hold_start_us_, t_us, end_h_m);
+    }
+    return;
+  }
+  holding_ = false;
+  // The means, re-judged as the ride goes on; a change must hold a while.
+  const VerticalVia via = classify();
+  if (via != pending_via_) {
+    pending_via_ = via;
+    pending_since_us_ = t_us;
+  } else if (via != via_ && seconds_between(t_us, pending_since_us_) >= settings_.via_hold_s) {
+    via_ = via;
+    emit_vertical(sink, t_us, t_us, h_m_);
+  }
+}
+
+}  // namespace kinema

@@ -1,0 +1,175 @@
+// kinema — vertical motion: altitude and vertical speed from the barometer
+// fused with the world-frame vertical acceleration, the state (level,
+// ascending, descending), the means (stairs, elevator) and floors changed.
+//
+// Method:
+//  1. Altitude from pressure: the seed's barometric formula
+//     (engine/altitude.hpp, as the pipeline computes it). A pressure equal to
+//     the previous one within `repeat_accept_s` is a held value (loggers that
+//     write the latest reading into every row), not a new measurement.
+//  2. A two-state Kalman filter [altitude, vertical speed] predicted with the
+//     world-frame vertical linear acceleration at every IMU sample and
+//     corrected by every new barometric altitude. The acceleration's slow
+//     offset (scale error of |g|, tilt error) is removed by a long low-pass;
+//     its noise density grows with the body motion, so the filter trusts the
+//     accelerometer in a smooth ride and the barometer while walking
+//     (barometer noise ~0.1 hPa, settable; any barometer rate, any IMU rate).
+//  3. State from the smoothed vertical speed: a climb or descent starts where
+//     the speed first passed `onset_speed_mps` and is confirmed once the
+//     altitude has changed by `confirm_change_m` (a floor is ~3 m; wrist and
+//     pressure noise move the altitude by well under a metre); it ends after
+//     `level_hold_s` below `level_speed_mps`.
+//  4. Means from the motion itself: stairs when the body moves (RMS of the
+//     high-passed acceleration magnitude, step rhythm) and the mean vertical
+//     rate is a human one; elevator for a smooth ride or one faster than
+//     people climb.
+//  5. FLOOR events each `floor_height_m` of altitude changed while moving.
+//
+// Core rules: fixed-size state, float, no heap, O(1) work per sample.
+#pragma once
+#include <cstdint>
+
+#include "engine/detector.hpp"
+#include "engine/lowpass.hpp"
+
+namespace kinema {
+
+struct VerticalMotionSettings {
+  /// Barometer noise, standard deviation per reading, hPa. Default 0.1.
+  float baro_noise_hpa = 0.1f;
+  /// A reading equal to the previous one counts as new only after this long,
+  /// s. Default 1 (a held value is not a measurement; a barometer that
+  /// truly reads the same for a second is).
+  float repeat_accept_s = 1.0f;
+  /// A barometric altitude further than this many standard deviations of
+  /// the innovation from the filter's is a pressure transient and skipped.
+  /// Default 4.
+  float outlier_gate_sigma = 4.0f;
+  /// Readings that stay outside the gate this long re-anchor the filter, s.
+  /// Default 2.
+  float outlier_reset_s = 2.0f;
+  /// Vertical acceleration noise density at rest, m/s^2. Default 0.3.
+  float accel_noise_mps2 = 0.3f;
+  /// Without a gyroscope: the random vertical acceleration the filter allows
+  /// for, m/s^2 (lifts accelerate at a few tenths; people's vertical
+  /// speed changes slowly). Default 0.1.
+  float unfused_accel_noise_mps2 = 0.1f;
+  /// Acceleration noise per m/s^2 of body motion (RMS), added in variance to
+  /// accel_noise_mps2. Default 1.
+  float accel_noise_per_motion = 1.0f;
+  /// Time constant of the vertical acceleration's slow offset, s. Default 20.
+  float accel_offset_tau_s = 20.0f;
+  /// Time constant of the speed used for the state, s. Default 1.
+  float speed_tau_s = 1.0f;
+  /// Body motion: high-pass of |accel| (time constant, s). Default 0.5.
+  float motion_highpass_tau_s = 0.5f;
+  /// Body motion: averaging of its square (time constant, s). Default 2.
+  float motion_tau_s = 2.0f;
+
+  /// Smoothing of the level altitude a climb or descent starts from, s.
+  /// Default 2.
+  float level_altitude_tau_s = 2.0f;
+  /// Speed at which a climb or descent may begin, m/s. Default 0.1.
+  float onset_speed_mps = 0.1f;
+  /// Speed that, with the altitude change, confirms it, m/s. Default 0.15.
+  float move_speed_mps = 0.15f;
+  /// Altitude change since the onset that confirms it, m. Default 1.2.
+  float confirm_change_m = 1.2f;
+  /// The change must have held this long before the climb or descent is
+  /// reported (its t stays the onset), s. Default 2 (pressure transients of
+  /// doors and gusts come and go within that).
+  float confirm_hold_s = 2.0f;
+  /// Below this speed for level_hold_s it is level again, m/s. Default 0.08.
+  float level_speed_mps = 0.08f;
+  /// s. Default 4 (a landing between flights is shorter).
+  float level_hold_s = 4.0f;
+
+  /// Stairs need at least this much body motion (RMS), m/s^2. Default 0.8.
+  float stairs_min_motion_mps2 = 0.8f;
+  /// Stairs are not climbed faster than this on average, m/s. Default 0.6.
+  float stairs_max_speed_mps = 0.6f;
+  /// A change of means is reported once it has held this long, s. Default 3.
+  float via_hold_s = 3.0f;
+
+  /// A climb or descent that resumes in the same direction within this long
+  /// of the last one's end keeps counting floors from where it left off (a
+  /// landing, a pause on the stairs), s. Default 60.
+  float floor_continue_s = 60.0f;
+  /// Height of one floor, m. Default 3.
+  float floor_height_m = 3.0f;
+};
+
+class VerticalMotion final : public Detector {
+ public:
+  explicit VerticalMotion(const VerticalMotionSettings& settings = {});
+
+  void on_imu(const ImuFrame& frame, EventSink& sink) override;
+  void on_baro(const BaroSample& sample, float altitude_m, EventSink& sink) override;
+  void on_gap(int64_t t_us) override;
+  void reset() override;
+
+  bool has_altitude() const { return initialised_; }
+  float altitude_m() const { return h_m_; }
+  float vertical_speed_mps() const { return v_mps_; }
+  VerticalState state() const { return state_; }
+  VerticalVia via() const { return via_; }
+  int32_t floors() const { return floors_; }  ///< net floors changed
+  const VerticalMotionSettings& settings() const { return settings_; }
+
+ private:
+  void update_state(int64_t t_us, EventSink& sink);
+  VerticalVia classify() const;
+  void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
+
+  VerticalMotionSettings settings_;
+  // Kalman filter
+  bool initialised_ = false;
+  float h_m_ = 0.0f, v_mps_ = 0.0f;
+  float p_hh_ = 0.0f, p_hv_ = 0.0f, p_vv_ = 0.0f;
+  float baro_var_m2_ = 0.0f;
+  float last_pressure_hpa_ = 0.0f;
+  int64_t last_accepted_us_ = 0;
+  bool outlier_ = false;           ///< the readings since outlier_since_us_ were outside the gate
+  int64_t outlier_since_us_ = 0;
+  // acceleration and body motion
+  Lowpass1 accel_offset_;
+  Lowpass1 magnitude_lp_;
+  Lowpass1 motion_sq_;
+  float lp_dt_s_ = 0.0f;
+  float motion_sq_mps4_ = 0.0f;  ///< mean square of the body motion
+  Lowpass1 speed_lp_;
+  float speed_dt_s_ = 0.0f;
+  int64_t last_imu_us_ = 0;
+  bool imu_seen_ = false;
+  // state machine
+  VerticalState state_ = VerticalState::kLevel;
+  VerticalVia via_ = VerticalVia::kUnknown;
+  int8_t candidate_dir_ = 0;
+  int64_t candidate_t_us_ = 0;
+  int64_t candidate_seen_us_ = 0;  ///< latest sample above the onset speed in the candidate's direction
+  float candidate_h_m_ = 0.0f;
+  float motion_sum_ = 0.0f;  ///< integral of the body motion since the onset
+  float motion_time_s_ = 0.0f;
+  bool holding_ = false;
+  bool confirming_ = false;        ///< the candidate's change is waiting out confirm_hold_s
+  int64_t confirm_since_us_ = 0;
+  bool slow_ = false;              ///< below the moving speed since slow_since_us_
+  int64_t slow_since_us_ = 0;
+  float slow_h_m_ = 0.0f;          ///< altitude at slow_since_us_
+  float level_h_m_ = 0.0f;         ///< smoothed altitude while level
+  float level_k_ = 1.0f;
+  bool level_lp_started_ = false;
+  int64_t hold_start_us_ = 0;
+  float hold_h_m_ = 0.0f;          ///< altitude at hold_start_us_
+  float hold_baro_sum_m_ = 0.0f;   ///< barometric altitudes accepted during the hold
+  int32_t hold_baro_count_ = 0;
+  VerticalVia pending_via_ = VerticalVia::kUnknown;
+  int64_t pending_since_us_ = 0;
+  float floor_ref_m_ = 0.0f;
+  int8_t last_move_dir_ = 0;       ///< direction of the last move (0: none since the start)
+  int64_t last_move_end_us_ = 0;
+  int32_t floors_ = 0;
+  int64_t last_t_us_ = 0;
+};
+
+}  // namespace kinema

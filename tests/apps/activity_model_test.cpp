@@ -1,0 +1,102 @@
+// The core's model evaluation against OpenCV on the same feature vectors, for
+// every exportable model type; the model file and C++ export round trips.
+// (Here in tests/apps because it needs OpenCV, which only the host links.)
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "classifiers/activity_model.hpp"
+#include "classifiers/training/activity_trainer.hpp"
+#include "features/activity_features.hpp"
+
+namespace kinema::training {
+namespace {
+
+constexpr int kClasses = 4;
+constexpr int kF = ActivityFeatures::kFeatureCount;
+
+/// Overlapping Gaussian classes in kF dimensions, so that models have work to do.
+TrainingSet make_set(size_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> noise(0.0f, 1.0f);
+  TrainingSet s;
+  s.feature_count = kF;
+  for (size_t i = 0; i < n; ++i) {
+    const int c = static_cast<int>(i % kClasses);
+    for (int j = 0; j < kF; ++j) s.x.push_back(noise(rng) + (j % (kClasses + 1) == c ? 1.5f : 0.0f) + 0.1f * j);
+    s.y.push_back(c);
+  }
+  return s;
+}
+
+ActivityFeatureConfig config() {
+  return {kActivityFeatureVersion, static_cast<uint16_t>(kF), 50.0f, 2.56f, 0.32f};
+}
+
+const std::vector<std::string> kLabelText = {"a", "b_c", "d", "e"};
+
+void expect_same_predictions(ModelType type) {
+  const TrainingSet train = make_set(1200, 1), test = make_set(600, 2);
+  TrainParams p;
+  p.rtrees_trees = 15;
+  p.boost_weak_count = 20;
+  p.mlp_iterations = 60;
+  auto model = train_model(type, train, kClasses, p);
+  ASSERT_TRUE(model->exportable());
+  auto core = model->export_model(kLabelText, config());
+  const ActivityModel& m = core->view();
+  ASSERT_TRUE(activity_model_valid(m, kF));
+  int agree = 0, correct = 0;
+  float probs[kMaxActivityClasses];
+  for (size_t i = 0; i < test.rows(); ++i) {
+    const int ours = activity_model_predict(m, test.row(i), probs);
+    const int theirs = model->predict(test.row(i));
+    agree += ours == theirs;
+    correct += ours == test.y[i];
+    float sum = 0.0f;
+    for (int c = 0; c < kClasses; ++c) sum += probs[c];
+    EXPECT_NEAR(sum, 1.0f, 1e-4f);
+  }
+  EXPECT_EQ(agree, static_cast<int>(test.rows())) << model_type_name(type);
+  EXPECT_GT(correct, static_cast<int>(test.rows()) / 2) << model_type_name(type) << " learnt nothing";
+
+  // File round trip: the same model, the same predictions.
+  const std::string path = testing::TempDir() + "/model_" + model_type_name(type) + ".kam";
+  std::string error;
+  core->comments.push_back("# test model");
+  ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
+  auto loaded = load_activity_model(path, error);
+  ASSERT_TRUE(loaded) << error;
+  EXPECT_EQ(loaded->labels, kLabelText);
+  EXPECT_EQ(loaded->features.window_s, 2.56f);
+  float p2[kMaxActivityClasses];
+  for (size_t i = 0; i < test.rows(); ++i) {
+    ASSERT_EQ(activity_model_predict(loaded->view(), test.row(i), p2), activity_model_predict(m, test.row(i), probs));
+    for (int c = 0; c < kClasses; ++c) ASSERT_EQ(p2[c], probs[c]);
+  }
+  const std::string src = activity_model_source(*loaded, "test_ns", "x.kam");
+  EXPECT_NE(src.find("inline constexpr kinema::ActivityModel kModel"), std::string::npos);
+  EXPECT_NE(src.find("\"b_c\""), std::string::npos);
+  std::remove(path.c_str());
+}
+
+TEST(ActivityModelVsOpenCV, RandomTrees) { expect_same_predictions(ModelType::kRTrees); }
+TEST(ActivityModelVsOpenCV, BoostOneVsRest) { expect_same_predictions(ModelType::kBoost); }
+TEST(ActivityModelVsOpenCV, Mlp) { expect_same_predictions(ModelType::kMlp); }
+
+TEST(ActivityModelFile, RejectsBrokenFiles) {
+  const std::string path = testing::TempDir() + "/broken.kam";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs("kinema-activity-model 1\nkind forest\nlabels 2 a b\ntrees 1 3\noffsets 0\nnode 0 9 1\n", f);
+  std::fclose(f);
+  std::string error;
+  EXPECT_FALSE(load_activity_model(path, error));
+  EXPECT_NE(error.find("broken.kam"), std::string::npos);
+  EXPECT_FALSE(load_activity_model(path + ".missing", error));
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace kinema::training

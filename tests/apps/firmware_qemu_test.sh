@@ -1,0 +1,182 @@
+#!/usr/bin/env bash
+# The firmware, run: cross-builds the Cortex-M4F image (cmake/arm-none-eabi.cmake)
+# with the host build's compiled-in recording, runs it under QEMU (mps2-an386,
+# semihosting) and compares its events with the host twin's (the same replay.c
+# and recording through the same C API, built for the host) — the same events
+# in the same order, same counts, times within one sample period — and the
+# host twin's with `kinema events` on the recording's log. Also checks that
+# neither image links an allocator or exception support, and that the full
+# configuration meets the issue's size goals. Prints the size table.
+#
+#   firmware_qemu_test.sh SOURCE_DIR HOST_BUILD_DIR [ARM_BUILD_DIR]
+#
+# Exit 0 pass, 1 fail, 77 skipped (no cross compiler or no qemu-system-arm).
+set -euo pipefail
+
+src=$(cd "$1" && pwd)
+host=$(cd "$2" && pwd)
+arm=${3:-$host/firmware-arm}
+pedometer=${arm}-pedometer
+qemu_timeout_s=120
+# The issue's goals, bytes: full pipeline without model < 64 KiB flash and
+# < 16 KiB RAM (static; the stack is reported on its own).
+full_flash_limit=$((64 * 1024))
+full_ram_limit=$((16 * 1024))
+
+for tool in arm-none-eabi-gcc arm-none-eabi-g++ arm-none-eabi-size arm-none-eabi-nm qemu-system-arm; do
+  if ! command -v "$tool" >/dev/null 2>&1; then
+    echo "SKIP: $tool not installed (apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm)"
+    exit 77
+  fi
+done
+
+fail() { echo "FAIL: $*"; exit 1; }
+
+recording_c=$host/apps/firmware/recording_walk_pocket.c
+recording_log=$host/apps/firmware/walk_pocket_20s.csv
+host_twin=$host/apps/firmware/kinema_fw_host
+kinema=$host/apps/kinema
+for f in "$recording_c" "$recording_log" "$host_twin" "$kinema"; do
+  [[ -e $f ]] || fail "$f missing: build the host tree first"
+done
+
+configure_and_build() {  # DIR TARGET [cmake options...]
+  local dir=$1 target=$2
+  shift 2
+  mkdir -p "$dir"
+  cmake -S "$src" -B "$dir" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$src/cmake/arm-none-eabi.cmake" \
+    -DKINEMA_HOST=OFF -DCMAKE_BUILD_TYPE=MinSizeRel "$@" >"$dir/kinema-configure.log" 2>&1 ||
+    { cat "$dir/kinema-configure.log"; fail "configure $dir"; }
+  cmake --build "$dir" --target "$target" >"$dir/kinema-build.log" 2>&1 ||
+    { cat "$dir/kinema-build.log"; fail "build $target in $dir"; }
+  if grep -q "warning:" "$dir/kinema-build.log"; then
+    grep -B2 -A4 "warning:" "$dir/kinema-build.log"
+    fail "warnings in the cross build ($dir)"
+  fi
+}
+
+mkdir -p "$(dirname "$arm")"
+echo "== cross build (full configuration): $arm"
+configure_and_build "$arm" all -DKINEMA_FW_RECORDING="$recording_c"
+echo "== cross build (pedometer only): $pedometer"
+configure_and_build "$pedometer" kinema_fw_size -DKINEMA_WITH_GESTURES=OFF -DKINEMA_WITH_VERTICAL=OFF \
+  -DKINEMA_WITH_ACTIVITY=OFF -DKINEMA_WITH_MAG=OFF -DKINEMA_WITH_BARO=OFF
+
+image=$arm/apps/firmware/kinema_fw.elf
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+echo "== QEMU: $image"
+set +e
+# Semihosting output into a file of its own (without a chardev QEMU picks
+# stdout or stderr depending on what else owns stdio); -icount shift=0: one
+# instruction per virtual nanosecond, so SysTick counts instructions.
+timeout "$qemu_timeout_s" qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
+  -chardev file,id=semihosting,path="$work/arm.txt" \
+  -semihosting-config enable=on,target=native,chardev=semihosting \
+  -icount shift=0 -kernel "$image" >"$work/qemu.out" 2>&1
+status=$?
+set -e
+[[ $status -eq 0 ]] || { cat "$work/arm.txt" "$work/qemu.out"; fail "QEMU exit status $status (124 = timeout)"; }
+grep -qx DONE "$work/arm.txt" || { cat "$work/arm.txt"; fail "the image did not finish"; }
+"$host_twin" >"$work/host.txt" || fail "host twin failed"
+
+# Same events: class and integer fields; *_us times within one sample period;
+# scaled measurements (cadence, altitude, ...) within 2 % or 2 units.
+compare() {  # A B LABEL
+  awk -v label="$3" '
+    function fields(line, arr,   n, i, kv, parts) {
+      delete arr
+      n = split(line, parts, " ")
+      arr["_class"] = parts[2]
+      for (i = 3; i <= n; ++i) { split(parts[i], kv, "="); arr[kv[1]] = kv[2] }
+    }
+    function abs(x) { return x < 0 ? -x : x }
+    FNR == NR {
+      if ($1 == "RECORDING") { for (i = 2; i <= NF; ++i) { split($i, kv, "="); if (kv[1] == "period_us") period = kv[2] } }
+      if ($1 == "EV") a[++na] = $0
+      if ($1 == "END") enda = $0
+      next
+    }
+    $1 == "EV" { b[++nb] = $0 }
+    $1 == "END" { endb = $0 }
+    END {
+      if (period <= 0) { print label ": no sample period"; exit 1 }
+      exact["sensor"] = exact["code"] = exact["count"] = exact["kind"] = exact["direction"] = 1
+      exact["state"] = exact["via"] = exact["delta"] = exact["label"] = 1
+      bad = 0
+      if (na != nb) { printf "%s: %d events against %d\n", label, na, nb; bad = 1 }
+      n = na < nb ? na : nb
+      worst_dt = 0
+      for (i = 1; i <= n; ++i) {
+        fields(a[i], fa); fields(b[i], fb)
+        if (fa["_class"] != fb["_class"]) { printf "%s: event %d is %s against %s\n", label, i, fa["_class"], fb["_class"]; bad = 1; break }
+        for (k in fa) {
+          if (k == "_class") continue
+          if (!(k in fb)) { printf "%s: event %d lacks %s\n", label, i, k; bad = 1; continue }
+          d = abs(fa[k] - fb[k])
+          if (k ~ /_us$/) { if (d > worst_dt) worst_dt = d; ok = d <= period }
+          else if (k in exact) ok = d == 0
+          else ok = d <= 2 || d <= 0.02 * abs(fa[k])
+          if (!ok) { printf "%s: event %d (%s) %s=%s against %s\n", label, i, fa["_class"], k, fa[k], fb[k]; bad = 1 }
+        }
+      }
+      fields(enda, ea); fields(endb, eb)
+      split("imu_samples baro_samples rejected gaps steps events", keys, " ")
+      for (j in keys) if (ea[keys[j]] != eb[keys[j]]) { printf "%s: END %s=%s against %s\n", label, keys[j], ea[keys[j]], eb[keys[j]]; bad = 1 }
+      if (bad) exit 1
+      printf "%s: %d events, same classes, counts and payloads; largest time difference %d us (limit %d)\n", label, na, worst_dt, period
+    }' "$1" "$2"
+}
+
+compare "$work/arm.txt" "$work/host.txt" "firmware vs host twin" || { diff "$work/arm.txt" "$work/host.txt" | head -40; fail "firmware and host differ"; }
+
+# The host twin against the CLI on the log the recording came from (checks
+# that the recording and the C API carry what `kinema events` sees).
+"$kinema" events "$recording_log" | awk -v p="$(grep -m1 '^RECORDING' "$work/host.txt" | grep -o 'period_us=[0-9]*')" '
+  function num(key,   r) { if (match($0, "\"" key "\":-?[0-9.]+")) { r = substr($0, RSTART + length(key) + 3, RLENGTH - length(key) - 3); return sprintf("%.0f", r * 1e6) } return "" }
+  /"class":"(VERSION|END)"/ { next }
+  { match($0, /"class":"[A-Z]+"/); cls = substr($0, RSTART + 9, RLENGTH - 10)
+    line = "EV " cls " t_us=" num("t") " t_emit_us=" num("t_emit")
+    if (match($0, /"count":[0-9]+/) && cls == "STEP") line = line " " substr($0, RSTART + 1, 5) "=" substr($0, RSTART + 8, RLENGTH - 8)
+    print line }
+  BEGIN { print "RECORDING " p }' >"$work/cli.txt"
+period_line=$(grep -m1 '^RECORDING' "$work/host.txt" | grep -o 'period_us=[0-9]*')
+# Keep what the JSON and the text share: class, times, and a step's count.
+awk -v p="$period_line" '$1 == "RECORDING" { print "RECORDING " p }
+     $1 == "EV" { line = $1 " " $2 " " $3 " " $4; if ($2 == "STEP") line = line " " $5; print line }' \
+  "$work/host.txt" >"$work/host_short.txt"
+compare "$work/host_short.txt" "$work/cli.txt" "host twin vs kinema events" || fail "host twin and kinema events differ"
+
+# No allocator, no exception machinery in either image.
+for elf in "$image" "$arm/apps/firmware/kinema_fw_size.elf" "$pedometer/apps/firmware/kinema_fw_size.elf"; do
+  if arm-none-eabi-nm "$elf" | grep -E ' (malloc|_malloc_r|calloc|realloc|free|_free_r|_sbrk|_sbrk_r|_Znwj|_Znaj|__cxa_throw|__cxa_allocate_exception|__gxx_personality_v0)$'; then
+    fail "$elf links an allocator or exception support"
+  fi
+done
+
+# Sizes of the size probe (engine + C API + start-up, no recording, no I/O):
+# flash = code + constants + initialised data; RAM = data + bss (the engine's
+# storage included); the stack is measured by painting it in the QEMU run.
+section() { arm-none-eabi-size -A "$1" | awk -v s="$2" '$1 == s { print $2 } END {}' | head -1; }
+sizes() {  # ELF -> "flash ram"
+  local t=0 s v
+  for s in .isr_vector .text .ARM.exidx .init_array .data; do v=$(section "$1" "$s"); t=$((t + ${v:-0})); done
+  local d b
+  d=$(section "$1" .data); b=$(section "$1" .bss)
+  echo "$t $(( ${d:-0} + ${b:-0} ))"
+}
+read -r full_flash full_ram < <(sizes "$arm/apps/firmware/kinema_fw_size.elf")
+read -r ped_flash ped_ram < <(sizes "$pedometer/apps/firmware/kinema_fw_size.elf")
+cost=$(grep '^COST' "$work/arm.txt")
+calib=$(grep '^CALIB' "$work/arm.txt")
+echo
+echo "| configuration | flash (bytes) | RAM (bytes) |"
+echo "|---|---|---|"
+echo "| full pipeline | $full_flash | $full_ram |"
+echo "| pedometer only | $ped_flash | $ped_ram |"
+echo "$cost"
+echo "$calib"
+(( full_flash < full_flash_limit )) || fail "full pipeline flash $full_flash >= $full_flash_limit"
+(( full_ram < full_ram_limit )) || fail "full pipeline RAM $full_ram >= $full_ram_limit"
+echo "PASS"

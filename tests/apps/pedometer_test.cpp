@@ -1,0 +1,117 @@
+// `kinema pedometer` as a user runs it: the built binary through the shell
+// on a simulated walk (kinema simulate walk_pocket: exactly 90 steps).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr int kExitOk = 0, kExitBadInput = 1, kExitUsage = 2;
+constexpr int kTrueSteps = 90;  ///< walk_pocket's scripted steps
+constexpr int kCountTolerance = 3;
+
+struct ShellRun {
+  int code = -1;
+  std::string out;
+};
+
+ShellRun sh(const std::string& cmd) {
+  ShellRun r;
+  std::FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Pedometer : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("kinema_pedometer_" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+    // The walk as an accelerometer-only phone would log it: the gyroscope
+    // cells are emptied (with the fused vertical signal the simulated pocket
+    // walk is a known gap, see tests/drivers/step_detector_sim_test.cpp).
+    const std::string full = (dir_ / "walk_full.csv").string();
+    log_ = (dir_ / "walk.csv").string();
+    ASSERT_EQ(sh(std::string(KINEMA_BINARY) + " simulate walk_pocket --no-mag --out " + full).code, kExitOk);
+    ASSERT_EQ(sh("awk -F, -v OFS=, '/^#/ {print; next} !h {for (i = 1; i <= NF; ++i) if ($i ~ /^g[xyz]$/) g[i] = 1;"
+                 " h = 1; print; next} {for (i in g) $i = \"\"; print}' " + full + " > " + log_).code, kExitOk);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static std::string bin() { return KINEMA_BINARY; }
+  static fs::path dir_;
+  static std::string log_;
+};
+fs::path Pedometer::dir_;
+std::string Pedometer::log_;
+
+int json_int(const std::string& text, const std::string& key) {
+  const size_t at = text.find("\"" + key + "\":");
+  return at == std::string::npos ? -1 : std::atoi(text.c_str() + at + key.size() + 3);
+}
+
+TEST_F(Pedometer, PlainLinesAndSummaryWhenNotATerminal) {
+  const ShellRun r = sh(bin() + " pedometer --fast " + log_);
+  ASSERT_EQ(r.code, kExitOk);
+  EXPECT_NE(r.out.find("step "), std::string::npos);
+  EXPECT_EQ(r.out.find("\033["), std::string::npos) << "terminal codes in a pipe";
+  const size_t at = r.out.find("summary: ");
+  ASSERT_NE(at, std::string::npos);
+  const int steps = std::atoi(r.out.c_str() + at + 9);
+  EXPECT_NEAR(steps, kTrueSteps, kCountTolerance);
+  EXPECT_NE(r.out.find("truth: 90 steps"), std::string::npos);
+}
+
+TEST_F(Pedometer, JsonSummaryAndHeight) {
+  const ShellRun a = sh(bin() + " pedometer --fast --json " + log_);
+  ASSERT_EQ(a.code, kExitOk);
+  EXPECT_EQ(a.out.find("step "), std::string::npos);
+  EXPECT_NE(a.out.find("\"class\":\"SUMMARY\""), std::string::npos);
+  EXPECT_NEAR(json_int(a.out, "steps"), kTrueSteps, kCountTolerance);
+  EXPECT_EQ(json_int(a.out, "true_steps"), kTrueSteps);
+  const ShellRun tall = sh(bin() + " pedometer --fast --json --height-m 2.0 " + log_);
+  ASSERT_EQ(tall.code, kExitOk);
+  EXPECT_GT(json_int(tall.out, "distance_m"), json_int(a.out, "distance_m"));
+}
+
+TEST_F(Pedometer, SpeedReplaysFasterThanRealTime) {
+  // 60 s of recording at 50x: about 1.2 s, far below real time.
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(sh(bin() + " pedometer --speed 50 --json " + log_).code, kExitOk);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GT(s, 1.0);
+  EXPECT_LT(s, 10.0);
+}
+
+TEST_F(Pedometer, PlotIsAPng) {
+  const std::string png = (dir_ / "run.png").string();
+  ASSERT_EQ(sh(bin() + " pedometer --fast --plot " + png + " " + log_).code, kExitOk);
+  std::ifstream in(png, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+}
+
+TEST_F(Pedometer, UsageAndInputErrors) {
+  EXPECT_EQ(sh(bin() + " pedometer --speed 0 " + log_).code, kExitUsage);
+  EXPECT_EQ(sh(bin() + " pedometer --speed 2 --fast " + log_).code, kExitUsage);
+  EXPECT_EQ(sh(bin() + " pedometer --height-m 5 " + log_).code, kExitUsage);
+  EXPECT_EQ(sh(bin() + " pedometer --bogus " + log_).code, kExitUsage);
+  EXPECT_EQ(sh(bin() + " pedometer --fast " + (dir_ / "missing.csv").string()).code, kExitBadInput);
+  EXPECT_EQ(sh(bin() + " pedometer --help").code, kExitOk);
+}
+
+}  // namespace

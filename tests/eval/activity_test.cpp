@@ -1,0 +1,84 @@
+// Activity classification on the labelled recordings, with the shipped models
+// (models/*.kam; no retraining), scored row by row as `kinema eval activity`
+// and ../shared/tools/score_activity.py do. The shipped models were trained on
+// all of ../shared, so these figures are on their training subjects: they
+// guard against regressions; the generalisation figures are the subject-wise
+// cross-validation of `kinema train activity` (models/README.md).
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "apps/kinema/activity_score.hpp"
+#include "apps/kinema/attitude_score.hpp"
+#include "classifiers/training/activity_model_file.hpp"
+
+namespace kinema::eval {
+namespace {
+
+// Regression floors: just below the figures measured (models/README.md).
+// Measured: HAPT 1.0000 / 1.0000 (training subjects), latency 0.91 s;
+// spsw phone 0.9637 / F1 0.9429, latency 0.65 s; watch 0.9612 / F1 0.9392, 0.64 s.
+constexpr double kHaptMinAccuracy = 0.995;
+constexpr double kHaptMinMacroF1 = 0.995;
+constexpr double kSpswPhoneMinMacroF1 = 0.935;
+constexpr double kSpswWatchMinMacroF1 = 0.930;
+constexpr double kSpswMinAccuracy = 0.955;
+constexpr double kMaxMedianLatency_s = 1.0;
+constexpr double kHaptSettle_s = 2.0;   // the settling times
+constexpr double kSpswSettle_s = 0.25;
+
+ActivityScore score_dir(const std::string& data, const std::string& model_name, const std::string& device,
+                        double settle_s) {
+  const std::string dir = std::string(KINEMA_DATA_DIR) + "/" + data;
+  std::string error;
+  auto model = training::load_activity_model(std::string(KINEMA_SOURCE_DIR) + "/models/" + model_name + ".kam", error);
+  EXPECT_TRUE(model) << error;
+  ActivityScore score(model ? model->labels : std::vector<std::string>{});
+  if (!model) return score;
+  ActivityClassifierSettings cs;
+  cs.model = &model->view();
+  for (const std::string& path : list_recordings(dir)) {
+    TruthRows truth;
+    EXPECT_TRUE(read_truth_rows(path, truth, error)) << error;
+    if (!device.empty() && truth.device != device) continue;
+    std::vector<ActivityMark> events;
+    EXPECT_TRUE(run_activity(path, cs, events, error)) << error;
+    score.add_file(truth, std::move(events), settle_s);
+  }
+  return score;
+}
+
+bool have(const std::string& data) {
+  return !list_recordings(std::string(KINEMA_DATA_DIR) + "/" + data).empty();
+}
+
+TEST(ActivityEval, HaptWaist) {
+  if (!have("hapt")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/hapt";
+  const ActivityScore s = score_dir("hapt", "hapt-waist", "", kHaptSettle_s);
+  std::printf("%s", format_activity_report(s).c_str());
+  EXPECT_GE(s.accuracy(), kHaptMinAccuracy);
+  EXPECT_GE(s.macro_f1(), kHaptMinMacroF1);
+  EXPECT_LE(s.median_latency_s(), kMaxMedianLatency_s);
+}
+
+TEST(ActivityEval, SpswPhone) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const ActivityScore s = score_dir("spsw", "spsw-phone", "phone", kSpswSettle_s);
+  std::printf("%s", format_activity_report(s).c_str());
+  EXPECT_GE(s.accuracy(), kSpswMinAccuracy);
+  EXPECT_GE(s.macro_f1(), kSpswPhoneMinMacroF1);
+  EXPECT_LE(s.median_latency_s(), kMaxMedianLatency_s);
+}
+
+TEST(ActivityEval, SpswWatch) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const ActivityScore s = score_dir("spsw", "spsw-watch", "watch", kSpswSettle_s);
+  std::printf("%s", format_activity_report(s).c_str());
+  EXPECT_GE(s.accuracy(), kSpswMinAccuracy);
+  EXPECT_GE(s.macro_f1(), kSpswWatchMinMacroF1);
+  EXPECT_LE(s.median_latency_s(), kMaxMedianLatency_s);
+}
+
+}  // namespace
+}  // namespace kinema::eval

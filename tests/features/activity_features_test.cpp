@@ -1,0 +1,163 @@
+// ActivityFeatures: the packed 64-point FFT against a direct DFT in double
+// precision, window statistics against direct computation, window timing,
+// and independence from the input rate (internal resampling).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "features/activity_features.hpp"
+
+namespace kinema {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kN = ActivityFeatures::kFftSize;
+
+/// Hann-windowed, mean-removed power spectrum by the DFT's definition.
+std::vector<double> reference_power(const std::vector<float>& x, int span) {
+  double mean = 0.0;
+  for (int i = 0; i < span; ++i) mean += x[i];
+  mean /= span;
+  std::vector<double> p(kN / 2 + 1);
+  for (int k = 0; k <= kN / 2; ++k) {
+    double re = 0.0, im = 0.0;
+    for (int n = 0; n < span; ++n) {
+      const double w = 0.5 * (1.0 - std::cos(2.0 * kPi * (n + 0.5) / span));
+      re += (x[n] - mean) * w * std::cos(2.0 * kPi * k * n / kN);
+      im -= (x[n] - mean) * w * std::sin(2.0 * kPi * k * n / kN);
+    }
+    p[k] = re * re + im * im;
+  }
+  return p;
+}
+
+TEST(ActivityFeatures, PackedFftMatchesDirectDft) {
+  ActivityFeatures f;  // 2.56 s at 50 Hz: the span is the full 64 points
+  std::vector<float> a(kN), b(kN);
+  for (int i = 0; i < kN; ++i) {
+    a[i] = static_cast<float>(std::sin(2 * kPi * 1.9 * i / 50.0) + 0.3 * std::cos(2 * kPi * 7.0 * i / 50.0) + 0.1);
+    b[i] = static_cast<float>(0.5 * std::sin(2 * kPi * 3.3 * i / 50.0 + 0.4) - 2.0 + 0.01 * (i % 7));
+  }
+  std::vector<float> pa(kN / 2 + 1), pb(kN / 2 + 1);
+  f.power_spectra(a.data(), b.data(), pa.data(), pb.data());
+  const std::vector<double> ra = reference_power(a, kN), rb = reference_power(b, kN);
+  double peak_a = 0, peak_b = 0;
+  for (int k = 0; k <= kN / 2; ++k) {
+    peak_a = std::max(peak_a, ra[k]);
+    peak_b = std::max(peak_b, rb[k]);
+  }
+  for (int k = 0; k <= kN / 2; ++k) {
+    EXPECT_NEAR(pa[k], ra[k], 1e-4 * peak_a) << "bin " << k;
+    EXPECT_NEAR(pb[k], rb[k], 1e-4 * peak_b) << "bin " << k;
+  }
+}
+
+/// Frames of a device upright (gravity +z), vertical oscillation at f_hz.
+struct Synth {
+  ImuSample sample;
+  ImuFrame frame;
+  void at(double t_s, double f_hz, double amp) {
+    sample.t_us = static_cast<int64_t>(std::llround(t_s * 1e6));
+    const float lin = static_cast<float>(amp * std::sin(2 * kPi * f_hz * t_s));
+    sample.accel_mps2 = Vec3{0.0f, 0.0f, 9.81f + lin};
+    sample.gyro_rps = Vec3{0.0f, 0.0f, 0.2f};
+    sample.has_gyro = true;
+    frame.sample = &sample;
+    frame.gravity_device_mps2 = Vec3{0.0f, 0.0f, 9.81f};
+    frame.linear_accel_world_mps2 = Vec3{0.0f, 0.0f, lin};
+    frame.fused = true;
+  }
+};
+
+std::vector<float> last_window(double rate_hz, double duration_s, int64_t* centre_us = nullptr) {
+  ActivityFeatures f;
+  Synth s;
+  std::vector<float> out;
+  const int n = static_cast<int>(duration_s * rate_hz);
+  for (int i = 0; i < n; ++i) {
+    s.at(i / rate_hz, 1.8, 2.0);
+    s.frame.dt_s = static_cast<float>(1.0 / rate_hz);
+    if (f.on_imu(s.frame)) {
+      out.assign(f.window().features, f.window().features + ActivityFeatures::kFeatureCount);
+      if (centre_us) *centre_us = f.window().t_centre_us;
+    }
+  }
+  return out;
+}
+
+int index_of(const char* name) {
+  for (int i = 0; i < ActivityFeatures::kFeatureCount; ++i) {
+    if (std::string(ActivityFeatures::feature_name(i)) == name) return i;
+  }
+  return -1;
+}
+
+TEST(ActivityFeatures, StatisticsAndSpectrumOfAKnownSignal) {
+  const std::vector<float> w = last_window(50.0, 10.0);
+  ASSERT_EQ(w.size(), static_cast<size_t>(ActivityFeatures::kFeatureCount));
+  // A 2 m/s^2 sine: std = 2 / sqrt(2), range +-2; 1.8 Hz dominant (bins of 0.78 Hz).
+  EXPECT_NEAR(w[index_of("lin_vertical.std")], 2.0 / std::sqrt(2.0), 0.05);
+  EXPECT_NEAR(w[index_of("lin_vertical.max")], 2.0, 0.05);
+  EXPECT_NEAR(w[index_of("lin_vertical.min")], -2.0, 0.05);
+  EXPECT_NEAR(w[index_of("lin_vertical.mean")], 0.0, 0.1);
+  EXPECT_NEAR(w[index_of("lin_vertical.dominant_hz")], 1.8, 50.0 / kN / 2 + 1e-3);
+  EXPECT_NEAR(w[index_of("yaw_rate.mean")], 0.2, 1e-5);
+  EXPECT_NEAR(w[index_of("up_z.mean")], 1.0, 1e-5);
+  EXPECT_NEAR(w[index_of("tilt_rate.mean")], 0.0, 1e-5);
+  // 1.8 Hz falls between the bins at 1.56 and 2.34 Hz: its power is in the
+  // 1.2-2 and 2-3 Hz bands.
+  EXPECT_GT(w[index_of("lin_vertical.band1")] + w[index_of("lin_vertical.band2")], 0.9);
+  // Walking-like: the posture reference is set and the device did not tilt.
+  EXPECT_NEAR(w[index_of("posture.tilt_from_gait")], 0.0, 1e-3);
+}
+
+TEST(ActivityFeatures, InputRateDoesNotMatter) {
+  const std::vector<float> a = last_window(50.0, 10.0), b = last_window(100.0, 10.0), c = last_window(104.4, 10.0);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), c.size());
+  for (const char* name : {"lin_vertical.std", "accel_norm.mean", "lin_vertical.dominant_hz", "yaw_rate.mean"}) {
+    const int i = index_of(name);
+    EXPECT_NEAR(a[i], b[i], 0.03 * std::fabs(a[i]) + 0.02) << name;
+    EXPECT_NEAR(a[i], c[i], 0.03 * std::fabs(a[i]) + 0.02) << name;
+  }
+}
+
+TEST(ActivityFeatures, WindowTimingAndHop) {
+  ActivityFeatureSettings s;
+  s.window_s = 1.0f;
+  s.hop_s = 0.1f;
+  ActivityFeatures f(s);
+  EXPECT_EQ(f.hop_ticks(), 5);
+  EXPECT_EQ(f.window_ticks(), 50);
+  Synth syn;
+  int windows = 0;
+  int64_t first_end = -1;
+  for (int i = 0; i < 200; ++i) {  // 2 s at 100 Hz
+    syn.at(i / 100.0, 1.0, 1.0);
+    if (f.on_imu(syn.frame)) {
+      if (windows == 0) first_end = f.window().t_end_us;
+      EXPECT_EQ(f.window().t_end_us - f.window().t_start_us, 49 * 20000);
+      EXPECT_EQ(f.window().t_centre_us, f.window().t_end_us - 49 * 20000 / 2);
+      ++windows;
+    }
+  }
+  EXPECT_EQ(first_end, 49 * 20000);  // the first full window ends on its 50th tick
+  EXPECT_EQ(windows, 1 + (199 * 10000 - 49 * 20000) / 100000);
+}
+
+TEST(ActivityFeatures, LongHoleRestartsTheWindows) {
+  ActivityFeatures f;
+  Synth syn;
+  for (int i = 0; i < 300; ++i) {
+    syn.at(i / 50.0, 1.8, 2.0);
+    f.on_imu(syn.frame);
+  }
+  const int64_t start = f.stream_start_us();
+  syn.at(300 / 50.0 + 2.0, 1.8, 2.0);  // a 2 s hole
+  EXPECT_FALSE(f.on_imu(syn.frame));
+  EXPECT_GT(f.stream_start_us(), start);
+}
+
+}  // namespace
+}  // namespace kinema

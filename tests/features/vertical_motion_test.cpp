@@ -1,0 +1,125 @@
+// VerticalMotion on synthetic streams: a smooth lift ride and a stair climb
+// (steps) give ascending/descending with the right means, floors per 3 m,
+// and level again; barometer noise and held (repeated) values raise no alarm.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "engine/altitude.hpp"
+#include "features/vertical_motion.hpp"
+
+namespace kinema {
+namespace {
+
+constexpr float kImuRate_hz = 50.0f;
+constexpr float kBaroRate_hz = 10.0f;
+constexpr float kG = 9.81f;
+constexpr float kPi = 3.14159265f;
+constexpr float kP0_hpa = 1000.0f;
+
+struct Collect final : EventSink {
+  std::vector<Event> events;
+  void emit(const Event& e) override { events.push_back(e); }
+};
+
+/// Altitude profile: level for `wait_s`, then `rise_m` at `speed_mps`, then
+/// level; `steps` adds a 2 Hz step bounce of 3 m/s^2 while moving.
+struct Profile {
+  float wait_s = 20.0f, rise_m = 9.0f, speed_mps = 1.0f;
+  bool steps = false;
+  float height(float t) const {
+    const float moving_s = std::fabs(rise_m) / speed_mps;
+    const float u = std::fmin(std::fmax(t - wait_s, 0.0f), moving_s);
+    return (rise_m > 0 ? 1.0f : -1.0f) * u * speed_mps;
+  }
+  bool moving(float t) const { return t > wait_s && t < wait_s + std::fabs(rise_m) / speed_mps; }
+};
+
+std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, float noise_hpa, uint32_t seed = 1) {
+  Collect sink;
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> noise(0.0f, 1.0f);
+  ImuSample s;
+  s.has_gyro = false;
+  ImuFrame f;
+  f.sample = &s;
+  f.dt_s = 1.0f / kImuRate_hz;
+  const int n = static_cast<int>(seconds * kImuRate_hz);
+  const int per_baro = static_cast<int>(kImuRate_hz / kBaroRate_hz);
+  float held_hpa = 0.0f;
+  for (int i = 0; i < n; ++i) {
+    const float t = static_cast<float>(i) / kImuRate_hz;
+    s.t_us = static_cast<int64_t>(i) * 20000;
+    const float bounce = prof.steps && prof.moving(t) ? 3.0f * std::sin(2.0f * kPi * 2.0f * t) : 0.0f;
+    s.accel_mps2 = Vec3{0.0f, 0.0f, kG + bounce};
+    d.on_imu(f, sink);
+    // A new pressure every per_baro samples, the held value in between (as
+    // loggers write it into every row).
+    if (i % per_baro == 0) {
+      const float h = prof.height(t);
+      held_hpa = kP0_hpa * std::pow(1.0f - h / 44330.8f, 5.25588f) + noise_hpa * noise(rng);
+    }
+    BaroSample b{s.t_us, held_hpa};
+    d.on_baro(b, pressure_altitude_m(held_hpa), sink);
+  }
+  return sink.events;
+}
+
+int count(const std::vector<Event>& ev, EventClass c) {
+  int n = 0;
+  for (const Event& e : ev) n += e.cls == c;
+  return n;
+}
+
+TEST(VerticalMotion, LiftRideUp) {
+  VerticalMotion d;
+  Profile p;  // 9 m at 1 m/s
+  const auto ev = run(d, p, 60.0f, 0.03f);
+  ASSERT_GE(count(ev, EventClass::kVertical), 2);
+  const Event& up = ev.front();
+  EXPECT_EQ(up.cls, EventClass::kVertical);
+  EXPECT_EQ(up.vertical.state, VerticalState::kAscending);
+  EXPECT_EQ(up.vertical.via, VerticalVia::kElevator);
+  EXPECT_NEAR(up.t_us * 1e-6, 20.0, 3.0);
+  EXPECT_EQ(count(ev, EventClass::kFloor), 3);
+  EXPECT_EQ(d.state(), VerticalState::kLevel);
+  EXPECT_EQ(d.floors(), 3);
+  EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 9.0f, 0.5f);
+}
+
+TEST(VerticalMotion, StairsDown) {
+  VerticalMotion d;
+  Profile p;
+  p.rise_m = -7.0f;  // two floors and a bit
+  p.speed_mps = 0.25f;
+  p.steps = true;
+  const auto ev = run(d, p, 70.0f, 0.03f);
+  bool found = false;
+  for (const Event& e : ev) {
+    if (e.cls == EventClass::kVertical && e.vertical.state == VerticalState::kDescending) {
+      EXPECT_EQ(e.vertical.via, VerticalVia::kStairs);
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(d.floors(), -2);
+}
+
+TEST(VerticalMotion, NoiseAndHeldValuesRaiseNoAlarm) {
+  // Ten minutes level with 0.1 hPa of noise (about 0.85 m), five seeds.
+  for (uint32_t seed = 1; seed <= 5; ++seed) {
+    VerticalMotion d;
+    Profile p;
+    p.rise_m = 0.0f;
+    p.wait_s = 1e9f;
+    const auto ev = run(d, p, 600.0f, 0.1f, seed);
+    EXPECT_EQ(count(ev, EventClass::kVertical), 0) << "seed " << seed;
+  }
+}
+
+TEST(VerticalMotion, StateIsSmall) { EXPECT_LT(sizeof(VerticalMotion), 2048u); }
+
+}  // namespace
+}  // namespace kinema
