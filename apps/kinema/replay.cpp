@@ -16,16 +16,22 @@ PipelineSettings settings_for(const log::LabelledLogReader& reader, PipelineSett
   return base;
 }
 
-void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHooks& hooks) {
+namespace {
+
+/// Hands every queued event to on_event (if any) until the queue is empty.
+void drain_events(Pipeline& pipeline, const std::function<void(const Event&)>& on_event) {
   Event events[Pipeline::kQueueCapacity];
-  const auto drain = [&] {
-    size_t n;
-    while ((n = pipeline.poll(events, Pipeline::kQueueCapacity)) > 0) {
-      if (hooks.on_event) {
-        for (size_t i = 0; i < n; ++i) hooks.on_event(events[i]);
-      }
-    }
-  };
+  size_t n;
+  while ((n = pipeline.poll(events, Pipeline::kQueueCapacity)) > 0) {
+    if (!on_event) continue;
+    for (size_t i = 0; i < n; ++i) on_event(events[i]);
+  }
+}
+
+}  // namespace
+
+void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHooks& hooks) {
+  const auto drain = [&] { drain_events(pipeline, hooks.on_event); };
   log::LogRow row;
   bool pending_mag = false;
   Vec3 pending_mag_ut;
@@ -69,15 +75,7 @@ PipelineSettings settings_for(const source::SampleSource& src, PipelineSettings 
 }
 
 void replay_source(source::SampleSource& src, Pipeline& pipeline, const SourceReplayHooks& hooks) {
-  Event events[Pipeline::kQueueCapacity];
-  const auto drain = [&] {
-    size_t n;
-    while ((n = pipeline.poll(events, Pipeline::kQueueCapacity)) > 0) {
-      if (hooks.on_event) {
-        for (size_t i = 0; i < n; ++i) hooks.on_event(events[i]);
-      }
-    }
-  };
+  const auto drain = [&] { drain_events(pipeline, hooks.on_event); };
   source::SourceItem item;
   while (src.next(item)) {
     if (item.kind == source::SourceItem::Kind::kIssue) {
@@ -89,6 +87,7 @@ void replay_source(source::SampleSource& src, Pipeline& pipeline, const SourceRe
     drain();
     if (hooks.keep_going && !hooks.keep_going(item.t_us())) break;
   }
+  pipeline.finish();  // the stream ended: detectors close open episodes
   drain();
 }
 
