@@ -1,5 +1,9 @@
 #include "apps/kinema/cli_args.hpp"
 
+#include <cstdio>
+
+#include "apps/kinema/commands.hpp"
+
 namespace kinema::cli {
 
 Args::Args(int argc, char** argv) : args_(argv, argv + argc), used_(args_.size(), false) {}
@@ -50,6 +54,21 @@ std::vector<std::string> Args::positional() {
     out.push_back(a);
   }
   return out;
+}
+
+int run_kind_command(int argc, char** argv, const char* help,
+                     const std::function<int(const std::string& kind, Args& args)>& run) {
+  if (argc < 1 || std::string(argv[0]) == "--help" || std::string(argv[0]) == "-h") {
+    std::fputs(help, argc < 1 ? stderr : stdout);
+    return argc < 1 ? kExitUsage : kExitOk;
+  }
+  const std::string kind = argv[0];
+  Args args(argc - 1, argv + 1);
+  if (args.help()) {
+    std::fputs(help, stdout);
+    return kExitOk;
+  }
+  return run(kind, args);
 }
 
 }  // namespace kinema::cli

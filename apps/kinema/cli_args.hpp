@@ -2,6 +2,7 @@
 // taken by name (`--name`, `--name VALUE`, `--name=VALUE`), whatever is left
 // must be positional, and anything unknown is a usage error.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,5 +26,11 @@ class Args {
   std::vector<bool> used_;
   std::string error_;
 };
+
+/// Commands of the form `kinema CMD KIND [ARGS]` (eval, train): `--help`
+/// before or after KIND prints `help`; otherwise `run(kind, args)` gets the
+/// arguments after KIND and returns the exit code (it reports unknown kinds).
+int run_kind_command(int argc, char** argv, const char* help,
+                     const std::function<int(const std::string& kind, Args& args)>& run);
 
 }  // namespace kinema::cli

@@ -125,24 +125,16 @@ int eval_attitude(Args& args) {
 }  // namespace
 
 int cmd_eval(int argc, char** argv) {
-  if (argc < 1 || std::string(argv[0]) == "--help" || std::string(argv[0]) == "-h") {
-    std::fputs(kHelp, argc < 1 ? stderr : stdout);
-    return argc < 1 ? kExitUsage : kExitOk;
-  }
-  const std::string kind = argv[0];
-  Args args(argc - 1, argv + 1);
-  if (args.help()) {
-    std::fputs(kHelp, stdout);
-    return kExitOk;
-  }
-  if (kind == "attitude") return eval_attitude(args);
-  // other evaluations: one line each, declared in apps/kinema/commands.hpp
-  if (kind == "gestures") return eval_gestures(args);
-  if (kind == "vertical") return eval_vertical(args);
-  if (kind == "steps") return eval_steps(argc - 1, argv + 1);
-  if (kind == "activity") return eval_activity(args);
-  std::fprintf(stderr, "kinema eval: unknown evaluation '%s'\n%s", kind.c_str(), kHelp);
-  return kExitUsage;
+  return run_kind_command(argc, argv, kHelp, [&](const std::string& kind, Args& args) {
+    if (kind == "attitude") return eval_attitude(args);
+    // other evaluations: one line each, declared in apps/kinema/commands.hpp
+    if (kind == "gestures") return eval_gestures(args);
+    if (kind == "vertical") return eval_vertical(args);
+    if (kind == "steps") return eval_steps(argc - 1, argv + 1);
+    if (kind == "activity") return eval_activity(args);
+    std::fprintf(stderr, "kinema eval: unknown evaluation '%s'\n%s", kind.c_str(), kHelp);
+    return kExitUsage;
+  });
 }
 
 }  // namespace kinema::cli

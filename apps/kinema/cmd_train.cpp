@@ -312,19 +312,11 @@ int train_activity(Args& args) {
 }  // namespace
 
 int cmd_train(int argc, char** argv) {
-  if (argc < 1 || std::string(argv[0]) == "--help" || std::string(argv[0]) == "-h") {
-    std::fputs(kHelp, argc < 1 ? stderr : stdout);
-    return argc < 1 ? kExitUsage : kExitOk;
-  }
-  const std::string kind = argv[0];
-  Args args(argc - 1, argv + 1);
-  if (args.help()) {
-    std::fputs(kHelp, stdout);
-    return kExitOk;
-  }
-  if (kind == "activity") return train_activity(args);
-  std::fprintf(stderr, "kinema train: unknown kind '%s'\n%s", kind.c_str(), kHelp);
-  return kExitUsage;
+  return run_kind_command(argc, argv, kHelp, [&](const std::string& kind, Args& args) {
+    if (kind == "activity") return train_activity(args);
+    std::fprintf(stderr, "kinema train: unknown kind '%s'\n%s", kind.c_str(), kHelp);
+    return kExitUsage;
+  });
 }
 
 }  // namespace kinema::cli
