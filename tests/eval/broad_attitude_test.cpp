@@ -16,16 +16,16 @@ namespace {
 // Each is about 3 % above the figure measured when it was set (in brackets),
 // so that a real regression fails and float noise does not. Update this block
 // when the filter improves; tighten, never loosen past kTotalCeilingDeg.
-/// 9-axis (with magnetometer), mean over all trials: total [1.753].
+/// 9-axis (with magnetometer), mean over all trials: total [1.745].
 constexpr double kMax9dMeanTotalDeg = 1.80;
-/// 9-axis, mean over all trials: inclination [0.570].
+/// 9-axis, mean over all trials: inclination [0.572].
 constexpr double kMax9dMeanInclinationDeg = 0.59;
-/// 9-axis, mean over the undisturbed trials: total [1.572].
+/// 9-axis, mean over the undisturbed trials: total [1.562].
 constexpr double kMax9dUndisturbedTotalDeg = 1.62;
-/// 9-axis, mean over the magnetically/mechanically disturbed trials: total [2.012].
+/// 9-axis, mean over the magnetically/mechanically disturbed trials: total [2.005].
 constexpr double kMax9dDisturbedTotalDeg = 2.07;
 /// 6-axis (no magnetometer; heading drifts freely, so only inclination is
-/// scored), mean over all trials: inclination [0.570].
+/// scored), mean over all trials: inclination [0.572].
 constexpr double kMax6dMeanInclinationDeg = 0.59;
 /// No total-error floor may be looser than this, whatever the filter does.
 constexpr double kTotalCeilingDeg = 4.63;
