@@ -23,6 +23,7 @@ option(KINEMA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(KINEMA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 # Core configuration (engine/config.hpp); the detector options are in apps/.
 option(KINEMA_WITH_MAG "Use magnetometer readings (off: 6-axis attitude only)" ON)
+option(KINEMA_WITH_ATTITUDE "Run the attitude filter (off: accelerometer-only detectors, no REST/MOTION; firmware builds)" ON)
 set(KINEMA_EVENT_QUEUE_CAPACITY 64 CACHE STRING "Events the pipeline holds between two polls")
 
 set(KINEMA_WARNINGS -Wall -Wextra -Wpedantic)

@@ -14,6 +14,19 @@ option(KINEMA_WITH_ACTIVITY "Compile the activity classifier (and its model) int
 option(KINEMA_WITH_MAG "Use magnetometer readings (off: 6-axis attitude only)" ON)
 option(KINEMA_WITH_BARO "Take barometer samples (off: no barometric code linked)" ON)
 set(KINEMA_CONFIG_OPTIONS STEPS GESTURES VERTICAL ACTIVITY MAG BARO)
+# KINEMA_WITH_ATTITUDE (root CMakeLists, a core option) OFF leaves the frames
+# unfused: only the step detector has an accelerometer-only path, and the
+# host tools report the attitude.
+if(NOT KINEMA_WITH_ATTITUDE)
+  foreach(opt GESTURES VERTICAL ACTIVITY)
+    if(KINEMA_WITH_${opt})
+      message(FATAL_ERROR "KINEMA_WITH_${opt} needs KINEMA_WITH_ATTITUDE (the fused attitude)")
+    endif()
+  endforeach()
+  if(KINEMA_HOST)
+    message(FATAL_ERROR "KINEMA_WITH_ATTITUDE=OFF is a firmware configuration: set KINEMA_HOST=OFF")
+  endif()
+endif()
 
 file(GLOB embedded_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/embedded/*.cpp)
 kinema_core_library(embedded ${embedded_sources})

@@ -31,6 +31,13 @@ set(CMAKE_CXX_FLAGS_MINSIZEREL_INIT "-Os -DNDEBUG")
 set(CMAKE_C_FLAGS_RELEASE_INIT "-Os -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELEASE_INIT "-Os -DNDEBUG")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "--specs=nano.specs -Wl,--gc-sections")
+# Link-time optimisation (CMake then archives with arm-none-eabi-gcc-ar):
+# inlining and dead-code removal across the layers' libraries. It saves about
+# 1 KB of flash on the pedometer (and makes it faster), but on the full
+# pipeline it costs 1 KB more stack and 10 % more instructions per sample
+# (README, "Firmware"), so it is a product's choice; off by default.
+option(KINEMA_FW_LTO "Link-time optimisation for the Cortex-M4F build" OFF)
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ${KINEMA_FW_LTO})
 
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)

@@ -28,12 +28,33 @@ bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && 
 }  // namespace
 
 Pipeline::Pipeline(const PipelineSettings& settings)
-    : settings_(settings), filter_(settings.attitude) {
+    : settings_(settings)
+#if KINEMA_WITH_ATTITUDE
+      , filter_(settings.attitude)
+#endif
+{
   const float rate_hz = settings_.imu_rate_hz > 0.0f ? settings_.imu_rate_hz : settings_.fallback_rate_hz;
   rate_known_ = settings_.imu_rate_hz > 0.0f;
-  filter_.set_sample_period(1.0f / rate_hz);
+  set_imu_period(1.0f / rate_hz);
   mean_interval_us_ = kMicrosPerSecond / rate_hz;
   baro_interval_us_ = us_to_float(settings_.baro_nominal_period_us);
+}
+
+PipelineSettings Pipeline::settings() const {
+  PipelineSettings s;
+  static_cast<PipelineStreamSettings&>(s) = settings_;
+#if KINEMA_WITH_ATTITUDE
+  s.attitude = filter_.settings();
+#endif
+  return s;
+}
+
+void Pipeline::set_imu_period(float dt_s) {
+#if KINEMA_WITH_ATTITUDE
+  filter_.set_sample_period(dt_s);
+#else
+  if (dt_s > 0.0f) period_s_ = dt_s;  // as AttitudeFilter::set_sample_period
+#endif
 }
 
 bool Pipeline::add_detector(Detector* d) {
@@ -90,13 +111,13 @@ void Pipeline::track_imu_rate(int64_t interval_us) {
     // The first interval tells the rate; tune the filters to it at once.
     mean_interval_us_ = interval;
     rate_known_ = true;
-    filter_.set_sample_period(interval / kMicrosPerSecond);
+    set_imu_period(interval / kMicrosPerSecond);
     return;
   }
   mean_interval_us_ += kIntervalMeanWeight * (interval - mean_interval_us_);
-  const float tuned_us = filter_.sample_period_s() * kMicrosPerSecond;
+  const float tuned_us = imu_period_s() * kMicrosPerSecond;
   if (std::fabs(mean_interval_us_ - tuned_us) > kRateRetuneFraction * tuned_us)
-    filter_.set_sample_period(mean_interval_us_ / kMicrosPerSecond);
+    set_imu_period(mean_interval_us_ / kMicrosPerSecond);
 }
 
 bool Pipeline::push_imu(const ImuSample& s) {
@@ -117,7 +138,7 @@ bool Pipeline::push_imu(const ImuSample& s) {
   const bool mag_ok = s.has_mag && finite(s.mag_ut);
   if (s.has_mag && !mag_ok) emit_error(s.t_us, SensorId::kMag, ErrorCode::kNonFinite);
 
-  float dt_s = filter_.sample_period_s();
+  float dt_s = imu_period_s();
   if (imu_seen_) {
     const int64_t interval_us = s.t_us - last_imu_.t_us;
     const float gap_limit_us = settings_.gap_periods * mean_interval_us_;
@@ -129,46 +150,60 @@ bool Pipeline::push_imu(const ImuSample& s) {
       emit_gap(s.t_us, SensorId::kImu, interval_us);
       // The motion inside the hole is unknown: integrate one nominal period,
       // and after a long hole start the attitude afresh from this sample.
+#if KINEMA_WITH_ATTITUDE
       if (interval_us >= settings_.attitude_reset_gap_us) filter_.reset(true);
+#endif
     } else {
       track_imu_rate(interval_us);
       dt_s = us_to_float(interval_us) / kMicrosPerSecond;
     }
   }
 
-  const Vec3* mag = mag_ok ? &s.mag_ut : nullptr;
-  if (s.has_gyro) {
-    filter_.update(s.gyro_rps, s.accel_mps2, mag, dt_s);
-  } else {
-    filter_.update_without_gyro(s.accel_mps2, mag, dt_s);
-  }
+  fuse(s, mag_ok ? &s.mag_ut : nullptr, dt_s);
   last_imu_ = s;
   imu_seen_ = true;
   ++stats_.imu_samples;
-
   frame_.sample = &last_imu_;
   frame_.dt_s = dt_s;
+  emit_rest_motion(s.t_us);
+  for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->on_imu(frame_, *this);
+  return true;
+}
+
+#if KINEMA_WITH_ATTITUDE
+void Pipeline::fuse(const ImuSample& s, const Vec3* mag_ut, float dt_s) {
+  if (s.has_gyro) {
+    filter_.update(s.gyro_rps, s.accel_mps2, mag_ut, dt_s);
+  } else {
+    filter_.update_without_gyro(s.accel_mps2, mag_ut, dt_s);
+  }
   frame_.attitude = filter_.quaternion();
   frame_.gravity_device_mps2 = gravity_in_device(frame_.attitude);
   frame_.linear_accel_world_mps2 = linear_accel_world(frame_.attitude, s.accel_mps2);
   frame_.at_rest = filter_.at_rest();
   frame_.fused = s.has_gyro;
-
-  if (settings_.emit_rest_motion && frame_.at_rest != rest_reported_) {
-    rest_reported_ = frame_.at_rest;
-    Event e;
-    e.cls = frame_.at_rest ? EventClass::kRest : EventClass::kMotion;
-    // Rest is declared after a still period; it began at the period's first
-    // sample, whose own interval the still time also counts.
-    const float still_s = filter_.still_time_s() - filter_.sample_period_s();
-    const int64_t still_us = static_cast<int32_t>(still_s * kMicrosPerSecond);
-    e.t_us = frame_.at_rest ? s.t_us - still_us : s.t_us;
-    e.t_emit_us = s.t_us;
-    emit(e);
-  }
-  for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->on_imu(frame_, *this);
-  return true;
 }
+
+void Pipeline::emit_rest_motion(int64_t t_us) {
+  if (!settings_.emit_rest_motion || frame_.at_rest == rest_reported_) return;
+  rest_reported_ = frame_.at_rest;
+  Event e;
+  e.cls = frame_.at_rest ? EventClass::kRest : EventClass::kMotion;
+  // Rest is declared after a still period; it began at the period's first
+  // sample, whose own interval the still time also counts.
+  const float still_s = filter_.still_time_s() - filter_.sample_period_s();
+  const int64_t still_us = static_cast<int32_t>(still_s * kMicrosPerSecond);
+  e.t_us = frame_.at_rest ? t_us - still_us : t_us;
+  e.t_emit_us = t_us;
+  emit(e);
+}
+#else
+// No attitude filter: the frame keeps the identity attitude and zero linear
+// acceleration, and says "not fused", so detectors take their
+// accelerometer-only path (the gyroscope, if any, is not used).
+void Pipeline::fuse(const ImuSample& /*s*/, const Vec3* /*mag_ut*/, float /*dt_s*/) { frame_.fused = false; }
+void Pipeline::emit_rest_motion(int64_t /*t_us*/) {}
+#endif
 
 bool Pipeline::push_baro(const BaroSample& s) {
   if (!std::isfinite(s.pressure_hpa)) {
@@ -212,7 +247,9 @@ void Pipeline::finish() {
 }
 
 void Pipeline::reset() {
+#if KINEMA_WITH_ATTITUDE
   filter_.reset(true);
+#endif
   queue_.clear();
   for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->reset();
   imu_seen_ = false;

@@ -21,8 +21,9 @@
 
 namespace kinema {
 
-struct PipelineSettings {
-  AttitudeFilterSettings attitude;
+/// The pipeline's own settings (stream checks, rates, altitude); the pipeline
+/// stores these, the attitude filter stores its own.
+struct PipelineStreamSettings {
   AltitudeSettings altitude;
   /// Nominal IMU rate, Hz; 0 = measure it from the stream. Default 0.
   float imu_rate_hz = 0.0f;
@@ -46,8 +47,15 @@ struct PipelineSettings {
   /// Barometer readings outside [min, max] are implausible, hPa. Default 100..1200.
   float min_pressure_hpa = 100.0f;
   float max_pressure_hpa = 1200.0f;
-  /// Emit REST and MOTION events. Default true.
+  /// Emit REST and MOTION events (they come from the attitude filter's rest
+  /// detection, so a build without KINEMA_WITH_ATTITUDE has none). Default true.
   bool emit_rest_motion = true;
+};
+
+struct PipelineSettings : PipelineStreamSettings {
+#if KINEMA_WITH_ATTITUDE
+  AttitudeFilterSettings attitude;
+#endif
 };
 
 /// Counters for the END summary and for firmware diagnostics.
@@ -88,17 +96,25 @@ class Pipeline final : private EventSink {
   void reset();
 
   // --- state -----------------------------------------------------------------
+#if KINEMA_WITH_ATTITUDE
   const AttitudeFilter& attitude_filter() const { return filter_; }
   Quat attitude() const { return filter_.quaternion(); }
-  const ImuFrame& last_frame() const { return frame_; }
   bool at_rest() const { return filter_.at_rest(); }
+  float imu_period_s() const { return filter_.sample_period_s(); }
+#else
+  /// Without the attitude filter the attitude is unknown: identity.
+  Quat attitude() const { return Quat{}; }
+  bool at_rest() const { return false; }
+  float imu_period_s() const { return period_s_; }
+#endif
+  const ImuFrame& last_frame() const { return frame_; }
   bool has_altitude() const { return baro_seen_; }
   float altitude_m() const { return altitude_m_; }
   float last_pressure_hpa() const { return last_pressure_hpa_; }
   int64_t last_t_us() const { return last_t_us_; }
   const PipelineStats& stats() const { return stats_; }
-  const PipelineSettings& settings() const { return settings_; }
-  float imu_period_s() const { return filter_.sample_period_s(); }
+  /// The settings it was built with (composed: each part is stored once).
+  PipelineSettings settings() const;
 
  private:
   void emit(const Event& e) override;
@@ -106,9 +122,18 @@ class Pipeline final : private EventSink {
   void emit_gap(int64_t t_us, SensorId sensor, int64_t duration_us);
   void track_imu_rate(int64_t interval_us);
   void touch_time(int64_t t_us);
+  void set_imu_period(float dt_s);
+  /// Runs the attitude filter (if built in) on the accepted sample; fills the
+  /// frame's attitude fields.
+  void fuse(const ImuSample& s, const Vec3* mag_ut, float dt_s);
+  void emit_rest_motion(int64_t t_us);
 
-  PipelineSettings settings_;
+  PipelineStreamSettings settings_;
+#if KINEMA_WITH_ATTITUDE
   AttitudeFilter filter_;
+#else
+  float period_s_ = 0.01f;  ///< nominal IMU period (the filter's, in a build with it)
+#endif
   EventQueue<kQueueCapacity> queue_;
   Callback callback_ = nullptr;
   void* callback_context_ = nullptr;

@@ -14,7 +14,8 @@
  *   kinema_push_imu(k, &sample);
  *   kinema_push_baro(k, t_us, pressure_hpa);
  *
- *   // same task, after a batch (at least every 64 events):
+ *   // same task, after a batch (before the queue fills: 64 events unless
+ *   // built with another KINEMA_EVENT_QUEUE_CAPACITY):
  *   kinema_event ev[16];
  *   size_t n;
  *   while ((n = kinema_poll(k, ev, 16)) > 0) { ... }
@@ -48,7 +49,7 @@ extern "C" {
 #endif
 
 #define KINEMA_API_VERSION_MAJOR 1
-#define KINEMA_API_VERSION_MINOR 0
+#define KINEMA_API_VERSION_MINOR 1
 /** (MAJOR << 16) | MINOR */
 #define KINEMA_API_VERSION ((KINEMA_API_VERSION_MAJOR << 16) | KINEMA_API_VERSION_MINOR)
 
@@ -69,6 +70,10 @@ uint32_t kinema_api_version(void);
 #define KINEMA_FEATURE_ACTIVITY (1u << 3)
 #define KINEMA_FEATURE_MAG      (1u << 4) /**< magnetometer readings are used */
 #define KINEMA_FEATURE_BARO     (1u << 5) /**< kinema_push_baro is available */
+/** The attitude filter runs (API 1.1). Without it (an accelerometer-only
+ *  pedometer build) the attitude is the identity, the gyroscope is ignored,
+ *  gyro_bias_rps is zero and there are no REST / MOTION events. */
+#define KINEMA_FEATURE_ATTITUDE (1u << 6)
 uint32_t kinema_build_features(void);
 
 /* --- creation ----------------------------------------------------------- */
@@ -188,7 +193,8 @@ typedef struct kinema_event {
   } u;
 } kinema_event;
 
-/** Moves up to max_events queued events (at most 64 are held) into out, oldest
+/** Moves up to max_events queued events (the queue holds
+ *  KINEMA_EVENT_QUEUE_CAPACITY, a build option, 64 by default) into out, oldest
  *  first; returns how many. When the queue overflowed, the first is an ERROR
  *  with code KINEMA_ERROR_QUEUE_OVERFLOW. */
 size_t kinema_poll(kinema_engine* engine, kinema_event* out, size_t max_events);

@@ -41,13 +41,15 @@ constexpr uint32_t kBuildFeatures =
     (KINEMA_WITH_STEPS ? KINEMA_FEATURE_STEPS : 0u) | (KINEMA_WITH_GESTURES ? KINEMA_FEATURE_GESTURES : 0u) |
     (KINEMA_WITH_VERTICAL ? KINEMA_FEATURE_VERTICAL : 0u) |
     (KINEMA_WITH_ACTIVITY ? KINEMA_FEATURE_ACTIVITY : 0u) | (KINEMA_WITH_MAG ? KINEMA_FEATURE_MAG : 0u) |
-    (KINEMA_WITH_BARO ? KINEMA_FEATURE_BARO : 0u);
+    (KINEMA_WITH_BARO ? KINEMA_FEATURE_BARO : 0u) | (KINEMA_WITH_ATTITUDE ? KINEMA_FEATURE_ATTITUDE : 0u);
 
 MotionEngineSettings engine_settings(const kinema_config& c) {
   MotionEngineSettings s;
   s.pipeline.imu_rate_hz = c.imu_rate_hz;
   s.pipeline.altitude.reference_pressure_hpa = c.reference_pressure_hpa;
+#if KINEMA_WITH_ATTITUDE
   s.pipeline.attitude.use_magnetometer = KINEMA_WITH_MAG && c.use_magnetometer != 0;
+#endif
   s.pipeline.emit_rest_motion = c.emit_rest_motion != 0;
 #if KINEMA_WITH_ACTIVITY
   // The handle is the model's address (kinema_activity_model_of).
@@ -135,7 +137,11 @@ void kinema_config_init(kinema_config* config) {
   config->api_version = KINEMA_API_VERSION;
   config->imu_rate_hz = d.pipeline.imu_rate_hz;
   config->reference_pressure_hpa = d.pipeline.altitude.reference_pressure_hpa;
+#if KINEMA_WITH_ATTITUDE
   config->use_magnetometer = d.pipeline.attitude.use_magnetometer ? 1 : 0;
+#else
+  config->use_magnetometer = 1;  // the documented default; nothing reads it
+#endif
   config->emit_rest_motion = d.pipeline.emit_rest_motion ? 1 : 0;
 }
 
@@ -224,11 +230,13 @@ void kinema_get_state(const kinema_engine* engine, kinema_state* state) {
   state->attitude_q[2] = q.y;
   state->attitude_q[3] = q.z;
   kinema::put(kinema::gravity_in_device(q), state->gravity_device_mps2);
+#if KINEMA_WITH_ATTITUDE
   kinema::put(p.attitude_filter().bias_rps(), state->gyro_bias_rps);
+  state->mag_disturbed = p.attitude_filter().mag_disturbed() ? 1 : 0;
+#endif
   state->has_altitude = p.has_altitude() ? 1 : 0;
   state->altitude_m = p.has_altitude() ? p.altitude_m() : 0.0f;
   state->at_rest = p.at_rest() ? 1 : 0;
-  state->mag_disturbed = p.attitude_filter().mag_disturbed() ? 1 : 0;
 #if KINEMA_WITH_STEPS
   // The detector's own counter also holds steps counted without an event.
   const kinema::StepCounterState& steps = engine->engine.steps().state();

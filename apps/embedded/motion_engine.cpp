@@ -3,7 +3,20 @@
 namespace kinema {
 
 MotionEngine::MotionEngine(const MotionEngineSettings& settings)
-    : settings_(settings), pipeline_(settings.pipeline) {
+    : pipeline_(settings.pipeline)
+#if KINEMA_WITH_ACTIVITY
+      , activity_(settings.activity)
+#endif
+#if KINEMA_WITH_GESTURES
+      , gestures_(settings.gestures)
+#endif
+#if KINEMA_WITH_VERTICAL
+      , vertical_(settings.vertical)
+#endif
+#if KINEMA_WITH_STEPS
+      , steps_(settings.steps)
+#endif
+{
   // detectors: pipeline_.add_detector(&member);
 #if KINEMA_WITH_ACTIVITY
   pipeline_.add_detector(&activity_);

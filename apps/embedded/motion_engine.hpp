@@ -3,9 +3,9 @@
 // and the firmware image wrap it) and what `kinema events` runs, so both see
 // the same engine. Core rules: fixed memory, no exceptions, no heap.
 //
-// Detectors join by (1) a member and a settings field below, (2) a line in
-// the constructor that adds it to the pipeline, (3) their final state in the
-// END summary (apps/kinema/cmd_events.cpp).
+// Detectors join by (1) a member and a settings field below, (2) its
+// initialiser and a line in the constructor that adds it to the pipeline,
+// (3) their final state in the END summary (apps/kinema/cmd_events.cpp).
 #pragma once
 #include "engine/pipeline.hpp"
 
@@ -81,7 +81,6 @@ class MotionEngine {
 
   Pipeline& pipeline() { return pipeline_; }
   const Pipeline& pipeline() const { return pipeline_; }
-  const MotionEngineSettings& settings() const { return settings_; }
   // detector accessors: one per detector
 #if KINEMA_WITH_ACTIVITY
   ActivityClassifier& activity() { return activity_; }
@@ -101,20 +100,21 @@ class MotionEngine {
 #endif
 
  private:
-  MotionEngineSettings settings_;
+  // Each component keeps its own settings: no copy of the whole here (on a
+  // pedometer that copy was a fifth of the RAM).
   Pipeline pipeline_;
   // detector members: one per detector
 #if KINEMA_WITH_ACTIVITY
-  ActivityClassifier activity_{settings_.activity};
+  ActivityClassifier activity_;
 #endif
 #if KINEMA_WITH_GESTURES
-  GestureDetector gestures_{settings_.gestures};
+  GestureDetector gestures_;
 #endif
 #if KINEMA_WITH_VERTICAL
-  VerticalMotion vertical_{settings_.vertical};
+  VerticalMotion vertical_;
 #endif
 #if KINEMA_WITH_STEPS
-  StepDetector steps_{settings_.steps};
+  StepDetector steps_;
 #endif
 };
 

@@ -6,6 +6,9 @@
 #                          --duration 20`) turned into recording_walk_pocket.c
 #   kinema_fw_host         replay.c + that recording through the C API on the
 #                          host: the reference the firmware is compared with
+# Native build without the host side (-DKINEMA_HOST=OFF, a firmware
+# configuration such as the pedometer's, -DKINEMA_FW_RECORDING=FILE.c):
+#   kinema_fw_host         the host twin of that configuration's image
 # Cross build (cmake/arm-none-eabi.cmake, -DKINEMA_HOST=OFF):
 #   kinema_fw_size.elf     the size probe: engine + C API, no recording, no I/O
 #   kinema_fw.elf          replay.c + the recording given as KINEMA_FW_RECORDING
@@ -13,6 +16,15 @@
 #                          semihosting; run by tests/apps/firmware_qemu_test.sh
 
 set(fw_dir ${CMAKE_CURRENT_SOURCE_DIR})
+set(KINEMA_FW_RECORDING "" CACHE FILEPATH
+    "C recording for kinema_fw.elf, or for kinema_fw_host in a native build without KINEMA_HOST (a host build's apps/firmware/recording_walk_pocket.c)")
+
+function(kinema_fw_host_twin recording_c)
+  add_executable(kinema_fw_host host_main.c replay.c storage.cpp activity_model.cpp ${recording_c})
+  set_target_properties(kinema_fw_host PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(kinema_fw_host PRIVATE ${KINEMA_WARNINGS})
+  target_link_libraries(kinema_fw_host PRIVATE embedded)
+endfunction()
 
 if(KINEMA_HOST)
   add_executable(kinema_gen_recording gen_recording.cpp)
@@ -31,15 +43,12 @@ if(KINEMA_HOST)
     COMMENT "Compiling the recording into C")
   add_custom_target(fw_recording DEPENDS ${fw_recording_c})
 
-  add_executable(kinema_fw_host host_main.c replay.c storage.cpp activity_model.cpp ${fw_recording_c})
-  set_target_properties(kinema_fw_host PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-  target_compile_options(kinema_fw_host PRIVATE ${KINEMA_WARNINGS})
-  target_link_libraries(kinema_fw_host PRIVATE embedded)
+  kinema_fw_host_twin(${fw_recording_c})
+elseif(KINEMA_FW_RECORDING AND NOT CMAKE_CROSSCOMPILING)
+  kinema_fw_host_twin(${KINEMA_FW_RECORDING})
 endif()
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic" AND CMAKE_SYSTEM_PROCESSOR STREQUAL "arm")
-  set(KINEMA_FW_RECORDING "" CACHE FILEPATH
-      "C recording for kinema_fw.elf (a host build's apps/firmware/recording_walk_pocket.c)")
   set(fw_link_options -T${fw_dir}/mps2_an386.ld -nostartfiles)
 
   function(kinema_firmware name)

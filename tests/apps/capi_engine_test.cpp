@@ -188,6 +188,7 @@ TEST(Capi, BuildFeaturesFollowTheConfiguration) {
   EXPECT_EQ((f & KINEMA_FEATURE_ACTIVITY) != 0, KINEMA_WITH_ACTIVITY == 1);
   EXPECT_EQ((f & KINEMA_FEATURE_MAG) != 0, KINEMA_WITH_MAG == 1);
   EXPECT_EQ((f & KINEMA_FEATURE_BARO) != 0, KINEMA_WITH_BARO == 1);
+  EXPECT_EQ((f & KINEMA_FEATURE_ATTITUDE) != 0, KINEMA_WITH_ATTITUDE == 1);
 }
 
 TEST(Capi, OverflowIsReportedFirstAndResetForgets) {
