@@ -38,7 +38,7 @@ ped_ram_limit=$((2 * 1024))
 # The pedometer must count the walk: within this share of the log's true_steps.
 ped_step_tolerance=0.2
 pedometer_options=(-DKINEMA_WITH_GESTURES=OFF -DKINEMA_WITH_VERTICAL=OFF -DKINEMA_WITH_ACTIVITY=OFF
-  -DKINEMA_WITH_MAG=OFF -DKINEMA_WITH_BARO=OFF -DKINEMA_WITH_ATTITUDE=OFF -DKINEMA_EVENT_QUEUE_CAPACITY=8 -DKINEMA_FW_LTO=ON)
+  -DKINEMA_WITH_MAG=OFF -DKINEMA_WITH_BARO=OFF -DKINEMA_WITH_ATTITUDE=OFF -DKINEMA_EVENT_QUEUE_CAPACITY=8)
 launcher=()
 if command -v ccache >/dev/null 2>&1; then
   launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
@@ -104,7 +104,9 @@ if ! cmp -s "$ped_log.new" "$ped_log"; then mv "$ped_log.new" "$ped_log"; else r
 if ! cmp -s "$ped_recording_c.new" "$ped_recording_c"; then mv "$ped_recording_c.new" "$ped_recording_c"; else rm "$ped_recording_c.new"; fi
 
 echo "== cross build (pedometer only): $pedometer"
-configure_and_build "$pedometer" all "${pedometer_options[@]}" -DKINEMA_FW_RECORDING="$ped_recording_c"
+# Link-time optimisation: about 1 KB less flash on the pedometer (and faster).
+configure_and_build "$pedometer" all "${pedometer_options[@]}" -DKINEMA_FW_LTO=ON \
+  -DKINEMA_FW_RECORDING="$ped_recording_c"
 echo "== host twin (pedometer only): $pedometer_host"
 build_tree "$pedometer_host" kinema_fw_host -DCMAKE_BUILD_TYPE=Release "${pedometer_options[@]}" \
   -DKINEMA_FW_RECORDING="$ped_recording_c"
