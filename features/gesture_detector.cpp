@@ -59,6 +59,7 @@ void GestureDetector::reset() {
   background_.reset();
   background_sq_ = background_before_sq_ = 0.0f;
   lp_dt_s_ = 0.0f;
+  stream_s_ = 0.0f;
   for (AxisTrack& a : axes_) a = AxisTrack{};
   active_ = spent_ = false;
   episode_s_ = loud_s_ = quiet_s_ = idle_s_ = 0.0f;
@@ -81,7 +82,10 @@ void GestureDetector::on_gap(int64_t /*t_us*/) {
 void GestureDetector::on_end(int64_t t_us, EventSink& sink) {
   // The recording stopped: the open episode is complete (people, and
   // recordings, stop right after the gesture). Whatever follows is a new stream.
-  if (active_) finish_episode(sink, t_us);
+  if (active_) {
+    for (AxisTrack& a : axes_) a.current.cut = a.current.sign != 0;
+    finish_episode(sink, t_us);
+  }
   on_gap(t_us);
 }
 
@@ -106,6 +110,7 @@ void GestureDetector::track_lobe(AxisTrack& axis, float a_mps2, float dt_s) {
   if (sign != axis.current.sign) {
     close_lobe(axis);
     axis.current.sign = sign;
+    axis.current.cut = stream_s_ < highpass_tau_s();
   }
   axis.since_outside_s = 0.0f;
   axis.current.area_mps += magnitude * dt_s;
@@ -134,6 +139,8 @@ void GestureDetector::start_episode(int64_t t_us) {
   episode_start_us_ = t_us - static_cast<int64_t>(lead_s * kMicrosPerSecond);
 }
 
+float GestureDetector::highpass_tau_s() const { return 1.0f / (kTwoPi * settings_.highpass_cutoff_hz); }
+
 int GestureDetector::dominant_axis() const {
   int dominant = 0;
   for (int i = 1; i < 3; ++i) {
@@ -159,7 +166,9 @@ bool GestureDetector::is_shake() const {
   int run = 0;
   for (int i = 0; i < n; ++i) {
     const Lobe& lobe = axis.kept_lobe(i);
-    if (lobe.peak_mps2 >= min_peak && lobe.length_s <= settings_.shake_max_lobe_s && lobe.area_mps >= regular) {
+    // A lobe cut by the start or end of the recording lost area, not strength.
+    const bool full = lobe.area_mps >= regular || lobe.cut;
+    if (lobe.peak_mps2 >= min_peak && lobe.length_s <= settings_.shake_max_lobe_s && full) {
       if (++run >= settings_.shake_min_lobes) return true;
     } else if (lobe.area_mps >= regular || lobe.peak_mps2 >= min_peak) {
       run = 0;  // a slow or weak swing breaks the rhythm; small jitter does not
@@ -251,8 +260,7 @@ void GestureDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   const float dt_s = frame.dt_s;
   if (!(dt_s > 0.0f) || frame.sample == nullptr) return;
   if (std::fabs(dt_s - lp_dt_s_) > kRetuneFraction * lp_dt_s_) {
-    const float tau_s = 1.0f / (kTwoPi * settings_.highpass_cutoff_hz);
-    for (Lowpass1& lp : lp_) lp.configure(tau_s, dt_s);
+    for (Lowpass1& lp : lp_) lp.configure(highpass_tau_s(), dt_s);
     background_.configure(settings_.flick_background_tau_s, dt_s);
     lp_dt_s_ = dt_s;
   }
@@ -261,6 +269,7 @@ void GestureDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   Vec3 a = frame.sample->accel_mps2;
   if (frame.fused) a -= frame.gravity_device_mps2;
   const float lin[3] = {a.x - lp_[0].update(a.x), a.y - lp_[1].update(a.y), a.z - lp_[2].update(a.z)};
+  if (stream_s_ < highpass_tau_s()) stream_s_ += dt_s;  // only its settling matters
   const float magnitude_sq = lin[0] * lin[0] + lin[1] * lin[1] + lin[2] * lin[2];
   const float trigger = settings_.trigger_mps2 * scale_;
   const bool loud = magnitude_sq > trigger * trigger;

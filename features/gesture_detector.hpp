@@ -24,7 +24,10 @@
 //       hand's rhythm (each no longer than shake_max_lobe_s) and regular (each
 //       at least shake_lobe_fraction of the axis's largest), along a line:
 //       the second principal axis of the episode's acceleration carries at
-//       most shake_max_planarity of the first's energy (circles are planar);
+//       most shake_max_planarity of the first's energy (circles are planar).
+//       A lobe cut by the recording (begun while the high-pass was still
+//       settling after the stream began, or still open when it ended) counts
+//       on its peak alone: the recording took its area, not the hand;
 //     - flick: a single push-brake pair dominated by one axis: after a quiet
 //       spell (walking and handling never give one), at most
 //       `flick_max_lobes` significant lobes on the dominant axis, at most
@@ -59,7 +62,7 @@ struct GestureDetectorSettings {
   /// |linear acceleration| that starts (and keeps alive) an episode, m/s^2.
   /// Default 3.
   float trigger_mps2 = 3.0f;
-  /// An episode ends after this long below the trigger, s. Default 0.15
+  /// An episode ends after this long below the trigger, s. Default 0.35
   /// (bridges the zero crossing between a move's lobes).
   float episode_end_quiet_s = 0.35f;
   /// Episodes longer than this are handling or locomotion, never a gesture, s.
@@ -149,6 +152,7 @@ class GestureDetector final : public Detector {
     float peak_mps2 = 0.0f;
     float length_s = 0.0f;
     int8_t sign = 0;        ///< +1, -1; 0 = no lobe yet
+    bool cut = false;       ///< began in the high-pass's settling after the stream began, or ended with it
   };
   struct AxisTrack {
     Lobe current;
@@ -169,6 +173,7 @@ class GestureDetector final : public Detector {
   /// The flick's direction, or false when the episode is no flick.
   bool flick_direction(Direction& out) const;
   float planarity() const;
+  float highpass_tau_s() const;
   int dominant_axis() const;  ///< by the episode's energy
   void emit_gesture(EventSink& sink, int64_t t_emit_us, GestureKind kind, Direction direction);
 
@@ -178,6 +183,7 @@ class GestureDetector final : public Detector {
   Lowpass1 background_; ///< mean square |a_lin| between episodes
   float background_sq_ = 0.0f, background_before_sq_ = 0.0f;  ///< now; at the episode's start, m^2/s^4
   float lp_dt_s_ = 0.0f;
+  float stream_s_ = 0.0f;  ///< time since the stream (re)started, counted up to the high-pass's time constant
   AxisTrack axes_[3];
   bool active_ = false;
   bool spent_ = false;            ///< the episode outlasted max_episode_s
