@@ -16,8 +16,8 @@ namespace {
 // --- Regression floors ------------------------------------------------------
 // Just past the figures measured when they were set (in brackets). Tighten
 // them as the detector improves; the goals are in the comments.
-/// % of shake files with a shake [96.2] (goal >= 98).
-constexpr double kMinShakeInShakeFilesPct = 95.0;
+/// % of shake files with a shake [98.1] (goal >= 98).
+constexpr double kMinShakeInShakeFilesPct = 98.0;
 /// % of the other files with a shake [0.6] (goal <= 2).
 constexpr double kMaxShakeInOtherFilesPct = 1.5;
 /// Worst single move: % of files whose first flick has the class's direction [87.5] (goal >= 95).

@@ -156,6 +156,90 @@ TEST(GestureDetector, StreamEndingRightAfterAFlickReportsItOnEnd) {
   EXPECT_EQ(sink.events[0].gesture.direction, Direction::kNegZ);
 }
 
+/// Runs `accel(t)` (device frame, gravity included) from t = 0 for `seconds`,
+/// then ends the stream: a recording that may begin and end mid-gesture.
+std::vector<Event> run_recording(const std::function<Vec3(float)>& accel, float seconds) {
+  GestureDetector d;
+  Collect sink;
+  ImuSample s;
+  s.has_gyro = false;
+  ImuFrame f;
+  f.sample = &s;
+  f.dt_s = 1.0f / kRate_hz;
+  const int n = static_cast<int>(seconds * kRate_hz);
+  for (int i = 0; i < n; ++i) {
+    s.t_us = static_cast<int64_t>(i) * 10000;
+    s.accel_mps2 = accel(static_cast<float>(i) / kRate_hz);
+    d.on_imu(f, sink);
+  }
+  d.on_end(static_cast<int64_t>(n) * 10000, sink);
+  return sink.events;
+}
+
+int count(const std::vector<Event>& ev, GestureKind kind) {
+  int n = 0;
+  for (const Event& e : ev) n += e.gesture.kind == kind;
+  return n;
+}
+
+TEST(GestureDetector, RecordingThatBeginsMidShakeIsAShake) {
+  // 0.4 s of a 5 Hz, 25 m/s^2 shake along z, the recording starting an
+  // eighth of a cycle in and stopping mid-swing (as wiimote-gestures'
+  // shortest shake). The high-pass starts from the first sample, so the
+  // first half-cycle keeps a fifth of its area; with the last one cut too,
+  // only two whole half-cycles remain. Cut lobes count on their peaks.
+  const auto ev = run_recording([](float t) {
+    return Vec3{0.0f, 0.0f, kG + 25.0f * std::sin(2.0f * kPi * 5.0f * t + kPi / 4.0f)};
+  }, 0.4f);
+  EXPECT_EQ(count(ev, GestureKind::kShake), 1);
+  EXPECT_EQ(count(ev, GestureKind::kFlick), 0);
+}
+
+TEST(GestureDetector, RecordingThatBeginsMidMoveIsStillAFlick) {
+  // A cut lobe relaxes only the regularity of a shake's half-cycles: a move
+  // under way when the recording starts (its push at its peak) is a flick,
+  // not a shake.
+  const auto ev = run_recording([](float t) {
+    const float push_brake = t < 0.3f ? 15.0f * std::cos(2.0f * kPi * t / 0.3f) : 0.0f;
+    return Vec3{push_brake, 0.0f, kG};
+  }, 1.5f);
+  EXPECT_EQ(count(ev, GestureKind::kShake), 0);
+  EXPECT_EQ(count(ev, GestureKind::kFlick), 1);
+}
+
+TEST(GestureDetector, PushBrakeWithDecayingRingingIsOneFlickNoShake) {
+  // A move that stops hard makes the hand and device ring: 6 Hz, starting at
+  // 6 m/s^2 and dying in 0.15 s. The ringing is weaker than a shake's lobes,
+  // so the episode stays one flick in the move's direction.
+  GestureDetector d;
+  const auto ev = run(d, [](float t) {
+    Vec3 a = move(t, 0, 1.0f);
+    const float after_s = t - 1.3f;
+    if (after_s >= 0.0f && after_s < 0.6f) a.x += 6.0f * std::exp(-after_s / 0.15f) * std::sin(2.0f * kPi * 6.0f * after_s);
+    return a;
+  }, 3.0f);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].gesture.kind, GestureKind::kFlick);
+  EXPECT_EQ(ev[0].gesture.direction, Direction::kPosX);
+}
+
+TEST(GestureDetector, GentleLiftWithTiltIsNoGesture) {
+  // Picking the device up from a table: a 1.2 s lift along gravity (push and
+  // brake of 5 m/s^2) while it turns 35 deg about x, so gravity moves from z
+  // onto -y and the device comes to rest in the new orientation. Slow lobes
+  // (quickness under flick_min_quickness_mps3): no flick.
+  const float tilt_rad = 35.0f * kPi / 180.0f;
+  const auto ev = run_recording([&](float t) {
+    const float u = std::fmin(std::fmax((t - 1.0f) / 1.2f, 0.0f), 1.0f);  // progress of the lift
+    const float angle = tilt_rad * (1.0f - std::cos(kPi * u)) / 2.0f;
+    const float lift = (t >= 1.0f && t < 2.2f) ? 5.0f * std::sin(2.0f * kPi * u) : 0.0f;
+    // Gravity's reaction plus the lift's acceleration along the world vertical, in the device frame.
+    const float up = kG + lift;
+    return Vec3{0.0f, -up * std::sin(angle), up * std::cos(angle)};
+  }, 4.0f);
+  EXPECT_TRUE(ev.empty()) << ev.size() << " gestures";
+}
+
 TEST(GestureDetector, StateIsSmall) { EXPECT_LT(sizeof(GestureDetector), 2048u); }
 
 }  // namespace
