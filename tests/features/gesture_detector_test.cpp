@@ -21,9 +21,9 @@ struct Collect final : EventSink {
   void emit(const Event& e) override { events.push_back(e); }
 };
 
-/// Runs `accel(t)` (device frame, gravity on +z added) for `seconds`.
-std::vector<Event> run(GestureDetector& d, const std::function<Vec3(float)>& accel, float seconds) {
-  Collect sink;
+/// Feeds `accel(t)` (device frame, gravity included) at kRate_hz from t = 0
+/// for `seconds`; returns the time after the last sample, us.
+int64_t feed(GestureDetector& d, EventSink& sink, const std::function<Vec3(float)>& accel, float seconds) {
   ImuSample s;
   s.has_gyro = false;
   ImuFrame f;
@@ -32,11 +32,17 @@ std::vector<Event> run(GestureDetector& d, const std::function<Vec3(float)>& acc
   f.fused = false;
   const int n = static_cast<int>(seconds * kRate_hz);
   for (int i = 0; i < n; ++i) {
-    const float t = static_cast<float>(i) / kRate_hz;
     s.t_us = static_cast<int64_t>(i) * 10000;
-    s.accel_mps2 = accel(t) + Vec3{0.0f, 0.0f, kG};
+    s.accel_mps2 = accel(static_cast<float>(i) / kRate_hz);
     d.on_imu(f, sink);
   }
+  return static_cast<int64_t>(n) * 10000;
+}
+
+/// Runs `accel(t)` (device frame, gravity on +z added) for `seconds`.
+std::vector<Event> run(GestureDetector& d, const std::function<Vec3(float)>& accel, float seconds) {
+  Collect sink;
+  feed(d, sink, [&](float t) { return accel(t) + Vec3{0.0f, 0.0f, kG}; }, seconds);
   return sink.events;
 }
 
@@ -161,18 +167,7 @@ TEST(GestureDetector, StreamEndingRightAfterAFlickReportsItOnEnd) {
 std::vector<Event> run_recording(const std::function<Vec3(float)>& accel, float seconds) {
   GestureDetector d;
   Collect sink;
-  ImuSample s;
-  s.has_gyro = false;
-  ImuFrame f;
-  f.sample = &s;
-  f.dt_s = 1.0f / kRate_hz;
-  const int n = static_cast<int>(seconds * kRate_hz);
-  for (int i = 0; i < n; ++i) {
-    s.t_us = static_cast<int64_t>(i) * 10000;
-    s.accel_mps2 = accel(static_cast<float>(i) / kRate_hz);
-    d.on_imu(f, sink);
-  }
-  d.on_end(static_cast<int64_t>(n) * 10000, sink);
+  d.on_end(feed(d, sink, accel, seconds), sink);
   return sink.events;
 }
 
