@@ -6,13 +6,16 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "apps/kinema/cli_args.hpp"
 #include "apps/kinema/commands.hpp"
+#include "apps/kinema/device_input.hpp"
 #include "apps/kinema/json_writer.hpp"
+#include "apps/kinema/replay.hpp"
 #include "apps/kinema/step_plot.hpp"
 #include "apps/kinema/step_score.hpp"
 
@@ -22,6 +25,8 @@ namespace {
 
 constexpr const char* kHelp =
     "usage: kinema pedometer [FILE|-] [--speed N | --fast] [--plot FILE.png] [--json] [--height-m H]\n"
+    "       kinema pedometer --device SPEC [--baro SPEC] [--drdy CHIP:LINE] [--duration S]\n"
+    "                        [--plot FILE.png] [--json] [--height-m H]\n"
     "\n"
     "Counts steps in a labelled log (.csv or .csv.gz; '-' or nothing = stdin),\n"
     "replayed at real time (--speed N: N times faster; --fast: as fast as it\n"
@@ -33,7 +38,12 @@ constexpr const char* kHelp =
     "instead of the text (and no per-step lines).\n"
     "\n"
     "  --plot FILE.png  a picture: step signal, detected and true steps, cadence\n"
-    "  --height-m H     user height for the stride model, m (default 1.70)\n";
+    "  --height-m H     user height for the stride model, m (default 1.70)\n"
+    "\n"
+    "With --device the samples come from a sensor on this machine (live, so\n"
+    "--speed and --fast do not apply), until --duration or Ctrl-C; the summary\n"
+    "is written either way. Device faults go to stderr; the device is retried\n"
+    "with back-off.\n";
 
 constexpr double kMinHeightM = 0.5, kMaxHeightM = 2.5;
 /// The in-place display is redrawn at most this often (wall clock), s.
@@ -56,12 +66,60 @@ std::string clock_text(double s) {
   return tmp;
 }
 
+/// The device path of the same run: the engine over a live source through
+/// replay_source, each sample shown to `on_row` as the log row it would be.
+eval::StepRun run_steps_device(source::SampleSource& src, const MotionEngineSettings& settings, double duration_s,
+                               const eval::StepRowHook& on_row, const eval::StepEventHook& on_event) {
+  constexpr double kSPerUs = 1e-6;
+  constexpr uint64_t kMaxStderrMessages = 20;
+  eval::StepRun run;
+  run.file = src.name();
+  MotionEngineSettings s = settings;
+  s.pipeline = settings_for(src, settings.pipeline);
+  // Detector state can be large for a stack; the host keeps the engine on the heap.
+  auto engine = std::make_unique<MotionEngine>(s);
+  SourceReplayHooks hooks;
+  hooks.on_event = [&](const Event& e) {
+    on_event(e);
+    if (e.cls != EventClass::kStep) return;
+    run.detected.push_back(
+        eval::DetectedStep{e.t_us * kSPerUs, e.t_emit_us * kSPerUs, e.step.count, e.step.cadence_spm});
+  };
+  uint64_t messages = 0;
+  hooks.on_issue = [&](const source::SourceIssue& issue) {
+    if (++messages <= kMaxStderrMessages) std::fprintf(stderr, "kinema pedometer: %s\n", issue.message.c_str());
+  };
+  bool first = true;
+  int64_t t0_us = 0, t1_us = 0;
+  log::LogRow row;
+  hooks.on_sample = [&](const source::SourceItem& item) {
+    row.t_us = item.t_us();
+    row.t_s = static_cast<double>(row.t_us) * kSPerUs;
+    row.has_accel = item.kind == source::SourceItem::Kind::kImu;
+    row.has_pressure = item.kind == source::SourceItem::Kind::kBaro;
+    if (first) t0_us = t1_us = row.t_us;
+    first = false;
+    t1_us = row.t_us > t1_us ? row.t_us : t1_us;
+    on_row(row, *engine);
+  };
+  DurationLimit limit(duration_s);
+  hooks.keep_going = [&](int64_t t_us) { return limit.keep_going(t_us); };
+  replay_source(src, engine->pipeline(), hooks);
+  run.final_state = engine->steps().state();
+  run.duration_s = static_cast<double>(t1_us - t0_us) * kSPerUs;
+  // A device that gave up still has its steps: the summary is written, and
+  // the caller reports src.error() after it.
+  run.ok = true;
+  return run;
+}
+
 }  // namespace
 
 int cmd_pedometer(int argc, char** argv) {
   Args args(argc, argv);
   if (args.help()) {
     std::fputs(kHelp, stdout);
+    std::fputs(kDeviceOptionsHelp, stdout);
     return kExitOk;
   }
   const bool fast = args.flag("fast");
@@ -71,9 +129,16 @@ int cmd_pedometer(int argc, char** argv) {
   const bool has_speed = args.value("speed", speed_text);
   args.value("plot", plot_path);
   const bool has_height = args.value("height-m", height_text);
+  DeviceArgs device;
+  std::string usage_error;
+  take_device_args(args, device, usage_error);
   const std::vector<std::string> files = args.positional();
-  std::string usage_error = args.error();
+  if (usage_error.empty()) usage_error = args.error();
   if (usage_error.empty() && files.size() > 1) usage_error = "give at most one FILE";
+  if (usage_error.empty() && device.present && !files.empty()) usage_error = "give a FILE or --device, not both";
+  if (usage_error.empty() && device.present && (fast || has_speed)) {
+    usage_error = "--speed and --fast are for a recording; a device runs live";
+  }
   if (usage_error.empty() && has_speed && (fast || !parse_positive(speed_text, speed))) {
     usage_error = fast ? "--speed and --fast exclude each other" : "--speed needs a positive number";
   }
@@ -87,7 +152,12 @@ int cmd_pedometer(int argc, char** argv) {
   }
   const std::string path = files.empty() ? "-" : files[0];
   log::LabelledLogReader reader;
-  if (!reader.open(path)) {
+  std::unique_ptr<source::SampleSource> dev;
+  if (device.present) {
+    int code = kExitOk;
+    dev = open_cli_device(device, "kinema pedometer", code);
+    if (!dev) return code;
+  } else if (!reader.open(path)) {
     std::fprintf(stderr, "kinema pedometer: %s\n", reader.error().c_str());
     return kExitBadInput;
   }
@@ -97,7 +167,8 @@ int cmd_pedometer(int argc, char** argv) {
   const bool tty = !json && isatty(STDOUT_FILENO);
   const bool plain = !json && !tty;
   StepPlotData plot;
-  plot.title = "kinema pedometer: " + (reader.meta("trial").empty() ? path : reader.meta("trial"));
+  plot.title = "kinema pedometer: " +
+               (dev ? dev->name() : reader.meta("trial").empty() ? path : reader.meta("trial"));
   using Clock = std::chrono::steady_clock;
   const Clock::time_point wall0 = Clock::now();
   Clock::time_point last_draw = wall0 - std::chrono::seconds(1);
@@ -134,7 +205,7 @@ int cmd_pedometer(int argc, char** argv) {
         next_cadence_s = row.t_s + kCadenceSampleS;
       }
     }
-    if (!fast) {
+    if (!fast && !dev) {  // a device is paced by itself
       const double ahead_s = (row.t_s - t0_s) / speed - std::chrono::duration<double>(Clock::now() - wall0).count();
       if (ahead_s > kMinSleepS) std::this_thread::sleep_for(std::chrono::duration<double>(ahead_s));
     }
@@ -147,7 +218,8 @@ int cmd_pedometer(int argc, char** argv) {
                 e.step.cadence_spm, state.distance_m);
     std::fflush(stdout);
   };
-  eval::StepRun run = eval::run_steps(reader, settings, on_row, on_event);
+  eval::StepRun run = dev ? run_steps_device(*dev, settings, device.duration_s, on_row, on_event)
+                          : eval::run_steps(reader, settings, on_row, on_event);
   state = run.final_state;
   draw(true);
   if (tty) std::fputs("\n", stdout);
@@ -184,6 +256,10 @@ int cmd_pedometer(int argc, char** argv) {
       std::fprintf(stderr, "kinema pedometer: %s\n", error.c_str());
       return kExitBadInput;
     }
+  }
+  if (dev && !dev->error().empty()) {
+    std::fprintf(stderr, "kinema pedometer: %s\n", dev->error().c_str());
+    return kExitBadInput;
   }
   return kExitOk;
 }

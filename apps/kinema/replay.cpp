@@ -85,6 +85,7 @@ void replay_source(source::SampleSource& src, Pipeline& pipeline, const SourceRe
     if (item.kind == source::SourceItem::Kind::kImu) pipeline.push_imu(item.imu);
     if (item.kind == source::SourceItem::Kind::kBaro) pipeline.push_baro(item.baro);
     drain();
+    if (hooks.on_sample) hooks.on_sample(item);
     if (hooks.keep_going && !hooks.keep_going(item.t_us())) break;
   }
   pipeline.finish();  // the stream ended: detectors close open episodes

@@ -36,6 +36,9 @@ struct SourceReplayHooks {
   std::function<void(const Event& e)> on_event;
   /// Every issue the source reports (device faults, malformed log rows).
   std::function<void(const source::SourceIssue& issue)> on_issue;
+  /// After each sample was pushed and its events handed out (callers that
+  /// show progress: the pedometer's display and plot).
+  std::function<void(const source::SourceItem& item)> on_sample;
   /// Asked after each sample with its time; false stops the replay (--duration).
   std::function<bool(int64_t t_us)> keep_going;
 };

@@ -76,6 +76,9 @@ class FakeIio {
     ::close(wfd_);
     wfd_ = -1;
   }
+  /// Room in the FIFO for `bytes` written before the reader starts (a pipe
+  /// holds 64 KiB by default; Linux lets root raise it, F_SETPIPE_SZ).
+  void grow_pipe(int bytes) { ASSERT_GE(::fcntl(wfd_, F_SETPIPE_SZ, bytes), bytes) << std::strerror(errno); }
   void write(const std::vector<uint8_t>& bytes) {
     ASSERT_EQ(::write(wfd_, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
   }
