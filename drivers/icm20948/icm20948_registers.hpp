@@ -26,12 +26,15 @@ inline constexpr Register kWhoAmI{0, 0x00};
 inline constexpr Register kUserCtrl{0, 0x03};     ///< FIFO_EN [6], I2C_MST_EN [5]
 inline constexpr Register kPwrMgmt1{0, 0x06};     ///< DEVICE_RESET [7], SLEEP [6], CLKSEL [2:0]
 inline constexpr Register kPwrMgmt2{0, 0x07};     ///< DISABLE_ACCEL [5:3], DISABLE_GYRO [2:0]
-inline constexpr Register kIntPinCfg{0, 0x0F};
+inline constexpr Register kIntPinCfg{0, 0x0F};     ///< BYPASS_EN [1]
+inline constexpr Register kI2cMstStatus{0, 0x17}; ///< I2C_SLV4_DONE [6], I2C_SLV4_NACK [4], I2C_SLV0_NACK [0]; cleared on read
 inline constexpr Register kIntEnable1{0, 0x11};   ///< RAW_DATA_0_RDY_EN [0]
 inline constexpr Register kIntEnable2{0, 0x12};   ///< FIFO_OVERFLOW_EN [4:0]
 inline constexpr Register kIntStatus1{0, 0x1A};   ///< RAW_DATA_0_RDY_INT [0], cleared on read
 inline constexpr Register kIntStatus2{0, 0x1B};   ///< FIFO_OVERFLOW_INT [4:0], cleared on read
 inline constexpr Register kAccelXoutH{0, 0x2D};   ///< 0x2D..0x32, then GYRO_XOUT_H 0x33..0x38
+inline constexpr Register kExtSlvSensData00{0, 0x3B};  ///< .._23 at 0x52: what the I2C master read
+inline constexpr Register kFifoEn1{0, 0x66};      ///< SLV_3..0_FIFO_EN [3:0]
 inline constexpr Register kFifoEn2{0, 0x67};      ///< ACCEL_FIFO_EN [4], GYRO_Z/Y/X [3:1], TEMP [0]
 inline constexpr Register kFifoRst{0, 0x68};      ///< FIFO_RESET [4:0]: assert, then de-assert
 inline constexpr Register kFifoMode{0, 0x69};     ///< 0 = stream (oldest overwritten)
@@ -43,6 +46,16 @@ inline constexpr Register kGyroConfig1{2, 0x01};     ///< DLPFCFG [5:3], FS_SEL 
 inline constexpr Register kAccelSmplrtDiv1{2, 0x10}; ///< div [11:8]
 inline constexpr Register kAccelSmplrtDiv2{2, 0x11}; ///< div [7:0]; ODR = 1.125 kHz / (1 + div)
 inline constexpr Register kAccelConfig{2, 0x14};     ///< DLPFCFG [5:3], FS_SEL [2:1], FCHOICE [0]
+// Bank 3: the auxiliary I2C master (the AK09916 hangs on it)
+inline constexpr Register kI2cMstCtrl{3, 0x01};      ///< I2C_MST_P_NSR [4], I2C_MST_CLK [3:0]
+inline constexpr Register kI2cSlv0Addr{3, 0x03};     ///< I2C_SLV0_RNW [7], I2C_ID_0 [6:0]
+inline constexpr Register kI2cSlv0Reg{3, 0x04};
+inline constexpr Register kI2cSlv0Ctrl{3, 0x05};     ///< I2C_SLV0_EN [7], I2C_SLV0_LENG [3:0]
+inline constexpr Register kI2cSlv4Addr{3, 0x13};     ///< I2C_SLV4_RNW [7], I2C_ID_4 [6:0]
+inline constexpr Register kI2cSlv4Reg{3, 0x14};
+inline constexpr Register kI2cSlv4Ctrl{3, 0x15};     ///< I2C_SLV4_EN [7]: one transaction, then cleared
+inline constexpr Register kI2cSlv4Do{3, 0x16};
+inline constexpr Register kI2cSlv4Di{3, 0x17};
 }  // namespace reg
 
 inline constexpr uint8_t kWhoAmIValue = 0xEA;
@@ -56,6 +69,16 @@ namespace bits {
 inline constexpr uint8_t kDeviceReset = 0x80;
 inline constexpr uint8_t kClkselAuto = 0x01;
 inline constexpr uint8_t kUserFifoEn = 0x40;
+inline constexpr uint8_t kUserI2cMstEn = 0x20;
+inline constexpr uint8_t kI2cSlvRnw = 0x80;    ///< I2C_SLVx_ADDR: read
+inline constexpr uint8_t kI2cSlvEn = 0x80;     ///< I2C_SLVx_CTRL: enable
+inline constexpr uint8_t kI2cMstPNsr = 0x10;   ///< stop between reads (the AK09916 needs no repeated start)
+/// I2C_MST_CLK = 7: 345.6 kHz, the datasheet's setting for a 400 kHz bus.
+inline constexpr uint8_t kI2cMstClk400k = 0x07;
+inline constexpr uint8_t kI2cSlv4Done = 0x40;
+inline constexpr uint8_t kI2cSlv4Nack = 0x10;
+inline constexpr uint8_t kI2cSlv0Nack = 0x01;
+inline constexpr uint8_t kSlv0FifoEn = 0x01;
 inline constexpr uint8_t kRawDataRdyEn = 0x01;
 inline constexpr uint8_t kFifoOverflowAll = 0x1F;
 inline constexpr uint8_t kFifoResetAll = 0x1F;

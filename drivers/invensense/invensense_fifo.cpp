@@ -28,7 +28,10 @@ size_t pick_bandwidth(const float* bandwidths_hz, size_t first, size_t last, flo
 
 source::ChipStatus read_frames(i2c::RegisterDevice& dev, const FifoRegisters& regs,
                                const FifoScale& scale, std::vector<ImuSample>& out,
-                               std::string& error) {
+                               std::string& error, std::vector<uint8_t>* ext_out) {
+  const size_t frame_bytes = kFrameBytes + regs.ext_bytes;
+  const size_t burst_bytes = (kMaxMessageBytes / frame_bytes) * frame_bytes;
+  if (ext_out != nullptr) ext_out->clear();
   uint8_t count_bytes[2];
   int rc = dev.read(regs.count_high, count_bytes, 2);
   if (rc != 0) {
@@ -38,32 +41,34 @@ source::ChipStatus read_frames(i2c::RegisterDevice& dev, const FifoRegisters& re
   const size_t count = static_cast<size_t>((count_bytes[0] & regs.count_high_mask) << 8 | count_bytes[1]);
   // A full FIFO has overwritten (or refused) samples: what is in it no longer
   // lines up with time, so it is dropped, never decoded.
-  if (count + kFrameBytes > regs.capacity_bytes) {
+  if (count + frame_bytes > regs.capacity_bytes) {
     error = dev.name() + ": FIFO full (" + std::to_string(count) + " bytes)";
     return source::ChipStatus::kOverflow;
   }
-  if (count % kFrameBytes != 0) {
+  if (count % frame_bytes != 0) {
     error = dev.name() + ": FIFO count " + std::to_string(count) + " is not a whole number of frames";
     return source::ChipStatus::kBadData;
   }
-  uint8_t buf[kMaxBurstBytes];
+  uint8_t buf[kMaxMessageBytes];
   size_t left = count;
   const size_t first_new = out.size();
   while (left > 0) {
-    const size_t n = left < kMaxBurstBytes ? left : kMaxBurstBytes;
+    const size_t n = left < burst_bytes ? left : burst_bytes;
     rc = dev.read(regs.read_write, buf, n);
     if (rc != 0) {
       out.resize(first_new);
+      if (ext_out != nullptr) ext_out->clear();
       error = dev.name() + ": FIFO read: " + i2c::describe_errno(rc);
       return source::ChipStatus::kIoError;
     }
-    for (size_t off = 0; off < n; off += kFrameBytes) {
+    for (size_t off = 0; off < n; off += frame_bytes) {
       const uint8_t* f = buf + off;
       ImuSample s;
       s.accel_mps2 = Vec3(be16(f), be16(f + 2), be16(f + 4)) * scale.accel_mps2_per_lsb;
       s.gyro_rps = Vec3(be16(f + 6), be16(f + 8), be16(f + 10)) * scale.gyro_rps_per_lsb;
       s.has_gyro = true;
       out.push_back(s);
+      if (ext_out != nullptr) ext_out->insert(ext_out->end(), f + kFrameBytes, f + frame_bytes);
     }
     left -= n;
   }

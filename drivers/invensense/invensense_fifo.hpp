@@ -19,9 +19,9 @@ namespace kinema::invensense {
 
 /// Bytes of one FIFO frame: 3 accelerometer + 3 gyroscope int16.
 inline constexpr size_t kFrameBytes = 12;
-/// Largest single read: a whole number of frames not above 255 bytes, which
-/// every Linux I2C adapter accepts in one message.
-inline constexpr size_t kMaxBurstBytes = (255 / kFrameBytes) * kFrameBytes;
+/// Largest single read, bytes: every Linux I2C adapter accepts 255 in one
+/// message; a burst is the whole number of frames that fits.
+inline constexpr size_t kMaxMessageBytes = 255;
 inline constexpr double kStandardGravityMps2 = 9.80665;
 inline constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 
@@ -30,6 +30,10 @@ struct FifoRegisters {
   uint8_t count_high_mask;    ///< bits of FIFO_COUNTH that belong to the count
   uint8_t read_write;         ///< FIFO_R_W
   uint16_t capacity_bytes;    ///< FIFO size
+  /// External-sensor bytes after the accelerometer and gyroscope in each frame
+  /// (EXT_SLV_SENS_DATA of an I2C-master slave written to the FIFO: they come
+  /// last, the FIFO being filled in register order). Default 0.
+  size_t ext_bytes = 0;
 };
 
 /// Conversion of raw counts to SI units.
@@ -54,9 +58,11 @@ size_t pick_bandwidth(const float* bandwidths_hz, size_t first, size_t last, flo
 
 /// Reads all complete frames. Returns kOverflow when the count shows a full
 /// FIFO, kBadData when the count is not a whole number of frames, kIoError
-/// on a bus error; the caller resets the FIFO on anything but kOk.
+/// on a bus error; the caller resets the FIFO on anything but kOk. The
+/// external bytes of every frame appended to `out` go, concatenated, to
+/// `ext_out` (cleared first) when regs.ext_bytes > 0.
 source::ChipStatus read_frames(i2c::RegisterDevice& dev, const FifoRegisters& regs,
                                const FifoScale& scale, std::vector<ImuSample>& out,
-                               std::string& error);
+                               std::string& error, std::vector<uint8_t>* ext_out = nullptr);
 
 }  // namespace kinema::invensense

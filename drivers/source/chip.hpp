@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/source/sample_source.hpp"
 #include "engine/samples.hpp"
 
 namespace kinema::source {
@@ -38,6 +39,13 @@ enum class ChipStatus : uint8_t {
   kLost,      ///< the device is gone (sysfs entry or device node removed)
 };
 
+/// A fault that did not stop the chip (its magnetometer stopped answering,
+/// a magnetic overflow): the stream reports it as an ERROR issue and goes on.
+struct ChipNotice {
+  SourceError code;
+  std::string message;
+};
+
 class ImuChip {
  public:
   virtual ~ImuChip() = default;
@@ -53,6 +61,8 @@ class ImuChip {
   virtual ChipStatus read_fifo(std::vector<ImuSample>& out, std::string& error) = 0;
   /// FIFO capacity in samples (for the length of a loss after an overflow).
   virtual size_t fifo_capacity_samples() const = 0;
+  /// Moves the notices gathered since the last call (init included) to `out`.
+  virtual void take_notices(std::vector<ChipNotice>& out) { (void)out; }
 };
 
 class BaroChip {

@@ -71,6 +71,8 @@ class DeviceStream {
   virtual Outcome read_some(int64_t timeout_us) = 0;
   virtual void close_device() = 0;
 
+  /// An issue that does not stop the stream (a chip's notice).
+  void report(SourceError code, const std::string& message) { issue(code, message); }
   void emit_imu(ImuSample s);
   void emit_baro(BaroSample b);
   /// Clock time of the latest sample emitted since the device was opened

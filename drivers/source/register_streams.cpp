@@ -55,6 +55,11 @@ void RegisterImuStream::close_device() {
 }
 
 DeviceStream::Outcome RegisterImuStream::read_some(int64_t timeout_us) {
+  // What the chip noticed at init or in the last read (a magnetometer that
+  // stopped answering): reported, and the IMU goes on.
+  notices_.clear();
+  chip_->take_notices(notices_);
+  for (const ChipNotice& n : notices_) report(n.code, n.message);
   std::string error;
   const gpio::WaitResult w = drdy_->wait(timeout_us, edges_us_, error);
   if (w == gpio::WaitResult::kError) return Outcome::fail(SourceError::kIoError, error);

@@ -41,6 +41,7 @@ class RegisterImuStream final : public DeviceStream {
   bool polling_;
   std::vector<int64_t> edges_us_;
   std::vector<ImuSample> batch_;
+  std::vector<ChipNotice> notices_;
 };
 
 class PolledBaroStream final : public DeviceStream {

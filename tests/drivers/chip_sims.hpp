@@ -195,6 +195,7 @@ class InvensenseSim final : public SimChip {
         out[i] = reg_at(a);
         // Status registers are cleared when read.
         if (bank_ == 0 && (a == l_.status_reg || a == l_.status_drdy_reg)) reg_at(a) = 0;
+        if (l_.banked && bank_ == 0 && a == kI2cMstStatus) reg_at(a) = 0;
       }
       ++a;
     }
@@ -209,6 +210,9 @@ class InvensenseSim final : public SimChip {
   }
 
   // --- test hooks --------------------------------------------------------
+  /// ICM-20948: the chip on its auxiliary I2C bus (the AK09916), reached by
+  /// its I2C master; null = nothing answers there.
+  SimChip* aux = nullptr;
   bool stopped = false;          ///< the sensor stops producing samples
   bool misalign_next = false;    ///< push one stray byte into the FIFO
   std::function<void(int64_t t_us)> on_sample;  ///< data-ready pulse
@@ -219,9 +223,52 @@ class InvensenseSim final : public SimChip {
   size_t fifo_size() const { return fifo_.size(); }
   int64_t next_sample_us() const { return next_sample_us_; }
   bool bypass() const { return (regs_[0][l_.int_pin_cfg] & 0x02) != 0; }
+  /// Time on the auxiliary bus: the sample tick being produced, else now.
+  int64_t bus_time_us() const { return produce_t_us_ >= 0 ? produce_t_us_ : clock_.now_us(); }
 
  private:
+  // ICM-20948 I2C master registers (DS-000189 bank 0 / bank 3).
+  static constexpr uint8_t kI2cMstStatus = 0x17, kExtSensData00 = 0x3B, kFifoEn1 = 0x66;
+  static constexpr uint8_t kSlv0Addr = 0x03, kSlv0Reg = 0x04, kSlv0Ctrl = 0x05;
+  static constexpr uint8_t kSlv4Addr = 0x13, kSlv4Reg = 0x14, kSlv4Ctrl = 0x15, kSlv4Do = 0x16, kSlv4Di = 0x17;
+
   uint8_t& reg_at(uint8_t a) { return regs_[l_.banked ? bank_ : 0][a]; }
+
+  /// The I2C master's work at one sample tick: a pending SLV4 transaction,
+  /// then SLV0's read into EXT_SLV_SENS_DATA; a NACK sets its status bit.
+  void run_i2c_master() {
+    if (!l_.banked || !(regs_[0][l_.user_ctrl] & 0x20)) return;
+    uint8_t* r3 = regs_[3];
+    const auto on_aux = [&](uint8_t addr) { return aux != nullptr && (addr & 0x7F) == 0x0C; };
+    if (r3[kSlv4Ctrl] & 0x80) {
+      int rc = -ENXIO;
+      if (on_aux(r3[kSlv4Addr])) {
+        if (r3[kSlv4Addr] & 0x80) {
+          rc = aux->read(r3[kSlv4Reg], &r3[kSlv4Di], 1);
+        } else {
+          const uint8_t d[2] = {r3[kSlv4Reg], r3[kSlv4Do]};
+          rc = aux->write(d, 2);
+        }
+      }
+      regs_[0][kI2cMstStatus] |= rc == 0 ? 0x40 : 0x10;  // I2C_SLV4_DONE / I2C_SLV4_NACK
+      r3[kSlv4Ctrl] &= 0x7F;
+    }
+    if ((r3[kSlv0Ctrl] & 0x80) && (r3[kSlv0Addr] & 0x80)) {
+      const size_t n = r3[kSlv0Ctrl] & 0x0F;
+      uint8_t buf[16];
+      // A slave that does not answer leaves the old bytes in place.
+      if (on_aux(r3[kSlv0Addr]) && aux->read(r3[kSlv0Reg], buf, n) == 0) {
+        std::memcpy(&regs_[0][kExtSensData00], buf, n);
+      } else {
+        regs_[0][kI2cMstStatus] |= 0x01;  // I2C_SLV0_NACK
+      }
+    }
+  }
+  /// Bytes of EXT_SLV_SENS_DATA that go into each FIFO frame.
+  size_t ext_fifo_bytes() const {
+    return l_.banked && (regs_[0][kFifoEn1] & 0x01) && (regs_[3][kSlv0Ctrl] & 0x80) ? (regs_[3][kSlv0Ctrl] & 0x0F)
+                                                                                    : 0;
+  }
   uint8_t reg_of(uint8_t bank, uint8_t a) const { return regs_[l_.banked ? bank : 0][a]; }
   int64_t period_us() const { return static_cast<int64_t>(std::llround(1e6 / rate_hz())); }
   bool running() const {
@@ -271,14 +318,17 @@ class InvensenseSim final : public SimChip {
   }
 
   void produce(int64_t t_us) {
+    produce_t_us_ = t_us;
     produced_us.push_back(t_us);
     regs_[0][l_.status_drdy_reg] |= l_.status_drdy_bit;
+    run_i2c_master();
     const bool fifo_on = (regs_[0][l_.user_ctrl] & l_.user_fifo_en) &&
                          (regs_[0][l_.fifo_en_reg] & l_.fifo_en_accel_gyro) == l_.fifo_en_accel_gyro;
     if (fifo_on) {
-      if (fifo_.size() + 12 > l_.fifo_bytes) {
+      const size_t ext = ext_fifo_bytes();
+      if (fifo_.size() + 12 + ext > l_.fifo_bytes) {
         // Full: the oldest frame is overwritten and the overflow flagged.
-        for (int i = 0; i < 12; ++i) fifo_.pop_front();
+        for (size_t i = 0; i < 12 + ext; ++i) fifo_.pop_front();
         regs_[0][l_.status_reg] |= l_.status_overflow_bit;
       }
       const double t = t_us * 1e-6;
@@ -289,12 +339,14 @@ class InvensenseSim final : public SimChip {
       const Vec3 a = motion_.accel_mps2(t), g = motion_.gyro_rps(t);
       put16(fifo_, a.x * a_lsb); put16(fifo_, a.y * a_lsb); put16(fifo_, a.z * a_lsb);
       put16(fifo_, g.x * g_lsb); put16(fifo_, g.y * g_lsb); put16(fifo_, g.z * g_lsb);
+      for (size_t i = 0; i < ext; ++i) fifo_.push_back(regs_[0][kExtSensData00 + i]);
       if (misalign_next) {
         fifo_.push_back(0xAA);
         misalign_next = false;
       }
     }
     if (on_sample) on_sample(t_us);
+    produce_t_us_ = -1;
   }
 
   InvensenseLayout l_;
@@ -304,6 +356,7 @@ class InvensenseSim final : public SimChip {
   uint8_t bank_ = 0;
   std::deque<uint8_t> fifo_;
   int64_t next_sample_us_ = 0;
+  int64_t produce_t_us_ = -1;
 };
 
 // ---------------------------------------------------------------------------
@@ -365,6 +418,94 @@ class Ak8963Sim final : public SimChip {
   uint8_t data_[6] = {};
   bool drdy_ = false, hofl_ = false;
   int64_t last_us_ = -1000000;
+};
+
+// ---------------------------------------------------------------------------
+/// AK09916 on the ICM-20948's auxiliary bus (InvensenseSim::aux): WIA1/WIA2,
+/// continuous modes 1..4 on its own clock, ST1 DRDY / DOR, ST2 HOFL, data
+/// released by reading ST2, CNTL3 soft reset.
+class Ak09916Sim final : public SimChip {
+ public:
+  /// `now_us`: the time on the auxiliary bus (the host's sample tick while its
+  /// I2C master runs, InvensenseSim::bus_time_us).
+  Ak09916Sim(std::function<int64_t()> now_us, Motion motion) : now_us_(std::move(now_us)), motion_(std::move(motion)) {}
+  bool answering = true;       ///< false: every transfer NACKs
+  bool overflow_next = false;  ///< the next measurement overflows (HOFL)
+  uint64_t soft_resets = 0;
+  uint8_t mode() const { return mode_; }
+  std::vector<int64_t> measured_us;  ///< time of every measurement
+
+  int read(uint8_t reg, uint8_t* out, size_t n) override {
+    if (!answering) return -ENXIO;
+    update();
+    for (size_t i = 0; i < n; ++i) {
+      const uint8_t a = static_cast<uint8_t>(reg + i);
+      uint8_t v = 0;
+      if (a == 0x00) v = 0x48;
+      if (a == 0x01) v = 0x09;
+      if (a == 0x10) v = static_cast<uint8_t>((drdy_ ? 0x01 : 0) | (dor_ ? 0x02 : 0));
+      if (a >= 0x11 && a <= 0x16) v = data_[a - 0x11];
+      if (a == 0x18) {
+        v = hofl_ ? 0x08 : 0x00;
+        drdy_ = dor_ = false;  // reading ST2 ends the read
+      }
+      if (a == 0x31) v = mode_;
+      out[i] = v;
+    }
+    return 0;
+  }
+  int write(const uint8_t* data, size_t n) override {
+    if (!answering) return -ENXIO;
+    if (n < 2) return 0;
+    if (data[0] == 0x31) {
+      mode_ = data[1];
+      next_us_ = now_us_() + period_us();
+    }
+    if (data[0] == 0x32 && (data[1] & 1)) {
+      ++soft_resets;
+      mode_ = 0;
+      drdy_ = dor_ = hofl_ = false;
+    }
+    return 0;
+  }
+
+ private:
+  int64_t period_us() const {
+    switch (mode_) {
+      case 0x02: return 100000;
+      case 0x04: return 50000;
+      case 0x06: return 20000;
+      case 0x08: return 10000;
+      default: return 0;
+    }
+  }
+  void update() {
+    const int64_t p = period_us();
+    if (p == 0) return;
+    const int64_t now = now_us_();
+    while (next_us_ <= now) {
+      if (drdy_) dor_ = true;  // the previous measurement was never read
+      drdy_ = true;
+      measured_us.push_back(next_us_);
+      // Device frame -> magnetometer frame (DS-000189 §12): mx = x, my = -y, mz = -z.
+      const Vec3 m = motion_.mag_ut(next_us_ * 1e-6);
+      const double v[3] = {m.x, -m.y, -m.z};
+      for (int i = 0; i < 3; ++i) {
+        const auto c = static_cast<int16_t>(std::lround(v[i] / 0.15));
+        data_[2 * i] = static_cast<uint8_t>(static_cast<uint16_t>(c) & 0xFF);
+        data_[2 * i + 1] = static_cast<uint8_t>(static_cast<uint16_t>(c) >> 8);
+      }
+      hofl_ = overflow_next;
+      overflow_next = false;
+      next_us_ += p;
+    }
+  }
+  std::function<int64_t()> now_us_;
+  Motion motion_;
+  uint8_t mode_ = 0;
+  uint8_t data_[6] = {};
+  bool drdy_ = false, dor_ = false, hofl_ = false;
+  int64_t next_us_ = 0;
 };
 
 // ---------------------------------------------------------------------------
