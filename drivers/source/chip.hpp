@@ -75,6 +75,20 @@ class BaroChip {
   virtual float rate_hz() const = 0;
   /// The latest compensated pressure, hPa.
   virtual ChipStatus read(float& pressure_hpa, std::string& error) = 0;
+  /// Whether init set up a FIFO (BMP388): then read_fifo() is used, not read().
+  virtual bool has_fifo() const { return false; }
+  /// Appends every pressure measured since the last call, oldest first, one
+  /// per output period (hPa). kOverflow: the FIFO filled up and stopped; what
+  /// it held is appended (whole frames only), it was flushed, and what was
+  /// measured while it was full is lost. kBadData: a frame that cannot be
+  /// right; the frames before it are appended, the FIFO flushed.
+  virtual ChipStatus read_fifo(std::vector<float>& pressures_hpa, std::string& error) {
+    (void)pressures_hpa;
+    error = std::string(chip_name()) + " has no FIFO";
+    return ChipStatus::kIoError;
+  }
+  /// FIFO capacity in measurements (0 without a FIFO).
+  virtual size_t fifo_capacity_samples() const { return 0; }
 };
 
 }  // namespace kinema::source

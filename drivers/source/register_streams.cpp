@@ -6,6 +6,17 @@ namespace {
 constexpr float kUsPerS = 1e6f;
 constexpr int64_t kMaxPollPeriodUs = 20000;
 constexpr int64_t kPollFractionOfFifo = 4;
+/// A barometer FIFO is read every this many output periods (a quarter of its
+/// span at most): bursts of a few frames, latency well under the 0.5 s that
+/// vertical motion needs.
+constexpr int64_t kBaroFifoReadPeriods = 4;
+/// The FIFO frames' count-and-rate times follow the host clock by this
+/// fraction of their offset per burst (a 1 % fast or slow oscillator is then
+/// tracked within about a period).
+constexpr int64_t kBaroTimeSlewDivisor = 8;
+/// An offset beyond this many periods (a stall, a lost read) re-anchors the
+/// frame times on the host clock.
+constexpr int64_t kBaroReanchorPeriods = 4;
 }  // namespace
 
 SourceError error_for_bus(const i2c::I2cBus* bus) {
@@ -111,7 +122,55 @@ DeviceStream::Outcome PolledBaroStream::open_device() {
   }
   rate_hz_ = chip_->rate_hz();
   period_us_ = static_cast<int64_t>(kUsPerS / rate_hz_);
-  next_read_us_ = clock_.now_us() + period_us_;
+  read_every_us_ = period_us_;
+  if (chip_->has_fifo()) {
+    const int64_t periods = static_cast<int64_t>(chip_->fifo_capacity_samples()) / kPollFractionOfFifo;
+    read_every_us_ = period_us_ * (periods < kBaroFifoReadPeriods ? (periods > 1 ? periods : 1) : kBaroFifoReadPeriods);
+  }
+  timed_ = false;
+  next_read_us_ = clock_.now_us() + read_every_us_;
+  return Outcome::fine();
+}
+
+DeviceStream::Outcome PolledBaroStream::read_fifo_burst(int64_t now) {
+  burst_.clear();
+  std::string error;
+  const ChipStatus st = chip_->read_fifo(burst_, error);
+  const int64_t n = static_cast<int64_t>(burst_.size());
+  if (n > 0) {
+    // The newest frame was measured within the last period: on average half
+    // a period before now.
+    const int64_t host_first = now - period_us_ / 2 - (n - 1) * period_us_;
+    int64_t first = host_first;
+    if (timed_) {
+      const int64_t counted_first = last_frame_us_ + period_us_;
+      const int64_t offset = host_first - counted_first;
+      const bool reanchor = offset > kBaroReanchorPeriods * period_us_ || offset < -kBaroReanchorPeriods * period_us_;
+      if (st == ChipStatus::kOverflow) {
+        first = counted_first;  // stopped when full: the oldest frames, right after the last read's
+      } else {
+        first = reanchor ? host_first : counted_first + offset / kBaroTimeSlewDivisor;
+      }
+      if (first <= last_frame_us_) first = last_frame_us_ + 1;
+    }
+    for (int64_t i = 0; i < n; ++i) {
+      BaroSample b;
+      b.t_us = first + i * period_us_;
+      b.pressure_hpa = burst_[static_cast<size_t>(i)];
+      emit_baro(b);
+    }
+    last_frame_us_ = first + (n - 1) * period_us_;
+    timed_ = true;
+  }
+  if (st == ChipStatus::kIoError) return Outcome::fail(error_for_bus(bus_.get()), error);
+  if (st == ChipStatus::kLost) return Outcome::fail(SourceError::kDeviceLost, error);
+  if (st == ChipStatus::kOverflow || st == ChipStatus::kBadData) {
+    // Flushed: the next frames are timed from the host clock again.
+    timed_ = false;
+    const int64_t lost = now - (n > 0 ? last_frame_us_ : last_sample_clock_us());
+    return Outcome::fail(st == ChipStatus::kOverflow ? SourceError::kFifoOverflow : SourceError::kBadData,
+                         error + "; FIFO flushed", false, st == ChipStatus::kOverflow ? lost : 0);
+  }
   return Outcome::fine();
 }
 
@@ -124,7 +183,8 @@ DeviceStream::Outcome PolledBaroStream::read_some(int64_t timeout_us) {
     if (now < next_read_us_) return Outcome::fine();
   }
   // Keep the schedule, without bursts of catch-up reads after a delay.
-  next_read_us_ = next_read_us_ + period_us_ > now ? next_read_us_ + period_us_ : now + period_us_;
+  next_read_us_ = next_read_us_ + read_every_us_ > now ? next_read_us_ + read_every_us_ : now + read_every_us_;
+  if (chip_->has_fifo()) return read_fifo_burst(now);
   float p_hpa = 0.0f;
   std::string error;
   const ChipStatus st = chip_->read(p_hpa, error);

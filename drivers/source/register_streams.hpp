@@ -44,6 +44,10 @@ class RegisterImuStream final : public DeviceStream {
   std::vector<ChipNotice> notices_;
 };
 
+/// A barometer read on a schedule: one reading per output period from its
+/// data registers, or, for a chip with a FIFO, a burst every few periods
+/// whose measurements are timed by their count and the output rate, slewed
+/// slowly to the host clock (the chip's oscillator is not the host's).
 class PolledBaroStream final : public DeviceStream {
  public:
   /// `bus` may be null for chips that are not on I2C (an IIO pressure channel).
@@ -58,11 +62,17 @@ class PolledBaroStream final : public DeviceStream {
   Outcome read_some(int64_t timeout_us) override;
   void close_device() override {}
 
+  Outcome read_fifo_burst(int64_t now);
+
   std::unique_ptr<i2c::I2cBus> bus_;
   std::unique_ptr<BaroChip> chip_;
   float requested_rate_hz_;
-  int64_t period_us_ = 0;
+  int64_t period_us_ = 0;      ///< output period
+  int64_t read_every_us_ = 0;  ///< time between reads
   int64_t next_read_us_ = 0;
+  bool timed_ = false;           ///< last_frame_us_ holds the previous FIFO frame's time
+  int64_t last_frame_us_ = 0;
+  std::vector<float> burst_;
 };
 
 /// The SourceError for a failed bus operation: kDeviceLost when the chip or

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <deque>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <vector>
 
@@ -633,8 +634,35 @@ class Bmp388Sim final : public SimChip {
   bool conf_error = false;
   bool drdy = true;
   double last_true_hpa = 0.0;
+  // FIFO (BST-BMP388-DS001 §3.6): frames written at every measurement of
+  // normal mode, on the chip's own clock.
+  bool config_change_next = false;  ///< write a config-change frame before the next measurement
+  bool config_error_next = false;   ///< write a config-error frame instead of the next measurement
+  bool garbage_next = false;        ///< write a byte no header has before the next measurement
+  double oscillator_scale = 1.0;    ///< the chip's periods are this many nominal ones (1.01: 1 % slow)
+  uint64_t fifo_flushes = 0;
+  std::vector<int64_t> measured_us;    ///< time of every FIFO measurement
+  std::vector<double> measured_hpa;    ///< its true pressure
+  size_t fifo_size() const { return fifo_.size(); }
+  uint8_t fifo_config_1() const { return fifo_cfg1_; }
+
+  /// Measurements due up to `now_us` (the clock calls it).
+  void sync(int64_t now_us) {
+    if ((pwr_ & 0x30) != 0x30) return;
+    const auto period = static_cast<int64_t>(std::llround(static_cast<double>(int64_t{5000} << (odr_ & 0x1F)) *
+                                                          oscillator_scale));
+    while (next_meas_us_ <= now_us) {
+      measure(next_meas_us_);
+      next_meas_us_ += period;
+    }
+  }
 
   int read(uint8_t reg, uint8_t* out, size_t n) override {
+    sync(clock_.now_us());
+    if (reg == 0x14) {  // FIFO_DATA: a burst stays on it
+      for (size_t i = 0; i < n; ++i) out[i] = pop_fifo();
+      return 0;
+    }
     uint8_t bytes[21];
     const bmp388::NvmCalibration c = nvm();
     const uint16_t w[] = {c.t1, c.t2};
@@ -665,16 +693,40 @@ class Bmp388Sim final : public SimChip {
       if (a == 0x1B) v = pwr_;
       if (a == 0x1C) v = osr_;
       if (a == 0x1D) v = odr_;
+      if (a == 0x11) {
+        v = int_status_;
+        int_status_ = 0;  // cleared on read
+      }
+      if (a == 0x12) v = static_cast<uint8_t>(fifo_.size() & 0xFF);
+      if (a == 0x13) v = static_cast<uint8_t>((fifo_.size() >> 8) & 0x01);
+      if (a == 0x17) v = fifo_cfg1_;
+      if (a == 0x18) v = fifo_cfg2_;
       out[i] = v;
     }
     return 0;
   }
   int write(const uint8_t* data, size_t n) override {
     if (n < 2) return 0;
-    if (data[0] == 0x7E && data[1] == 0xB6) pwr_ = osr_ = odr_ = 0;
-    if (data[0] == 0x1B) pwr_ = data[1];
+    sync(clock_.now_us());
+    if (data[0] == 0x7E && data[1] == 0xB6) {
+      pwr_ = osr_ = odr_ = 0;
+      fifo_cfg1_ = 0x02;  // reset value: stop_on_full set, FIFO off
+      fifo_cfg2_ = 0x02;
+      fifo_.clear();
+    }
+    if (data[0] == 0x7E && data[1] == 0xB0) {
+      fifo_.clear();
+      ++fifo_flushes;
+    }
+    if (data[0] == 0x1B) {
+      const bool starts = (data[1] & 0x30) == 0x30 && (pwr_ & 0x30) != 0x30;
+      pwr_ = data[1];
+      if (starts) next_meas_us_ = clock_.now_us() + (int64_t{5000} << (odr_ & 0x1F));
+    }
     if (data[0] == 0x1C) osr_ = data[1];
     if (data[0] == 0x1D) odr_ = data[1];
+    if (data[0] == 0x17) fifo_cfg1_ = data[1];
+    if (data[0] == 0x18) fifo_cfg2_ = data[1];
     return 0;
   }
   uint8_t osr() const { return osr_; }
@@ -695,10 +747,61 @@ class Bmp388Sim final : public SimChip {
     }
     return lo;
   }
+  static constexpr size_t kFifoBytes = 512;
+  void push_frame(std::initializer_list<uint8_t> bytes) {
+    if (fifo_.size() + bytes.size() > kFifoBytes) {
+      int_status_ |= 0x02;  // ffull_int
+      if (fifo_cfg1_ & 0x02) return;  // stop on full: the new frame is lost
+      for (size_t i = 0; i < bytes.size() && !fifo_.empty(); ++i) fifo_.pop_front();
+    }
+    fifo_.insert(fifo_.end(), bytes);
+  }
+  void measure(int64_t t_us) {
+    if (!(fifo_cfg1_ & 0x01)) return;
+    if (config_change_next) push_frame({0x48, 0x00});
+    config_change_next = false;
+    if (garbage_next) push_frame({0x13});
+    garbage_next = false;
+    if (config_error_next) {
+      push_frame({0x44, 0x00});
+      config_error_next = false;
+      return;
+    }
+    const double hpa = motion_.pressure_hpa(t_us * 1e-6);
+    const uint32_t p = adc_p_for(hpa), t = kAdcT;
+    const size_t before = fifo_.size();
+    push_frame({0x94, static_cast<uint8_t>(t), static_cast<uint8_t>(t >> 8), static_cast<uint8_t>(t >> 16),
+                static_cast<uint8_t>(p), static_cast<uint8_t>(p >> 8), static_cast<uint8_t>(p >> 16)});
+    if (fifo_.size() != before) {
+      measured_us.push_back(t_us);
+      measured_hpa.push_back(hpa);
+    }
+    sensor_time_ = static_cast<uint32_t>(t_us / 40) & 0xFFFFFF;  // 25.6 kHz counter, 24 bit
+  }
+  uint8_t pop_fifo() {
+    if (!fifo_.empty()) {
+      const uint8_t b = fifo_.front();
+      fifo_.pop_front();
+      time_frame_left_ = (fifo_cfg1_ & 0x04) && fifo_.empty() ? 4 : 0;
+      return b;
+    }
+    // Read past the last frame: the sensor-time frame once, then empty frames.
+    if (time_frame_left_ > 0) {
+      const int k = 4 - time_frame_left_--;
+      return k == 0 ? 0xA0 : static_cast<uint8_t>(sensor_time_ >> (8 * (k - 1)));
+    }
+    return 0x80;
+  }
+
   source::ManualClock& clock_;
   Motion motion_;
   uint8_t pwr_ = 0, osr_ = 0, odr_ = 0;
+  uint8_t fifo_cfg1_ = 0x02, fifo_cfg2_ = 0x02, int_status_ = 0;
   uint32_t latched_p_ = 0;
+  std::deque<uint8_t> fifo_;
+  int64_t next_meas_us_ = 0;
+  uint32_t sensor_time_ = 0;
+  int time_frame_left_ = 0;
 };
 
 }  // namespace kinema::test
