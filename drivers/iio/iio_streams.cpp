@@ -17,6 +17,8 @@ constexpr float kDefaultBaroRateHz = 10.0f;
 constexpr size_t kReadChunkBytes = 4096;
 constexpr int64_t kUsPerMs = 1000;
 constexpr const char* kMonotonic = "monotonic";
+/// A barometer buffer is read every this many sample periods.
+constexpr int64_t kBaroReadPeriods = 4;
 
 std::string errno_text(int e) { return std::strerror(e); }
 bool absent(int e) { return e == ENOENT || e == ENODEV || e == ENXIO; }
@@ -29,20 +31,27 @@ bool read_attr(const std::string& dir, const ScanChannel& c, const char* attr, d
 }
 }  // namespace
 
-IioImuStream::IioImuStream(std::string which, const IioOptions& options, source::Clock& clock,
-                           const source::StreamSettings& settings)
-    : DeviceStream("iio:" + which, SensorId::kImu, clock, settings), which_(std::move(which)), options_(options) {}
+IioBufferStream::IioBufferStream(std::string which, SensorId sensor, const IioOptions& options, source::Clock& clock,
+                                 const source::StreamSettings& settings)
+    : DeviceStream("iio:" + which, sensor, clock, settings), which_(std::move(which)), options_(options) {}
 
-IioImuStream::~IioImuStream() { close(); }
+int64_t IioBufferStream::next_due_us() const {
+  if (sensor() != SensorId::kBaro) return INT64_MAX;
+  return up() ? next_read_us_ : INT64_MIN;
+}
 
-source::DeviceStream::Outcome IioImuStream::setup_channels(const DeviceInfo& dev) {
+IioBufferStream::~IioBufferStream() { close(); }
+
+source::DeviceStream::Outcome IioBufferStream::setup_channels(const DeviceInfo& dev) {
   channels_.clear();
   const std::string se = dev.sysfs_dir + "/scan_elements/";
   for (const std::string& name : dev.scan_elements) {
     std::string kind;
     int axis = -1;
     if (!parse_channel_name(name, kind, axis)) continue;
-    const bool wanted = kind == "accel" || kind == "anglvel" || kind == "magn" || kind == "timestamp";
+    const bool baro = sensor() == SensorId::kBaro;
+    const bool wanted = kind == "timestamp" || (baro ? kind == "pressure"
+                                                     : kind == "accel" || kind == "anglvel" || kind == "magn");
     int e = write_text(se + name + "_en", wanted ? "1" : "0");
     if (!wanted) continue;
     std::string en;
@@ -72,9 +81,10 @@ source::DeviceStream::Outcome IioImuStream::setup_channels(const DeviceInfo& dev
   for (int& i : accel_) i = -1;
   for (int& i : gyro_) i = -1;
   for (int& i : magn_) i = -1;
-  timestamp_ = -1;
+  timestamp_ = pressure_ = -1;
   for (size_t i = 0; i < channels_.size(); ++i) {
     const ScanChannel& c = channels_[i];
+    if (c.kind == "pressure") pressure_ = static_cast<int>(i);
     int* slot = c.kind == "accel" ? accel_ : c.kind == "anglvel" ? gyro_ : c.kind == "magn" ? magn_ : nullptr;
     if (c.kind == "timestamp") timestamp_ = static_cast<int>(i);
     if (slot == nullptr) continue;
@@ -86,6 +96,12 @@ source::DeviceStream::Outcome IioImuStream::setup_channels(const DeviceInfo& dev
     }
   }
   const auto complete = [](const int* s) { return s[0] != -1 && s[1] != -1 && s[2] != -1; };
+  if (sensor() == SensorId::kBaro) {
+    if (pressure_ < 0 || scan_bytes_ == 0) {
+      return Outcome::fail(source::SourceError::kConfig, dev.sysfs_dir + ": no in_pressure scan element");
+    }
+    return Outcome::fine();
+  }
   if (!complete(accel_) || scan_bytes_ == 0) {
     return Outcome::fail(source::SourceError::kConfig, dev.sysfs_dir + ": no in_accel_x/y/z scan elements");
   }
@@ -94,7 +110,7 @@ source::DeviceStream::Outcome IioImuStream::setup_channels(const DeviceInfo& dev
   return Outcome::fine();
 }
 
-source::DeviceStream::Outcome IioImuStream::open_device() {
+source::DeviceStream::Outcome IioBufferStream::open_device() {
   pending_.clear();
   ts_offset_known_ = false;
   if (!find_device(options_.sysfs_root, which_, dev_)) {
@@ -110,7 +126,9 @@ source::DeviceStream::Outcome IioImuStream::open_device() {
   Outcome o = setup_channels(dev_);
   if (!o.ok) return o;
   rate_hz_ = 0.0f;
-  const std::string freq_paths[] = {dir + "/sampling_frequency", dir + "/in_accel_sampling_frequency"};
+  const std::string freq_paths[] = {
+      dir + "/sampling_frequency",
+      dir + (sensor() == SensorId::kBaro ? "/in_pressure_sampling_frequency" : "/in_accel_sampling_frequency")};
   for (const std::string& p : freq_paths) {
     if (!file_exists(p)) continue;
     if (options_.rate_hz > 0.0f) write_text(p, std::to_string(options_.rate_hz));
@@ -162,16 +180,21 @@ source::DeviceStream::Outcome IioImuStream::open_device() {
     return Outcome::fail(absent(e) ? source::SourceError::kDeviceLost : source::SourceError::kIoError,
                          node + ": " + errno_text(e));
   }
+  next_read_us_ = clock_.now_us();
   return Outcome::fine();
 }
 
-void IioImuStream::close_device() {
+void IioBufferStream::close_device() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   if (!dev_.sysfs_dir.empty()) write_text(dev_.sysfs_dir + "/buffer/enable", "0");
 }
 
-source::DeviceStream::Outcome IioImuStream::read_some(int64_t timeout_us) {
+source::DeviceStream::Outcome IioBufferStream::read_some(int64_t timeout_us) {
+  if (sensor() == SensorId::kBaro) {
+    const float rate = rate_hz_ > 0.0f ? rate_hz_ : kDefaultBaroRateHz;
+    next_read_us_ = clock_.now_us() + kBaroReadPeriods * static_cast<int64_t>(1e6f / rate);
+  }
   pollfd p{fd_, POLLIN, 0};
   const int timeout_ms = static_cast<int>((timeout_us + kUsPerMs - 1) / kUsPerMs);
   const int r = ::poll(&p, 1, timeout_ms < 0 ? 0 : timeout_ms);
@@ -197,7 +220,7 @@ source::DeviceStream::Outcome IioImuStream::read_some(int64_t timeout_us) {
   return Outcome::fine();
 }
 
-void IioImuStream::decode_scans() {
+void IioBufferStream::decode_scans() {
   const size_t count = pending_.size() / scan_bytes_;
   const int64_t now = clock_.now_us();
   const int64_t period_us = rate_hz_ > 0.0f ? static_cast<int64_t>(1e6f / rate_hz_) : 0;
@@ -208,6 +231,13 @@ void IioImuStream::decode_scans() {
   };
   for (size_t k = 0; k < count; ++k) {
     const uint8_t* scan = pending_.data() + k * scan_bytes_;
+    if (sensor() == SensorId::kBaro) {
+      BaroSample b;
+      b.pressure_hpa = static_cast<float>(decode_value(channels_[static_cast<size_t>(pressure_)], scan) * kHpaPerKpa);
+      b.t_us = scan_time_us(scan, k, count, now, period_us);
+      emit_baro(b);
+      continue;
+    }
     ImuSample s;
     s.accel_mps2 = Vec3(static_cast<float>(value(accel_, 0, scan)), static_cast<float>(value(accel_, 1, scan)),
                         static_cast<float>(value(accel_, 2, scan)));
@@ -222,21 +252,21 @@ void IioImuStream::decode_scans() {
                       static_cast<float>(value(magn_, 1, scan) * kUtPerGauss),
                       static_cast<float>(value(magn_, 2, scan) * kUtPerGauss));
     }
-    if (timestamp_ >= 0) {
-      const int64_t ts_us =
-          static_cast<int64_t>(static_cast<double>(decode_raw(channels_[static_cast<size_t>(timestamp_)], scan)) *
-                               kUsPerNs);
-      if (!ts_monotonic_ && !ts_offset_known_) {
-        ts_offset_us_ = now - ts_us;  // map another clock onto ours at the first scan
-        ts_offset_known_ = true;
-      }
-      s.t_us = ts_monotonic_ ? ts_us : ts_us + ts_offset_us_;
-    } else {
-      s.t_us = now - static_cast<int64_t>(count - 1 - k) * period_us;
-    }
+    s.t_us = scan_time_us(scan, k, count, now, period_us);
     emit_imu(s);
   }
   pending_.erase(pending_.begin(), pending_.begin() + static_cast<long>(count * scan_bytes_));
+}
+
+int64_t IioBufferStream::scan_time_us(const uint8_t* scan, size_t k, size_t count, int64_t now, int64_t period_us) {
+  if (timestamp_ < 0) return now - static_cast<int64_t>(count - 1 - k) * period_us;
+  const int64_t ts_us = static_cast<int64_t>(
+      static_cast<double>(decode_raw(channels_[static_cast<size_t>(timestamp_)], scan)) * kUsPerNs);
+  if (!ts_monotonic_ && !ts_offset_known_) {
+    ts_offset_us_ = now - ts_us;  // map another clock onto ours at the first scan
+    ts_offset_known_ = true;
+  }
+  return ts_monotonic_ ? ts_us : ts_us + ts_offset_us_;
 }
 
 IioPressureChip::IioPressureChip(std::string which, std::string sysfs_root)

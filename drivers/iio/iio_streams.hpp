@@ -1,8 +1,8 @@
-// kinema — IIO devices as streams: an IMU through the buffer (scan elements
-// enabled, sampling frequency and trigger set, packed scans read from
-// /dev/iio:deviceN with poll(), timed by the timestamp channel), and a
-// barometer polled through sysfs (in_pressure_input, or _raw with _scale and
-// _offset), as many pressure drivers have no buffer.
+// kinema — IIO devices as streams: an IMU or a barometer through the buffer
+// (scan elements enabled, sampling frequency and trigger set, packed scans
+// read from /dev/iio:deviceN with poll(), timed by the timestamp channel),
+// and a barometer without a buffer polled through sysfs (in_pressure_input,
+// or _raw with _scale and _offset), as many pressure drivers have none.
 //
 // IIO units (Documentation/ABI/testing/sysfs-bus-iio): acceleration m/s^2,
 // angular velocity rad/s, magnetic field gauss, pressure kPa, timestamp ns.
@@ -29,13 +29,18 @@ struct IioOptions {
   int buffer_length = 128;
 };
 
-class IioImuStream final : public source::DeviceStream {
+class IioBufferStream final : public source::DeviceStream {
  public:
-  /// `which`: device index "0" or name "mpu6050".
-  IioImuStream(std::string which, const IioOptions& options, source::Clock& clock,
-               const source::StreamSettings& settings);
-  ~IioImuStream() override;
+  /// `which`: device index "0" or name "mpu6050"; `sensor`: kImu (accel,
+  /// anglvel, magn channels) or kBaro (the pressure channel).
+  IioBufferStream(std::string which, SensorId sensor, const IioOptions& options, source::Clock& clock,
+                  const source::StreamSettings& settings);
+  ~IioBufferStream() override;
   bool has_mag() const override { return has_mag_; }
+  /// A barometer buffer is read on a schedule next to the IMU's blocking
+  /// wait (its scans carry their own time stamps, so a late read costs only
+  /// latency); an IMU buffer blocks in poll().
+  int64_t next_due_us() const override;
   /// Bytes per scan of the current layout (tests).
   size_t scan_bytes() const { return scan_bytes_; }
 
@@ -45,6 +50,8 @@ class IioImuStream final : public source::DeviceStream {
   void close_device() override;
   Outcome setup_channels(const DeviceInfo& dev);
   void decode_scans();
+  /// The time of scan `k` of `count` decoded now.
+  int64_t scan_time_us(const uint8_t* scan, size_t k, size_t count, int64_t now, int64_t period_us);
 
   std::string which_;
   IioOptions options_;
@@ -52,6 +59,8 @@ class IioImuStream final : public source::DeviceStream {
   std::vector<ScanChannel> channels_;
   int accel_[3] = {-1, -1, -1}, gyro_[3] = {-1, -1, -1}, magn_[3] = {-1, -1, -1};
   int timestamp_ = -1;
+  int pressure_ = -1;
+  int64_t next_read_us_ = 0;  ///< barometer: next scheduled read
   bool has_mag_ = false;
   bool ts_monotonic_ = false;
   bool ts_offset_known_ = false;

@@ -53,12 +53,13 @@ bool DeviceSource::next(SourceItem& item) {
       int64_t timeout = kMaxWaitUs;
       if (baro_ && !baro_->gave_up()) {
         const int64_t now = clock_.now_us();
-        const int64_t due = baro_->next_due_us();
+        int64_t due = baro_->next_due_us();
         if (due <= now) {
           baro_->pump(0, pending_);
-        } else if (due - now < timeout) {
-          timeout = due - now;
+          due = baro_->next_due_us();
         }
+        // The IMU's wait ends when the barometer is next due.
+        if (due > now && due - now < timeout) timeout = due - now;
       }
       imu_->pump(timeout, pending_);
       // Each stream's items are in time order already; interleave them.
@@ -129,6 +130,27 @@ bool parse_spec(const std::string& text, ParsedSpec& out, std::string& error) {
   }
   error = "bad device '" + text + "' (want iio:N, iio:NAME or i2c:/dev/i2c-N:0xADDR)";
   return false;
+}
+
+/// A barometer with a buffer (a pressure scan element) is read buffered like
+/// an IMU; one without is polled through sysfs.
+std::unique_ptr<DeviceStream> open_iio_baro(const std::string& which, float rate_hz, const DeviceSpec& spec,
+                                            Clock& clk) {
+  iio::DeviceInfo dev;
+  const bool found = iio::find_device(spec.iio_sysfs_root, which, dev);
+  const bool buffered = found && dev.has_buffer &&
+                        std::find(dev.scan_elements.begin(), dev.scan_elements.end(), "in_pressure") !=
+                            dev.scan_elements.end();
+  if (buffered) {
+    iio::IioOptions o;
+    o.sysfs_root = spec.iio_sysfs_root;
+    o.dev_root = spec.iio_dev_root;
+    o.rate_hz = rate_hz;
+    return std::make_unique<iio::IioBufferStream>(which, SensorId::kBaro, o, clk, spec.stream);
+  }
+  return std::make_unique<PolledBaroStream>("iio:" + which, nullptr,
+                                            std::make_unique<iio::IioPressureChip>(which, spec.iio_sysfs_root),
+                                            rate_hz, clk, spec.stream);
 }
 
 bool option_number(const ParsedSpec& s, const std::string& key, float& out, std::string& error) {
@@ -202,7 +224,7 @@ DeviceOpenResult open_device_source(const DeviceSpec& spec) {
         r.bad_spec = true;
         return r;
       }
-      imu = std::make_unique<iio::IioImuStream>(is.target, o, clk, spec.stream);
+      imu = std::make_unique<iio::IioBufferStream>(is.target, SensorId::kImu, o, clk, spec.stream);
     } else {
       ImuChipConfig cfg;
       if (!check_options(is, {"chip", "rate", "accel_g", "gyro_dps", "bw", "mag"}, r.error) ||
@@ -259,9 +281,7 @@ DeviceOpenResult open_device_source(const DeviceSpec& spec) {
       constexpr float kDefaultBaroRateHz = 25.0f;
       if (rate <= 0.0f) rate = kDefaultBaroRateHz;
       if (bs.kind == "iio") {
-        baro = std::make_unique<PolledBaroStream>("iio:" + bs.target, nullptr,
-                                                  std::make_unique<iio::IioPressureChip>(bs.target, spec.iio_sysfs_root),
-                                                  rate, clk, spec.stream);
+        baro = open_iio_baro(bs.target, rate, spec, clk);
       } else {
         auto bus = std::make_unique<i2c::LinuxI2cBus>();
         if (!bus->open(bs.target, r.error)) return r;

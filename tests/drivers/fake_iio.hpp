@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,7 @@ class FakeIio {
     fs::create_directories(dev());
   }
   ~FakeIio() {
-    if (wfd_ >= 0) ::close(wfd_);
+    for (const auto& w : wfds_) ::close(w.second);
     std::error_code ec;
     fs::remove_all(base_, ec);
   }
@@ -71,10 +72,23 @@ class FakeIio {
     }
     wfd_ = ::open(node.c_str(), O_RDWR | O_NONBLOCK);
     ASSERT_GE(wfd_, 0);
+    wfds_[n] = wfd_;
   }
+  /// Closes the writer of the device opened last.
   void close_writer() {
+    for (auto it = wfds_.begin(); it != wfds_.end(); ++it) {
+      if (it->second == wfd_) {
+        wfds_.erase(it);
+        break;
+      }
+    }
     ::close(wfd_);
     wfd_ = -1;
+  }
+  /// Writes to device `n`'s FIFO (write() writes to the one opened last).
+  void write_to(int n, const std::vector<uint8_t>& bytes) {
+    ASSERT_EQ(wfds_.count(n), 1u);
+    ASSERT_EQ(::write(wfds_[n], bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
   }
   /// Room in the FIFO for `bytes` written before the reader starts (a pipe
   /// holds 64 KiB by default; Linux lets root raise it, F_SETPIPE_SZ).
@@ -86,6 +100,7 @@ class FakeIio {
  private:
   std::string base_;
   int wfd_ = -1;
+  std::map<int, int> wfds_;
 };
 
 

@@ -108,7 +108,7 @@ struct IioRig {
     o.sysfs_root = fake.sys();
     o.dev_root = fake.dev();
     o.rate_hz = rate_hz;
-    src = std::make_unique<source::DeviceSource>(std::make_unique<iio::IioImuStream>(which, o, clock, s), nullptr,
+    src = std::make_unique<source::DeviceSource>(std::make_unique<iio::IioBufferStream>(which, SensorId::kImu, o, clock, s), nullptr,
                                                  clock);
     std::string error;
     ASSERT_TRUE(src->start(error)) << error;
@@ -336,12 +336,12 @@ TEST(IioDevice, MissingOrUnusableDevicesFailToStart) {
   o.sysfs_root = f.sys();
   o.dev_root = f.dev();
   std::string error;
-  iio::IioImuStream none("0", o, clock, {});
+  iio::IioBufferStream none("0", SensorId::kImu, o, clock, {});
   EXPECT_FALSE(none.start(error));
   EXPECT_NE(error.find("no such device"), std::string::npos) << error;
   f.put(f.dir(0) + "/name", "bmp280");
   f.put(f.dir(0) + "/in_pressure_input", "100.0");
-  iio::IioImuStream nobuf("bmp280", o, clock, {});
+  iio::IioBufferStream nobuf("bmp280", SensorId::kImu, o, clock, {});
   EXPECT_FALSE(nobuf.start(error));
   EXPECT_NE(error.find("no buffer"), std::string::npos) << error;
   const std::vector<iio::DeviceInfo> list = iio::list_devices(f.sys());
@@ -393,6 +393,101 @@ TEST(IioPressure, PolledSysfsInputAndRawWithScale) {
   raw.pump(200000, b);
   ASSERT_EQ(b.size(), 1u);
   EXPECT_EQ(b[0].issue.code, SourceError::kDeviceLost);
+}
+
+
+/// A BMP280 under the kernel's driver with a triggered buffer: pressure as
+/// le:u32 at 0.00001 kPa per count, a temperature channel left off, then the
+/// time stamp.
+constexpr double kPressureScaleKpa = 0.00001;
+constexpr int64_t kBaroPeriodNs = 40000000;  // 25 Hz
+void make_buffered_baro(FakeIio& f, int n, int scans) {
+  f.buffered(n, "bmp280");
+  f.put(f.dir(n) + "/in_pressure_scale", "0.00001");
+  f.channel(n, "in_pressure", 0, "le:u32/32>>0");
+  f.channel(n, "in_temp", 1, "le:s32/32>>0");
+  f.channel(n, "in_timestamp", 2, "le:s64/64>>0");
+  for (int k = 0; k < scans; ++k) {
+    // pressure 4 + temp 4, then the time stamp at 8: 16-byte scans; 1000 hPa falling 0.01 hPa a scan.
+    std::vector<uint8_t> scan(16, 0);
+    put_le(scan, 0, static_cast<uint64_t>(10000000 - 100 * k), 4);
+    put_le(scan, 4, 2500, 4);
+    put_le(scan, 8, static_cast<uint64_t>(kTs0Ns + k * kBaroPeriodNs), 8);
+    f.write_to(n, scan);
+  }
+}
+
+TEST(IioPressure, ABufferedBarometerIsReadLikeTheImu) {
+  FakeIio f;
+  constexpr int kScans = 20;
+  make_buffered_baro(f, 1, kScans);
+  source::SystemClock clock;
+  iio::IioOptions o;
+  o.sysfs_root = f.sys();
+  o.dev_root = f.dev();
+  o.rate_hz = 25.0f;
+  iio::IioBufferStream baro("bmp280", SensorId::kBaro, o, clock, {});
+  std::string error;
+  ASSERT_TRUE(baro.start(error)) << error;
+  EXPECT_EQ(f.get(f.dir(1) + "/scan_elements/in_pressure_en"), "1");
+  EXPECT_EQ(f.get(f.dir(1) + "/scan_elements/in_temp_en"), "0");
+  EXPECT_EQ(f.get(f.dir(1) + "/scan_elements/in_timestamp_en"), "1");
+  EXPECT_EQ(f.get(f.dir(1) + "/buffer/enable"), "1");
+  EXPECT_EQ(baro.sensor(), SensorId::kBaro);
+  EXPECT_LE(baro.next_due_us(), clock.now_us());  // due at once: read on a schedule, not blocking
+  std::deque<SourceItem> items;
+  for (int i = 0; i < 50 && items.size() < static_cast<size_t>(kScans); ++i) baro.pump(100000, items);
+  ASSERT_EQ(items.size(), static_cast<size_t>(kScans));
+  EXPECT_GT(baro.next_due_us(), clock.now_us());  // the next read a few periods on
+  for (int k = 0; k < kScans; ++k) {
+    ASSERT_EQ(items[k].kind, SourceItem::Kind::kBaro) << items[k].issue.message;
+    EXPECT_NEAR(items[k].baro.pressure_hpa, (10000000 - 100 * k) * kPressureScaleKpa * 10.0, 1e-3);
+    EXPECT_EQ(items[k].baro.t_us - items[0].baro.t_us, k * kBaroPeriodNs / 1000);  // the scans' own stamps
+  }
+}
+
+TEST(IioPressure, TheBaroSpecPicksTheBufferWhenThereIsOneElsePolls) {
+  // iio:0 the IMU, iio:1 a barometer with a buffer, iio:2 one without.
+  FakeIio f;
+  f.buffered(0, "mpu6050");
+  for (int a = 0; a < 3; ++a) f.channel(0, std::string("in_accel_") + "xyz"[a], a, "be:s16/16>>0");
+  f.channel(0, "in_timestamp", 3, "le:s64/64>>0");
+  make_buffered_baro(f, 1, 25);
+  f.put(f.dir(2) + "/name", "ms5611");
+  f.put(f.dir(2) + "/in_pressure_input", "100.5");
+  for (const std::string baro : {"iio:1", "iio:2"}) {
+    for (int k = 0; k < 100; ++k) {  // each run reads its own second of IMU scans
+      std::vector<uint8_t> scan(16, 0);
+      put_be16(scan, 4, 16384);
+      put_le(scan, 8, static_cast<uint64_t>(kTs0Ns + k * kScanPeriodNs), 8);
+      f.write_to(0, scan);
+    }
+    source::DeviceSpec spec;
+    spec.imu = "iio:0";
+    spec.baro = baro + ",rate=25";
+    spec.iio_sysfs_root = f.sys();
+    spec.iio_dev_root = f.dev();
+    source::DeviceOpenResult r = source::open_device_source(spec);
+    ASSERT_TRUE(r.source) << r.error;
+    std::vector<SourceItem> baros;
+    SourceItem it;
+    size_t imu = 0;
+    while ((baros.size() < 5 || imu < 50) && r.source->next(it)) {
+      if (it.kind == SourceItem::Kind::kBaro) baros.push_back(it);
+      if (it.kind == SourceItem::Kind::kImu) ++imu;
+      ASSERT_NE(it.kind, SourceItem::Kind::kIssue) << baro << ": " << it.issue.message;
+    }
+    ASSERT_GE(baros.size(), 5u) << baro;
+    if (baro == "iio:1") {
+      // Buffered: the scans' values and their own 40 ms time stamps.
+      EXPECT_NEAR(baros[0].baro.pressure_hpa, 1000.0, 1e-3);
+      EXPECT_NEAR(baros[1].baro.pressure_hpa, 999.99, 1e-3);
+      EXPECT_EQ(baros[4].baro.t_us - baros[0].baro.t_us, 4 * kBaroPeriodNs / 1000);
+      EXPECT_EQ(f.get(f.dir(1) + "/buffer/enable"), "1");
+    } else {
+      EXPECT_NEAR(baros[0].baro.pressure_hpa, 1005.0, 1e-3);  // polled in_pressure_input
+    }
+  }
 }
 
 }  // namespace
