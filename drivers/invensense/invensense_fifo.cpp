@@ -72,6 +72,26 @@ source::ChipStatus read_frames(i2c::RegisterDevice& dev, const FifoRegisters& re
     }
     left -= n;
   }
+  // A FIFO that drains: after reading `count` bytes fewer are left than were
+  // read, as a burst at 400 kHz takes 22.5 us a byte while at most 1 kHz x
+  // 12 bytes arrive (a quarter as fast); from two frames on that holds even
+  // with a frame arriving mid-read. A count that does not drop means a stuck
+  // FIFO whose bytes are not data (an empty FIFO reads a fixed pattern).
+  if (count >= kStuckCheckFrames * frame_bytes) {
+    if ((rc = dev.read(regs.count_high, count_bytes, 2)) != 0) {
+      out.resize(first_new);
+      error = dev.name() + ": FIFO count: " + i2c::describe_errno(rc);
+      return source::ChipStatus::kIoError;
+    }
+    const size_t after = static_cast<size_t>((count_bytes[0] & regs.count_high_mask) << 8 | count_bytes[1]);
+    if (after >= count) {
+      out.resize(first_new);
+      if (ext_out != nullptr) ext_out->clear();
+      error = dev.name() + ": FIFO stuck (count " + std::to_string(count) + " before reading it, " +
+              std::to_string(after) + " after)";
+      return source::ChipStatus::kBadData;
+    }
+  }
   return source::ChipStatus::kOk;
 }
 

@@ -22,6 +22,8 @@ inline constexpr size_t kFrameBytes = 12;
 /// Largest single read, bytes: every Linux I2C adapter accepts 255 in one
 /// message; a burst is the whole number of frames that fits.
 inline constexpr size_t kMaxMessageBytes = 255;
+/// Bursts of at least this many frames are checked for a FIFO that does not drain.
+inline constexpr size_t kStuckCheckFrames = 2;
 inline constexpr double kStandardGravityMps2 = 9.80665;
 inline constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 
@@ -57,7 +59,8 @@ size_t pick_range(const float* ranges, size_t n, float want);
 size_t pick_bandwidth(const float* bandwidths_hz, size_t first, size_t last, float target_hz);
 
 /// Reads all complete frames. Returns kOverflow when the count shows a full
-/// FIFO, kBadData when the count is not a whole number of frames, kIoError
+/// FIFO, kBadData when the count is not a whole number of frames or does not
+/// drop after a burst of two frames or more (a stuck FIFO), kIoError
 /// on a bus error; the caller resets the FIFO on anything but kOk. The
 /// external bytes of every frame appended to `out` go, concatenated, to
 /// `ext_out` (cleared first) when regs.ext_bytes > 0.

@@ -61,6 +61,7 @@ bool DeviceStream::try_open() {
   }
   up_ = true;
   sample_since_open_ = false;
+  repeat_open_ = false;
   time_adjust_reported_ = false;
   last_progress_us_ = clock_.now_us();
   return true;
@@ -98,6 +99,7 @@ int64_t DeviceStream::adjust_time(int64_t clock_t_us) {
 }
 
 void DeviceStream::emit_imu(ImuSample s) {
+  repeat_open_ = false;
   last_progress_us_ = clock_.now_us();
   if (!sample_since_open_) backoff_.reset();
   sample_since_open_ = true;
@@ -109,6 +111,7 @@ void DeviceStream::emit_imu(ImuSample s) {
 }
 
 void DeviceStream::emit_baro(BaroSample b) {
+  repeat_open_ = false;
   last_progress_us_ = clock_.now_us();
   if (!sample_since_open_) backoff_.reset();
   sample_since_open_ = true;
@@ -143,13 +146,21 @@ void DeviceStream::pump(int64_t timeout_us, std::deque<SourceItem>& out) {
   } catch (...) {
     o = Outcome::fail(SourceError::kIoError, name_ + ": unknown error while reading");
   }
-  if (!o.ok) {
-    if (o.fatal) {
-      go_down(o.code, o.message);
-    } else {
-      issue(o.code, o.message, o.lost_us);
-    }
+  if (!o.ok && o.fatal) {
+    go_down(o.code, o.message);
   } else {
+    if (!o.ok) {
+      // The same fault again with no sample in between (a FIFO that stays
+      // stuck) is one ERROR, not one per read; the stall check below then
+      // reopens the device.
+      const bool repeat = repeat_open_ && o.code == repeat_code_;
+      if (!repeat) issue(o.code, o.message, o.lost_us);
+      // A first overflow shows a live sensor and a slow reader: the clock of
+      // the stall check restarts. Overflow after overflow does not.
+      if (!repeat && o.code == SourceError::kFifoOverflow) last_progress_us_ = clock_.now_us();
+      repeat_open_ = true;
+      repeat_code_ = o.code;
+    }
     const int64_t period_us = rate_hz_ > 0.0f ? static_cast<int64_t>(1e6f / rate_hz_) : kMinStallUs;
     int64_t stall_us = settings_.stall_timeout_us;
     if (stall_us <= 0) stall_us = kStallPeriods * period_us > kMinStallUs ? kStallPeriods * period_us : kMinStallUs;

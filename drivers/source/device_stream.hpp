@@ -97,6 +97,8 @@ class DeviceStream {
   bool gave_up_ = false;
   bool sample_since_open_ = false;
   bool time_adjust_reported_ = false;
+  bool repeat_open_ = false;  ///< a non-fatal fault was reported and no sample came since
+  SourceError repeat_code_ = SourceError::kIoError;
   int64_t retry_at_us_ = 0;
   int64_t last_progress_us_ = 0;
   int64_t origin_us_ = 0;

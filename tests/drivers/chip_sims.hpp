@@ -180,7 +180,7 @@ class InvensenseSim final : public SimChip {
     for (size_t i = 0; i < n; ++i) {
       if (a == l_.fifo_rw && bank_ == 0) {
         ++fifo_reads_;
-        if (fifo_.empty()) {
+        if (fifo_.empty() || stuck_fifo_bytes > 0) {
           out[i] = 0xFF;  // reading an empty FIFO returns a stale 0xFF pattern
         } else {
           out[i] = fifo_.front();
@@ -188,10 +188,11 @@ class InvensenseSim final : public SimChip {
         }
         continue;  // FIFO_R_W does not auto-increment
       }
+      const size_t count = stuck_fifo_bytes > 0 ? stuck_fifo_bytes : fifo_.size();
       if (a == l_.fifo_count_h && bank_ == 0) {
-        out[i] = static_cast<uint8_t>((fifo_.size() >> 8) & l_.fifo_count_h_mask);
+        out[i] = static_cast<uint8_t>((count >> 8) & l_.fifo_count_h_mask);
       } else if (a == l_.fifo_count_h + 1 && bank_ == 0) {
-        out[i] = static_cast<uint8_t>(fifo_.size() & 0xFF);
+        out[i] = static_cast<uint8_t>(count & 0xFF);
       } else {
         out[i] = reg_at(a);
         // Status registers are cleared when read.
@@ -215,6 +216,11 @@ class InvensenseSim final : public SimChip {
   /// its I2C master; null = nothing answers there.
   SimChip* aux = nullptr;
   bool stopped = false;          ///< the sensor stops producing samples
+  /// A stuck FIFO: FIFO_COUNT reads this many bytes whatever is read or
+  /// reset, FIFO_R_W the empty pattern; 0 = working. A device reset clears it
+  /// when stuck_until_reset.
+  size_t stuck_fifo_bytes = 0;
+  bool stuck_until_reset = true;
   bool misalign_next = false;    ///< push one stray byte into the FIFO
   std::function<void(int64_t t_us)> on_sample;  ///< data-ready pulse
   std::deque<int64_t> produced_us;              ///< time of every sample produced
@@ -294,6 +300,7 @@ class InvensenseSim final : public SimChip {
     if (a == l_.who_am_i_reg && bank_ == 0) return;  // read-only
     if (bank_ == 0 && a == l_.pwr_mgmt_1 && (v & 0x80)) {
       ++device_resets;
+      if (stuck_until_reset) stuck_fifo_bytes = 0;
       power_on_reset();
       return;
     }

@@ -252,6 +252,27 @@ TEST(DeviceSource, ASensorThatStopsIsStalledAndReopened) {
   EXPECT_GT(after.front().t_us(), items.back().t_us() + 250000);  // the hole is in the times
 }
 
+TEST(DeviceSource, AStuckFifoIsOneErrorThenTheDeviceIsReopened) {
+  Rig r;
+  std::string error;
+  ASSERT_TRUE(r.source->start(error)) << error;
+  auto items = r.take(30);
+  r.imu_sim.stuck_fifo_bytes = 240;  // cleared by the device reset a reopen does
+  const auto more = r.take(200, [](const SourceItem& i) { return i.kind == SourceItem::Kind::kImu; });
+  items.insert(items.end(), more.begin(), more.end());
+  const auto after = r.take(30);
+  items.insert(items.end(), after.begin(), after.end());
+  // Every read in between saw the stuck FIFO: reported once, then stalled and reopened.
+  EXPECT_EQ(count_code(items, SourceError::kBadData), 1u);
+  EXPECT_EQ(count_code(items, SourceError::kStalled), 1u);
+  EXPECT_EQ(r.imu_sim.device_resets, 2u);
+  EXPECT_EQ(of_kind(items, SourceItem::Kind::kImu).size(), 61u);  // kept before, none decoded from it, back after
+  for (const SourceItem& i : of_kind(items, SourceItem::Kind::kImu)) {
+    EXPECT_GT(i.imu.accel_mps2.z, 9.0f);  // no 0xFF pattern decoded as data
+  }
+  expect_monotonic(items);
+}
+
 TEST(DeviceSource, AFailingLineIsReopenedAndAHopelessDeviceGivesUp) {
   source::StreamSettings s;
   s.backoff.max_attempts = 3;

@@ -106,6 +106,21 @@ TEST(Mpu6050Driver, MisalignedFifoIsDroppedNotDecoded) {
   EXPECT_EQ(r.sim.fifo_size(), 0u);
 }
 
+TEST(Mpu6050Driver, AStuckFifoIsDroppedNotDecoded) {
+  Rig r;
+  std::string error;
+  ASSERT_TRUE(r.chip.init({}, error)) << error;
+  r.clock.advance(50000);
+  r.sim.stuck_fifo_bytes = 120;  // FIFO_COUNT says 10 frames and never drops; FIFO_R_W gives 0xFF
+  std::vector<ImuSample> out;
+  EXPECT_EQ(r.chip.read_fifo(out, error), source::ChipStatus::kBadData);
+  EXPECT_NE(error.find("FIFO stuck"), std::string::npos) << error;
+  EXPECT_TRUE(out.empty());
+  EXPECT_GE(r.sim.fifo_resets, 2u);  // reset, which does not help it
+  EXPECT_EQ(r.chip.read_fifo(out, error), source::ChipStatus::kBadData);
+  EXPECT_TRUE(out.empty());
+}
+
 TEST(Mpu6050Driver, BusErrorsAreReportedWithoutPartialSamples) {
   Rig r;
   std::string error;
