@@ -234,6 +234,34 @@ TEST(Bmp388Fifo, TheStreamReportsAnOverflowAsAGapAndKeepsTheSamples) {
   EXPECT_TRUE(r.stream->up());
 }
 
+TEST(Bmp388Fifo, ABarometerThatStopsIsStalledReopenedAndKeepsItsSamples) {
+  StreamRig r;
+  std::string error;
+  ASSERT_TRUE(r.stream->start(error)) << error;
+  r.run_for(1000000);
+  const size_t before = r.items.size();
+  r.sim.stopped = true;
+  r.run_for(2000000);
+  r.sim.stopped = false;
+  r.run_for(1000000);
+  size_t stalled = 0, baro = 0;
+  int64_t last = INT64_MIN;
+  for (const source::SourceItem& it : r.items) {
+    if (it.kind == source::SourceItem::Kind::kIssue) {
+      EXPECT_EQ(it.issue.code, source::SourceError::kStalled) << it.issue.message;
+      ++stalled;
+      continue;
+    }
+    ++baro;
+    EXPECT_GT(it.baro.t_us, last);
+    last = it.baro.t_us;
+  }
+  EXPECT_GE(stalled, 1u);
+  EXPECT_GE(before, 20u);
+  EXPECT_GE(baro, before + 15);  // what came before is kept, and it measures again
+  EXPECT_TRUE(r.stream->up());
+}
+
 TEST(Bmp388Compensation, CalibrationBytesParse) {
   const bmp388::NvmCalibration n = test::Bmp388Sim::nvm();
   uint8_t b[21];

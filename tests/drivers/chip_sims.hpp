@@ -647,6 +647,7 @@ class Bmp388Sim final : public SimChip {
   bool config_error_next = false;   ///< write a config-error frame instead of the next measurement
   bool garbage_next = false;        ///< write a byte no header has before the next measurement
   double oscillator_scale = 1.0;    ///< the chip's periods are this many nominal ones (1.01: 1 % slow)
+  bool stopped = false;             ///< the sensor stops measuring (answers, but no new frames)
   uint64_t fifo_flushes = 0;
   std::vector<int64_t> measured_us;    ///< time of every FIFO measurement
   std::vector<double> measured_hpa;    ///< its true pressure
@@ -659,7 +660,7 @@ class Bmp388Sim final : public SimChip {
     const auto period = static_cast<int64_t>(std::llround(static_cast<double>(int64_t{5000} << (odr_ & 0x1F)) *
                                                           oscillator_scale));
     while (next_meas_us_ <= now_us) {
-      measure(next_meas_us_);
+      if (!stopped) measure(next_meas_us_);
       next_meas_us_ += period;
     }
   }

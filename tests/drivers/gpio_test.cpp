@@ -67,8 +67,17 @@ class GpioSim {
   static constexpr const char* kConfigfs = "/sys/kernel/config/gpio-sim";
   bool create(std::string& why) {
     if (!fs::exists(kConfigfs)) {
+      // gpio-sim is configured through configfs: without it in the kernel
+      // (a VM kernel built without CONFIG_CONFIGFS_FS and modules) there is
+      // nothing to load.
+      std::string filesystems;
+      iio::read_text("/proc/filesystems", filesystems);
+      if (filesystems.find("configfs") == std::string::npos) {
+        why = "this kernel has no configfs (/proc/filesystems), which gpio-sim needs";
+        return false;
+      }
       if (std::system("modprobe gpio-sim >/dev/null 2>&1") != 0 || !fs::exists(kConfigfs)) {
-        why = std::string(kConfigfs) + " is absent (no gpio-sim module, no configfs, or not root)";
+        why = std::string(kConfigfs) + " is absent (modprobe gpio-sim failed: no module, or not root)";
         return false;
       }
     }
