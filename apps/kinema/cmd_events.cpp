@@ -121,14 +121,8 @@ int cmd_events(int argc, char** argv) {
   });
   // The device path (drivers/source/): a sensor here instead of a log.
   std::unique_ptr<source::SampleSource> dev;
-  if (device.present) {
-    int code = kExitOk;
-    dev = open_cli_device(device, "kinema events", code);
-    if (!dev) return code;
-  } else if (!reader.open(path)) {
-    std::fprintf(stderr, "kinema events: %s\n", reader.error().c_str());
-    return kExitBadInput;
-  }
+  int input_code = kExitOk;
+  if (!open_cli_input(device, path, "kinema events", reader, dev, input_code)) return input_code;
   PipelineSettings settings = dev ? settings_for(*dev, {}) : settings_for(reader, {});
   settings.attitude.use_magnetometer = !six_axis;
   MotionEngineSettings engine_settings;

@@ -153,14 +153,8 @@ int cmd_pedometer(int argc, char** argv) {
   const std::string path = files.empty() ? "-" : files[0];
   log::LabelledLogReader reader;
   std::unique_ptr<source::SampleSource> dev;
-  if (device.present) {
-    int code = kExitOk;
-    dev = open_cli_device(device, "kinema pedometer", code);
-    if (!dev) return code;
-  } else if (!reader.open(path)) {
-    std::fprintf(stderr, "kinema pedometer: %s\n", reader.error().c_str());
-    return kExitBadInput;
-  }
+  int input_code = kExitOk;
+  if (!open_cli_input(device, path, "kinema pedometer", reader, dev, input_code)) return input_code;
   MotionEngineSettings settings;
   if (has_height) settings.steps.user_height_m = static_cast<float>(height_m);
 

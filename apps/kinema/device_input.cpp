@@ -89,6 +89,21 @@ std::unique_ptr<source::SampleSource> open_cli_device(const DeviceArgs& args, co
   return std::make_unique<SignalStoppedSource>(std::move(r.source));
 }
 
+bool open_cli_input(const DeviceArgs& args, const std::string& path, const char* command,
+                    log::LabelledLogReader& reader, std::unique_ptr<source::SampleSource>& dev, int& exit_code) {
+  if (args.present) {
+    dev = open_cli_device(args, command, exit_code);
+    return dev != nullptr;
+  }
+  if (!reader.open(path)) {
+    std::fprintf(stderr, "%s: %s\n", command, reader.error().c_str());
+    exit_code = kExitBadInput;
+    return false;
+  }
+  exit_code = kExitOk;
+  return true;
+}
+
 bool DurationLimit::keep_going(int64_t t_us) {
   if (limit_us_ <= 0) return true;
   if (!started_) {

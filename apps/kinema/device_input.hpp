@@ -7,6 +7,7 @@
 #include <string>
 
 #include "apps/kinema/cli_args.hpp"
+#include "drivers/log/labelled_log.hpp"
 #include "drivers/source/device_source.hpp"
 
 namespace kinema::cli {
@@ -28,6 +29,12 @@ bool take_device_args(Args& args, DeviceArgs& out, std::string& error);
 /// `command`), with `exit_code` set (usage error or bad input). The source
 /// stops cleanly on SIGINT / SIGTERM.
 std::unique_ptr<source::SampleSource> open_cli_device(const DeviceArgs& args, const char* command, int& exit_code);
+
+/// The input of a reading command: the device when --device was given (into
+/// `dev`), else the log at `path` opened in `reader`. False after printing
+/// why (prefixed by `command`), with `exit_code` set.
+bool open_cli_input(const DeviceArgs& args, const std::string& path, const char* command,
+                    log::LabelledLogReader& reader, std::unique_ptr<source::SampleSource>& dev, int& exit_code);
 
 /// Whether a sample at `t_us` is still within --duration (counted from the first).
 class DurationLimit {

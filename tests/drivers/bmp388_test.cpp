@@ -118,23 +118,20 @@ TEST(Bmp388Fifo, ControlFramesAndLostFraming) {
   ASSERT_EQ(r.chip.read_fifo(p, error), source::ChipStatus::kOk) << error;
   EXPECT_EQ(p.size(), 5u);
   EXPECT_EQ(r.chip.config_changes(), 1u);
-  // A config-error frame: what came before it is kept, the FIFO flushed.
-  p.clear();
-  r.clock.advance(80000);
-  r.sim.config_error_next = true;
-  r.clock.advance(120000);
-  EXPECT_EQ(r.chip.read_fifo(p, error), source::ChipStatus::kBadData);
-  EXPECT_NE(error.find("config-error"), std::string::npos) << error;
-  EXPECT_EQ(p.size(), 2u);
-  EXPECT_EQ(r.sim.fifo_size(), 0u);
-  // A byte that is no header: the framing is lost; nothing after it is decoded.
-  p.clear();
-  r.clock.advance(80000);
-  r.sim.garbage_next = true;
-  r.clock.advance(120000);
-  EXPECT_EQ(r.chip.read_fifo(p, error), source::ChipStatus::kBadData);
-  EXPECT_NE(error.find("header 19"), std::string::npos) << error;
-  EXPECT_EQ(p.size(), 2u);
+  // Two measurements, then a frame that cannot be right, then more: what came
+  // before it is kept, nothing after it decoded, the FIFO flushed.
+  const auto broken_after_two = [&](bool& hook, const char* what) {
+    p.clear();
+    r.clock.advance(80000);
+    hook = true;
+    r.clock.advance(120000);
+    EXPECT_EQ(r.chip.read_fifo(p, error), source::ChipStatus::kBadData);
+    EXPECT_NE(error.find(what), std::string::npos) << error;
+    EXPECT_EQ(p.size(), 2u);
+    EXPECT_EQ(r.sim.fifo_size(), 0u);
+  };
+  broken_after_two(r.sim.config_error_next, "config-error");
+  broken_after_two(r.sim.garbage_next, "header 19");  // a byte that is no header: the framing is lost
   for (float v : p) EXPECT_GT(v, 900.0f);
 }
 

@@ -103,6 +103,14 @@ struct MagRig {
     sim.aux = &ak;
     clock.on_advance = [this](int64_t t) { sim.sync(t); };
   }
+  /// The samples of one FIFO read `us` from now (which must succeed).
+  std::vector<ImuSample> read_after(int64_t us) {
+    clock.advance(us);
+    std::vector<ImuSample> out;
+    std::string error;
+    EXPECT_EQ(chip.read_fifo(out, error), source::ChipStatus::kOk) << error;
+    return out;
+  }
   std::vector<source::ChipNotice> notices() {
     std::vector<source::ChipNotice> n;
     chip.take_notices(n);
@@ -173,13 +181,9 @@ TEST(Icm20948Magnetometer, OverflowDropsThatReadingWithANotice) {
   MagRig r;
   std::string error;
   ASSERT_TRUE(r.chip.init({}, error)) << error;
-  std::vector<ImuSample> out;
-  r.clock.advance(50000);
-  ASSERT_EQ(r.chip.read_fifo(out, error), source::ChipStatus::kOk) << error;
+  r.read_after(50000);
   r.ak.overflow_next = true;
-  out.clear();
-  r.clock.advance(100000);
-  ASSERT_EQ(r.chip.read_fifo(out, error), source::ChipStatus::kOk) << error;
+  const std::vector<ImuSample> out = r.read_after(100000);
   EXPECT_EQ(r.chip.mag_overflows(), 1u);
   size_t with_mag = 0;
   for (const ImuSample& s : out) with_mag += s.has_mag;
@@ -195,14 +199,11 @@ TEST(Icm20948Magnetometer, AMagnetometerThatStopsAnsweringIsDroppedAndTheImuGoes
   MagRig r;
   std::string error;
   ASSERT_TRUE(r.chip.init({}, error)) << error;
-  std::vector<ImuSample> out;
-  r.clock.advance(100000);
-  ASSERT_EQ(r.chip.read_fifo(out, error), source::ChipStatus::kOk) << error;
+  r.read_after(100000);
   r.ak.answering = false;
+  std::vector<ImuSample> out;
   for (int k = 0; k < 5; ++k) {
-    out.clear();
-    r.clock.advance(100000);
-    ASSERT_EQ(r.chip.read_fifo(out, error), source::ChipStatus::kOk) << error;
+    out = r.read_after(100000);
     EXPECT_EQ(out.size(), 10u);  // accelerometer and gyroscope go on
     if (k > 0) {
       for (const ImuSample& s : out) EXPECT_FALSE(s.has_mag);  // no stale repeats
@@ -215,11 +216,8 @@ TEST(Icm20948Magnetometer, AMagnetometerThatStopsAnsweringIsDroppedAndTheImuGoes
   // It answers again: readings come back (the frames of the batch that saw
   // the last NACK are still dropped).
   r.ak.answering = true;
-  for (int k = 0; k < 2; ++k) {
-    out.clear();
-    r.clock.advance(100000);
-    ASSERT_EQ(r.chip.read_fifo(out, error), source::ChipStatus::kOk) << error;
-  }
+  r.read_after(100000);
+  out = r.read_after(100000);
   size_t with_mag = 0;
   for (const ImuSample& s : out) with_mag += s.has_mag;
   EXPECT_GE(with_mag, 9u);
