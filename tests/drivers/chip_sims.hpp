@@ -63,6 +63,8 @@ class SimChip {
 class SimBus final : public i2c::I2cBus {
  public:
   void attach(uint8_t address, SimChip* chip) { chips_[address] = chip; }
+  /// The chip at `address` stops answering (NACK).
+  void detach(uint8_t address) { chips_.erase(address); }
   std::string name() const override { return "sim-i2c"; }
   /// The next `n` transfers fail with -err.
   void fail_next(int n, int err = EIO) {

@@ -69,6 +69,11 @@ TEST(Mpu9250Driver, MagneticOverflowDropsOnlyThatReading) {
   r.clock.advance(20000);
   ASSERT_EQ(r.chip.read_fifo(out, error), source::ChipStatus::kOk) << error;
   EXPECT_TRUE(out.back().has_mag);
+  std::vector<source::ChipNotice> n;
+  r.chip.take_notices(n);
+  ASSERT_EQ(n.size(), 1u);  // reported, as bad data
+  EXPECT_EQ(n[0].code, source::SourceError::kBadData);
+  EXPECT_NE(n[0].message.find("HOFL"), std::string::npos) << n[0].message;
 }
 
 TEST(Mpu9250Driver, WithoutMagnetometerWhenAskedOrAbsent) {
@@ -81,8 +86,36 @@ TEST(Mpu9250Driver, WithoutMagnetometerWhenAskedOrAbsent) {
   test::SimBus bare;
   bare.attach(0x68, &r.sim);
   mpu9250::Mpu9250 alone(bare, 0x68, r.clock);
-  EXPECT_FALSE(alone.init({}, error));
-  EXPECT_NE(error.find("AK8963"), std::string::npos) << error;
+  ASSERT_TRUE(alone.init({}, error)) << error;  // the IMU goes on without it
+  EXPECT_FALSE(alone.has_mag());
+  std::vector<source::ChipNotice> n;
+  alone.take_notices(n);
+  ASSERT_EQ(n.size(), 1u);
+  EXPECT_NE(n[0].message.find("AK8963"), std::string::npos) << n[0].message;
+  EXPECT_NE(n[0].message.find("magnetometer off"), std::string::npos) << n[0].message;
+}
+
+TEST(Mpu9250Driver, AMagnetometerThatStopsAnsweringIsReportedOnceAndTheImuGoesOn) {
+  Rig r;
+  std::string error;
+  ASSERT_TRUE(r.chip.init({}, error)) << error;
+  std::vector<ImuSample> out;
+  r.clock.advance(20000);
+  ASSERT_EQ(r.chip.read_fifo(out, error), source::ChipStatus::kOk) << error;
+  EXPECT_TRUE(out.back().has_mag);
+  r.bus.detach(0x0C);
+  for (int k = 0; k < 3; ++k) {
+    out.clear();
+    r.clock.advance(20000);
+    ASSERT_EQ(r.chip.read_fifo(out, error), source::ChipStatus::kOk) << error;
+    EXPECT_EQ(out.size(), 2u);
+    EXPECT_FALSE(out.back().has_mag);
+  }
+  std::vector<source::ChipNotice> n;
+  r.chip.take_notices(n);
+  ASSERT_EQ(n.size(), 1u);
+  EXPECT_EQ(n[0].code, source::SourceError::kIoError);
+  EXPECT_NE(n[0].message.find("stopped answering"), std::string::npos) << n[0].message;
 }
 
 }  // namespace
