@@ -102,6 +102,22 @@ TEST_F(PedometerDevice, CountsTheWalkFromTheDeviceUntilDuration) {
   EXPECT_NE(out.find("\"duration_s\":59.9"), std::string::npos) << out;
 }
 
+TEST_F(PedometerDevice, TakesABarometerTheSameWay) {
+  test::FakeIio f;
+  make_walking_device(f);
+  constexpr int kBaroScans = 1500;          // 60 s at 25 Hz
+  constexpr int64_t kBaroPeriodNs = 40000000;
+  f.buffered_barometer(1, kBaroScans, kTs0Ns, kBaroPeriodNs);
+  int code = -1;
+  const std::string out = shell(std::string(KINEMA_BINARY) +
+                                    " pedometer --device iio:0,rate=100 --baro iio:1,rate=25 --duration 59.9 --json " +
+                                    roots(f),
+                                &code);
+  ASSERT_EQ(code, kExitOk) << out;
+  EXPECT_NEAR(json_int(out, "steps"), kTrueSteps, kCountTolerance) << out;
+  EXPECT_EQ(f.get(f.dir(1) + "/scan_elements/in_pressure_en"), "1");  // read through its buffer
+}
+
 TEST_F(PedometerDevice, CtrlCEndsTheRunWithTheSummary) {
   test::FakeIio f;
   make_walking_device(f);

@@ -90,6 +90,31 @@ class FakeIio {
     ASSERT_EQ(wfds_.count(n), 1u);
     ASSERT_EQ(::write(wfds_[n], bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
   }
+  /// Pressure per count of buffered_barometer(), kPa (an IIO driver's scale).
+  static constexpr double kPressureScaleKpa = 0.00001;
+  /// A BMP280 under the kernel's driver with a triggered buffer at device
+  /// `n`: `scans` scans of le:u32 pressure (1000 hPa, falling 0.01 hPa a
+  /// scan), an le:s32 temperature channel (left off by the reader), and the
+  /// time stamp, `period_ns` apart from `ts0_ns`.
+  void buffered_barometer(int n, int scans, int64_t ts0_ns, int64_t period_ns) {
+    buffered(n, "bmp280");
+    put(dir(n) + "/in_pressure_scale", "0.00001");
+    channel(n, "in_pressure", 0, "le:u32/32>>0");
+    channel(n, "in_temp", 1, "le:s32/32>>0");
+    channel(n, "in_timestamp", 2, "le:s64/64>>0");
+    const auto put_le = [](std::vector<uint8_t>& b, size_t at, uint64_t v, int bytes) {
+      for (int i = 0; i < bytes; ++i) b[at + static_cast<size_t>(i)] = static_cast<uint8_t>(v >> (8 * i));
+    };
+    std::vector<uint8_t> all;
+    for (int k = 0; k < scans; ++k) {
+      std::vector<uint8_t> scan(16, 0);  // pressure 4 + temperature 4, the time stamp aligned at 8
+      put_le(scan, 0, static_cast<uint64_t>(10000000 - 100 * k), 4);
+      put_le(scan, 4, 2500, 4);
+      put_le(scan, 8, static_cast<uint64_t>(ts0_ns + k * period_ns), 8);
+      all.insert(all.end(), scan.begin(), scan.end());
+    }
+    write_to(n, all);
+  }
   /// Room in the FIFO for `bytes` written before the reader starts (a pipe
   /// holds 64 KiB by default; Linux lets root raise it, F_SETPIPE_SZ).
   void grow_pipe(int bytes) { ASSERT_GE(::fcntl(wfd_, F_SETPIPE_SZ, bytes), bytes) << std::strerror(errno); }

@@ -396,26 +396,9 @@ TEST(IioPressure, PolledSysfsInputAndRawWithScale) {
 }
 
 
-/// A BMP280 under the kernel's driver with a triggered buffer: pressure as
-/// le:u32 at 0.00001 kPa per count, a temperature channel left off, then the
-/// time stamp.
-constexpr double kPressureScaleKpa = 0.00001;
+constexpr double kPressureScaleKpa = FakeIio::kPressureScaleKpa;
 constexpr int64_t kBaroPeriodNs = 40000000;  // 25 Hz
-void make_buffered_baro(FakeIio& f, int n, int scans) {
-  f.buffered(n, "bmp280");
-  f.put(f.dir(n) + "/in_pressure_scale", "0.00001");
-  f.channel(n, "in_pressure", 0, "le:u32/32>>0");
-  f.channel(n, "in_temp", 1, "le:s32/32>>0");
-  f.channel(n, "in_timestamp", 2, "le:s64/64>>0");
-  for (int k = 0; k < scans; ++k) {
-    // pressure 4 + temp 4, then the time stamp at 8: 16-byte scans; 1000 hPa falling 0.01 hPa a scan.
-    std::vector<uint8_t> scan(16, 0);
-    put_le(scan, 0, static_cast<uint64_t>(10000000 - 100 * k), 4);
-    put_le(scan, 4, 2500, 4);
-    put_le(scan, 8, static_cast<uint64_t>(kTs0Ns + k * kBaroPeriodNs), 8);
-    f.write_to(n, scan);
-  }
-}
+void make_buffered_baro(FakeIio& f, int n, int scans) { f.buffered_barometer(n, scans, kTs0Ns, kBaroPeriodNs); }
 
 TEST(IioPressure, ABufferedBarometerIsReadLikeTheImu) {
   FakeIio f;
