@@ -14,7 +14,8 @@ const char* const kDeviceOptionsHelp =
     "                     iio:N or iio:NAME [,rate=HZ][,trigger=NAME]  (Linux IIO buffer)\n"
     "                     i2c:/dev/i2c-N:0xADDR [,chip=mpu6050|mpu9250|icm20948]\n"
     "                       [,rate=HZ][,accel_g=G][,gyro_dps=DPS][,bw=HZ][,mag=0]\n"
-    "  --baro SPEC        barometer: iio:N (polled in_pressure_input) or\n"
+    "  --baro SPEC        barometer: iio:N (its buffer when it has an in_pressure\n"
+    "                     scan element, else polled in_pressure_input) or\n"
     "                     i2c:/dev/i2c-N:0xADDR [,chip=bmp280|bmp388][,rate=HZ]\n"
     "  --drdy CHIP:LINE   data-ready interrupt line for an i2c IMU (gpiochip0:17);\n"
     "                     without it the FIFO is polled\n"
@@ -86,6 +87,21 @@ std::unique_ptr<source::SampleSource> open_cli_device(const DeviceArgs& args, co
   }
   exit_code = kExitOk;
   return std::make_unique<SignalStoppedSource>(std::move(r.source));
+}
+
+bool open_cli_input(const DeviceArgs& args, const std::string& path, const char* command,
+                    log::LabelledLogReader& reader, std::unique_ptr<source::SampleSource>& dev, int& exit_code) {
+  if (args.present) {
+    dev = open_cli_device(args, command, exit_code);
+    return dev != nullptr;
+  }
+  if (!reader.open(path)) {
+    std::fprintf(stderr, "%s: %s\n", command, reader.error().c_str());
+    exit_code = kExitBadInput;
+    return false;
+  }
+  exit_code = kExitOk;
+  return true;
 }
 
 bool DurationLimit::keep_going(int64_t t_us) {

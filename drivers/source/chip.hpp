@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/source/sample_source.hpp"
 #include "engine/samples.hpp"
 
 namespace kinema::source {
@@ -38,6 +39,13 @@ enum class ChipStatus : uint8_t {
   kLost,      ///< the device is gone (sysfs entry or device node removed)
 };
 
+/// A fault that did not stop the chip (its magnetometer stopped answering,
+/// a magnetic overflow): the stream reports it as an ERROR issue and goes on.
+struct ChipNotice {
+  SourceError code;
+  std::string message;
+};
+
 class ImuChip {
  public:
   virtual ~ImuChip() = default;
@@ -53,6 +61,8 @@ class ImuChip {
   virtual ChipStatus read_fifo(std::vector<ImuSample>& out, std::string& error) = 0;
   /// FIFO capacity in samples (for the length of a loss after an overflow).
   virtual size_t fifo_capacity_samples() const = 0;
+  /// Moves the notices gathered since the last call (init included) to `out`.
+  virtual void take_notices(std::vector<ChipNotice>& out) { (void)out; }
 };
 
 class BaroChip {
@@ -65,6 +75,20 @@ class BaroChip {
   virtual float rate_hz() const = 0;
   /// The latest compensated pressure, hPa.
   virtual ChipStatus read(float& pressure_hpa, std::string& error) = 0;
+  /// Whether init set up a FIFO (BMP388): then read_fifo() is used, not read().
+  virtual bool has_fifo() const { return false; }
+  /// Appends every pressure measured since the last call, oldest first, one
+  /// per output period (hPa). kOverflow: the FIFO filled up and stopped; what
+  /// it held is appended (whole frames only), it was flushed, and what was
+  /// measured while it was full is lost. kBadData: a frame that cannot be
+  /// right; the frames before it are appended, the FIFO flushed.
+  virtual ChipStatus read_fifo(std::vector<float>& pressures_hpa, std::string& error) {
+    (void)pressures_hpa;
+    error = std::string(chip_name()) + " has no FIFO";
+    return ChipStatus::kIoError;
+  }
+  /// FIFO capacity in measurements (0 without a FIFO).
+  virtual size_t fifo_capacity_samples() const { return 0; }
 };
 
 }  // namespace kinema::source

@@ -71,6 +71,8 @@ class DeviceStream {
   virtual Outcome read_some(int64_t timeout_us) = 0;
   virtual void close_device() = 0;
 
+  /// An issue that does not stop the stream (a chip's notice).
+  void report(SourceError code, const std::string& message) { issue(code, message); }
   void emit_imu(ImuSample s);
   void emit_baro(BaroSample b);
   /// Clock time of the latest sample emitted since the device was opened
@@ -95,6 +97,8 @@ class DeviceStream {
   bool gave_up_ = false;
   bool sample_since_open_ = false;
   bool time_adjust_reported_ = false;
+  bool repeat_open_ = false;  ///< a non-fatal fault was reported and no sample came since
+  SourceError repeat_code_ = SourceError::kIoError;
   int64_t retry_at_us_ = 0;
   int64_t last_progress_us_ = 0;
   int64_t origin_us_ = 0;
