@@ -38,6 +38,8 @@ void VerticalMotion::reset() {
   last_pressure_hpa_ = 0.0f;
   last_accepted_us_ = 0;
   accel_offset_.reset();
+  accel_offset_y_ = 0.0f;
+  offset_samples_ = 0;
   magnitude_lp_.reset();
   motion_sq_.reset();
   speed_lp_.reset();
@@ -92,7 +94,12 @@ void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
   float q = settings_.unfused_accel_noise_mps2 * settings_.unfused_accel_noise_mps2;
   if (frame.fused) {
     const float raw_up = frame.linear_accel_world_mps2.z;
-    a_up = raw_up - accel_offset_.update(raw_up);
+    // The offset starts as the running mean (a clip may start mid-step,
+    // where one sample is no level), then smooths over accel_offset_tau_s.
+    ++offset_samples_;
+    const float startup_k = 1.0f / static_cast<float>(offset_samples_);
+    accel_offset_y_ += std::fmax(accel_offset_.k, startup_k) * (raw_up - accel_offset_y_);
+    a_up = raw_up - accel_offset_y_;
     // The sensor's noise and the body's motion are independent: their
     // variances add.
     const float per_motion = settings_.accel_noise_per_motion;
@@ -119,8 +126,13 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
     v_mps_ = 0.0f;
     p_hh_ = baro_var_m2_;
     p_hv_ = 0.0f;
-    p_vv_ = settings_.move_speed_mps * settings_.move_speed_mps;
+    // The first reading says nothing of the speed: a clip may start in a
+    // riding lift or on the stairs.
+    p_vv_ = settings_.initial_speed_sd_mps * settings_.initial_speed_sd_mps;
     floor_ref_m_ = altitude_m;
+    start_us_ = sample.t_us;
+    start_h0_m_ = altitude_m;
+    fit_n_ = fit_t_ = fit_tt_ = fit_h_ = fit_th_ = 0.0f;
   } else if (!imu_seen_) {
     // No inertial input: predict with zero acceleration from the last reading.
     const float dt_s = std::fmin(seconds_between(sample.t_us, last_accepted_us_), kMaxPredictStep_s);
@@ -132,6 +144,17 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   }
   last_pressure_hpa_ = sample.pressure_hpa;
   last_accepted_us_ = sample.t_us;
+  // The first start_fit_s of readings, for a line through them: where a
+  // move already under way at the first reading started from.
+  const float since_start_s = seconds_between(sample.t_us, start_us_);
+  if (since_start_s <= settings_.start_fit_s) {
+    const float dh_m = altitude_m - start_h0_m_;
+    fit_n_ += 1.0f;
+    fit_t_ += since_start_s;
+    fit_tt_ += since_start_s * since_start_s;
+    fit_h_ += dh_m;
+    fit_th_ += since_start_s * dh_m;
+  }
   // Correct with the barometric altitude. A reading far outside what the
   // filter and the barometer's noise allow is a pressure transient (a door,
   // a gust, a hand over the port), not a climb: no lift moves metres in a
@@ -163,6 +186,14 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   if (!imu_seen_) update_state(sample.t_us, sink);
 }
 
+float VerticalMotion::start_altitude_m() const {
+  // Least-squares line h = a + b t over the first readings, at t = 0.
+  const float det = fit_n_ * fit_tt_ - fit_t_ * fit_t_;
+  if (!(fit_n_ > 0.0f)) return h_m_;
+  if (!(det > 0.0f)) return start_h0_m_ + fit_h_ / fit_n_;
+  return start_h0_m_ + (fit_h_ * fit_tt_ - fit_t_ * fit_th_) / det;
+}
+
 VerticalVia VerticalMotion::classify() const {
   const float elapsed_s = seconds_between(last_t_us_, candidate_t_us_);
   if (!(elapsed_s > 0.0f) || !imu_seen_) return VerticalVia::kUnknown;
@@ -180,6 +211,51 @@ void VerticalMotion::emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit
   const float mmps = std::fmax(-kMaxSpeedMmps, std::fmin(kMaxSpeedMmps, v_mps_ * kMillisPerMetre));
   e.vertical = VerticalPayload{state_, via_, static_cast<int16_t>(mmps), altitude_m};
   sink.emit(e);
+}
+
+void VerticalMotion::start_move(int64_t t_us, EventSink& sink) {
+  state_ = candidate_dir_ > 0 ? VerticalState::kAscending : VerticalState::kDescending;
+  via_ = classify();
+  pending_via_ = via_;
+  holding_ = slow_ = confirming_ = false;
+  // A pause on a landing does not start the floor count afresh.
+  const bool continues = candidate_dir_ == last_move_dir_ &&
+                         seconds_between(t_us, last_move_end_us_) <= settings_.floor_continue_s;
+  if (!continues) floor_ref_m_ = candidate_h_m_;
+  emit_vertical(sink, candidate_t_us_, t_us, candidate_h_m_);
+}
+
+void VerticalMotion::end_move(int64_t t_us, EventSink& sink) {
+  last_move_dir_ = state_ == VerticalState::kAscending ? 1 : -1;
+  last_move_end_us_ = t_us;
+  state_ = VerticalState::kLevel;
+  via_ = pending_via_ = VerticalVia::kUnknown;
+  candidate_dir_ = 0;
+  holding_ = false;
+  // Reported when the move ended, at the altitude it ended at: the mean
+  // barometric altitude over the hold, when the device was level (the
+  // filter's constant-speed model overshoots a lift's stop a little).
+  const float end_h_m = hold_baro_count_ > 0 ? hold_baro_sum_m_ / static_cast<float>(hold_baro_count_)
+                                              : (slow_ ? slow_h_m_ : hold_h_m_);
+  // The next move starts from this level.
+  level_h_m_ = end_h_m;
+  level_since_us_ = hold_start_us_;
+  level_lp_started_ = true;
+  emit_vertical(sink, slow_ ? slow_since_us_ : hold_start_us_, t_us, end_h_m);
+}
+
+void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
+  if (!initialised_) return;
+  if (state_ == VerticalState::kLevel) {
+    // A move whose change was there but had not yet held confirm_hold_s
+    // when the stream ended (a clip cut early in a ride) is reported: there
+    // is nothing left to wait for.
+    if (confirming_) start_move(t_us, sink);
+    return;
+  }
+  // Already slower than level_speed_mps: the move ended; a clip cut while
+  // the ride is still going ends moving.
+  if (holding_) end_move(t_us, sink);
 }
 
 void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
@@ -200,17 +276,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
       motion_time_s_ += dt_s;
       if (candidate_dir_ * (h_m_ - candidate_h_m_) >= settings_.confirm_change_m) {
-        if (seconds_between(t_us, confirm_since_us_) >= settings_.confirm_hold_s) {
-          state_ = candidate_dir_ > 0 ? VerticalState::kAscending : VerticalState::kDescending;
-          via_ = classify();
-          pending_via_ = via_;
-          holding_ = slow_ = confirming_ = false;
-          // A pause on a landing does not start the floor count afresh.
-          const bool continues = candidate_dir_ == last_move_dir_ &&
-                                 seconds_between(t_us, last_move_end_us_) <= settings_.floor_continue_s;
-          if (!continues) floor_ref_m_ = candidate_h_m_;
-          emit_vertical(sink, candidate_t_us_, t_us, candidate_h_m_);
-        }
+        if (seconds_between(t_us, confirm_since_us_) >= settings_.confirm_hold_s) start_move(t_us, sink);
         return;
       }
       confirming_ = false;
@@ -218,13 +284,16 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     }
     const int8_t dir = v > settings_.onset_speed_mps ? 1 : (v < -settings_.onset_speed_mps ? -1 : 0);
     if (dir != 0) candidate_seen_us_ = t_us;
-    if (dir == 0 && candidate_dir_ != 0 &&
+    // A candidate back behind where it started from was the speed's noise.
+    const bool went_back = candidate_dir_ * (h_m_ - candidate_h_m_) < 0.0f;
+    if (dir == 0 && candidate_dir_ != 0 && !went_back &&
         seconds_between(t_us, candidate_seen_us_) < settings_.level_hold_s) {
       return;  // a slow step or a landing inside a move keeps its onset (as the move's end needs the hold)
     }
     if (dir == 0) {
       // The level's own altitude, smoothed: where a climb or descent starts
       // from (the speed passes the onset only once the move is under way).
+      if (!level_lp_started_) level_since_us_ = t_us;
       level_h_m_ = level_lp_started_ ? level_h_m_ + level_k_ * (h_m_ - level_h_m_) : h_m_;
       level_lp_started_ = true;
       candidate_dir_ = 0;
@@ -234,6 +303,14 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       candidate_dir_ = dir;
       candidate_t_us_ = t_us;
       candidate_h_m_ = level_lp_started_ ? level_h_m_ : h_m_;
+      // Without a level of level_hold_s before it, the move was already
+      // under way at the first reading (a clip cut mid-ride): it started
+      // there, at the altitude the first readings' line puts it.
+      const bool had_level = level_lp_started_ && seconds_between(t_us, level_since_us_) >= settings_.level_hold_s;
+      if (!had_level && last_move_dir_ == 0) {
+        candidate_t_us_ = start_us_;
+        candidate_h_m_ = start_altitude_m();
+      }
       motion_sum_ = motion_time_s_ = 0.0f;
     }
     motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
@@ -268,7 +345,10 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     slow_since_us_ = t_us;
     slow_h_m_ = h_m_;
   }
-  if (dir * v < settings_.level_speed_mps) {
+  // A hold starts below the level speed and lasts until the move resumes
+  // (above the moving speed): the speed's noise while standing after a
+  // walk (wrist, doors) does not restart it.
+  if (dir * v < settings_.level_speed_mps || (holding_ && dir * v < settings_.move_speed_mps)) {
     if (!holding_) {
       holding_ = true;
       hold_start_us_ = t_us;
@@ -276,21 +356,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       hold_baro_sum_m_ = 0.0f;
       hold_baro_count_ = 0;
     }
-    if (seconds_between(t_us, hold_start_us_) >= settings_.level_hold_s) {
-      last_move_dir_ = static_cast<int8_t>(dir);
-      last_move_end_us_ = t_us;
-      state_ = VerticalState::kLevel;
-      via_ = pending_via_ = VerticalVia::kUnknown;
-      candidate_dir_ = 0;
-      holding_ = false;
-      level_h_m_ = h_m_;
-      // Reported when the move ended, at the altitude it ended at: the mean
-      // barometric altitude over the hold, when the device was level (the
-      // filter's constant-speed model overshoots a lift's stop a little).
-      const float end_h_m = hold_baro_count_ > 0 ? hold_baro_sum_m_ / static_cast<float>(hold_baro_count_)
-                                                  : (slow_ ? slow_h_m_ : hold_h_m_);
-      emit_vertical(sink, slow_ ? slow_since_us_ : hold_start_us_, t_us, end_h_m);
-    }
+    if (seconds_between(t_us, hold_start_us_) >= settings_.level_hold_s) end_move(t_us, sink);
     return;
   }
   holding_ = false;

@@ -48,6 +48,13 @@ struct VerticalMotionSettings {
   /// Readings that stay outside the gate this long re-anchor the filter, s.
   /// Default 2.
   float outlier_reset_s = 2.0f;
+  /// Uncertainty of the vertical speed at the first reading, m/s. Default
+  /// 2.5 (a clip may start in a riding lift; office lifts run at 1-2.5 m/s).
+  float initial_speed_sd_mps = 2.5f;
+  /// A move under way at the first reading (no level before it) starts at
+  /// the altitude of a line fitted to the readings of this long from the
+  /// first, s. Default 4 (a lift's or a flight's speed is steady that long).
+  float start_fit_s = 4.0f;
   /// Vertical acceleration noise density at rest, m/s^2. Default 0.3.
   float accel_noise_mps2 = 0.3f;
   /// Without a gyroscope: the random vertical acceleration the filter allows
@@ -106,6 +113,7 @@ class VerticalMotion final : public Detector {
   void on_imu(const ImuFrame& frame, EventSink& sink) override;
   void on_baro(const BaroSample& sample, float altitude_m, EventSink& sink) override;
   void on_gap(int64_t t_us) override;
+  void on_end(int64_t t_us, EventSink& sink) override;
   void reset() override;
 
   bool has_altitude() const { return initialised_; }
@@ -119,6 +127,12 @@ class VerticalMotion final : public Detector {
  private:
   void update_state(int64_t t_us, EventSink& sink);
   VerticalVia classify() const;
+  /// Altitude at the first reading from the line through the first start_fit_s.
+  float start_altitude_m() const;
+  /// The candidate is a move: ascending or descending from its onset.
+  void start_move(int64_t t_us, EventSink& sink);
+  /// The move is over: level again, reported at the hold's altitude.
+  void end_move(int64_t t_us, EventSink& sink);
   void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
 
   VerticalMotionSettings settings_;
@@ -132,7 +146,9 @@ class VerticalMotion final : public Detector {
   bool outlier_ = false;           ///< the readings since outlier_since_us_ were outside the gate
   int64_t outlier_since_us_ = 0;
   // acceleration and body motion
-  Lowpass1 accel_offset_;
+  Lowpass1 accel_offset_;          ///< its gain; the value is accel_offset_y_
+  float accel_offset_y_ = 0.0f;     ///< slow offset of the vertical acceleration
+  uint32_t offset_samples_ = 0;     ///< samples since the offset started
   Lowpass1 magnitude_lp_;
   Lowpass1 motion_sq_;
   float lp_dt_s_ = 0.0f;
@@ -157,6 +173,10 @@ class VerticalMotion final : public Detector {
   int64_t slow_since_us_ = 0;
   float slow_h_m_ = 0.0f;          ///< altitude at slow_since_us_
   float level_h_m_ = 0.0f;         ///< smoothed altitude while level
+  int64_t level_since_us_ = 0;     ///< the level smoothing's first sample
+  int64_t start_us_ = 0;           ///< the first barometer reading
+  float start_h0_m_ = 0.0f;        ///< its altitude
+  float fit_n_ = 0.0f, fit_t_ = 0.0f, fit_tt_ = 0.0f, fit_h_ = 0.0f, fit_th_ = 0.0f;  ///< line-fit sums
   float level_k_ = 1.0f;
   bool level_lp_started_ = false;
   int64_t hold_start_us_ = 0;

@@ -695,6 +695,35 @@ Scenario make_lift_slow(double /*t_end_s*/) {
                      {Leg::kWalk, 5, 1.8, 0.0, kWalking}});
 }
 
+// lift_medium: four floors down at an office lift's speed (about the rides of
+// ../shared/data/stairs-lift), with the same doors.
+Scenario make_lift_medium(double /*t_end_s*/) {
+  using namespace route;
+  return make_route("lift_medium",
+                    "phone hand-held (35 deg pitch); rest 0-5 s; 5 steps into the lift (1.8 steps/s); "
+                    "6 s waiting for the doors; down 13.6 m (4 floors of 3.4 m) at 1 m/s cruise with 1.5 s "
+                    "raised-cosine speed ramps, label elevator_down; 6 s waiting; 5 steps out; rest 5 s (to a whole second)",
+                    {{Leg::kWalk, 5, 1.8, 0.0, kWalking},
+                     {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
+                     {Leg::kLift, -13.6, 1.0, 1.5, kElevatorDown},
+                     {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
+                     {Leg::kWalk, 5, 1.8, 0.0, kWalking}});
+}
+
+// stairs_up_fast: one floor taken briskly, two flights and one landing.
+Scenario make_stairs_up_fast(double /*t_end_s*/) {
+  using namespace route;
+  return make_route("stairs_up_fast",
+                    "phone hand-held (35 deg pitch) by a walker; rest 0-5 s; 6 level steps (0.6 m, 1.8 "
+                    "steps/s); up one floor (3.4 m): 2 flights of 10 risers (0.17 m) at 2.2 steps/s with a "
+                    "landing of 3 level steps (label stairs_up); 6 level steps; rest 5 s",
+                    {{Leg::kWalk, 6, 1.8, 0.0, kWalking},
+                     {Leg::kStairs, 10, 2.2, 0.0, kStairsUp},
+                     {Leg::kWalk, 3, 2.0, 0.0, kStairsUp},
+                     {Leg::kStairs, 10, 2.2, 0.0, kStairsUp},
+                     {Leg::kWalk, 6, 1.8, 0.0, kWalking}});
+}
+
 struct ScenarioEntry {
   const char* name;
   std::function<Scenario(double t_end_s)> make;
@@ -713,6 +742,8 @@ const std::vector<ScenarioEntry>& scenario_table() {
       {"stairs_down", [](double t) { return make_stairs(t, false); }},
       {"lift_tall", make_lift_tall},
       {"lift_slow", make_lift_slow},
+      {"lift_medium", make_lift_medium},
+      {"stairs_up_fast", make_stairs_up_fast},
   };
   return table;
 }
@@ -721,6 +752,42 @@ const ScenarioEntry* find_scenario(const std::string& name) {
   for (const ScenarioEntry& e : scenario_table())
     if (name == e.name) return &e;
   return nullptr;
+}
+
+// ------------------------------------------------ clips and transients ----
+
+/// The scenario from `start_s` on, shifted to start at t = 0: a clip cut
+/// out of a longer recording (a lift already moving at the first sample).
+void cut_start(Scenario& s, double start_s) {
+  if (!(start_s > 0.0)) return;
+  const std::function<Pose(double)> pose = s.pose;
+  s.pose = [pose, start_s](double t_s) { return pose(t_s + start_s); };
+  std::vector<Segment> segments;
+  for (Segment seg : s.segments) {
+    if (seg.t1_s <= start_s) continue;
+    seg.t0_s = std::max(seg.t0_s - start_s, 0.0);
+    seg.t1_s -= start_s;
+    segments.push_back(seg);
+  }
+  s.segments = std::move(segments);
+  std::vector<EventSpec> events;
+  for (EventSpec ev : s.events) {
+    if (ev.t_s < start_s) continue;
+    ev.t_s -= start_s;
+    events.push_back(ev);
+  }
+  s.events = std::move(events);
+  s.info.duration_s -= start_s;
+}
+
+/// Sum of the pressure transients at run time `t_s`, hPa.
+double pulse_offset_hpa(const std::vector<PressurePulse>& pulses, double t_s) {
+  double offset_hpa = 0.0;
+  for (const PressurePulse& pulse : pulses) {
+    const double u = (t_s - pulse.t_s) / pulse.duration_s;
+    if (u > 0.0 && u < 1.0) offset_hpa += pulse.amplitude_hpa * 0.5 * (1.0 - std::cos(2.0 * kPi * u));
+  }
+  return offset_hpa;
 }
 
 // -------------------------------------------------------- sensor model ----
@@ -919,7 +986,8 @@ struct MotionSimulator::Impl {
       last_baro_us = t_us;
       baro_drift_hpa += errors.baro_drift_hpa_per_sqrt_s * std::sqrt(dt_s) * baro_rng.normal();
       double p = f.true_pressure_hpa + baro_drift_hpa + errors.baro_noise_hpa * baro_rng.normal() +
-                 errors.baro_trend_hpa_per_h * static_cast<double>(t_us) / (kUsPerS * kSecondsPerHour);
+                 errors.baro_trend_hpa_per_h * static_cast<double>(t_us) / (kUsPerS * kSecondsPerHour) +
+                 pulse_offset_hpa(settings.pressure_pulses, t);
       if (errors.baro_quantum_hpa > 0.0)
         p = std::round(p / errors.baro_quantum_hpa) * errors.baro_quantum_hpa;
       r.has_pressure = true;
@@ -946,6 +1014,10 @@ bool MotionSimulator::init(const std::string& name, const SimSettings& settings,
     return fail("barometer rate must be in [0, " + format_number(kMaxRate_hz) + "] Hz");
   if (!(settings.duration_s >= 0.0 && settings.duration_s <= kMaxDuration_s))
     return fail("duration must be in [0, " + format_number(kMaxDuration_s) + "] s");
+  for (const PressurePulse& pulse : settings.pressure_pulses) {
+    if (!(pulse.duration_s > 0.0) || !std::isfinite(pulse.t_s) || !std::isfinite(pulse.amplitude_hpa))
+      return fail("a pressure pulse needs a finite start and amplitude and a positive duration");
+  }
   const SensorErrors errors = settings.ideal ? SensorErrors::none() : settings.errors;
   if (!(errors.time_jitter_fraction >= 0.0 && errors.time_jitter_fraction <= kMaxJitterFraction))
     return fail("time jitter must be in [0, " + format_number(kMaxJitterFraction) + "] periods");
@@ -953,7 +1025,11 @@ bool MotionSimulator::init(const std::string& name, const SimSettings& settings,
   Impl& m = *impl_;
   m.settings = settings;
   m.errors = errors;
-  m.scenario = entry->make(settings.duration_s);  // 0: the scenario's own length
+  // 0: the scenario's own length; a cut start is made up after the cut
+  m.scenario = entry->make(settings.duration_s > 0.0 ? settings.duration_s + settings.start_s : 0.0);
+  if (!(settings.start_s >= 0.0 && settings.start_s < m.scenario.info.duration_s))
+    return fail("start must be in [0, " + format_number(m.scenario.info.duration_s) + ") s");
+  cut_start(m.scenario, settings.start_s);
   m.duration_s = settings.duration_s > 0.0 ? settings.duration_s : m.scenario.info.duration_s;
   m.constants = draw_constants(errors, settings.seed);
   m.gyro_bias_rps = m.constants.gyro_bias_rps;

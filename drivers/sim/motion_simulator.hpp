@@ -115,6 +115,16 @@ struct SensorErrors {
   static SensorErrors none();
 };
 
+/// A pressure transient the barometer sees without any change of altitude:
+/// a door or a lift's doors closing, a gust through a window, a hand over
+/// the port. A raised-cosine pulse of `amplitude_hpa` (peak, either sign)
+/// lasting `duration_s` from `t_s` (run time, after any start cut).
+struct PressurePulse {
+  double t_s = 0.0;           ///< start, s
+  double duration_s = 1.0;    ///< length, s (> 0)
+  double amplitude_hpa = 0.3; ///< peak offset, hPa
+};
+
 /// Settings of one simulation run.
 struct SimSettings {
   /// Seed of every random draw (error constants, noise, jitter). Default 1.
@@ -130,6 +140,14 @@ struct SimSettings {
   /// holds the scenario's final pose (at rest), a shorter one cuts it.
   /// Default 0.
   double duration_s = 0.0;
+  /// The run starts this far into the scenario, s, in [0, the scenario's
+  /// length): a clip that begins mid-move (a lift already riding, a climb
+  /// under way). Times, labels and events are shifted so that the run still
+  /// starts at t = 0; `duration_s` counts from the cut. Default 0.
+  double start_s = 0.0;
+  /// Pressure transients added to every barometer reading (not to the
+  /// truth). Default none.
+  std::vector<PressurePulse> pressure_pulses;
   /// Exact sensors: `errors` is ignored and SensorErrors::none() used.
   /// Default false.
   bool ideal = false;
@@ -164,7 +182,8 @@ struct SimFrame {
 };
 
 /// The scenario names, a CLI contract: still, rotate_x, rotate_y, rotate_z,
-/// walk_pocket, shake, lift, stairs_up, stairs_down, lift_tall, lift_slow.
+/// walk_pocket, shake, lift, stairs_up, stairs_down, lift_tall, lift_slow,
+/// lift_medium, stairs_up_fast.
 std::vector<std::string> scenario_names();
 /// Description of a scenario; false when the name is unknown.
 bool scenario_info(const std::string& name, ScenarioInfo* info);

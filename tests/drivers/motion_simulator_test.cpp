@@ -51,7 +51,8 @@ Vec3 world_field(const EarthModel& e) {
 TEST(MotionSimulator, ScenarioTable) {
   const std::vector<std::string> expected = {"still", "rotate_x", "rotate_y", "rotate_z",
                                              "walk_pocket", "shake", "lift", "stairs_up",
-                                             "stairs_down", "lift_tall", "lift_slow"};
+                                             "stairs_down", "lift_tall", "lift_slow",
+                                             "lift_medium", "stairs_up_fast"};
   EXPECT_EQ(scenario_names(), expected);
   for (const std::string& name : expected) {
     ScenarioInfo info;

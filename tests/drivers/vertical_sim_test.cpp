@@ -163,5 +163,199 @@ TEST(VerticalSim, StillThroughWeatherDriftStaysLevel) {
   EXPECT_EQ(r.floors, 0);
 }
 
+// ---------------------------------------------------------------------------
+// Clips as other devices record them: cut out of a longer recording (the
+// first sample already riding or climbing, the last one still moving or
+// just stopped), barometers at 1 Hz and at 50 Hz, door transients, and the
+// altitude change as the reference scorer reads it: the altitude_m of the
+// last VERTICAL / FLOOR / END event in a stretch minus that of the first.
+
+struct Clip {
+  std::vector<Event> events;      ///< VERTICAL and FLOOR, in order
+  std::vector<double> truth_t_s;  ///< every row: time and true altitude
+  std::vector<double> truth_m;
+  double end_t_s = 0.0;
+  double end_altitude_m = 0.0;    ///< END's altitude_m (the fused altitude)
+  VerticalState end_state = VerticalState::kLevel;
+};
+
+Clip run_clip(const std::string& scenario, sim::SimSettings s, bool gyro) {
+  s.errors.baro_noise_hpa = kIssueBaroNoise_hpa;
+  s.errors.baro_trend_hpa_per_h = kWeatherTrend_hpa_per_h;
+  Pipeline p;
+  VerticalMotion det;
+  p.add_detector(&det);
+  Clip c;
+  auto drain = [&]() {
+    Event e[8];
+    size_t n;
+    while ((n = p.poll(e, 8)) > 0) {
+      for (size_t i = 0; i < n; ++i) {
+        if (e[i].cls == EventClass::kVertical || e[i].cls == EventClass::kFloor) c.events.push_back(e[i]);
+      }
+    }
+  };
+  std::string error;
+  const bool ok = sim::simulate(scenario, s, [&](const sim::SimFrame& f) {
+    if (f.imu) {
+      ImuSample x;
+      x.t_us = f.row.t_us;
+      x.accel_mps2 = f.row.accel_mps2;
+      x.has_gyro = gyro;
+      x.gyro_rps = f.row.gyro_rps;
+      p.push_imu(x);
+    }
+    if (f.baro) p.push_baro(BaroSample{f.row.t_us, static_cast<float>(f.row.pressure_hpa)});
+    drain();
+    c.truth_t_s.push_back(f.row.t_s);
+    c.truth_m.push_back(f.true_altitude_m);
+  }, &error);
+  EXPECT_TRUE(ok) << error;
+  p.finish();
+  drain();
+  c.end_t_s = c.truth_t_s.empty() ? 0.0 : c.truth_t_s.back();
+  c.end_altitude_m = det.altitude_m();
+  c.end_state = det.state();
+  return c;
+}
+
+double event_altitude_m(const Event& e) {
+  return e.cls == EventClass::kVertical ? e.vertical.altitude_m : e.floor.altitude_m;
+}
+
+double truth_at(const Clip& c, double t_s) {
+  const auto it = std::lower_bound(c.truth_t_s.begin(), c.truth_t_s.end(), t_s);
+  if (it == c.truth_t_s.end()) return c.truth_m.back();
+  return c.truth_m[static_cast<size_t>(it - c.truth_t_s.begin())];
+}
+
+/// The scorer's reported change over the whole clip: the last event's
+/// altitude (END's when the clip ends there) minus the first one's.
+double reported_change_m(const Clip& c) {
+  if (c.events.empty()) return 0.0;
+  return c.end_altitude_m - event_altitude_m(c.events.front());
+}
+
+std::string trace(const Clip& c) {
+  std::string out;
+  for (const Event& e : c.events) {
+    out += e.cls == EventClass::kFloor ? " F" : " V" + std::to_string(static_cast<int>(e.vertical.state));
+    out += "@" + std::to_string(e.t_us * 1e-6) + ":" + std::to_string(event_altitude_m(e));
+  }
+  return out + " END:" + std::to_string(c.end_altitude_m);
+}
+
+std::vector<std::pair<VerticalState, VerticalVia>> clip_moves(const Clip& c) {
+  std::vector<std::pair<VerticalState, VerticalVia>> out;
+  for (const Event& e : c.events) {
+    if (e.cls == EventClass::kVertical && e.vertical.state != VerticalState::kLevel)
+      out.emplace_back(e.vertical.state, e.vertical.via);
+  }
+  return out;
+}
+
+int clip_floors(const Clip& c) {
+  int n = 0;
+  for (const Event& e : c.events) n += e.cls == EventClass::kFloor ? e.floor.delta : 0;
+  return n;
+}
+
+/// Altitude tolerance at a clip's edges, m: 0.1 hPa of noise per reading
+/// (0.85 m), and only the few seconds of a moving device's readings at the
+/// edge to place the start (a line through them) or the end (the filter,
+/// which overshoots a fast stop a little) with.
+constexpr double kClipAltitudeTolerance_m = 1.0;
+
+struct ClipCase {
+  const char* name;
+  const char* scenario;
+  double start_s, duration_s;  ///< the cut (0: none)
+  double from_s;               ///< clip time the move starts from: its onset, or 0 when cut mid-move
+  VerticalState state;
+  VerticalVia via;
+  bool ends_moving;            ///< the clip ends before the move does
+};
+
+class VerticalClip : public ::testing::TestWithParam<std::tuple<ClipCase, bool>> {};
+
+TEST_P(VerticalClip, OneMoveRightAltitudesNoFalseFloor) {
+  const ClipCase k = std::get<0>(GetParam());
+  const bool gyro = std::get<1>(GetParam());
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    sim::SimSettings s;
+    s.seed = seed;
+    s.start_s = k.start_s;
+    s.duration_s = k.duration_s;
+    const Clip c = run_clip(k.scenario, s, gyro);
+    const std::string where = std::string(k.scenario) + " seed " + std::to_string(seed) + " gyro " +
+                              std::to_string(gyro) + trace(c);
+    const auto m = clip_moves(c);
+    ASSERT_FALSE(m.empty()) << where;
+    for (const auto& mv : m) EXPECT_EQ(mv.first, k.state) << where;
+    EXPECT_EQ(m.back().second, k.via) << where;
+    // The first event is the move, at the altitude it started from (the
+    // clip's first when it starts mid-move).
+    const Event& first = c.events.front();
+    ASSERT_EQ(first.cls, EventClass::kVertical) << where;
+    const double from_m = truth_at(c, k.from_s);
+    EXPECT_NEAR(first.vertical.altitude_m, from_m, kClipAltitudeTolerance_m) << where;
+    // END carries the altitude at the end, moving or not.
+    EXPECT_NEAR(c.end_altitude_m, c.truth_m.back(), kClipAltitudeTolerance_m) << where;
+    EXPECT_EQ(c.end_state != VerticalState::kLevel, k.ends_moving) << where;
+    // Floors follow the reported altitude: never more than it climbed.
+    const double change_m = reported_change_m(c);
+    const double true_change_m = c.truth_m.back() - from_m;
+    EXPECT_NEAR(change_m, true_change_m, kClipAltitudeTolerance_m) << where;
+    EXPECT_LE(std::abs(clip_floors(c)) * 3.0, std::abs(true_change_m) + kClipAltitudeTolerance_m) << where;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cuts, VerticalClip,
+    ::testing::Combine(
+        ::testing::Values(
+            // lift_tall rides 13.8-29.4 s (2.5 m/s from 16.8 s): start 3 s into the ride,
+            // end 4 s before its stop, or both
+            ClipCase{"tall_from_mid", "lift_tall", 16.8, 0.0, 0.0, VerticalState::kAscending, VerticalVia::kElevator, false},
+            ClipCase{"tall_to_mid", "lift_tall", 0.0, 25.4, 13.8, VerticalState::kAscending, VerticalVia::kElevator, true},
+            ClipCase{"tall_mid_only", "lift_tall", 18.0, 8.0, 0.0, VerticalState::kAscending, VerticalVia::kElevator, true},
+
+            // lift_medium rides 13.8-28.9 s down at 1 m/s
+            ClipCase{"medium_from_mid", "lift_medium", 18.0, 0.0, 0.0, VerticalState::kDescending, VerticalVia::kElevator, false},
+            ClipCase{"medium_to_mid", "lift_medium", 0.0, 24.0, 13.8, VerticalState::kDescending, VerticalVia::kElevator, true}),
+        ::testing::Bool()),
+    [](const ::testing::TestParamInfo<VerticalClip::ParamType>& info) {
+      return std::string(std::get<0>(info.param).name) + (std::get<1>(info.param) ? "_gyro" : "_accel_only");
+    });
+
+TEST(VerticalClip, StairsCutMidFlightClimbAndEndRight) {
+  // stairs_up climbs 8.3-40.8 s in 4 flights with landings: a clip from the
+  // second flight on, and one that ends on the third. The climb is slow
+  // (0.27 m/s on a flight, level on a landing), so its onset inside the clip
+  // may come a flight late; what must hold: only ascents, on stairs, END at
+  // the right altitude and no floor the clip did not climb.
+  struct Cut { double start_s, duration_s; };
+  for (const Cut cut : {Cut{18.0, 0.0}, Cut{0.0, 30.0}}) {
+    for (bool gyro : {false, true}) {
+      for (uint64_t seed : {1u, 2u, 3u}) {
+        sim::SimSettings s;
+        s.seed = seed;
+        s.start_s = cut.start_s;
+        s.duration_s = cut.duration_s;
+        const Clip c = run_clip("stairs_up", s, gyro);
+        const std::string where = "start " + std::to_string(cut.start_s) + " seed " + std::to_string(seed) +
+                                  " gyro " + std::to_string(gyro) + trace(c);
+        const auto m = clip_moves(c);
+        ASSERT_FALSE(m.empty()) << where;
+        for (const auto& mv : m) EXPECT_EQ(mv.first, VerticalState::kAscending) << where;
+        EXPECT_EQ(m.back().second, VerticalVia::kStairs) << where;
+        EXPECT_NEAR(c.end_altitude_m, c.truth_m.back(), kClipAltitudeTolerance_m) << where;
+        EXPECT_GE(clip_floors(c), 0) << where;
+        EXPECT_LE(clip_floors(c) * 3.0, c.truth_m.back() - c.truth_m.front() + kClipAltitudeTolerance_m) << where;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kinema
