@@ -56,6 +56,8 @@ void VerticalMotion::reset() {
   level_lp_started_ = false;
   level_h_m_ = 0.0f;
   floors_ = 0;
+  baro_lp_us_ = 0;
+  baro_lp_m_ = 0.0f;
 }
 
 void VerticalMotion::on_gap(int64_t /*t_us*/) {
@@ -173,6 +175,11 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
     s = p_hh_ + baro_var_m2_;
   }
   outlier_ = false;
+  // The readings smoothed over level_altitude_tau_s: the level's altitude
+  // as reported.
+  const float k_level = 1.0f - std::exp(-seconds_between(sample.t_us, baro_lp_us_) / settings_.level_altitude_tau_s);
+  baro_lp_m_ = baro_lp_us_ != 0 ? baro_lp_m_ + k_level * (altitude_m - baro_lp_m_) : altitude_m;
+  baro_lp_us_ = sample.t_us;
   if (holding_) {
     hold_baro_sum_m_ += altitude_m;
     ++hold_baro_count_;
@@ -186,6 +193,14 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   if (!imu_seen_) update_state(sample.t_us, sink);
 }
 
+bool VerticalMotion::start_fit_ok() const {
+  // A line's value at the edge of n evenly spread readings has a variance
+  // of about 4 sigma^2 / n; it must be well inside the change that confirms
+  // a move (a quarter of it), or a noisy start would itself look like one.
+  const float quarter_m = 0.25f * settings_.confirm_change_m;
+  return fit_n_ * quarter_m * quarter_m >= 4.0f * baro_var_m2_;
+}
+
 float VerticalMotion::start_altitude_m() const {
   // Least-squares line h = a + b t over the first readings, at t = 0.
   const float det = fit_n_ * fit_tt_ - fit_t_ * fit_t_;
@@ -197,7 +212,9 @@ float VerticalMotion::start_altitude_m() const {
 VerticalVia VerticalMotion::classify() const {
   const float elapsed_s = seconds_between(last_t_us_, candidate_t_us_);
   if (!(elapsed_s > 0.0f) || !imu_seen_) return VerticalVia::kUnknown;
-  const float mean_rate_mps = std::fabs(h_m_ - candidate_h_m_) / elapsed_s;
+  // From the filter's altitude at the onset (not the level before it, which
+  // the speed left a little earlier): a late onset must not make a climb fast.
+  const float mean_rate_mps = std::fabs(h_m_ - onset_h_m_) / elapsed_s;
   const float mean_motion = motion_time_s_ > 0.0f ? motion_sum_ / motion_time_s_ : 0.0f;
   if (mean_rate_mps > settings_.stairs_max_speed_mps) return VerticalVia::kElevator;
   return mean_motion >= settings_.stairs_min_motion_mps2 ? VerticalVia::kStairs : VerticalVia::kElevator;
@@ -214,6 +231,12 @@ void VerticalMotion::emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit
 }
 
 void VerticalMotion::start_move(int64_t t_us, EventSink& sink) {
+  // A move under way at the first reading started there, at the altitude
+  // the first readings' line puts it (when they are enough to place it).
+  if (candidate_from_start_ && start_fit_ok()) {
+    candidate_t_us_ = start_us_;
+    candidate_h_m_ = onset_h_m_ = report_h_m_ = start_altitude_m();
+  }
   state_ = candidate_dir_ > 0 ? VerticalState::kAscending : VerticalState::kDescending;
   via_ = classify();
   pending_via_ = via_;
@@ -222,7 +245,7 @@ void VerticalMotion::start_move(int64_t t_us, EventSink& sink) {
   const bool continues = candidate_dir_ == last_move_dir_ &&
                          seconds_between(t_us, last_move_end_us_) <= settings_.floor_continue_s;
   if (!continues) floor_ref_m_ = candidate_h_m_;
-  emit_vertical(sink, candidate_t_us_, t_us, candidate_h_m_);
+  emit_vertical(sink, candidate_t_us_, t_us, report_h_m_);
 }
 
 void VerticalMotion::end_move(int64_t t_us, EventSink& sink) {
@@ -304,13 +327,14 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       candidate_t_us_ = t_us;
       candidate_h_m_ = level_lp_started_ ? level_h_m_ : h_m_;
       // Without a level of level_hold_s before it, the move was already
-      // under way at the first reading (a clip cut mid-ride): it started
-      // there, at the altitude the first readings' line puts it.
+      // under way at the first reading (a clip cut mid-ride).
       const bool had_level = level_lp_started_ && seconds_between(t_us, level_since_us_) >= settings_.level_hold_s;
-      if (!had_level && last_move_dir_ == 0) {
-        candidate_t_us_ = start_us_;
-        candidate_h_m_ = start_altitude_m();
-      }
+      candidate_from_start_ = !had_level && last_move_dir_ == 0;
+      onset_h_m_ = h_m_;
+      // Reported from the readings themselves, which are unbiased where the
+      // device was level; the filter's altitude takes up any bias of the
+      // acceleration through its speed.
+      report_h_m_ = level_lp_started_ ? baro_lp_m_ : h_m_;
       motion_sum_ = motion_time_s_ = 0.0f;
     }
     motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;

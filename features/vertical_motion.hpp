@@ -129,6 +129,8 @@ class VerticalMotion final : public Detector {
   VerticalVia classify() const;
   /// Altitude at the first reading from the line through the first start_fit_s.
   float start_altitude_m() const;
+  /// The first readings are enough to place that altitude.
+  bool start_fit_ok() const;
   /// The candidate is a move: ascending or descending from its onset.
   void start_move(int64_t t_us, EventSink& sink);
   /// The move is over: level again, reported at the hold's altitude.
@@ -164,6 +166,9 @@ class VerticalMotion final : public Detector {
   int64_t candidate_t_us_ = 0;
   int64_t candidate_seen_us_ = 0;  ///< latest sample above the onset speed in the candidate's direction
   float candidate_h_m_ = 0.0f;
+  float report_h_m_ = 0.0f;        ///< the altitude the move is reported from
+  float onset_h_m_ = 0.0f;         ///< the filter's altitude at candidate_t_us_
+  bool candidate_from_start_ = false;  ///< no level before it: under way at the first reading
   float motion_sum_ = 0.0f;  ///< integral of the body motion since the onset
   float motion_time_s_ = 0.0f;
   bool holding_ = false;
@@ -186,6 +191,8 @@ class VerticalMotion final : public Detector {
   VerticalVia pending_via_ = VerticalVia::kUnknown;
   int64_t pending_since_us_ = 0;
   float floor_ref_m_ = 0.0f;
+  float baro_lp_m_ = 0.0f;         ///< barometric altitude smoothed over level_altitude_tau_s
+  int64_t baro_lp_us_ = 0;         ///< its last reading (0: none yet)
   int8_t last_move_dir_ = 0;       ///< direction of the last move (0: none since the start)
   int64_t last_move_end_us_ = 0;
   int32_t floors_ = 0;

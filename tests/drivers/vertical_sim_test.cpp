@@ -37,7 +37,11 @@ struct Result {
   bool any_via_wrong = false;
 };
 
-Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double duration_s = 0.0) {
+/// Barometer rate of the simulated runs unless a test says otherwise, Hz.
+constexpr double kDefaultBaroRate_hz = 25.0;
+
+Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double duration_s = 0.0,
+           double baro_rate_hz = kDefaultBaroRate_hz, const std::vector<sim::PressurePulse>& pulses = {}) {
   Pipeline p;
   VerticalMotion det;
   p.add_detector(&det);
@@ -45,6 +49,8 @@ Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double dur
   sim::SimSettings s;
   s.seed = seed;
   s.duration_s = duration_s;
+  s.baro_rate_hz = baro_rate_hz;
+  s.pressure_pulses = pulses;
   s.errors.baro_noise_hpa = kIssueBaroNoise_hpa;
   s.errors.baro_trend_hpa_per_h = kWeatherTrend_hpa_per_h;
   auto drain = [&]() {
@@ -113,13 +119,14 @@ struct Case {
   double rise_m;
 };
 
-class VerticalSim : public ::testing::TestWithParam<std::tuple<Case, bool>> {};
+class VerticalSim : public ::testing::TestWithParam<std::tuple<Case, bool, double>> {};
 
 TEST_P(VerticalSim, DirectionMeansFloorsAndAltitude) {
   const Case c = std::get<0>(GetParam());
   const bool gyro = std::get<1>(GetParam());
+  const double baro_rate_hz = std::get<2>(GetParam());
   for (uint64_t seed : {1u, 2u, 3u}) {
-    const Result r = run(c.scenario, gyro, seed);
+    const Result r = run(c.scenario, gyro, seed, 0.0, baro_rate_hz);
     const auto m = moves(r);
     ASSERT_FALSE(m.empty()) << c.scenario << " seed " << seed;
     // Every reported move has the scenario's direction; the last word on
@@ -145,14 +152,68 @@ INSTANTIATE_TEST_SUITE_P(
                                          Case{"stairs_down", VerticalState::kDescending, VerticalVia::kStairs, -2, -6.8},
                                          // 31.5 m is 10.5 of the detector's 3 m floors.
                                          Case{"lift_tall", VerticalState::kAscending, VerticalVia::kElevator, 10, 31.5},
-                                         Case{"lift_slow", VerticalState::kDescending, VerticalVia::kElevator, -1, -3.4}),
-                       ::testing::Bool()));
+                                         Case{"lift_slow", VerticalState::kDescending, VerticalVia::kElevator, -1, -3.4},
+                                         // one floor of 3.4 m is one of the detector's 3 m floors
+                                         Case{"stairs_up_fast", VerticalState::kAscending, VerticalVia::kStairs, 1, 3.4}),
+                       ::testing::Bool(),
+                       // phone barometers (25 Hz) and fast ones (50 Hz); 1 Hz below
+                       ::testing::Values(kDefaultBaroRate_hz, 50.0)));
+
+// Not there yet (README): at 1 Hz the filter overshoots a fast lift's stop
+// by metres and its way back reads as a descent; ten minutes still raise a
+// move for some seeds. Run with --gtest_also_run_disabled_tests.
+TEST(VerticalSim, DISABLED_OneHertzBarometer) {
+  // A barometer read once a second with 0.1 hPa (0.85 m) of noise: the rides
+  // are found, in the right direction and mode first, and ten minutes still
+  // through the weather drift stay level. (Floors and the altitude change of
+  // fast lifts are not asserted at 1 Hz: see README, not there yet.)
+  constexpr double kRate_hz = 1.0;
+  for (bool gyro : {false, true}) {
+    for (uint64_t seed : {1u, 2u, 3u}) {
+      const std::string where = "gyro " + std::to_string(gyro) + " seed " + std::to_string(seed);
+      const auto tall = moves(run("lift_tall", gyro, seed, 0.0, kRate_hz));
+      ASSERT_FALSE(tall.empty()) << where;
+      EXPECT_EQ(tall.front(), std::make_pair(VerticalState::kAscending, VerticalVia::kElevator)) << where;
+      const auto medium = moves(run("lift_medium", gyro, seed, 0.0, kRate_hz));
+      ASSERT_FALSE(medium.empty()) << where;
+      EXPECT_EQ(medium.front(), std::make_pair(VerticalState::kDescending, VerticalVia::kElevator)) << where;
+      const Result still = run("still", gyro, seed, 600.0, kRate_hz);
+      EXPECT_TRUE(moves(still).empty()) << where;
+      EXPECT_EQ(still.floors, 0) << where;
+    }
+  }
+}
 
 TEST(VerticalSim, LiftUpThenDownGivesBoth) {
   const auto m = moves(run("lift", true));
   ASSERT_EQ(m.size(), 2u);
   EXPECT_EQ(m[0].first, VerticalState::kAscending);
   EXPECT_EQ(m[1].first, VerticalState::kDescending);
+}
+
+TEST(VerticalSim, DoorsWhileWaitingAreNoMove) {
+  // lift_slow waits 7.8-13.8 s for the doors and 22.6-28.6 s after its
+  // 3.4 m ride down: a door closing (+0.3 hPa, 2.5 m of apparent descent,
+  // for 1 s) and one opening (-0.2 hPa for 1.5 s) in each wait, 0.1 hPa of
+  // noise, the weather trend. The ride is still one descent of one floor,
+  // its altitude change right, and no other move.
+  const std::vector<sim::PressurePulse> doors = {
+      {9.0, 1.0, 0.3}, {12.0, 1.5, -0.2}, {24.0, 1.0, 0.3}, {27.0, 1.5, -0.2}};
+  for (bool gyro : {false, true}) {
+    for (double rate_hz : {kDefaultBaroRate_hz, 50.0}) {
+      for (uint64_t seed : {1u, 2u, 3u}) {
+        const Result r = run("lift_slow", gyro, seed, 0.0, rate_hz, doors);
+        const auto m = moves(r);
+        const std::string where = "gyro " + std::to_string(gyro) + " rate " + std::to_string(rate_hz) +
+                                  " seed " + std::to_string(seed);
+        ASSERT_FALSE(m.empty()) << where;
+        for (const auto& mv : m) EXPECT_EQ(mv.first, VerticalState::kDescending) << where;
+        EXPECT_EQ(m.back().second, VerticalVia::kElevator) << where;
+        EXPECT_EQ(r.floors, -1) << where;
+        EXPECT_NEAR(r.end_altitude_m - r.start_altitude_m, -3.4, kAltitudeTolerance_m) << where;
+      }
+    }
+  }
 }
 
 TEST(VerticalSim, StillThroughWeatherDriftStaysLevel) {
