@@ -40,6 +40,7 @@ void VerticalMotion::reset() {
   accel_offset_.reset();
   accel_offset_y_ = 0.0f;
   offset_samples_ = 0;
+  offset_startup_ = true;
   magnitude_lp_.reset();
   motion_sq_.reset();
   speed_lp_.reset();
@@ -98,9 +99,13 @@ void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
     const float raw_up = frame.linear_accel_world_mps2.z;
     // The offset starts as the running mean (a clip may start mid-step,
     // where one sample is no level), then smooths over accel_offset_tau_s.
-    ++offset_samples_;
-    const float startup_k = 1.0f / static_cast<float>(offset_samples_);
-    accel_offset_y_ += std::fmax(accel_offset_.k, startup_k) * (raw_up - accel_offset_y_);
+    float k = accel_offset_.k;
+    if (offset_startup_) {
+      ++offset_samples_;
+      const float startup_k = 1.0f / static_cast<float>(offset_samples_);
+      if (startup_k > k) k = startup_k; else offset_startup_ = false;
+    }
+    accel_offset_y_ += k * (raw_up - accel_offset_y_);
     a_up = raw_up - accel_offset_y_;
     // The sensor's noise and the body's motion are independent: their
     // variances add.
@@ -177,7 +182,10 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   outlier_ = false;
   // The readings smoothed over level_altitude_tau_s: the level's altitude
   // as reported.
-  const float k_level = 1.0f - std::exp(-seconds_between(sample.t_us, baro_lp_us_) / settings_.level_altitude_tau_s);
+  // (dt / (tau + dt): the backward-Euler gain, close to 1 - exp(-dt / tau)
+  // without an exponential per reading)
+  const float lp_dt_s = seconds_between(sample.t_us, baro_lp_us_);
+  const float k_level = lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s);
   baro_lp_m_ = baro_lp_us_ != 0 ? baro_lp_m_ + k_level * (altitude_m - baro_lp_m_) : altitude_m;
   baro_lp_us_ = sample.t_us;
   if (holding_) {

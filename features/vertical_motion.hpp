@@ -151,6 +151,7 @@ class VerticalMotion final : public Detector {
   Lowpass1 accel_offset_;          ///< its gain; the value is accel_offset_y_
   float accel_offset_y_ = 0.0f;     ///< slow offset of the vertical acceleration
   uint32_t offset_samples_ = 0;     ///< samples since the offset started
+  bool offset_startup_ = true;      ///< still the running mean
   Lowpass1 magnitude_lp_;
   Lowpass1 motion_sq_;
   float lp_dt_s_ = 0.0f;

@@ -119,6 +119,54 @@ TEST(VerticalMotion, NoiseAndHeldValuesRaiseNoAlarm) {
   }
 }
 
+TEST(VerticalMotion, StreamEndingAfterAStopClosesTheMove) {
+  // 9 m up at 1 m/s from 20 s, stopped at 29 s; the stream ends at 35 s,
+  // once the speed has fallen below level_speed_mps (without a gyroscope
+  // the filter takes a few seconds to see the stop) but before level_hold_s
+  // of it: the end closes the move, at the altitude it stopped at.
+  VerticalMotion d;
+  Profile p;
+  const auto ev = run(d, p, 35.0f, 0.03f);
+  for (const Event& e : ev) EXPECT_NE(e.cls == EventClass::kVertical ? e.vertical.state : VerticalState::kAscending,
+                                      VerticalState::kLevel);
+  Collect end;
+  d.on_end(static_cast<int64_t>(35.0f * 1e6f), end);
+  ASSERT_EQ(end.events.size(), 1u);
+  EXPECT_EQ(end.events[0].cls, EventClass::kVertical);
+  EXPECT_EQ(end.events[0].vertical.state, VerticalState::kLevel);
+  EXPECT_NEAR(end.events[0].vertical.altitude_m - pressure_altitude_m(kP0_hpa), 9.0f, 0.5f);
+  EXPECT_EQ(d.state(), VerticalState::kLevel);
+}
+
+TEST(VerticalMotion, StreamEndingMidRideStaysMoving) {
+  // The same ride cut at 25 s, half way: no level event, still ascending.
+  VerticalMotion d;
+  Profile p;
+  run(d, p, 25.0f, 0.03f);
+  Collect end;
+  d.on_end(static_cast<int64_t>(25.0f * 1e6f), end);
+  EXPECT_TRUE(end.events.empty());
+  EXPECT_EQ(d.state(), VerticalState::kAscending);
+  EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 5.0f, 0.5f);
+}
+
+TEST(VerticalMotion, RideUnderWayAtTheFirstReadingStartsThere) {
+  // The first reading is already 3 s into a 1 m/s ride (a clip cut from a
+  // longer recording): the move is reported from the first sample, at the
+  // altitude it had then.
+  VerticalMotion d;
+  Profile p;
+  p.wait_s = -3.0f;
+  p.rise_m = 12.0f;
+  const auto ev = run(d, p, 30.0f, 0.03f);
+  ASSERT_FALSE(ev.empty());
+  const Event& up = ev.front();
+  ASSERT_EQ(up.cls, EventClass::kVertical);
+  EXPECT_EQ(up.vertical.state, VerticalState::kAscending);
+  EXPECT_EQ(up.t_us, 0);
+  EXPECT_NEAR(up.vertical.altitude_m - pressure_altitude_m(kP0_hpa), 3.0f, 0.3f);
+}
+
 TEST(VerticalMotion, StateIsSmall) { EXPECT_LT(sizeof(VerticalMotion), 2048u); }
 
 }  // namespace
