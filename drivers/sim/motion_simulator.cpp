@@ -666,48 +666,40 @@ Scenario make_stairs(double /*t_end_s*/, bool up) {
                     legs);
 }
 
-// lift_tall: walk into the lift, wait for the doors, ride up 9 tall floors fast,
-// wait for the doors, walk out.
-Scenario make_lift_tall(double /*t_end_s*/) {
+/// A lift ride with the doors: 5 steps in, 6 s waiting, the ride (`metres`,
+/// + up, at `cruise_mps` with `ramp_s` raised-cosine speed ramps), 6 s
+/// waiting, 5 steps out. `ride` describes the ride for the description.
+Scenario make_lift_route(const char* name, const std::string& ride, double metres, double cruise_mps,
+                         double ramp_s) {
   using namespace route;
-  return make_route("lift_tall",
+  const char* label = metres > 0.0 ? kElevatorUp : kElevatorDown;
+  return make_route(name,
                     "phone hand-held (35 deg pitch); rest 0-5 s; 5 steps into the lift (1.8 steps/s); "
-                    "6 s waiting for the doors; up 31.5 m (9 floors of 3.5 m) at 2.5 m/s cruise with 3 s "
-                    "raised-cosine speed ramps, label elevator_up; 6 s waiting; 5 steps out; rest 5 s (to a whole second)",
+                    "6 s waiting for the doors; " + ride + " raised-cosine speed ramps, label " + label +
+                        "; 6 s waiting; 5 steps out; rest 5 s (to a whole second)",
                     {{Leg::kWalk, 5, 1.8, 0.0, kWalking},
                      {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
-                     {Leg::kLift, 31.5, 2.5, 3.0, kElevatorUp},
+                     {Leg::kLift, metres, cruise_mps, ramp_s, label},
                      {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
                      {Leg::kWalk, 5, 1.8, 0.0, kWalking}});
 }
 
+// lift_tall: walk into the lift, wait for the doors, ride up 9 tall floors fast,
+// wait for the doors, walk out.
+Scenario make_lift_tall(double /*t_end_s*/) {
+  return make_lift_route("lift_tall", "up 31.5 m (9 floors of 3.5 m) at 2.5 m/s cruise with 3 s", 31.5, 2.5, 3.0);
+}
+
 // lift_slow: one floor down in an old, slow lift, with the same doors.
 Scenario make_lift_slow(double /*t_end_s*/) {
-  using namespace route;
-  return make_route("lift_slow",
-                    "phone hand-held (35 deg pitch); rest 0-5 s; 5 steps into the lift (1.8 steps/s); "
-                    "6 s waiting for the doors; down 3.4 m (one floor) at 0.5 m/s cruise with 2 s "
-                    "raised-cosine speed ramps, label elevator_down; 6 s waiting; 5 steps out; rest 5 s (to a whole second)",
-                    {{Leg::kWalk, 5, 1.8, 0.0, kWalking},
-                     {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
-                     {Leg::kLift, -3.4, 0.5, 2.0, kElevatorDown},
-                     {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
-                     {Leg::kWalk, 5, 1.8, 0.0, kWalking}});
+  return make_lift_route("lift_slow", "down 3.4 m (one floor) at 0.5 m/s cruise with 2 s", -3.4, 0.5, 2.0);
 }
 
 // lift_medium: four floors down at an office lift's speed (about the rides of
 // ../shared/data/stairs-lift), with the same doors.
 Scenario make_lift_medium(double /*t_end_s*/) {
-  using namespace route;
-  return make_route("lift_medium",
-                    "phone hand-held (35 deg pitch); rest 0-5 s; 5 steps into the lift (1.8 steps/s); "
-                    "6 s waiting for the doors; down 13.6 m (4 floors of 3.4 m) at 1 m/s cruise with 1.5 s "
-                    "raised-cosine speed ramps, label elevator_down; 6 s waiting; 5 steps out; rest 5 s (to a whole second)",
-                    {{Leg::kWalk, 5, 1.8, 0.0, kWalking},
-                     {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
-                     {Leg::kLift, -13.6, 1.0, 1.5, kElevatorDown},
-                     {Leg::kRest, 6.0, 0.0, 0.0, kWaiting},
-                     {Leg::kWalk, 5, 1.8, 0.0, kWalking}});
+  return make_lift_route("lift_medium", "down 13.6 m (4 floors of 3.4 m) at 1 m/s cruise with 1.5 s", -13.6, 1.0,
+                         1.5);
 }
 
 // stairs_up_fast: one floor taken briskly, two flights and one landing.
