@@ -18,7 +18,12 @@
 //     the speed first passed `onset_speed_mps` and is confirmed once the
 //     altitude has changed by `confirm_change_m` (a floor is ~3 m; wrist and
 //     pressure noise move the altitude by well under a metre); it ends after
-//     `level_hold_s` below `level_speed_mps`.
+//     `level_hold_s` below `level_speed_mps` (until the move resumes above
+//     `move_speed_mps`). The onset is reported at the level of the readings
+//     themselves; a move already under way at the first reading (a clip cut
+//     mid-ride) from the first sample, at the altitude a line through the
+//     first `start_fit_s` of readings gives. The stream's end closes a move
+//     already in its hold and reports one not yet confirmed for long enough.
 //  4. Means from the motion itself: stairs when the body moves (RMS of the
 //     high-passed acceleration magnitude, step rhythm) and the mean vertical
 //     rate is a human one; elevator for a smooth ride or one faster than

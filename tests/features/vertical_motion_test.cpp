@@ -29,12 +29,22 @@ struct Collect final : EventSink {
 struct Profile {
   float wait_s = 20.0f, rise_m = 9.0f, speed_mps = 1.0f;
   bool steps = false;
+  /// A landing: after pause_after_s of moving, level for pause_s.
+  float pause_after_s = 1e9f, pause_s = 0.0f;
+  /// Seconds spent moving by time t.
+  float moved_s(float t) const {
+    const float u = std::fmax(t - wait_s, 0.0f);
+    return u <= pause_after_s ? u : std::fmax(pause_after_s, u - pause_s);
+  }
   float height(float t) const {
     const float moving_s = std::fabs(rise_m) / speed_mps;
-    const float u = std::fmin(std::fmax(t - wait_s, 0.0f), moving_s);
-    return (rise_m > 0 ? 1.0f : -1.0f) * u * speed_mps;
+    return (rise_m > 0 ? 1.0f : -1.0f) * std::fmin(moved_s(t), moving_s) * speed_mps;
   }
-  bool moving(float t) const { return t > wait_s && t < wait_s + std::fabs(rise_m) / speed_mps; }
+  bool moving(float t) const {
+    const float u = t - wait_s;
+    const bool landing = u > pause_after_s && u < pause_after_s + pause_s;
+    return u > 0.0f && !landing && moved_s(t) < std::fabs(rise_m) / speed_mps;
+  }
 };
 
 std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, float noise_hpa, uint32_t seed = 1) {
@@ -165,6 +175,52 @@ TEST(VerticalMotion, RideUnderWayAtTheFirstReadingStartsThere) {
   EXPECT_EQ(up.vertical.state, VerticalState::kAscending);
   EXPECT_EQ(up.t_us, 0);
   EXPECT_NEAR(up.vertical.altitude_m - pressure_altitude_m(kP0_hpa), 3.0f, 0.3f);
+}
+
+TEST(VerticalMotion, SlowLiftDown) {
+  // An old lift: 7 m down at 0.25 m/s, smooth. One descent by lift, two
+  // (3 m) floors, level again at the right altitude.
+  VerticalMotion d;
+  Profile p;
+  p.rise_m = -7.0f;
+  p.speed_mps = 0.25f;
+  const auto ev = run(d, p, 70.0f, 0.03f);
+  int descents = 0;
+  for (const Event& e : ev) {
+    if (e.cls != EventClass::kVertical || e.vertical.state == VerticalState::kLevel) continue;
+    EXPECT_EQ(e.vertical.state, VerticalState::kDescending);
+    EXPECT_EQ(e.vertical.via, VerticalVia::kElevator);
+    ++descents;
+  }
+  EXPECT_EQ(descents, 1);
+  EXPECT_EQ(d.floors(), -2);
+  EXPECT_EQ(d.state(), VerticalState::kLevel);
+  EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), -7.0f, 0.5f);
+}
+
+TEST(VerticalMotion, LongLandingKeepsCountingFloors) {
+  // Stairs up 9 m at 0.3 m/s with a 10 s rest on a landing half way: only
+  // ascents on stairs, and the floors go on counting from where they were
+  // (three in all, not two plus a fresh count).
+  VerticalMotion d;
+  Profile p;
+  p.rise_m = 9.0f;
+  p.speed_mps = 0.3f;
+  p.steps = true;
+  p.pause_after_s = 15.0f;
+  p.pause_s = 10.0f;
+  const auto ev = run(d, p, 90.0f, 0.03f);
+  int ascents = 0;
+  for (const Event& e : ev) {
+    if (e.cls != EventClass::kVertical || e.vertical.state == VerticalState::kLevel) continue;
+    EXPECT_EQ(e.vertical.state, VerticalState::kAscending);
+    EXPECT_EQ(e.vertical.via, VerticalVia::kStairs);
+    ++ascents;
+  }
+  EXPECT_GE(ascents, 1);
+  EXPECT_EQ(d.floors(), 3);
+  EXPECT_EQ(d.state(), VerticalState::kLevel);
+  EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 9.0f, 0.5f);
 }
 
 TEST(VerticalMotion, StateIsSmall) { EXPECT_LT(sizeof(VerticalMotion), 2048u); }
