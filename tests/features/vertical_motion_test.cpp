@@ -47,6 +47,15 @@ struct Profile {
   }
 };
 
+/// A ride of rise_m at speed_mps from wait_s.
+Profile ride(float wait_s, float rise_m, float speed_mps) {
+  Profile p;
+  p.wait_s = wait_s;
+  p.rise_m = rise_m;
+  p.speed_mps = speed_mps;
+  return p;
+}
+
 std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, float noise_hpa, uint32_t seed = 1) {
   Collect sink;
   std::mt19937 rng(seed);
@@ -80,6 +89,18 @@ std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, fl
 int count(const std::vector<Event>& ev, EventClass c) {
   int n = 0;
   for (const Event& e : ev) n += e.cls == c;
+  return n;
+}
+
+/// The ascending/descending events, each expected to be `state` by `via`.
+int count_moves(const std::vector<Event>& ev, VerticalState state, VerticalVia via) {
+  int n = 0;
+  for (const Event& e : ev) {
+    if (e.cls != EventClass::kVertical || e.vertical.state == VerticalState::kLevel) continue;
+    EXPECT_EQ(e.vertical.state, state);
+    EXPECT_EQ(e.vertical.via, via);
+    ++n;
+  }
   return n;
 }
 
@@ -165,10 +186,7 @@ TEST(VerticalMotion, RideUnderWayAtTheFirstReadingStartsThere) {
   // longer recording): the move is reported from the first sample, at the
   // altitude it had then.
   VerticalMotion d;
-  Profile p;
-  p.wait_s = -3.0f;
-  p.rise_m = 12.0f;
-  const auto ev = run(d, p, 30.0f, 0.03f);
+  const auto ev = run(d, ride(-3.0f, 12.0f, 1.0f), 30.0f, 0.03f);
   ASSERT_FALSE(ev.empty());
   const Event& up = ev.front();
   ASSERT_EQ(up.cls, EventClass::kVertical);
@@ -181,18 +199,8 @@ TEST(VerticalMotion, SlowLiftDown) {
   // An old lift: 7 m down at 0.25 m/s, smooth. One descent by lift, two
   // (3 m) floors, level again at the right altitude.
   VerticalMotion d;
-  Profile p;
-  p.rise_m = -7.0f;
-  p.speed_mps = 0.25f;
-  const auto ev = run(d, p, 70.0f, 0.03f);
-  int descents = 0;
-  for (const Event& e : ev) {
-    if (e.cls != EventClass::kVertical || e.vertical.state == VerticalState::kLevel) continue;
-    EXPECT_EQ(e.vertical.state, VerticalState::kDescending);
-    EXPECT_EQ(e.vertical.via, VerticalVia::kElevator);
-    ++descents;
-  }
-  EXPECT_EQ(descents, 1);
+  const auto ev = run(d, ride(20.0f, -7.0f, 0.25f), 70.0f, 0.03f);
+  EXPECT_EQ(count_moves(ev, VerticalState::kDescending, VerticalVia::kElevator), 1);
   EXPECT_EQ(d.floors(), -2);
   EXPECT_EQ(d.state(), VerticalState::kLevel);
   EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), -7.0f, 0.5f);
@@ -203,21 +211,12 @@ TEST(VerticalMotion, LongLandingKeepsCountingFloors) {
   // ascents on stairs, and the floors go on counting from where they were
   // (three in all, not two plus a fresh count).
   VerticalMotion d;
-  Profile p;
-  p.rise_m = 9.0f;
-  p.speed_mps = 0.3f;
+  Profile p = ride(20.0f, 9.0f, 0.3f);
   p.steps = true;
   p.pause_after_s = 15.0f;
   p.pause_s = 10.0f;
   const auto ev = run(d, p, 90.0f, 0.03f);
-  int ascents = 0;
-  for (const Event& e : ev) {
-    if (e.cls != EventClass::kVertical || e.vertical.state == VerticalState::kLevel) continue;
-    EXPECT_EQ(e.vertical.state, VerticalState::kAscending);
-    EXPECT_EQ(e.vertical.via, VerticalVia::kStairs);
-    ++ascents;
-  }
-  EXPECT_GE(ascents, 1);
+  EXPECT_GE(count_moves(ev, VerticalState::kAscending, VerticalVia::kStairs), 1);
   EXPECT_EQ(d.floors(), 3);
   EXPECT_EQ(d.state(), VerticalState::kLevel);
   EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 9.0f, 0.5f);
