@@ -18,7 +18,12 @@
 //     the speed first passed `onset_speed_mps` and is confirmed once the
 //     altitude has changed by `confirm_change_m` (a floor is ~3 m; wrist and
 //     pressure noise move the altitude by well under a metre); it ends after
-//     `level_hold_s` below `level_speed_mps`.
+//     `level_hold_s` below `level_speed_mps` (until the move resumes above
+//     `move_speed_mps`). The onset is reported at the level of the readings
+//     themselves; a move already under way at the first reading (a clip cut
+//     mid-ride) from the first sample, at the altitude a line through the
+//     first `start_fit_s` of readings gives. The stream's end closes a move
+//     already in its hold and reports one not yet confirmed for long enough.
 //  4. Means from the motion itself: stairs when the body moves (RMS of the
 //     high-passed acceleration magnitude, step rhythm) and the mean vertical
 //     rate is a human one; elevator for a smooth ride or one faster than
@@ -48,6 +53,13 @@ struct VerticalMotionSettings {
   /// Readings that stay outside the gate this long re-anchor the filter, s.
   /// Default 2.
   float outlier_reset_s = 2.0f;
+  /// Uncertainty of the vertical speed at the first reading, m/s. Default
+  /// 2.5 (a clip may start in a riding lift; office lifts run at 1-2.5 m/s).
+  float initial_speed_sd_mps = 2.5f;
+  /// A move under way at the first reading (no level before it) starts at
+  /// the altitude of a line fitted to the readings of this long from the
+  /// first, s. Default 4 (a lift's or a flight's speed is steady that long).
+  float start_fit_s = 4.0f;
   /// Vertical acceleration noise density at rest, m/s^2. Default 0.3.
   float accel_noise_mps2 = 0.3f;
   /// Without a gyroscope: the random vertical acceleration the filter allows
@@ -106,6 +118,7 @@ class VerticalMotion final : public Detector {
   void on_imu(const ImuFrame& frame, EventSink& sink) override;
   void on_baro(const BaroSample& sample, float altitude_m, EventSink& sink) override;
   void on_gap(int64_t t_us) override;
+  void on_end(int64_t t_us, EventSink& sink) override;
   void reset() override;
 
   bool has_altitude() const { return initialised_; }
@@ -119,6 +132,14 @@ class VerticalMotion final : public Detector {
  private:
   void update_state(int64_t t_us, EventSink& sink);
   VerticalVia classify() const;
+  /// Altitude at the first reading from the line through the first start_fit_s.
+  float start_altitude_m() const;
+  /// The first readings are enough to place that altitude.
+  bool start_fit_ok() const;
+  /// The candidate is a move: ascending or descending from its onset.
+  void start_move(int64_t t_us, EventSink& sink);
+  /// The move is over: level again, reported at the hold's altitude.
+  void end_move(int64_t t_us, EventSink& sink);
   void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
 
   VerticalMotionSettings settings_;
@@ -132,7 +153,10 @@ class VerticalMotion final : public Detector {
   bool outlier_ = false;           ///< the readings since outlier_since_us_ were outside the gate
   int64_t outlier_since_us_ = 0;
   // acceleration and body motion
-  Lowpass1 accel_offset_;
+  Lowpass1 accel_offset_;          ///< its gain; the value is accel_offset_y_
+  float accel_offset_y_ = 0.0f;     ///< slow offset of the vertical acceleration
+  uint32_t offset_samples_ = 0;     ///< samples since the offset started
+  bool offset_startup_ = true;      ///< still the running mean
   Lowpass1 magnitude_lp_;
   Lowpass1 motion_sq_;
   float lp_dt_s_ = 0.0f;
@@ -148,6 +172,9 @@ class VerticalMotion final : public Detector {
   int64_t candidate_t_us_ = 0;
   int64_t candidate_seen_us_ = 0;  ///< latest sample above the onset speed in the candidate's direction
   float candidate_h_m_ = 0.0f;
+  float report_h_m_ = 0.0f;        ///< the altitude the move is reported from
+  float onset_h_m_ = 0.0f;         ///< the filter's altitude at candidate_t_us_
+  bool candidate_from_start_ = false;  ///< no level before it: under way at the first reading
   float motion_sum_ = 0.0f;  ///< integral of the body motion since the onset
   float motion_time_s_ = 0.0f;
   bool holding_ = false;
@@ -157,6 +184,10 @@ class VerticalMotion final : public Detector {
   int64_t slow_since_us_ = 0;
   float slow_h_m_ = 0.0f;          ///< altitude at slow_since_us_
   float level_h_m_ = 0.0f;         ///< smoothed altitude while level
+  int64_t level_since_us_ = 0;     ///< the level smoothing's first sample
+  int64_t start_us_ = 0;           ///< the first barometer reading
+  float start_h0_m_ = 0.0f;        ///< its altitude
+  float fit_n_ = 0.0f, fit_t_ = 0.0f, fit_tt_ = 0.0f, fit_h_ = 0.0f, fit_th_ = 0.0f;  ///< line-fit sums
   float level_k_ = 1.0f;
   bool level_lp_started_ = false;
   int64_t hold_start_us_ = 0;
@@ -166,6 +197,8 @@ class VerticalMotion final : public Detector {
   VerticalVia pending_via_ = VerticalVia::kUnknown;
   int64_t pending_since_us_ = 0;
   float floor_ref_m_ = 0.0f;
+  float baro_lp_m_ = 0.0f;         ///< barometric altitude smoothed over level_altitude_tau_s
+  int64_t baro_lp_us_ = 0;         ///< its last reading (0: none yet)
   int8_t last_move_dir_ = 0;       ///< direction of the last move (0: none since the start)
   int64_t last_move_end_us_ = 0;
   int32_t floors_ = 0;

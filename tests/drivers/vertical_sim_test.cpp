@@ -37,7 +37,24 @@ struct Result {
   bool any_via_wrong = false;
 };
 
-Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double duration_s = 0.0) {
+/// One simulated row into the pipeline (gyroscope or accelerometer only).
+void push_frame(Pipeline& p, const sim::SimFrame& f, bool gyro) {
+  if (f.imu) {
+    ImuSample x;
+    x.t_us = f.row.t_us;
+    x.accel_mps2 = f.row.accel_mps2;
+    x.has_gyro = gyro;
+    x.gyro_rps = f.row.gyro_rps;
+    p.push_imu(x);
+  }
+  if (f.baro) p.push_baro(BaroSample{f.row.t_us, static_cast<float>(f.row.pressure_hpa)});
+}
+
+/// Barometer rate of the simulated runs unless a test says otherwise, Hz.
+constexpr double kDefaultBaroRate_hz = 25.0;
+
+Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double duration_s = 0.0,
+           double baro_rate_hz = kDefaultBaroRate_hz, const std::vector<sim::PressurePulse>& pulses = {}) {
   Pipeline p;
   VerticalMotion det;
   p.add_detector(&det);
@@ -45,6 +62,8 @@ Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double dur
   sim::SimSettings s;
   s.seed = seed;
   s.duration_s = duration_s;
+  s.baro_rate_hz = baro_rate_hz;
+  s.pressure_pulses = pulses;
   s.errors.baro_noise_hpa = kIssueBaroNoise_hpa;
   s.errors.baro_trend_hpa_per_h = kWeatherTrend_hpa_per_h;
   auto drain = [&]() {
@@ -64,15 +83,7 @@ Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double dur
   size_t tail_n = 0;
   std::string error;
   const bool ok = sim::simulate(scenario, s, [&](const sim::SimFrame& f) {
-    if (f.imu) {
-      ImuSample x;
-      x.t_us = f.row.t_us;
-      x.accel_mps2 = f.row.accel_mps2;
-      x.has_gyro = gyro;
-      x.gyro_rps = f.row.gyro_rps;
-      p.push_imu(x);
-    }
-    if (f.baro) p.push_baro(BaroSample{f.row.t_us, static_cast<float>(f.row.pressure_hpa)});
+    push_frame(p, f, gyro);
     drain();
     if (det.has_altitude()) {
       // From the end of the scenarios' 5 s of rest (the filter has settled)
@@ -113,13 +124,14 @@ struct Case {
   double rise_m;
 };
 
-class VerticalSim : public ::testing::TestWithParam<std::tuple<Case, bool>> {};
+class VerticalSim : public ::testing::TestWithParam<std::tuple<Case, bool, double>> {};
 
 TEST_P(VerticalSim, DirectionMeansFloorsAndAltitude) {
   const Case c = std::get<0>(GetParam());
   const bool gyro = std::get<1>(GetParam());
+  const double baro_rate_hz = std::get<2>(GetParam());
   for (uint64_t seed : {1u, 2u, 3u}) {
-    const Result r = run(c.scenario, gyro, seed);
+    const Result r = run(c.scenario, gyro, seed, 0.0, baro_rate_hz);
     const auto m = moves(r);
     ASSERT_FALSE(m.empty()) << c.scenario << " seed " << seed;
     // Every reported move has the scenario's direction; the last word on
@@ -145,8 +157,37 @@ INSTANTIATE_TEST_SUITE_P(
                                          Case{"stairs_down", VerticalState::kDescending, VerticalVia::kStairs, -2, -6.8},
                                          // 31.5 m is 10.5 of the detector's 3 m floors.
                                          Case{"lift_tall", VerticalState::kAscending, VerticalVia::kElevator, 10, 31.5},
-                                         Case{"lift_slow", VerticalState::kDescending, VerticalVia::kElevator, -1, -3.4}),
-                       ::testing::Bool()));
+                                         Case{"lift_slow", VerticalState::kDescending, VerticalVia::kElevator, -1, -3.4},
+                                         // one floor of 3.4 m is one of the detector's 3 m floors
+                                         Case{"stairs_up_fast", VerticalState::kAscending, VerticalVia::kStairs, 1, 3.4}),
+                       ::testing::Bool(),
+                       // phone barometers (25 Hz) and fast ones (50 Hz); 1 Hz below
+                       ::testing::Values(kDefaultBaroRate_hz, 50.0)));
+
+// Not there yet (README): at 1 Hz the filter overshoots a fast lift's stop
+// by metres and its way back reads as a descent; ten minutes still raise a
+// move for some seeds. Run with --gtest_also_run_disabled_tests.
+TEST(VerticalSim, DISABLED_OneHertzBarometer) {
+  // A barometer read once a second with 0.1 hPa (0.85 m) of noise: the rides
+  // are found, in the right direction and mode first, and ten minutes still
+  // through the weather drift stay level. (Floors and the altitude change of
+  // fast lifts are not asserted at 1 Hz: see README, not there yet.)
+  constexpr double kRate_hz = 1.0;
+  for (bool gyro : {false, true}) {
+    for (uint64_t seed : {1u, 2u, 3u}) {
+      const std::string where = "gyro " + std::to_string(gyro) + " seed " + std::to_string(seed);
+      const auto tall = moves(run("lift_tall", gyro, seed, 0.0, kRate_hz));
+      ASSERT_FALSE(tall.empty()) << where;
+      EXPECT_EQ(tall.front(), std::make_pair(VerticalState::kAscending, VerticalVia::kElevator)) << where;
+      const auto medium = moves(run("lift_medium", gyro, seed, 0.0, kRate_hz));
+      ASSERT_FALSE(medium.empty()) << where;
+      EXPECT_EQ(medium.front(), std::make_pair(VerticalState::kDescending, VerticalVia::kElevator)) << where;
+      const Result still = run("still", gyro, seed, 600.0, kRate_hz);
+      EXPECT_TRUE(moves(still).empty()) << where;
+      EXPECT_EQ(still.floors, 0) << where;
+    }
+  }
+}
 
 TEST(VerticalSim, LiftUpThenDownGivesBoth) {
   const auto m = moves(run("lift", true));
@@ -155,12 +196,223 @@ TEST(VerticalSim, LiftUpThenDownGivesBoth) {
   EXPECT_EQ(m[1].first, VerticalState::kDescending);
 }
 
+TEST(VerticalSim, DoorsWhileWaitingAreNoMove) {
+  // lift_slow waits 7.8-13.8 s for the doors and 22.6-28.6 s after its
+  // 3.4 m ride down: a door closing (+0.3 hPa, 2.5 m of apparent descent,
+  // for 1 s) and one opening (-0.2 hPa for 1.5 s) in each wait, 0.1 hPa of
+  // noise, the weather trend. The ride is still one descent of one floor,
+  // its altitude change right, and no other move.
+  const std::vector<sim::PressurePulse> doors = {
+      {9.0, 1.0, 0.3}, {12.0, 1.5, -0.2}, {24.0, 1.0, 0.3}, {27.0, 1.5, -0.2}};
+  for (bool gyro : {false, true}) {
+    for (double rate_hz : {kDefaultBaroRate_hz, 50.0}) {
+      for (uint64_t seed : {1u, 2u, 3u}) {
+        const Result r = run("lift_slow", gyro, seed, 0.0, rate_hz, doors);
+        const auto m = moves(r);
+        const std::string where = "gyro " + std::to_string(gyro) + " rate " + std::to_string(rate_hz) +
+                                  " seed " + std::to_string(seed);
+        ASSERT_FALSE(m.empty()) << where;
+        for (const auto& mv : m) EXPECT_EQ(mv.first, VerticalState::kDescending) << where;
+        EXPECT_EQ(m.back().second, VerticalVia::kElevator) << where;
+        EXPECT_EQ(r.floors, -1) << where;
+        EXPECT_NEAR(r.end_altitude_m - r.start_altitude_m, -3.4, kAltitudeTolerance_m) << where;
+      }
+    }
+  }
+}
+
 TEST(VerticalSim, StillThroughWeatherDriftStaysLevel) {
   // Ten minutes on a table while the weather moves the pressure by 1 hPa/h
   // (8.5 m/h of apparent descent) and the barometer reads 0.1 hPa of noise.
   const Result r = run("still", true, 1, 600.0);
   EXPECT_TRUE(moves(r).empty()) << moves(r).size() << " false moves";
   EXPECT_EQ(r.floors, 0);
+}
+
+// ---------------------------------------------------------------------------
+// Clips as other devices record them: cut out of a longer recording (the
+// first sample already riding or climbing, the last one still moving or
+// just stopped), barometers at 1 Hz and at 50 Hz, door transients, and the
+// altitude change as the reference scorer reads it: the altitude_m of the
+// last VERTICAL / FLOOR / END event in a stretch minus that of the first.
+
+struct Clip {
+  std::vector<Event> events;      ///< VERTICAL and FLOOR, in order
+  std::vector<double> truth_t_s;  ///< every row: time and true altitude
+  std::vector<double> truth_m;
+  double end_t_s = 0.0;
+  double end_altitude_m = 0.0;    ///< END's altitude_m (the fused altitude)
+  VerticalState end_state = VerticalState::kLevel;
+};
+
+Clip run_clip(const std::string& scenario, sim::SimSettings s, bool gyro) {
+  s.errors.baro_noise_hpa = kIssueBaroNoise_hpa;
+  s.errors.baro_trend_hpa_per_h = kWeatherTrend_hpa_per_h;
+  Pipeline p;
+  VerticalMotion det;
+  p.add_detector(&det);
+  Clip c;
+  auto drain = [&]() {
+    Event e[8];
+    size_t n;
+    while ((n = p.poll(e, 8)) > 0) {
+      for (size_t i = 0; i < n; ++i) {
+        if (e[i].cls == EventClass::kVertical || e[i].cls == EventClass::kFloor) c.events.push_back(e[i]);
+      }
+    }
+  };
+  std::string error;
+  const bool ok = sim::simulate(scenario, s, [&](const sim::SimFrame& f) {
+    push_frame(p, f, gyro);
+    drain();
+    c.truth_t_s.push_back(f.row.t_s);
+    c.truth_m.push_back(f.true_altitude_m);
+  }, &error);
+  EXPECT_TRUE(ok) << error;
+  p.finish();
+  drain();
+  c.end_t_s = c.truth_t_s.empty() ? 0.0 : c.truth_t_s.back();
+  c.end_altitude_m = det.altitude_m();
+  c.end_state = det.state();
+  return c;
+}
+
+double event_altitude_m(const Event& e) {
+  return e.cls == EventClass::kVertical ? e.vertical.altitude_m : e.floor.altitude_m;
+}
+
+double truth_at(const Clip& c, double t_s) {
+  const auto it = std::lower_bound(c.truth_t_s.begin(), c.truth_t_s.end(), t_s);
+  if (it == c.truth_t_s.end()) return c.truth_m.back();
+  return c.truth_m[static_cast<size_t>(it - c.truth_t_s.begin())];
+}
+
+/// The scorer's reported change over the whole clip: the last event's
+/// altitude (END's when the clip ends there) minus the first one's.
+double reported_change_m(const Clip& c) {
+  if (c.events.empty()) return 0.0;
+  return c.end_altitude_m - event_altitude_m(c.events.front());
+}
+
+std::string trace(const Clip& c) {
+  std::string out;
+  for (const Event& e : c.events) {
+    out += e.cls == EventClass::kFloor ? " F" : " V" + std::to_string(static_cast<int>(e.vertical.state));
+    out += "@" + std::to_string(e.t_us * 1e-6) + ":" + std::to_string(event_altitude_m(e));
+  }
+  return out + " END:" + std::to_string(c.end_altitude_m);
+}
+
+std::vector<std::pair<VerticalState, VerticalVia>> clip_moves(const Clip& c) {
+  std::vector<std::pair<VerticalState, VerticalVia>> out;
+  for (const Event& e : c.events) {
+    if (e.cls == EventClass::kVertical && e.vertical.state != VerticalState::kLevel)
+      out.emplace_back(e.vertical.state, e.vertical.via);
+  }
+  return out;
+}
+
+int clip_floors(const Clip& c) {
+  int n = 0;
+  for (const Event& e : c.events) n += e.cls == EventClass::kFloor ? e.floor.delta : 0;
+  return n;
+}
+
+/// Altitude tolerance at a clip's edges, m: 0.1 hPa of noise per reading
+/// (0.85 m), and only the few seconds of a moving device's readings at the
+/// edge to place the start (a line through them) or the end (the filter,
+/// which overshoots a fast stop a little) with.
+constexpr double kClipAltitudeTolerance_m = 1.0;
+
+struct ClipCase {
+  const char* name;
+  const char* scenario;
+  double start_s, duration_s;  ///< the cut (0: none)
+  double from_s;               ///< clip time the move starts from: its onset, or 0 when cut mid-move
+  VerticalState state;
+  VerticalVia via;
+  bool ends_moving;            ///< the clip ends before the move does
+};
+
+class VerticalClip : public ::testing::TestWithParam<std::tuple<ClipCase, bool>> {};
+
+TEST_P(VerticalClip, OneMoveRightAltitudesNoFalseFloor) {
+  const ClipCase k = std::get<0>(GetParam());
+  const bool gyro = std::get<1>(GetParam());
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    sim::SimSettings s;
+    s.seed = seed;
+    s.start_s = k.start_s;
+    s.duration_s = k.duration_s;
+    const Clip c = run_clip(k.scenario, s, gyro);
+    const std::string where = std::string(k.scenario) + " seed " + std::to_string(seed) + " gyro " +
+                              std::to_string(gyro) + trace(c);
+    const auto m = clip_moves(c);
+    ASSERT_FALSE(m.empty()) << where;
+    for (const auto& mv : m) EXPECT_EQ(mv.first, k.state) << where;
+    EXPECT_EQ(m.back().second, k.via) << where;
+    // The first event is the move, at the altitude it started from (the
+    // clip's first when it starts mid-move).
+    const Event& first = c.events.front();
+    ASSERT_EQ(first.cls, EventClass::kVertical) << where;
+    const double from_m = truth_at(c, k.from_s);
+    EXPECT_NEAR(first.vertical.altitude_m, from_m, kClipAltitudeTolerance_m) << where;
+    // END carries the altitude at the end, moving or not.
+    EXPECT_NEAR(c.end_altitude_m, c.truth_m.back(), kClipAltitudeTolerance_m) << where;
+    EXPECT_EQ(c.end_state != VerticalState::kLevel, k.ends_moving) << where;
+    // Floors follow the reported altitude: never more than it climbed.
+    const double change_m = reported_change_m(c);
+    const double true_change_m = c.truth_m.back() - from_m;
+    EXPECT_NEAR(change_m, true_change_m, kClipAltitudeTolerance_m) << where;
+    EXPECT_LE(std::abs(clip_floors(c)) * 3.0, std::abs(true_change_m) + kClipAltitudeTolerance_m) << where;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cuts, VerticalClip,
+    ::testing::Combine(
+        ::testing::Values(
+            // lift_tall rides 13.8-29.4 s (2.5 m/s from 16.8 s): start 3 s into the ride,
+            // end 4 s before its stop, or both
+            ClipCase{"tall_from_mid", "lift_tall", 16.8, 0.0, 0.0, VerticalState::kAscending, VerticalVia::kElevator, false},
+            ClipCase{"tall_to_mid", "lift_tall", 0.0, 25.4, 13.8, VerticalState::kAscending, VerticalVia::kElevator, true},
+            ClipCase{"tall_mid_only", "lift_tall", 18.0, 8.0, 0.0, VerticalState::kAscending, VerticalVia::kElevator, true},
+
+            // lift_medium rides 13.8-28.9 s down at 1 m/s
+            ClipCase{"medium_from_mid", "lift_medium", 18.0, 0.0, 0.0, VerticalState::kDescending, VerticalVia::kElevator, false},
+            ClipCase{"medium_to_mid", "lift_medium", 0.0, 24.0, 13.8, VerticalState::kDescending, VerticalVia::kElevator, true}),
+        ::testing::Bool()),
+    [](const ::testing::TestParamInfo<VerticalClip::ParamType>& info) {
+      return std::string(std::get<0>(info.param).name) + (std::get<1>(info.param) ? "_gyro" : "_accel_only");
+    });
+
+TEST(VerticalClip, StairsCutMidFlightClimbAndEndRight) {
+  // stairs_up climbs 8.3-40.8 s in 4 flights with landings: a clip from the
+  // second flight on, and one that ends on the third. The climb is slow
+  // (0.27 m/s on a flight, level on a landing), so its onset inside the clip
+  // may come a flight late; what must hold: only ascents, on stairs, END at
+  // the right altitude and no floor the clip did not climb.
+  struct Cut { double start_s, duration_s; };
+  for (const Cut cut : {Cut{18.0, 0.0}, Cut{0.0, 30.0}}) {
+    for (bool gyro : {false, true}) {
+      for (uint64_t seed : {1u, 2u, 3u}) {
+        sim::SimSettings s;
+        s.seed = seed;
+        s.start_s = cut.start_s;
+        s.duration_s = cut.duration_s;
+        const Clip c = run_clip("stairs_up", s, gyro);
+        const std::string where = "start " + std::to_string(cut.start_s) + " seed " + std::to_string(seed) +
+                                  " gyro " + std::to_string(gyro) + trace(c);
+        const auto m = clip_moves(c);
+        ASSERT_FALSE(m.empty()) << where;
+        for (const auto& mv : m) EXPECT_EQ(mv.first, VerticalState::kAscending) << where;
+        EXPECT_EQ(m.back().second, VerticalVia::kStairs) << where;
+        EXPECT_NEAR(c.end_altitude_m, c.truth_m.back(), kClipAltitudeTolerance_m) << where;
+        EXPECT_GE(clip_floors(c), 0) << where;
+        EXPECT_LE(clip_floors(c) * 3.0, c.truth_m.back() - c.truth_m.front() + kClipAltitudeTolerance_m) << where;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -29,13 +29,32 @@ struct Collect final : EventSink {
 struct Profile {
   float wait_s = 20.0f, rise_m = 9.0f, speed_mps = 1.0f;
   bool steps = false;
+  /// A landing: after pause_after_s of moving, level for pause_s.
+  float pause_after_s = 1e9f, pause_s = 0.0f;
+  /// Seconds spent moving by time t.
+  float moved_s(float t) const {
+    const float u = std::fmax(t - wait_s, 0.0f);
+    return u <= pause_after_s ? u : std::fmax(pause_after_s, u - pause_s);
+  }
   float height(float t) const {
     const float moving_s = std::fabs(rise_m) / speed_mps;
-    const float u = std::fmin(std::fmax(t - wait_s, 0.0f), moving_s);
-    return (rise_m > 0 ? 1.0f : -1.0f) * u * speed_mps;
+    return (rise_m > 0 ? 1.0f : -1.0f) * std::fmin(moved_s(t), moving_s) * speed_mps;
   }
-  bool moving(float t) const { return t > wait_s && t < wait_s + std::fabs(rise_m) / speed_mps; }
+  bool moving(float t) const {
+    const float u = t - wait_s;
+    const bool landing = u > pause_after_s && u < pause_after_s + pause_s;
+    return u > 0.0f && !landing && moved_s(t) < std::fabs(rise_m) / speed_mps;
+  }
 };
+
+/// A ride of rise_m at speed_mps from wait_s.
+Profile ride(float wait_s, float rise_m, float speed_mps) {
+  Profile p;
+  p.wait_s = wait_s;
+  p.rise_m = rise_m;
+  p.speed_mps = speed_mps;
+  return p;
+}
 
 std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, float noise_hpa, uint32_t seed = 1) {
   Collect sink;
@@ -70,6 +89,18 @@ std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, fl
 int count(const std::vector<Event>& ev, EventClass c) {
   int n = 0;
   for (const Event& e : ev) n += e.cls == c;
+  return n;
+}
+
+/// The ascending/descending events, each expected to be `state` by `via`.
+int count_moves(const std::vector<Event>& ev, VerticalState state, VerticalVia via) {
+  int n = 0;
+  for (const Event& e : ev) {
+    if (e.cls != EventClass::kVertical || e.vertical.state == VerticalState::kLevel) continue;
+    EXPECT_EQ(e.vertical.state, state);
+    EXPECT_EQ(e.vertical.via, via);
+    ++n;
+  }
   return n;
 }
 
@@ -117,6 +148,78 @@ TEST(VerticalMotion, NoiseAndHeldValuesRaiseNoAlarm) {
     const auto ev = run(d, p, 600.0f, 0.1f, seed);
     EXPECT_EQ(count(ev, EventClass::kVertical), 0) << "seed " << seed;
   }
+}
+
+TEST(VerticalMotion, StreamEndingAfterAStopClosesTheMove) {
+  // 9 m up at 1 m/s from 20 s, stopped at 29 s; the stream ends at 35 s,
+  // once the speed has fallen below level_speed_mps (without a gyroscope
+  // the filter takes a few seconds to see the stop) but before level_hold_s
+  // of it: the end closes the move, at the altitude it stopped at.
+  VerticalMotion d;
+  Profile p;
+  const auto ev = run(d, p, 35.0f, 0.03f);
+  for (const Event& e : ev) EXPECT_NE(e.cls == EventClass::kVertical ? e.vertical.state : VerticalState::kAscending,
+                                      VerticalState::kLevel);
+  Collect end;
+  d.on_end(static_cast<int64_t>(35.0f * 1e6f), end);
+  ASSERT_EQ(end.events.size(), 1u);
+  EXPECT_EQ(end.events[0].cls, EventClass::kVertical);
+  EXPECT_EQ(end.events[0].vertical.state, VerticalState::kLevel);
+  EXPECT_NEAR(end.events[0].vertical.altitude_m - pressure_altitude_m(kP0_hpa), 9.0f, 0.5f);
+  EXPECT_EQ(d.state(), VerticalState::kLevel);
+}
+
+TEST(VerticalMotion, StreamEndingMidRideStaysMoving) {
+  // The same ride cut at 25 s, half way: no level event, still ascending.
+  VerticalMotion d;
+  Profile p;
+  run(d, p, 25.0f, 0.03f);
+  Collect end;
+  d.on_end(static_cast<int64_t>(25.0f * 1e6f), end);
+  EXPECT_TRUE(end.events.empty());
+  EXPECT_EQ(d.state(), VerticalState::kAscending);
+  EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 5.0f, 0.5f);
+}
+
+TEST(VerticalMotion, RideUnderWayAtTheFirstReadingStartsThere) {
+  // The first reading is already 3 s into a 1 m/s ride (a clip cut from a
+  // longer recording): the move is reported from the first sample, at the
+  // altitude it had then.
+  VerticalMotion d;
+  const auto ev = run(d, ride(-3.0f, 12.0f, 1.0f), 30.0f, 0.03f);
+  ASSERT_FALSE(ev.empty());
+  const Event& up = ev.front();
+  ASSERT_EQ(up.cls, EventClass::kVertical);
+  EXPECT_EQ(up.vertical.state, VerticalState::kAscending);
+  EXPECT_EQ(up.t_us, 0);
+  EXPECT_NEAR(up.vertical.altitude_m - pressure_altitude_m(kP0_hpa), 3.0f, 0.3f);
+}
+
+TEST(VerticalMotion, SlowLiftDown) {
+  // An old lift: 7 m down at 0.25 m/s, smooth. One descent by lift, two
+  // (3 m) floors, level again at the right altitude.
+  VerticalMotion d;
+  const auto ev = run(d, ride(20.0f, -7.0f, 0.25f), 70.0f, 0.03f);
+  EXPECT_EQ(count_moves(ev, VerticalState::kDescending, VerticalVia::kElevator), 1);
+  EXPECT_EQ(d.floors(), -2);
+  EXPECT_EQ(d.state(), VerticalState::kLevel);
+  EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), -7.0f, 0.5f);
+}
+
+TEST(VerticalMotion, LongLandingKeepsCountingFloors) {
+  // Stairs up 9 m at 0.3 m/s with a 10 s rest on a landing half way: only
+  // ascents on stairs, and the floors go on counting from where they were
+  // (three in all, not two plus a fresh count).
+  VerticalMotion d;
+  Profile p = ride(20.0f, 9.0f, 0.3f);
+  p.steps = true;
+  p.pause_after_s = 15.0f;
+  p.pause_s = 10.0f;
+  const auto ev = run(d, p, 90.0f, 0.03f);
+  EXPECT_GE(count_moves(ev, VerticalState::kAscending, VerticalVia::kStairs), 1);
+  EXPECT_EQ(d.floors(), 3);
+  EXPECT_EQ(d.state(), VerticalState::kLevel);
+  EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 9.0f, 0.5f);
 }
 
 TEST(VerticalMotion, StateIsSmall) { EXPECT_LT(sizeof(VerticalMotion), 2048u); }
