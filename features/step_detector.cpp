@@ -17,6 +17,13 @@ constexpr float kRetuneFraction = 0.1f;
 /// Time constant of the mean sampling interval, in samples.
 constexpr float kDtAverageSamples = 50.0f;
 
+/// The decimated ring holds the signal as int16 at this scale (1 mm/s^2 per
+/// LSB): far finer than a step's 1-10 m/s^2 and the filter's noise, and the
+/// correlation is scale-free. Saturates at +-32 m/s^2, above the largest
+/// step height accepted (max_height_mps2).
+constexpr float kRingLsbPerMps2 = 1000.0f;
+constexpr float kRingFullScaleMps2 = 32.0f;
+
 float seconds(int64_t us) { return static_cast<float>(us) / kUsPerS; }
 float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
@@ -38,7 +45,6 @@ void StepDetector::reset() {
   lobe_max_t_us_ = 0;
   run_len_ = 0;
   interval_s_ = 0.0f;
-  last_emitted_t_us_ = 0;
   prev_step_t_us_ = 0;
   ring_head_ = ring_count_ = 0;
   decim_acc_ = decim_elapsed_s_ = 0.0f;
@@ -67,6 +73,7 @@ void StepDetector::configure_filters(float dt_s) {
 void StepDetector::end_walk() {
   state_.walking = false;
   prev_step_t_us_ = 0;
+  missed_last_ = false;
   state_.cadence_spm = 0.0f;
   run_len_ = 0;
 }
@@ -128,7 +135,9 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   decim_elapsed_s_ += dt_s;
   constexpr float kDecimPeriodS = 1.0f / static_cast<float>(kDecimatedRateHz);
   if (decim_elapsed_s_ >= kDecimPeriodS) {
-    ring_[ring_head_] = decim_acc_ / static_cast<float>(decim_n_);
+    const float mean = decim_acc_ / static_cast<float>(decim_n_);
+    ring_[ring_head_] = static_cast<int16_t>(
+        std::lround(clampf(mean, -kRingFullScaleMps2, kRingFullScaleMps2) * kRingLsbPerMps2));
     ring_head_ = (ring_head_ + 1) % kRingSize;
     if (ring_count_ < kRingSize) ++ring_count_;
     decim_acc_ = 0.0f;
@@ -179,15 +188,41 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
   const bool height_ok = c.height >= s.min_height_mps2 && c.height <= s.max_height_mps2;
   if (state_.walking) {
     const float interval_s = seconds(c.t_us - state_.last_step_t_us);
-    if (interval_s < s.min_step_interval_s || interval_s < s.extra_peak_fraction * interval_s_) return;
-    // Same foot to same foot: the stride must stay near two expected steps.
-    const bool stride_ok = prev_step_t_us_ == 0 ||
-                           std::fabs(seconds(c.t_us - prev_step_t_us_) - 2.0f * interval_s_) <=
-                               s.walking_stride_tolerance * 2.0f * interval_s_;
+    if (interval_s < s.min_step_interval_s) return;
+    // Same foot to same foot: judged on strides, since with the device on one
+    // side of the body (a front pocket) the two steps of a stride peak at
+    // uneven intervals while the strides stay regular.
+    const float stride_s = 2.0f * interval_s_;
+    const float stride_dev_s = prev_step_t_us_ == 0 ? 0.0f : std::fabs(seconds(c.t_us - prev_step_t_us_) - stride_s);
+    // An early candidate is a second peak of the last step unless it closes a
+    // regular stride.
+    if (interval_s < s.extra_peak_fraction * interval_s_ &&
+        (prev_step_t_us_ == 0 || stride_dev_s > s.interval_tolerance * stride_s)) {
+      return;
+    }
+    const bool stride_ok = stride_dev_s <= s.walking_stride_tolerance * stride_s;
     if (height_ok && stride_ok && interval_s <= s.break_fraction * interval_s_ &&
         interval_s <= s.max_step_interval_s) {
-      interval_s_ += (interval_s - interval_s_) / s.cadence_tau_steps;
+      // The cadence follows the stride (half of it), steady under uneven steps.
+      const float step_s = prev_step_t_us_ == 0 ? interval_s : 0.5f * seconds(c.t_us - prev_step_t_us_);
+      interval_s_ += (step_s - interval_s_) / s.cadence_tau_steps;
+      missed_last_ = false;
       count_step(c, now_us, sink, true);
+      return;
+    }
+    // One step whose lobe never crossed the threshold (a weak step riding on
+    // a slow swing): the candidate lands one stride after the last step. The
+    // missed step is counted at the middle (too old for an event of its own)
+    // and the walk goes on; two missed in a row end it.
+    if (height_ok && !missed_last_ && interval_s <= s.max_step_interval_s &&
+        std::fabs(interval_s - stride_s) <= s.walking_stride_tolerance * stride_s) {
+      Candidate missed;
+      missed.t_us = state_.last_step_t_us + (c.t_us - state_.last_step_t_us) / 2;
+      missed.height = c.height;
+      interval_s_ += (0.5f * interval_s - interval_s_) / s.cadence_tau_steps;
+      count_step(missed, now_us, sink, false);
+      count_step(c, now_us, sink, true);
+      missed_last_ = true;
       return;
     }
     end_walk();
@@ -277,7 +312,7 @@ float StepDetector::stride_correlation(float stride_s) const {
   // The latest stride against the one before it, means removed.
   float mean_a = 0.0f, mean_b = 0.0f;
   const auto at = [this](int back) {  // back = 1: latest sample
-    return ring_[(ring_head_ - back + kRingSize) % kRingSize];
+    return static_cast<float>(ring_[(ring_head_ - back + kRingSize) % kRingSize]);
   };
   for (int i = 1; i <= lag; ++i) {
     mean_a += at(i);
@@ -316,7 +351,6 @@ void StepDetector::count_step(const Candidate& c, int64_t now_us, EventSink& sin
   e.t_emit_us = now_us;
   e.step.count = state_.total;
   e.step.cadence_spm = state_.cadence_spm;
-  last_emitted_t_us_ = c.t_us;
   sink.emit(e);
 }
 

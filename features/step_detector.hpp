@@ -73,7 +73,7 @@ struct StepDetectorSettings {
   float peak_height_decay_s = 3.0f;
 
   /// Walking gate: consecutive regular step intervals before counting (at
-  /// least 2, so that strides can be compared). Default 4.
+  /// least 2, so that strides can be compared; at most StepDetector::kMaxRun - 1). Default 4.
   uint8_t min_regular_steps = 4;
   /// Largest relative deviation of a stride (two steps) from the run's
   /// median stride. Default 0.25.
@@ -153,8 +153,9 @@ struct StepCounterState {
 
 class StepDetector final : public Detector {
  public:
-  /// Candidate ring: enough for the longest confirming run.
-  static constexpr int kMaxRun = 12;
+  /// Candidate ring: enough for the longest confirming run (min_regular_steps
+  /// up to kMaxRun - 1; the default run is 5 candidates).
+  static constexpr int kMaxRun = 8;
   /// Decimated signal ring for the stride autocorrelation: 2 strides of the
   /// slowest walk (2 x 2 x max interval = 8 s) at kDecimatedRateHz.
   static constexpr int kDecimatedRateHz = 20;
@@ -217,11 +218,11 @@ class StepDetector final : public Detector {
   Candidate run_[kMaxRun];
   int run_len_ = 0;
   float interval_s_ = 0.0f;      ///< expected step interval while walking
-  int64_t last_emitted_t_us_ = 0;
   int64_t prev_step_t_us_ = 0;   ///< the step before the last (0: none in this walk)
+  bool missed_last_ = false;     ///< the last step was counted for a missed lobe
 
   // Decimated signal ring for the autocorrelation.
-  float ring_[kRingSize] = {};
+  int16_t ring_[kRingSize] = {};  ///< mm/s^2 (kRingLsbPerMps2 in the .cpp)
   int ring_head_ = 0;
   int ring_count_ = 0;
   float decim_acc_ = 0.0f;
