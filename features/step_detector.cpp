@@ -214,7 +214,7 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
     // a slow swing): the candidate lands one stride after the last step. The
     // missed step is counted at the middle (too old for an event of its own)
     // and the walk goes on; two missed in a row end it.
-    if (height_ok && !missed_last_ && interval_s <= s.max_step_interval_s &&
+    if (height_ok && !missed_last_ && interval_s <= 2.0f * s.max_step_interval_s &&
         std::fabs(interval_s - stride_s) <= s.walking_stride_tolerance * stride_s) {
       Candidate missed;
       missed.t_us = state_.last_step_t_us + (c.t_us - state_.last_step_t_us) / 2;

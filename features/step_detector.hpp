@@ -57,8 +57,13 @@ struct StepDetectorSettings {
 
   /// Shortest interval between two steps, s. Default 0.2857 (3.5 Hz).
   float min_step_interval_s = 0.2857f;
-  /// Longest interval between two steps of one walk, s. Default 2 (0.5 Hz).
-  float max_step_interval_s = 2.0f;
+  /// Longest interval between two steps of one walk, s. Default 1.2 (50
+  /// steps/min): slow walking starts near 60 steps/min (Tudor-Locke & Rowe,
+  /// Sports Med 2012, cadence bands of free-living ambulation), and a device
+  /// moved up and down by hand, or buzzing on a table, makes regular "steps"
+  /// at 30-45 per minute (BROAD trials 14, 27). At most kRingSize /
+  /// (4 x kDecimatedRateHz) for the stride autocorrelation.
+  float max_step_interval_s = 1.2f;
 
   /// A lobe starts when the signal exceeds max(min_peak_mps2,
   /// peak_fraction x recent peak height) and ends when it falls below
@@ -157,9 +162,9 @@ class StepDetector final : public Detector {
   /// up to kMaxRun - 1; the default run is 5 candidates).
   static constexpr int kMaxRun = 8;
   /// Decimated signal ring for the stride autocorrelation: 2 strides of the
-  /// slowest walk (2 x 2 x max interval = 8 s) at kDecimatedRateHz.
+  /// slowest walk (2 x 2 x max_step_interval_s = 4.8 s) at kDecimatedRateHz.
   static constexpr int kDecimatedRateHz = 20;
-  static constexpr int kRingSize = 160;
+  static constexpr int kRingSize = 96;
 
   explicit StepDetector(const StepDetectorSettings& settings = {});
 
