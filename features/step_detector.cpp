@@ -44,6 +44,9 @@ void StepDetector::reset() {
   lobe_max_ = valley_ = lobe_valley_ = peak_height_ = 0.0f;
   lobe_max_t_us_ = 0;
   run_len_ = 0;
+  last_sample_t_us_ = 0;
+  resume_until_us_ = 0;
+  resume_interval_s_ = 0.0f;
   interval_s_ = 0.0f;
   prev_step_t_us_ = 0;
   ring_head_ = ring_count_ = 0;
@@ -70,7 +73,13 @@ void StepDetector::configure_filters(float dt_s) {
   configured_dt_s_ = dt_s;
 }
 
-void StepDetector::end_walk() {
+void StepDetector::end_walk(bool may_resume) {
+  if (state_.walking && may_resume) {
+    resume_until_us_ = state_.last_step_t_us + static_cast<int64_t>(settings_.resume_window_s * kUsPerS);
+    resume_interval_s_ = interval_s_;
+  } else if (!may_resume) {
+    resume_until_us_ = 0;
+  }
   state_.walking = false;
   prev_step_t_us_ = 0;
   missed_last_ = false;
@@ -78,8 +87,11 @@ void StepDetector::end_walk() {
   run_len_ = 0;
 }
 
-void StepDetector::on_gap(int64_t /*t_us*/) {
-  end_walk();
+void StepDetector::on_gap(int64_t t_us) {
+  // A short hole (a sensor delivering in bursts) hides at most part of a
+  // step: the filters ride over it and the walk goes on.
+  if (last_sample_t_us_ != 0 && seconds(t_us - last_sample_t_us_) <= settings_.max_bridged_gap_s) return;
+  end_walk(false);
   in_lobe_ = false;
   lowpass_.reset();
   baseline_.reset();
@@ -91,6 +103,7 @@ void StepDetector::on_gap(int64_t /*t_us*/) {
 void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   if (frame.sample == nullptr) return;
   const int64_t now_us = frame.sample->t_us;
+  last_sample_t_us_ = now_us;
   float dt_s = frame.dt_s;
   if (!(dt_s > 0.0f)) dt_s = mean_dt_s_ > 0.0f ? mean_dt_s_ : 0.0f;
   if (!(dt_s > 0.0f)) return;
@@ -149,11 +162,11 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   if (state_.walking &&
       seconds(now_us - state_.last_step_t_us) >
           settings_.break_fraction * interval_s_ + settings_.max_emit_delay_s) {
-    end_walk();
+    end_walk(true);
   }
 
   // A device that starts tumbling is no longer carried by a walker.
-  if (state_.walking && uses_vertical_ && !tilt_ok()) end_walk();
+  if (state_.walking && uses_vertical_ && !tilt_ok()) end_walk(false);
 
   // 2. Lobes -> candidates.
   peak_height_ *= peak_decay_k_;
@@ -225,7 +238,7 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
       missed_last_ = true;
       return;
     }
-    end_walk();
+    end_walk(true);
   }
   // Building a run.
   if (run_len_ > 0) {
@@ -245,9 +258,17 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
     --run_len_;
   }
   run_[run_len_++] = c;
-  if (!run_is_regular()) return;
-  // Confirmed: the run's last min_regular_steps + 1 candidates are steps.
-  const int n = s.min_regular_steps + 1;
+  // Confirmed when the run's last min_regular_steps + 1 candidates are
+  // regular, or, shortly after a walk ended (a turn, a door), when the last
+  // resume_regular_steps + 1 are and keep that walk's cadence.
+  int n = s.min_regular_steps + 1;
+  if (!run_is_regular(n)) {
+    n = s.resume_regular_steps + 1;
+    if (c.t_us > resume_until_us_ || !run_is_regular(n)) return;
+    const float stride_s = seconds(run_[run_len_ - 1].t_us - run_[run_len_ - 3].t_us);
+    if (std::fabs(stride_s - 2.0f * resume_interval_s_) > s.interval_tolerance * 2.0f * resume_interval_s_) return;
+  }
+  resume_until_us_ = 0;
   const Candidate* steps = run_ + run_len_ - n;
   interval_s_ = seconds(steps[n - 1].t_us - steps[0].t_us) / static_cast<float>(n - 1);
   state_.walking = true;
@@ -258,9 +279,8 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
   run_len_ = 0;
 }
 
-bool StepDetector::run_is_regular() const {
+bool StepDetector::run_is_regular(int n) const {
   const StepDetectorSettings& s = settings_;
-  const int n = s.min_regular_steps + 1;
   if (n < 3 || n > kMaxRun || run_len_ < n) return false;
   const Candidate* c = run_ + run_len_ - n;
   float hmin = c[0].height, hmax = c[0].height;

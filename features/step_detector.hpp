@@ -80,6 +80,15 @@ struct StepDetectorSettings {
   /// Walking gate: consecutive regular step intervals before counting (at
   /// least 2, so that strides can be compared; at most StepDetector::kMaxRun - 1). Default 4.
   uint8_t min_regular_steps = 4;
+  /// Within resume_window_s of the last step of a walk that broke off (a
+  /// turn, a door, a stumble), a run resumes it after this many regular
+  /// intervals at that walk's cadence (within interval_tolerance): a person
+  /// who was walking a moment ago most likely walks again, and fewer of the
+  /// resumed walk's first steps are too old for an event. 2..min_regular_steps.
+  /// Default 2.
+  uint8_t resume_regular_steps = 2;
+  /// How long after a walk's last step it may resume that way, s. Default 3.
+  float resume_window_s = 3.0f;
   /// Largest relative deviation of a stride (two steps) from the run's
   /// median stride. Default 0.25.
   float interval_tolerance = 0.15f;
@@ -123,6 +132,11 @@ struct StepDetectorSettings {
   /// While walking, the largest relative deviation of a stride (this step
   /// back to the one before the last) from two expected intervals. Default 0.3.
   float walking_stride_tolerance = 0.3f;
+
+  /// A hole in the samples up to this long keeps the walk and the filters
+  /// going (some phones deliver in bursts, dropping repeated time stamps);
+  /// a longer one ends the walk, s. Default 0.2 (shorter than a step).
+  float max_bridged_gap_s = 0.2f;
 
   /// A step is emitted only if its event leaves within this delay of the
   /// step's time, s (the STEP event contract). Default 0.5.
@@ -186,10 +200,12 @@ class StepDetector final : public Detector {
   };
   void configure_filters(float dt_s);
   void on_candidate(const Candidate& c, int64_t now_us, EventSink& sink);
-  bool run_is_regular() const;
+  bool run_is_regular(int n) const;
   float stride_correlation(float stride_s) const;
   void count_step(const Candidate& c, int64_t now_us, EventSink& sink, bool emit);
-  void end_walk();
+  /// may_resume: the walk may resume on resume_regular_steps (a break in the
+  /// steps, not a gap in the data or a tumbling device).
+  void end_walk(bool may_resume);
 
   StepDetectorSettings settings_;
   StepCounterState state_;
@@ -224,7 +240,10 @@ class StepDetector final : public Detector {
   int run_len_ = 0;
   float interval_s_ = 0.0f;      ///< expected step interval while walking
   int64_t prev_step_t_us_ = 0;   ///< the step before the last (0: none in this walk)
+  int64_t last_sample_t_us_ = 0;  ///< time of the last IMU sample (0: none)
   bool missed_last_ = false;     ///< the last step was counted for a missed lobe
+  int64_t resume_until_us_ = 0;  ///< a run may resume the last walk until then (0: none)
+  float resume_interval_s_ = 0.0f;  ///< that walk's step interval
 
   // Decimated signal ring for the autocorrelation.
   int16_t ring_[kRingSize] = {};  ///< mm/s^2 (kRingLsbPerMps2 in the .cpp)
