@@ -39,7 +39,7 @@ void StepDetector::reset() {
   signal_ = 0.0f;
   vertical_energy_ = horizontal_energy_ = 0.0f;
   gravity_dir_mean_ = Vec3{0.0f, 0.0f, 0.0f};
-  uses_vertical_ = false;
+  uses_vertical_ = fused_ = false;
   in_lobe_ = false;
   lobe_max_ = valley_ = lobe_valley_ = peak_height_ = 0.0f;
   lobe_max_t_us_ = 0;
@@ -90,7 +90,8 @@ void StepDetector::end_walk(bool may_resume) {
 void StepDetector::on_gap(int64_t t_us) {
   // A short hole (a sensor delivering in bursts) hides at most part of a
   // step: the filters ride over it and the walk goes on.
-  if (last_sample_t_us_ != 0 && seconds(t_us - last_sample_t_us_) <= settings_.max_bridged_gap_s) return;
+  const int64_t hole_us = t_us - last_sample_t_us_;
+  if (last_sample_t_us_ != 0 && hole_us > 0 && seconds(hole_us) <= settings_.max_bridged_gap_s) return;
   end_walk(false);
   in_lobe_ = false;
   lowpass_.reset();
@@ -123,6 +124,12 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
     x = lin.z;
     vertical_energy_ += energy_k_ * (lin.z * lin.z - vertical_energy_);
     horizontal_energy_ += energy_k_ * (lin.x * lin.x + lin.y * lin.y - horizontal_energy_);
+  } else {
+    const Vec3& a = frame.sample->accel_mps2;
+    const float mag = lowpass_.update(Vec3{std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z), 0.0f, 0.0f}).x;
+    x = mag - baseline_.update(mag);
+  }
+  if (frame.fused) {
     const Vec3& g = frame.gravity_device_mps2;
     const float g_norm = std::sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
     const Vec3& m = gravity_dir_mean_;
@@ -134,13 +141,10 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
       gravity_dir_mean_.y += k * g.y - tilt_k_ * gravity_dir_mean_.y;
       gravity_dir_mean_.z += k * g.z - tilt_k_ * gravity_dir_mean_.z;
     }
-  } else {
-    const Vec3& a = frame.sample->accel_mps2;
-    const float mag = lowpass_.update(Vec3{std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z), 0.0f, 0.0f}).x;
-    x = mag - baseline_.update(mag);
   }
   signal_ = x;
   uses_vertical_ = vertical;
+  fused_ = frame.fused;
 
   // Decimated copy for the stride autocorrelation.
   decim_acc_ += x;
@@ -166,7 +170,7 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   }
 
   // A device that starts tumbling is no longer carried by a walker.
-  if (state_.walking && uses_vertical_ && !tilt_ok()) end_walk(false);
+  if (state_.walking && fused_ && !tilt_ok()) end_walk(false);
 
   // 2. Lobes -> candidates.
   peak_height_ *= peak_decay_k_;
@@ -294,7 +298,7 @@ bool StepDetector::run_is_regular(int n) const {
   // Walking moves the body up and down at every step; a hand waving a device
   // about moves it as much or more sideways.
   if (uses_vertical_ && vertical_energy_ < s.min_vertical_to_horizontal * horizontal_energy_) return false;
-  if (uses_vertical_ && !tilt_ok()) return false;
+  if (fused_ && !tilt_ok()) return false;
   // Regularity is judged per stride (same foot to same foot): with the device
   // on one side of the body (a front pocket) the two steps of a stride can
   // look, and be spaced, unevenly while the strides stay regular.

@@ -218,6 +218,7 @@ class StepDetector final : public Detector {
   float group_delay_s_ = 0.0f;
   float signal_ = 0.0f;
   bool uses_vertical_ = false;
+  bool fused_ = false;              ///< the last frame carried a fused attitude
   float energy_k_ = 0.0f;
   float vertical_energy_ = 0.0f;    ///< EMA of the filtered vertical acceleration squared
   float horizontal_energy_ = 0.0f;  ///< same, horizontal

@@ -32,6 +32,12 @@ struct Gait {
   float bounce_mps2 = 1.5f;
   float t_first_s = 2.0f;   ///< first heel strike
   int steps = 60;
+  /// Odd steps' heel strikes this much earlier, s: a device on one side of
+  /// the body peaks unevenly within each stride.
+  float uneven_s = 0.0f;
+  /// This step's pulse is left out (-1: none): a step too weak for a lobe.
+  int weak_step = -1;
+  float strike_s(int k) const { return t_first_s + k / step_hz - ((k % 2) ? uneven_s : 0.0f); }
   float extra(float t) const {
     float a = 0.0f;
     const float period = 1.0f / step_hz;
@@ -40,7 +46,8 @@ struct Gait {
       a += bounce_mps2 * std::cos(2.0f * kPi * step_hz * (t - t_first_s));
     }
     for (int k = 0; k < steps; ++k) {
-      const float u = (t - (t_first_s + k * period)) / pulse_width_s;
+      if (k == weak_step) continue;
+      const float u = (t - strike_s(k)) / pulse_width_s;
       if (std::fabs(u) < 6.0f) a += pulse_mps2 * std::exp(-0.5f * u * u);
     }
     return a;
@@ -188,6 +195,88 @@ TEST(StepDetector, NothingFromAFewBumps) {
   const auto events = run(det, 100.0f, 10.0f, [&](float t) { return g.extra(t); });
   EXPECT_TRUE(events.empty());
   EXPECT_EQ(det.state().total, 0u);
+}
+
+TEST(StepDetector, UnevenStepsWithinRegularStridesAreOneWalk) {
+  // Intervals alternating 0.33 / 0.79 s (strides 1.11 s), as a front pocket
+  // shows them: every step counts and the walk never breaks.
+  StepDetector det;
+  Gait g;
+  g.uneven_s = 0.23f;
+  const auto events = run(det, 100.0f, 40.0f, [&](float t) { return g.extra(t); });
+  EXPECT_NEAR(static_cast<int>(det.state().total), g.steps, 2);
+  EXPECT_EQ(det.state().walks, 1u);
+  for (const Event& e : events) EXPECT_LE(e.t_emit_us - e.t_us, static_cast<int64_t>(kMaxDelayS * 1e6f));
+}
+
+TEST(StepDetector, OneMissedStepIsCountedAndTheWalkGoesOn) {
+  StepDetector det;
+  Gait g;
+  g.weak_step = 30;
+  run(det, 100.0f, 40.0f, [&](float t) { return g.extra(t); });
+  EXPECT_NEAR(static_cast<int>(det.state().total), g.steps, 2);
+  EXPECT_EQ(det.state().walks, 1u);
+}
+
+TEST(StepDetector, AWalkResumesSoonAfterAPause) {
+  // Two walks 1.5 s apart (a door): the second is taken up after 2 regular
+  // intervals instead of 4, so fewer of its first steps go without an event.
+  const float period = 1.0f / 1.8f;
+  Gait a, b;
+  a.steps = b.steps = 30;
+  b.t_first_s = a.strike_s(a.steps - 1) + 1.5f;
+  StepDetector det;
+  const auto events = run(det, 100.0f, 50.0f, [&](float t) { return a.extra(t) + b.extra(t); });
+  EXPECT_NEAR(static_cast<int>(det.state().total), 60, 2);
+  EXPECT_EQ(det.state().walks, 2u);
+  // The first walk leaves its first 4 steps without an event, the resumed
+  // one 2.
+  EXPECT_LE(det.state().unemitted, 6u + 1u) << "period " << period;
+  // A pause longer than resume_window_s starts over.
+  Gait c = b;
+  c.t_first_s = a.strike_s(a.steps - 1) + 5.0f;
+  StepDetector late;
+  run(late, 100.0f, 50.0f, [&](float t) { return a.extra(t) + c.extra(t); });
+  EXPECT_EQ(late.state().walks, 2u);
+  EXPECT_GE(late.state().unemitted, 8u);
+}
+
+TEST(StepDetector, NothingFromASlowRegularHeave) {
+  // A device moved up and down by hand, or buzzing on a table in bursts, at
+  // 40 a minute (BROAD trials 14 and 27): regular, but slower than walking.
+  StepDetector det;
+  Gait g;
+  g.step_hz = 40.0f / 60.0f;
+  g.steps = 40;
+  g.pulse_width_s = 0.25f;
+  run(det, 100.0f, 70.0f, [&](float t) { return g.extra(t); });
+  EXPECT_EQ(det.state().total, 0u);
+}
+
+TEST(StepDetector, AShortHoleInTheSamplesKeepsTheWalk) {
+  // A phone delivering in bursts: every 2 s a 0.12 s hole (the engine calls
+  // on_gap before the sample after it).
+  Gait g;
+  StepDetector det;
+  Collect sink;
+  const Vec3 up{0.0f, 0.0f, 1.0f};
+  ImuSample s;
+  ImuFrame f;
+  f.sample = &s;
+  f.fused = false;
+  int64_t last_us = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const int64_t t_us = static_cast<int64_t>(i) * 10000;
+    if (i % 200 > 0 && i % 200 < 12) continue;
+    if (last_us != 0 && t_us - last_us > 50000) det.on_gap(t_us);
+    f.dt_s = last_us != 0 ? static_cast<float>(t_us - last_us) * 1e-6f : 0.01f;
+    last_us = t_us;
+    s.t_us = t_us;
+    s.accel_mps2 = up * (kG + g.extra(static_cast<float>(t_us) * 1e-6f));
+    det.on_imu(f, sink);
+  }
+  EXPECT_EQ(det.state().walks, 1u);
+  EXPECT_NEAR(static_cast<int>(det.state().total), g.steps, 3);
 }
 
 // Known gap (issue 10 report): random jolts at 0.3-1.5 s intervals still
