@@ -52,12 +52,16 @@ Result run(const std::string& scenario, bool gyro) {
   return r;
 }
 
-// Known gap (issue 10 reports 1 and 2; still 0 steps with the tilt check and
-// with the vertical/horizontal energy ratio lowered to 0.5): with a gyroscope the detector uses the world
-// vertical acceleration, and in this scenario's pocket kinematics (thigh
-// swing with the phone 0.2 m below the hip) the vertical signal is dominated
-// by the stride, and its horizontal energy exceeds the vertical one, so the
-// walking gate never confirms (0 steps). The magnitude counts it (below).
+// Known gap (issue 10, item 5): with a gyroscope the detector uses the world
+// vertical acceleration, and the walking gate asks for vertical energy at
+// least the horizontal one. In a pocket that is physically wrong: the thigh
+// swing (+-25 deg, the phone 0.2 m below the hip) puts more horizontal than
+// vertical energy into the signal at the stride frequency, here as on the
+// real spsw pocket walks (ratio 0.2-1.15 at their confirmations). With the
+// ratio check off this scenario counts its 90 steps; but the check is what
+// keeps 6 BROAD hand-motion trials (111 steps, ratio 0.07-0.69) out, and no
+// replacement measured so far (tilt spread, >3 Hz energy, stride
+// autocorrelation) separates the two. The magnitude counts it (below).
 TEST(StepDetectorSim, DISABLED_WalkPocketFused) {
   const Result r = run("walk_pocket", true);
   EXPECT_NEAR(static_cast<int>(r.total), kWalkSteps, kTolerance);

@@ -17,19 +17,20 @@ namespace {
 // fails, float noise does not. Tighten as the detector improves; never looser
 // than the Oxford algorithm's published 93.7 % mean (kOxfordMeanAccuracy).
 constexpr double kOxfordMeanAccuracy = 0.937;
-/// Mean accuracy over the 48 recordings [0.9830].
-constexpr double kMinMeanAccuracy = 0.980;
-/// Median accuracy [0.9904].
-constexpr double kMinMedianAccuracy = 0.988;
-/// Worst carrying position's mean accuracy [swinging_arm 0.9353].
-constexpr double kMinPositionAccuracy = 0.930;
-/// Pooled step F1 (+-0.25 s after the median delay) [0.9677].
-constexpr double kMinStepF1 = 0.965;
+/// Mean accuracy over the 48 recordings [0.9877].
+constexpr double kMinMeanAccuracy = 0.985;
+/// Median accuracy [0.9931].
+constexpr double kMinMedianAccuracy = 0.991;
+/// Worst carrying position's mean accuracy [swinging_arm 0.9445].
+constexpr double kMinPositionAccuracy = 0.940;
+/// Pooled step F1 (+-0.25 s after the median delay) [0.9779].
+constexpr double kMinStepF1 = 0.975;
 /// Every STEP event leaves within 0.5 s of its step (the event contract).
 constexpr double kMaxDelayS = 0.5;
-/// BROAD: most steps counted over the 17 trials (goal 0) [47, in 2 trials:
-/// 14 slow translation and 27 phone vibration; 453 before the tilt check].
-constexpr int64_t kMaxBroadFalseSteps = 50;
+/// BROAD: most steps counted over the 17 trials (goal 0) [0; 47 in trials 14
+/// and 27 before the 50 steps/min cadence floor, 453 before the tilt check].
+/// A small margin: a false walk is confirmed with 5 steps at once.
+constexpr int64_t kMaxBroadFalseSteps = 5;
 /// Wiimote gestures: most files with any step, fraction (goal <= 5 %) [1 of 378].
 constexpr double kMaxWiimoteFilesWithSteps = 0.01;
 static_assert(kMinMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");

@@ -280,7 +280,7 @@ TEST(StepDetector, AShortHoleInTheSamplesKeepsTheWalk) {
 }
 
 // Known gap (issue 10 report): random jolts at 0.3-1.5 s intervals still
-// form runs regular enough to count (26 steps here). Enabled when fixed.
+// form runs regular enough to count (23 steps here). Enabled when fixed.
 TEST(StepDetector, DISABLED_NothingFromIrregularJolts) {
   // Random jolts of walking size at random intervals (a bumpy ride).
   StepDetector det;
@@ -326,8 +326,9 @@ TEST(StepDetector, GapEndsTheWalkAndResetClearsTheCount) {
 }
 
 TEST(StepDetector, StateFitsTheFirmwareBudget) {
-  // Issue 10: state under 2 KiB.
-  EXPECT_LT(sizeof(StepDetector), 2048u);
+  // Issue 10: state under 2 KiB; at most 900 B so that a pedometer-only
+  // firmware build fits in 2 KiB of RAM.
+  EXPECT_LE(sizeof(StepDetector), 900u);
 }
 
 }  // namespace
