@@ -15,8 +15,12 @@
 //     `min_regular_steps` consecutive intervals in the step-frequency band,
 //     close to their median, with steady heights, and a periodic signal
 //     (normalised autocorrelation of the decimated signal at one stride lag).
-//     The run's steps so far are then counted at once (retroactively); while
-//     walking, every candidate near the expected interval is a step.
+//     The run's steps so far are then counted at once (retroactively). Soon
+//     after a walk broke off, fewer regular intervals at its cadence resume it.
+//     While walking, a candidate is a step when it closes a regular stride
+//     (same foot to same foot; the two steps of a stride may peak unevenly);
+//     one a whole stride after the last step also counts the missed step in
+//     between. Short holes in the samples do not end a walk.
 //  4. Emission: a STEP event for each counted step whose emission is within
 //     `max_emit_delay_s` of its time (the event contract); older buffered
 //     steps are counted (the next event's `count` and the state include them)
