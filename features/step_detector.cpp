@@ -17,6 +17,13 @@ constexpr float kRetuneFraction = 0.1f;
 /// Time constant of the mean sampling interval, in samples.
 constexpr float kDtAverageSamples = 50.0f;
 
+/// The decimated ring holds the signal as int16 at this scale (1 mm/s^2 per
+/// LSB): far finer than a step's 1-10 m/s^2 and the filter's noise, and the
+/// correlation is scale-free. Saturates at +-32 m/s^2, above the largest
+/// step height accepted (max_height_mps2).
+constexpr float kRingLsbPerMps2 = 1000.0f;
+constexpr float kRingFullScaleMps2 = 32.0f;
+
 float seconds(int64_t us) { return static_cast<float>(us) / kUsPerS; }
 float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
@@ -32,13 +39,15 @@ void StepDetector::reset() {
   signal_ = 0.0f;
   vertical_energy_ = horizontal_energy_ = 0.0f;
   gravity_dir_mean_ = Vec3{0.0f, 0.0f, 0.0f};
-  uses_vertical_ = false;
+  uses_vertical_ = fused_ = false;
   in_lobe_ = false;
   lobe_max_ = valley_ = lobe_valley_ = peak_height_ = 0.0f;
   lobe_max_t_us_ = 0;
   run_len_ = 0;
+  last_sample_t_us_ = 0;
+  resume_until_us_ = 0;
+  resume_interval_s_ = 0.0f;
   interval_s_ = 0.0f;
-  last_emitted_t_us_ = 0;
   prev_step_t_us_ = 0;
   ring_head_ = ring_count_ = 0;
   decim_acc_ = decim_elapsed_s_ = 0.0f;
@@ -64,15 +73,26 @@ void StepDetector::configure_filters(float dt_s) {
   configured_dt_s_ = dt_s;
 }
 
-void StepDetector::end_walk() {
+void StepDetector::end_walk(bool may_resume) {
+  if (state_.walking && may_resume) {
+    resume_until_us_ = state_.last_step_t_us + static_cast<int64_t>(settings_.resume_window_s * kUsPerS);
+    resume_interval_s_ = interval_s_;
+  } else if (!may_resume) {
+    resume_until_us_ = 0;
+  }
   state_.walking = false;
   prev_step_t_us_ = 0;
+  missed_last_ = false;
   state_.cadence_spm = 0.0f;
   run_len_ = 0;
 }
 
-void StepDetector::on_gap(int64_t /*t_us*/) {
-  end_walk();
+void StepDetector::on_gap(int64_t t_us) {
+  // A short hole (a sensor delivering in bursts) hides at most part of a
+  // step: the filters ride over it and the walk goes on.
+  const int64_t hole_us = t_us - last_sample_t_us_;
+  if (last_sample_t_us_ != 0 && hole_us > 0 && seconds(hole_us) <= settings_.max_bridged_gap_s) return;
+  end_walk(false);
   in_lobe_ = false;
   lowpass_.reset();
   baseline_.reset();
@@ -84,6 +104,7 @@ void StepDetector::on_gap(int64_t /*t_us*/) {
 void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   if (frame.sample == nullptr) return;
   const int64_t now_us = frame.sample->t_us;
+  last_sample_t_us_ = now_us;
   float dt_s = frame.dt_s;
   if (!(dt_s > 0.0f)) dt_s = mean_dt_s_ > 0.0f ? mean_dt_s_ : 0.0f;
   if (!(dt_s > 0.0f)) return;
@@ -103,6 +124,12 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
     x = lin.z;
     vertical_energy_ += energy_k_ * (lin.z * lin.z - vertical_energy_);
     horizontal_energy_ += energy_k_ * (lin.x * lin.x + lin.y * lin.y - horizontal_energy_);
+  } else {
+    const Vec3& a = frame.sample->accel_mps2;
+    const float mag = lowpass_.update(Vec3{std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z), 0.0f, 0.0f}).x;
+    x = mag - baseline_.update(mag);
+  }
+  if (frame.fused) {
     const Vec3& g = frame.gravity_device_mps2;
     const float g_norm = std::sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
     const Vec3& m = gravity_dir_mean_;
@@ -114,13 +141,10 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
       gravity_dir_mean_.y += k * g.y - tilt_k_ * gravity_dir_mean_.y;
       gravity_dir_mean_.z += k * g.z - tilt_k_ * gravity_dir_mean_.z;
     }
-  } else {
-    const Vec3& a = frame.sample->accel_mps2;
-    const float mag = lowpass_.update(Vec3{std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z), 0.0f, 0.0f}).x;
-    x = mag - baseline_.update(mag);
   }
   signal_ = x;
   uses_vertical_ = vertical;
+  fused_ = frame.fused;
 
   // Decimated copy for the stride autocorrelation.
   decim_acc_ += x;
@@ -128,7 +152,9 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   decim_elapsed_s_ += dt_s;
   constexpr float kDecimPeriodS = 1.0f / static_cast<float>(kDecimatedRateHz);
   if (decim_elapsed_s_ >= kDecimPeriodS) {
-    ring_[ring_head_] = decim_acc_ / static_cast<float>(decim_n_);
+    const float mean = decim_acc_ / static_cast<float>(decim_n_);
+    ring_[ring_head_] = static_cast<int16_t>(
+        std::lround(clampf(mean, -kRingFullScaleMps2, kRingFullScaleMps2) * kRingLsbPerMps2));
     ring_head_ = (ring_head_ + 1) % kRingSize;
     if (ring_count_ < kRingSize) ++ring_count_;
     decim_acc_ = 0.0f;
@@ -140,11 +166,11 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   if (state_.walking &&
       seconds(now_us - state_.last_step_t_us) >
           settings_.break_fraction * interval_s_ + settings_.max_emit_delay_s) {
-    end_walk();
+    end_walk(true);
   }
 
   // A device that starts tumbling is no longer carried by a walker.
-  if (state_.walking && uses_vertical_ && !tilt_ok()) end_walk();
+  if (state_.walking && fused_ && !tilt_ok()) end_walk(false);
 
   // 2. Lobes -> candidates.
   peak_height_ *= peak_decay_k_;
@@ -179,18 +205,44 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
   const bool height_ok = c.height >= s.min_height_mps2 && c.height <= s.max_height_mps2;
   if (state_.walking) {
     const float interval_s = seconds(c.t_us - state_.last_step_t_us);
-    if (interval_s < s.min_step_interval_s || interval_s < s.extra_peak_fraction * interval_s_) return;
-    // Same foot to same foot: the stride must stay near two expected steps.
-    const bool stride_ok = prev_step_t_us_ == 0 ||
-                           std::fabs(seconds(c.t_us - prev_step_t_us_) - 2.0f * interval_s_) <=
-                               s.walking_stride_tolerance * 2.0f * interval_s_;
+    if (interval_s < s.min_step_interval_s) return;
+    // Same foot to same foot: judged on strides, since with the device on one
+    // side of the body (a front pocket) the two steps of a stride peak at
+    // uneven intervals while the strides stay regular.
+    const float stride_s = 2.0f * interval_s_;
+    const float stride_dev_s = prev_step_t_us_ == 0 ? 0.0f : std::fabs(seconds(c.t_us - prev_step_t_us_) - stride_s);
+    // An early candidate is a second peak of the last step unless it closes a
+    // regular stride.
+    if (interval_s < s.extra_peak_fraction * interval_s_ &&
+        (prev_step_t_us_ == 0 || stride_dev_s > s.interval_tolerance * stride_s)) {
+      return;
+    }
+    const bool stride_ok = stride_dev_s <= s.walking_stride_tolerance * stride_s;
     if (height_ok && stride_ok && interval_s <= s.break_fraction * interval_s_ &&
         interval_s <= s.max_step_interval_s) {
-      interval_s_ += (interval_s - interval_s_) / s.cadence_tau_steps;
+      // The cadence follows the stride (half of it), steady under uneven steps.
+      const float step_s = prev_step_t_us_ == 0 ? interval_s : 0.5f * seconds(c.t_us - prev_step_t_us_);
+      interval_s_ += (step_s - interval_s_) / s.cadence_tau_steps;
+      missed_last_ = false;
       count_step(c, now_us, sink, true);
       return;
     }
-    end_walk();
+    // One step whose lobe never crossed the threshold (a weak step riding on
+    // a slow swing): the candidate lands one stride after the last step. The
+    // missed step is counted at the middle (too old for an event of its own)
+    // and the walk goes on; two missed in a row end it.
+    if (height_ok && !missed_last_ && interval_s <= 2.0f * s.max_step_interval_s &&
+        std::fabs(interval_s - stride_s) <= s.walking_stride_tolerance * stride_s) {
+      Candidate missed;
+      missed.t_us = state_.last_step_t_us + (c.t_us - state_.last_step_t_us) / 2;
+      missed.height = c.height;
+      interval_s_ += (0.5f * interval_s - interval_s_) / s.cadence_tau_steps;
+      count_step(missed, now_us, sink, false);
+      count_step(c, now_us, sink, true);
+      missed_last_ = true;
+      return;
+    }
+    end_walk(true);
   }
   // Building a run.
   if (run_len_ > 0) {
@@ -210,9 +262,17 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
     --run_len_;
   }
   run_[run_len_++] = c;
-  if (!run_is_regular()) return;
-  // Confirmed: the run's last min_regular_steps + 1 candidates are steps.
-  const int n = s.min_regular_steps + 1;
+  // Confirmed when the run's last min_regular_steps + 1 candidates are
+  // regular, or, shortly after a walk ended (a turn, a door), when the last
+  // resume_regular_steps + 1 are and keep that walk's cadence.
+  int n = s.min_regular_steps + 1;
+  if (!run_is_regular(n)) {
+    n = s.resume_regular_steps + 1;
+    if (c.t_us > resume_until_us_ || !run_is_regular(n)) return;
+    const float stride_s = seconds(run_[run_len_ - 1].t_us - run_[run_len_ - 3].t_us);
+    if (std::fabs(stride_s - 2.0f * resume_interval_s_) > s.interval_tolerance * 2.0f * resume_interval_s_) return;
+  }
+  resume_until_us_ = 0;
   const Candidate* steps = run_ + run_len_ - n;
   interval_s_ = seconds(steps[n - 1].t_us - steps[0].t_us) / static_cast<float>(n - 1);
   state_.walking = true;
@@ -223,9 +283,8 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
   run_len_ = 0;
 }
 
-bool StepDetector::run_is_regular() const {
+bool StepDetector::run_is_regular(int n) const {
   const StepDetectorSettings& s = settings_;
-  const int n = s.min_regular_steps + 1;
   if (n < 3 || n > kMaxRun || run_len_ < n) return false;
   const Candidate* c = run_ + run_len_ - n;
   float hmin = c[0].height, hmax = c[0].height;
@@ -239,7 +298,7 @@ bool StepDetector::run_is_regular() const {
   // Walking moves the body up and down at every step; a hand waving a device
   // about moves it as much or more sideways.
   if (uses_vertical_ && vertical_energy_ < s.min_vertical_to_horizontal * horizontal_energy_) return false;
-  if (uses_vertical_ && !tilt_ok()) return false;
+  if (fused_ && !tilt_ok()) return false;
   // Regularity is judged per stride (same foot to same foot): with the device
   // on one side of the body (a front pocket) the two steps of a stride can
   // look, and be spaced, unevenly while the strides stay regular.
@@ -277,7 +336,7 @@ float StepDetector::stride_correlation(float stride_s) const {
   // The latest stride against the one before it, means removed.
   float mean_a = 0.0f, mean_b = 0.0f;
   const auto at = [this](int back) {  // back = 1: latest sample
-    return ring_[(ring_head_ - back + kRingSize) % kRingSize];
+    return static_cast<float>(ring_[(ring_head_ - back + kRingSize) % kRingSize]);
   };
   for (int i = 1; i <= lag; ++i) {
     mean_a += at(i);
@@ -316,7 +375,6 @@ void StepDetector::count_step(const Candidate& c, int64_t now_us, EventSink& sin
   e.t_emit_us = now_us;
   e.step.count = state_.total;
   e.step.cadence_spm = state_.cadence_spm;
-  last_emitted_t_us_ = c.t_us;
   sink.emit(e);
 }
 

@@ -15,8 +15,12 @@
 //     `min_regular_steps` consecutive intervals in the step-frequency band,
 //     close to their median, with steady heights, and a periodic signal
 //     (normalised autocorrelation of the decimated signal at one stride lag).
-//     The run's steps so far are then counted at once (retroactively); while
-//     walking, every candidate near the expected interval is a step.
+//     The run's steps so far are then counted at once (retroactively). Soon
+//     after a walk broke off, fewer regular intervals at its cadence resume it.
+//     While walking, a candidate is a step when it closes a regular stride
+//     (same foot to same foot; the two steps of a stride may peak unevenly);
+//     one a whole stride after the last step also counts the missed step in
+//     between. Short holes in the samples do not end a walk.
 //  4. Emission: a STEP event for each counted step whose emission is within
 //     `max_emit_delay_s` of its time (the event contract); older buffered
 //     steps are counted (the next event's `count` and the state include them)
@@ -57,8 +61,13 @@ struct StepDetectorSettings {
 
   /// Shortest interval between two steps, s. Default 0.2857 (3.5 Hz).
   float min_step_interval_s = 0.2857f;
-  /// Longest interval between two steps of one walk, s. Default 2 (0.5 Hz).
-  float max_step_interval_s = 2.0f;
+  /// Longest interval between two steps of one walk, s. Default 1.2 (50
+  /// steps/min): slow walking starts near 60 steps/min (Tudor-Locke & Rowe,
+  /// Sports Med 2012, cadence bands of free-living ambulation), and a device
+  /// moved up and down by hand, or buzzing on a table, makes regular "steps"
+  /// at 30-45 per minute (BROAD trials 14, 27). At most kRingSize /
+  /// (4 x kDecimatedRateHz) for the stride autocorrelation.
+  float max_step_interval_s = 1.2f;
 
   /// A lobe starts when the signal exceeds max(min_peak_mps2,
   /// peak_fraction x recent peak height) and ends when it falls below
@@ -73,8 +82,17 @@ struct StepDetectorSettings {
   float peak_height_decay_s = 3.0f;
 
   /// Walking gate: consecutive regular step intervals before counting (at
-  /// least 2, so that strides can be compared). Default 4.
+  /// least 2, so that strides can be compared; at most StepDetector::kMaxRun - 1). Default 4.
   uint8_t min_regular_steps = 4;
+  /// Within resume_window_s of the last step of a walk that broke off (a
+  /// turn, a door, a stumble), a run resumes it after this many regular
+  /// intervals at that walk's cadence (within interval_tolerance): a person
+  /// who was walking a moment ago most likely walks again, and fewer of the
+  /// resumed walk's first steps are too old for an event. 2..min_regular_steps.
+  /// Default 2.
+  uint8_t resume_regular_steps = 2;
+  /// How long after a walk's last step it may resume that way, s. Default 3.
+  float resume_window_s = 3.0f;
   /// Largest relative deviation of a stride (two steps) from the run's
   /// median stride. Default 0.25.
   float interval_tolerance = 0.15f;
@@ -119,6 +137,11 @@ struct StepDetectorSettings {
   /// back to the one before the last) from two expected intervals. Default 0.3.
   float walking_stride_tolerance = 0.3f;
 
+  /// A hole in the samples up to this long keeps the walk and the filters
+  /// going (some phones deliver in bursts, dropping repeated time stamps);
+  /// a longer one ends the walk, s. Default 0.2 (shorter than a step).
+  float max_bridged_gap_s = 0.2f;
+
   /// A step is emitted only if its event leaves within this delay of the
   /// step's time, s (the STEP event contract). Default 0.5.
   float max_emit_delay_s = 0.5f;
@@ -153,12 +176,13 @@ struct StepCounterState {
 
 class StepDetector final : public Detector {
  public:
-  /// Candidate ring: enough for the longest confirming run.
-  static constexpr int kMaxRun = 12;
+  /// Candidate ring: enough for the longest confirming run (min_regular_steps
+  /// up to kMaxRun - 1; the default run is 5 candidates).
+  static constexpr int kMaxRun = 8;
   /// Decimated signal ring for the stride autocorrelation: 2 strides of the
-  /// slowest walk (2 x 2 x max interval = 8 s) at kDecimatedRateHz.
+  /// slowest walk (2 x 2 x max_step_interval_s = 4.8 s) at kDecimatedRateHz.
   static constexpr int kDecimatedRateHz = 20;
-  static constexpr int kRingSize = 160;
+  static constexpr int kRingSize = 96;
 
   explicit StepDetector(const StepDetectorSettings& settings = {});
 
@@ -180,10 +204,12 @@ class StepDetector final : public Detector {
   };
   void configure_filters(float dt_s);
   void on_candidate(const Candidate& c, int64_t now_us, EventSink& sink);
-  bool run_is_regular() const;
+  bool run_is_regular(int n) const;
   float stride_correlation(float stride_s) const;
   void count_step(const Candidate& c, int64_t now_us, EventSink& sink, bool emit);
-  void end_walk();
+  /// may_resume: the walk may resume on resume_regular_steps (a break in the
+  /// steps, not a gap in the data or a tumbling device).
+  void end_walk(bool may_resume);
 
   StepDetectorSettings settings_;
   StepCounterState state_;
@@ -196,6 +222,7 @@ class StepDetector final : public Detector {
   float group_delay_s_ = 0.0f;
   float signal_ = 0.0f;
   bool uses_vertical_ = false;
+  bool fused_ = false;              ///< the last frame carried a fused attitude
   float energy_k_ = 0.0f;
   float vertical_energy_ = 0.0f;    ///< EMA of the filtered vertical acceleration squared
   float horizontal_energy_ = 0.0f;  ///< same, horizontal
@@ -217,11 +244,14 @@ class StepDetector final : public Detector {
   Candidate run_[kMaxRun];
   int run_len_ = 0;
   float interval_s_ = 0.0f;      ///< expected step interval while walking
-  int64_t last_emitted_t_us_ = 0;
   int64_t prev_step_t_us_ = 0;   ///< the step before the last (0: none in this walk)
+  int64_t last_sample_t_us_ = 0;  ///< time of the last IMU sample (0: none)
+  bool missed_last_ = false;     ///< the last step was counted for a missed lobe
+  int64_t resume_until_us_ = 0;  ///< a run may resume the last walk until then (0: none)
+  float resume_interval_s_ = 0.0f;  ///< that walk's step interval
 
   // Decimated signal ring for the autocorrelation.
-  float ring_[kRingSize] = {};
+  int16_t ring_[kRingSize] = {};  ///< mm/s^2 (kRingLsbPerMps2 in the .cpp)
   int ring_head_ = 0;
   int ring_count_ = 0;
   float decim_acc_ = 0.0f;
