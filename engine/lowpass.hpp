@@ -8,6 +8,7 @@
 #pragma once
 #include <cmath>
 
+#include "engine/fast_math.hpp"
 #include "engine/vec3.hpp"
 
 namespace kinema {
@@ -19,10 +20,12 @@ class Butterworth2 {
     tau_s_ = tau_s;
     if (tau_s <= 0.0f || dt_s <= 0.0f) { passthrough_ = true; return; }
     passthrough_ = false;
-    constexpr float kPi = 3.14159265358979f;
+    constexpr float kPi = fast::kPi;
     const float fc_hz = std::sqrt(2.0f) / (2.0f * kPi * tau_s);
-    // Bilinear transform with pre-warping of the analog prototype.
-    const float c = std::tan(kPi * fc_hz * dt_s);
+    // Bilinear transform with pre-warping of the analog prototype; below
+    // Nyquist the argument stays under pi/2.
+    const float warp_rad = kPi * fc_hz * dt_s;
+    const float c = fast::tan_first_quadrant(warp_rad < 0.49f * kPi ? warp_rad : 0.49f * kPi);
     const float d = c * c + std::sqrt(2.0f) * c + 1.0f;
     b0_ = c * c / d;
     b1_ = 2.0f * b0_;

@@ -1,6 +1,9 @@
 #include "features/step_detector.hpp"
 
 #include <cmath>
+#include <cstdint>
+
+#include "engine/fast_math.hpp"
 
 namespace kinema {
 namespace {
@@ -24,7 +27,20 @@ constexpr float kDtAverageSamples = 50.0f;
 constexpr float kRingLsbPerMps2 = 1000.0f;
 constexpr float kRingFullScaleMps2 = 32.0f;
 
-float seconds(int64_t us) { return static_cast<float>(us) / kUsPerS; }
+/// Time differences go through 32 bits: every one this detector compares is
+/// a few seconds, and on a Cortex-M4F int32 <-> float is one instruction while
+/// int64 <-> float are libgcc routines (2 KiB of flash with the soft double
+/// they pull in). Beyond +-2147 s a difference saturates there.
+constexpr int64_t kMaxDeltaUs = INT32_MAX;
+float seconds(int64_t us) {
+  const int64_t c = us > kMaxDeltaUs ? kMaxDeltaUs : (us < -kMaxDeltaUs ? -kMaxDeltaUs : us);
+  return static_cast<float>(static_cast<int32_t>(c)) / kUsPerS;
+}
+int64_t micros(float s) {
+  constexpr float kMaxDeltaS = 2147.0f;
+  const float c = s > kMaxDeltaS ? kMaxDeltaS : (s < -kMaxDeltaS ? -kMaxDeltaS : s);
+  return static_cast<int32_t>(c * kUsPerS);
+}
 float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
 }  // namespace
@@ -66,7 +82,7 @@ void StepDetector::configure_filters(float dt_s) {
   peak_decay_k_ = std::exp(-dt_s / settings_.peak_height_decay_s);
   energy_k_ = 1.0f - std::exp(-dt_s / settings_.energy_tau_s);
   tilt_k_ = 1.0f - std::exp(-dt_s / settings_.tilt_tau_s);
-  min_tilt_resultant_ = std::cos(settings_.max_tilt_spread_deg * kRadPerDeg);
+  min_tilt_resultant_ = fast::cos_half_turn(settings_.max_tilt_spread_deg * kRadPerDeg);
   // Group delay of a 2nd-order Butterworth at low frequency: sqrt(2) / omega_c,
   // which is exactly the tau above; the peak is this late behind the step.
   group_delay_s_ = tau_s;
@@ -75,7 +91,7 @@ void StepDetector::configure_filters(float dt_s) {
 
 void StepDetector::end_walk(bool may_resume) {
   if (state_.walking && may_resume) {
-    resume_until_us_ = state_.last_step_t_us + static_cast<int64_t>(settings_.resume_window_s * kUsPerS);
+    resume_until_us_ = state_.last_step_t_us + micros(settings_.resume_window_s);
     resume_interval_s_ = interval_s_;
   } else if (!may_resume) {
     resume_until_us_ = 0;
@@ -195,7 +211,7 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   valley_ = x;
   peak_height_ += (lobe_max_ - peak_height_) / settings_.peak_height_tau_steps;
   Candidate c;
-  c.t_us = lobe_max_t_us_ - static_cast<int64_t>(group_delay_s_ * kUsPerS);
+  c.t_us = lobe_max_t_us_ - micros(group_delay_s_);
   c.height = lobe_max_ - lobe_valley_;
   on_candidate(c, now_us, sink);
 }

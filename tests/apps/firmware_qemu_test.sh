@@ -31,10 +31,10 @@ qemu_timeout_s=120
 # < 16 KiB RAM (static; the stack is reported on its own).
 full_flash_limit=$((64 * 1024))
 full_ram_limit=$((16 * 1024))
-# Pedometer only: goals < 16 KiB flash, < 2 KiB RAM; reached 15,408 / 2,016
-# (README, "Firmware"): the flash floor sits just past that.
-ped_flash_limit=15500
-ped_ram_limit=$((2 * 1024))
+# Pedometer only: goals < 16 KiB flash, < 2 KiB RAM; reached 9,952 / 1,528
+# (README, "Firmware"): the floors sit just past that.
+ped_flash_limit=10500
+ped_ram_limit=1600
 # The pedometer must count the walk: within this share of the log's true_steps.
 ped_step_tolerance=0.2
 pedometer_options=(-DKINEMA_WITH_GESTURES=OFF -DKINEMA_WITH_VERTICAL=OFF -DKINEMA_WITH_ACTIVITY=OFF

@@ -36,6 +36,27 @@ TEST(FastMath, AsinMatchesLibmOnMinusOneToOne) {
   EXPECT_NEAR(kinema::fast::asin(1.5f), 1.5707963f, kAsinMaxErr_rad);  // clamped, not NaN
 }
 
+TEST(FastMath, CosOverAHalfTurnMatchesLibmToAFewUlps) {
+  double worst = 0.0;
+  for (int i = 0; i < kSteps; ++i) {
+    const float x = -3.14159265f + 6.2831853f * static_cast<float>(i) / (kSteps - 1);
+    worst = std::fmax(worst, std::fabs(kinema::fast::cos_half_turn(x) - std::cos(static_cast<double>(x))));
+  }
+  EXPECT_LT(worst, 4e-7);
+}
+
+TEST(FastMath, TanInTheFirstQuadrantHasASmallRelativeError) {
+  // The pre-warped Butterworth cut-off: from a 30 s filter at 500 Hz to near Nyquist.
+  double worst_rel = 0.0;
+  for (int i = 1; i < kSteps; ++i) {
+    const float x = 1.5607963f * static_cast<float>(i) / (kSteps - 1);
+    const double ref = std::tan(static_cast<double>(x));
+    worst_rel = std::fmax(worst_rel, std::fabs(kinema::fast::tan_first_quadrant(x) - ref) / ref);
+  }
+  EXPECT_LT(worst_rel, 1e-6);
+  EXPECT_NEAR(kinema::fast::tan_first_quadrant(1e-4f), 1e-4f, 1e-11f);
+}
+
 TEST(FastMath, RenormalizePullsANearlyUnitQuaternionBack) {
   const kinema::Quat q{0.5f * 1.001f, 0.5f * 1.001f, 0.5f * 1.001f, 0.5f * 1.001f};
   const kinema::Quat r = kinema::fast::renormalize(q);
