@@ -67,6 +67,7 @@ void GestureDetector::reset() {
   quiet_before_ = true;
   previous_peak_mps2_ = episode_peak_mps2_ = 0.0f;
   sum_sq_ = sum_time_s_ = rotation_rad_ = 0.0f;
+  rest_gravity_mps2_ = Vec3{};
   for (float& m : moment_) m = 0.0f;
   for (float& p : peak_mps2_) p = 0.0f;
 }
@@ -137,6 +138,14 @@ void GestureDetector::start_episode(int64_t t_us) {
     if (a.current.length_s > lead_s) lead_s = a.current.length_s;
   }
   episode_start_us_ = t_us - static_cast<int64_t>(lead_s * kMicrosPerSecond);
+}
+
+bool GestureDetector::lifted_off_level(int axis_index, int move_sign) const {
+  if (axis_index != 2 || !(settings_.flick_lift_level_deg > 0.0f)) return false;
+  const Vec3& g = rest_gravity_mps2_;
+  const float g_norm = g.norm();
+  if (!(g_norm > 0.0f) || (g.z > 0.0f) != (move_sign > 0)) return false;  // not upward
+  return std::fabs(g.z) >= g_norm * std::cos(settings_.flick_lift_level_deg * kRadPerDeg);
 }
 
 float GestureDetector::highpass_tau_s() const { return 1.0f / (kTwoPi * settings_.highpass_cutoff_hz); }
@@ -220,6 +229,7 @@ bool GestureDetector::flick_direction(Direction& out) const {
   } else {
     move_sign = -sign;  // a lone lobe: the sharp stop of a smooth start
   }
+  if (lifted_off_level(dominant, move_sign)) return false;
   out = direction_of(dominant, move_sign);
   return true;
 }
@@ -273,7 +283,15 @@ void GestureDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   const float magnitude_sq = lin[0] * lin[0] + lin[1] * lin[1] + lin[2] * lin[2];
   const float trigger = settings_.trigger_mps2 * scale_;
   const bool loud = magnitude_sq > trigger * trigger;
+  const float deadband_sq = settings_.lobe_deadband_mps2 * scale_ * settings_.lobe_deadband_mps2 * scale_;
 
+  if (!active_ && magnitude_sq <= deadband_sq) {
+    // Between episodes and still: the slow part of the acceleration is
+    // gravity's reaction (plus the fused gravity already taken out). Kept
+    // from the last still sample, before the onset of the next burst.
+    rest_gravity_mps2_ = Vec3{lp_[0].y, lp_[1].y, lp_[2].y};
+    if (frame.fused) rest_gravity_mps2_ += frame.gravity_device_mps2;
+  }
   if (!active_ && loud) start_episode(frame.sample->t_us);
   if (!active_) background_sq_ = background_.update(magnitude_sq);
   for (int i = 0; i < 3; ++i) track_lobe(axes_[i], lin[i], dt_s);

@@ -34,7 +34,10 @@
 //       `flick_max_cross_lobes` as large on any other axis (a circle draws a
 //       full cycle on two axes in quadrature), quick (the largest lobe's
 //       velocity change over its length squared: lifting and turning the
-//       device is slow), and, with a gyroscope, little rotation.
+//       device is slow), and, with a gyroscope, little rotation. A move up
+//       along z from a device lying level (gravity within
+//       flick_lift_level_deg of its z axis at the last still sample before
+//       the burst) is the device being picked up off a surface, not a flick.
 //     The direction is the sign of the acceleration lobe on the dominant
 //     axis: the largest lobe, if a significant opposite lobe precedes it, is
 //     the braking (or turning) lobe, so the move went the other way; if it
@@ -112,6 +115,14 @@ struct GestureDetectorSettings {
   /// (a flick translates; picking up or turning the device rotates it).
   /// Default 60.
   float flick_max_rotation_deg = 60.0f;
+  /// Flick: a move up (along the reaction to gravity, on the z axis) that
+  /// begins with the device lying level, gravity within this angle of its
+  /// +z or -z axis, deg, is the device being picked up off a surface (a
+  /// table is level to a degree or two; the accelerometer's offset and one
+  /// Wiimote count, 1/26 g, add about 2 deg each), not a flick: a hand
+  /// holding the device up to use it tilts it more. 0 turns the rule off.
+  /// Default 6.
+  float flick_lift_level_deg = 6.0f;
 
   /// Shake: a lobe counts when its peak reaches this, m/s^2. Default 12
   /// (a shake is vigorous; the bounce of a walker's hand stays well below).
@@ -172,6 +183,8 @@ class GestureDetector final : public Detector {
   bool is_shake() const;
   /// The flick's direction, or false when the episode is no flick.
   bool flick_direction(Direction& out) const;
+  /// The move on this axis and sign went up from a device lying level: a pick-up.
+  bool lifted_off_level(int axis_index, int move_sign) const;
   float planarity() const;
   float highpass_tau_s() const;
   int dominant_axis() const;  ///< by the episode's energy
@@ -199,6 +212,7 @@ class GestureDetector final : public Detector {
   float episode_peak_mps2_ = 0.0f;   ///< peak |a_lin| of this episode
   float moment_[6] = {};          ///< integral of a_i a_j: xx, yy, zz, xy, xz, yz
   float rotation_rad_ = 0.0f;     ///< integral of |gyro| over the episode
+  Vec3 rest_gravity_mps2_;        ///< the slow acceleration (gravity's reaction) as the episode began
   float peak_mps2_[3] = {};       ///< largest |a| per axis in the episode
   float sum_sq_ = 0.0f;           ///< for the shake's RMS intensity
   float sum_time_s_ = 0.0f;

@@ -39,10 +39,16 @@ int64_t feed(GestureDetector& d, EventSink& sink, const std::function<Vec3(float
   return static_cast<int64_t>(n) * 10000;
 }
 
-/// Runs `accel(t)` (device frame, gravity on +z added) for `seconds`.
-std::vector<Event> run(GestureDetector& d, const std::function<Vec3(float)>& accel, float seconds) {
+/// Gravity's reaction in the device frame: lying flat (+z up), or held in a
+/// hand to point, its front raised 20 deg.
+const Vec3 kGravityFlat{0.0f, 0.0f, kG};
+const Vec3 kGravityHeld{0.0f, -kG * std::sin(20.0f * kPi / 180.0f), kG * std::cos(20.0f * kPi / 180.0f)};
+
+/// Runs `accel(t)` (device frame, gravity `gravity` added) for `seconds`.
+std::vector<Event> run(GestureDetector& d, const std::function<Vec3(float)>& accel, float seconds,
+                       const Vec3& gravity = kGravityHeld) {
   Collect sink;
-  feed(d, sink, [&](float t) { return accel(t) + Vec3{0.0f, 0.0f, kG}; }, seconds);
+  feed(d, sink, [&](float t) { return accel(t) + gravity; }, seconds);
   return sink.events;
 }
 
@@ -73,6 +79,32 @@ TEST(GestureDetector, FlickAlongEachAxisGivesItsDirection) {
       EXPECT_NEAR(ev[0].t_us * 1e-6, 1.0, 0.1);  // t is the start of the move
     }
   }
+}
+
+TEST(GestureDetector, MoveUpFromALevelRestIsAPickUpNotAFlick) {
+  // The same quick push and brake up along z: from a device lying flat it is
+  // the device leaving the table, from a hand (tilted 20 deg) a flick. A move
+  // down from flat is still a flick (a level hand moves down; the rule only
+  // takes the move a device lying on a surface makes when picked up).
+  const auto up = [](float t) { return move(t, 2, 1.0f); };
+  GestureDetector lying;
+  EXPECT_TRUE(run(lying, up, 3.0f, kGravityFlat).empty());
+  GestureDetector held;
+  const auto ev = run(held, up, 3.0f, kGravityHeld);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].gesture.direction, Direction::kPosZ);
+  // Just past the level angle the move counts again; 0 turns the rule off.
+  const float past_rad = 8.0f * kPi / 180.0f;
+  GestureDetector tilted;
+  EXPECT_EQ(run(tilted, up, 3.0f, Vec3{kG * std::sin(past_rad), 0.0f, kG * std::cos(past_rad)}).size(), 1u);
+  GestureDetectorSettings off;
+  off.flick_lift_level_deg = 0.0f;
+  GestureDetector no_rule(off);
+  EXPECT_EQ(run(no_rule, up, 3.0f, kGravityFlat).size(), 1u);
+  GestureDetector down;
+  const auto ev_down = run(down, [](float t) { return move(t, 2, -1.0f); }, 3.0f, kGravityFlat);
+  ASSERT_EQ(ev_down.size(), 1u);
+  EXPECT_EQ(ev_down[0].gesture.direction, Direction::kNegZ);
 }
 
 TEST(GestureDetector, ShakeIsOneShakeEpisode) {
