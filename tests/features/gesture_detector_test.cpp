@@ -22,14 +22,18 @@ struct Collect final : EventSink {
 };
 
 /// Feeds `accel(t)` (device frame, gravity included) at kRate_hz from t = 0
-/// for `seconds`; returns the time after the last sample, us.
-int64_t feed(GestureDetector& d, EventSink& sink, const std::function<Vec3(float)>& accel, float seconds) {
+/// for `seconds`; returns the time after the last sample, us. With
+/// `fused_gravity` the frames carry it as the attitude filter's gravity (a
+/// device with a gyroscope, at rest in that attitude).
+int64_t feed(GestureDetector& d, EventSink& sink, const std::function<Vec3(float)>& accel, float seconds,
+             const Vec3* fused_gravity = nullptr) {
   ImuSample s;
-  s.has_gyro = false;
+  s.has_gyro = fused_gravity != nullptr;
   ImuFrame f;
   f.sample = &s;
   f.dt_s = 1.0f / kRate_hz;
-  f.fused = false;
+  f.fused = fused_gravity != nullptr;
+  if (fused_gravity != nullptr) f.gravity_device_mps2 = *fused_gravity;
   const int n = static_cast<int>(seconds * kRate_hz);
   for (int i = 0; i < n; ++i) {
     s.t_us = static_cast<int64_t>(i) * 10000;
@@ -105,6 +109,14 @@ TEST(GestureDetector, MoveUpFromALevelRestIsAPickUpNotAFlick) {
   const auto ev_down = run(down, [](float t) { return move(t, 2, -1.0f); }, 3.0f, kGravityFlat);
   ASSERT_EQ(ev_down.size(), 1u);
   EXPECT_EQ(ev_down[0].gesture.direction, Direction::kNegZ);
+  // With a gyroscope the attitude's gravity is taken out first; the rest
+  // attitude still tells lying from held.
+  for (const Vec3& gravity : {kGravityFlat, kGravityHeld}) {
+    GestureDetector fused;
+    Collect sink;
+    feed(fused, sink, [&](float t) { return up(t) + gravity; }, 3.0f, &gravity);
+    EXPECT_EQ(sink.events.size(), gravity.z == kG ? 0u : 1u) << "gravity on z " << gravity.z;
+  }
 }
 
 TEST(GestureDetector, ShakeIsOneShakeEpisode) {
