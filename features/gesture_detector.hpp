@@ -117,11 +117,13 @@ struct GestureDetectorSettings {
   float flick_max_rotation_deg = 60.0f;
   /// Flick: a move up (along the reaction to gravity, on the z axis) that
   /// begins with the device lying level, gravity within this angle of its
-  /// +z or -z axis, deg, is the device being picked up off a surface (a
-  /// table is level to a degree or two; the accelerometer's offset and one
-  /// Wiimote count, 1/26 g, add about 2 deg each), not a flick: a hand
-  /// holding the device up to use it tilts it more. 0 turns the rule off.
-  /// Default 6.
+  /// +z or -z axis, deg, is the device being picked up off a surface, not a
+  /// flick: a device lying on a table cannot be flicked, and a hand holding
+  /// it up to use it tilts it more. A table is level to a degree or two; the
+  /// accelerometer's offset and its resolution (one Wiimote count, 1/26 g,
+  /// is 2.2 deg) add a few. 0 turns the rule off. Default 6 (on
+  /// wiimote-gestures the upward pick-ups lie at 2.7-5.0 deg, 30 of the 31
+  /// move_up files at 6.3 deg or more).
   float flick_lift_level_deg = 6.0f;
 
   /// Shake: a lobe counts when its peak reaches this, m/s^2. Default 12
