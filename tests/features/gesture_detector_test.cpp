@@ -22,14 +22,18 @@ struct Collect final : EventSink {
 };
 
 /// Feeds `accel(t)` (device frame, gravity included) at kRate_hz from t = 0
-/// for `seconds`; returns the time after the last sample, us.
-int64_t feed(GestureDetector& d, EventSink& sink, const std::function<Vec3(float)>& accel, float seconds) {
+/// for `seconds`; returns the time after the last sample, us. With
+/// `fused_gravity` the frames carry it as the attitude filter's gravity (a
+/// device with a gyroscope, at rest in that attitude).
+int64_t feed(GestureDetector& d, EventSink& sink, const std::function<Vec3(float)>& accel, float seconds,
+             const Vec3* fused_gravity = nullptr) {
   ImuSample s;
-  s.has_gyro = false;
+  s.has_gyro = fused_gravity != nullptr;
   ImuFrame f;
   f.sample = &s;
   f.dt_s = 1.0f / kRate_hz;
-  f.fused = false;
+  f.fused = fused_gravity != nullptr;
+  if (fused_gravity != nullptr) f.gravity_device_mps2 = *fused_gravity;
   const int n = static_cast<int>(seconds * kRate_hz);
   for (int i = 0; i < n; ++i) {
     s.t_us = static_cast<int64_t>(i) * 10000;
@@ -39,10 +43,16 @@ int64_t feed(GestureDetector& d, EventSink& sink, const std::function<Vec3(float
   return static_cast<int64_t>(n) * 10000;
 }
 
-/// Runs `accel(t)` (device frame, gravity on +z added) for `seconds`.
-std::vector<Event> run(GestureDetector& d, const std::function<Vec3(float)>& accel, float seconds) {
+/// Gravity's reaction in the device frame: lying flat (+z up), or held in a
+/// hand to point, its front raised 20 deg.
+const Vec3 kGravityFlat{0.0f, 0.0f, kG};
+const Vec3 kGravityHeld{0.0f, -kG * std::sin(20.0f * kPi / 180.0f), kG * std::cos(20.0f * kPi / 180.0f)};
+
+/// Runs `accel(t)` (device frame, gravity `gravity` added) for `seconds`.
+std::vector<Event> run(GestureDetector& d, const std::function<Vec3(float)>& accel, float seconds,
+                       const Vec3& gravity = kGravityHeld) {
   Collect sink;
-  feed(d, sink, [&](float t) { return accel(t) + Vec3{0.0f, 0.0f, kG}; }, seconds);
+  feed(d, sink, [&](float t) { return accel(t) + gravity; }, seconds);
   return sink.events;
 }
 
@@ -72,6 +82,40 @@ TEST(GestureDetector, FlickAlongEachAxisGivesItsDirection) {
       EXPECT_EQ(ev[0].gesture.direction, expected[axis][k]) << "axis " << axis << " sign " << sign;
       EXPECT_NEAR(ev[0].t_us * 1e-6, 1.0, 0.1);  // t is the start of the move
     }
+  }
+}
+
+TEST(GestureDetector, MoveUpFromALevelRestIsAPickUpNotAFlick) {
+  // The same quick push and brake up along z: from a device lying flat it is
+  // the device leaving the table, from a hand (tilted 20 deg) a flick. A move
+  // down from flat is still a flick (a level hand moves down; the rule only
+  // takes the move a device lying on a surface makes when picked up).
+  const auto up = [](float t) { return move(t, 2, 1.0f); };
+  GestureDetector lying;
+  EXPECT_TRUE(run(lying, up, 3.0f, kGravityFlat).empty());
+  GestureDetector held;
+  const auto ev = run(held, up, 3.0f, kGravityHeld);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].gesture.direction, Direction::kPosZ);
+  // Just past the level angle the move counts again; 0 turns the rule off.
+  const float past_rad = 8.0f * kPi / 180.0f;
+  GestureDetector tilted;
+  EXPECT_EQ(run(tilted, up, 3.0f, Vec3{kG * std::sin(past_rad), 0.0f, kG * std::cos(past_rad)}).size(), 1u);
+  GestureDetectorSettings off;
+  off.flick_lift_level_deg = 0.0f;
+  GestureDetector no_rule(off);
+  EXPECT_EQ(run(no_rule, up, 3.0f, kGravityFlat).size(), 1u);
+  GestureDetector down;
+  const auto ev_down = run(down, [](float t) { return move(t, 2, -1.0f); }, 3.0f, kGravityFlat);
+  ASSERT_EQ(ev_down.size(), 1u);
+  EXPECT_EQ(ev_down[0].gesture.direction, Direction::kNegZ);
+  // With a gyroscope the attitude's gravity is taken out first; the rest
+  // attitude still tells lying from held.
+  for (const Vec3& gravity : {kGravityFlat, kGravityHeld}) {
+    GestureDetector fused;
+    Collect sink;
+    feed(fused, sink, [&](float t) { return up(t) + gravity; }, 3.0f, &gravity);
+    EXPECT_EQ(sink.events.size(), gravity.z == kG ? 0u : 1u) << "gravity on z " << gravity.z;
   }
 }
 
