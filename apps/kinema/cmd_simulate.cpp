@@ -1,7 +1,7 @@
 // kinema simulate — writes a simulated labelled log (drivers/sim).
 //
 //   kinema simulate SCENARIO [--out FILE|-] [--seed N] [--rate HZ]
-//                   [--baro-rate HZ] [--duration S] [--no-mag] [--ideal]
+//                   [--baro-rate HZ] [--start S] [--duration S] [--no-mag] [--ideal]
 //
 // Exit codes as in commands.hpp: 0 written, 1 write failure, 2 bad usage.
 #include <cerrno>
@@ -30,6 +30,8 @@ void print_usage(std::FILE* out) {
                "  --seed N         seed of all random draws (default 1)\n"
                "  --rate HZ        IMU rate (default 100)\n"
                "  --baro-rate HZ   barometer rate, 0 = none (default 25)\n"
+               "  --start S        begin S seconds into the scenario, a clip cut mid-move\n"
+               "                   (times still start at 0; default 0)\n"
                "  --duration S     run length in seconds, 0 = the scenario's (default 0)\n"
                "  --no-mag         no magnetometer columns\n"
                "  --ideal          exact sensors: no noise, bias, scale, misalignment,\n"
@@ -92,6 +94,7 @@ int cmd_simulate(int argc, char** argv) {
   };
   for (const NumberOption& o : {NumberOption{"rate", &settings.imu_rate_hz},
                                 NumberOption{"baro-rate", &settings.baro_rate_hz},
+                                NumberOption{"start", &settings.start_s},
                                 NumberOption{"duration", &settings.duration_s}}) {
     if (args.value(o.name, text) && !parse_double(text, o.value))
       return usage_error("bad value '" + text + "' for --" + o.name);

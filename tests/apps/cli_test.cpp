@@ -242,6 +242,36 @@ TEST_F(CliTest, MissingFileExitsOneNamingIt) {
 
 // --- events -------------------------------------------------------------------
 
+TEST_F(CliTest, SimulateStartCutsAClipMidRide) {
+  // The same lift ride, whole and cut 15 s in: the clip starts at t = 0 with
+  // the pressure the whole ride had at 15 s, and lasts --duration.
+  const fs::path whole = path("lift.csv"), clip = path("lift_clip.csv");
+  ASSERT_EQ(run("simulate lift_tall --ideal --out " + quoted(whole)).exit_code, kExitOk);
+  const RunResult r = run("simulate lift_tall --ideal --start 15 --duration 10 --out " + quoted(clip));
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  const Table a = parse_csv(read_text(whole)), b = parse_csv(read_text(clip));
+  const int t = a.column("t"), p = a.column("p");
+  ASSERT_GE(t, 0);
+  ASSERT_GE(p, 0);
+  ASSERT_EQ(b.column("p"), p);
+  ASSERT_FALSE(b.rows.empty());
+  EXPECT_NEAR(std::stod(b.rows.front()[static_cast<size_t>(t)]), 0.0, 0.02);
+  EXPECT_NEAR(std::stod(b.rows.back()[static_cast<size_t>(t)]), 10.0, 0.05);
+  auto first_pressure_after = [&](const Table& table, double t0_s) {
+    for (const auto& row : table.rows) {
+      if (std::stod(row[static_cast<size_t>(t)]) >= t0_s && !row[static_cast<size_t>(p)].empty())
+        return std::stod(row[static_cast<size_t>(p)]);
+    }
+    return 0.0;
+  };
+  EXPECT_NEAR(first_pressure_after(b, 0.0), first_pressure_after(a, 15.0), 0.01);
+  for (const std::string bad : {"--start -1", "--start 1e6", "--start x"}) {
+    const RunResult e = run("simulate lift_tall " + bad);
+    EXPECT_EQ(e.exit_code, kExitUsage) << bad;
+    EXPECT_FALSE(e.err.empty()) << bad;
+  }
+}
+
 TEST_F(CliTest, EventsOnStillLog) {
   const fs::path log = simulate("still", "still.csv");
   const Table table = parse_csv(read_text(log));
