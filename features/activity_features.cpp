@@ -29,7 +29,7 @@ constexpr const char* kStatNames[ActivityFeatures::kStatsPerChannel] = {"mean", 
 constexpr const char* kSpectralChannelNames[ActivityFeatures::kSpectralChannels] = {"lin_vertical",
                                                                                    "lin_horizontal"};
 constexpr const char* kSpectralNames[ActivityFeatures::kSpectralPerChannel] = {
-    "band0", "band1", "band2", "band3", "band4", "dominant_hz", "log_power"};
+    "band0", "band1", "band2", "band3", "band4", "dominant_hz", "log_power", "peak_share"};
 
 // "channel.stat" for every feature, built once (host reports only).
 struct FeatureNames {
@@ -43,6 +43,8 @@ struct FeatureNames {
       for (const char* s : kSpectralNames) join(text[i++], c, s);
     }
     join(text[i++], "posture", "tilt_from_gait");
+    join(text[i++], "posture", "up_change");
+    join(text[i++], "gait", "vertical_share");
   }
   static void join(char* out, const char* a, const char* b) {
     int n = 0;
@@ -83,6 +85,13 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   for (int k = 0; k < kFftSize / 2; ++k) {
     const float a = -2.0f * kPi * static_cast<float>(k) / kFftSize;
     twiddle_[k] = {std::cos(a), std::sin(a)};
+  }
+  constexpr int kBits = 6;
+  static_assert((1 << kBits) == kFftSize, "kBits must match kFftSize");
+  for (int i = 0; i < kFftSize; ++i) {
+    int r = 0;
+    for (int bit = 0; bit < kBits; ++bit) r |= ((i >> bit) & 1) << (kBits - 1 - bit);
+    bit_reverse_[i] = static_cast<uint8_t>(r);
   }
   const int window = window_ticks();
   fft_span_ticks_ = window < kFftSize ? window : kFftSize;
@@ -223,13 +232,16 @@ void ActivityFeatures::push_tick(const float* ch) {
       b.max[c] = ch[c];
     }
   } else {
+    // Branch-free min/max so that the channel loop vectorises.
     const float inv_n = inv_count_[n];
     for (int c = 0; c < kChannelCount; ++c) {
-      const float delta = ch[c] - b.mean[c];
-      b.mean[c] += delta * inv_n;
-      b.m2[c] += delta * (ch[c] - b.mean[c]);
-      if (ch[c] < b.min[c]) b.min[c] = ch[c];
-      if (ch[c] > b.max[c]) b.max[c] = ch[c];
+      const float x = ch[c];
+      const float delta = x - b.mean[c];
+      const float mean = b.mean[c] + delta * inv_n;
+      b.mean[c] = mean;
+      b.m2[c] += delta * (x - mean);
+      b.min[c] = x < b.min[c] ? x : b.min[c];
+      b.max[c] = x > b.max[c] ? x : b.max[c];
     }
   }
   spectral_ring_[0][ring_head_] = ch[kLinVertical];
@@ -249,37 +261,58 @@ void ActivityFeatures::compute_window() {
   const float inv_nb = inv_count_[nb];
   const float inv_half = half > 0 ? inv_count_[half] : 0.0f;
   const float inv_total = 1.0f / static_cast<float>(nb * block_ticks_);
+  // Blocks outer, channels inner (contiguous, vectorisable); each channel's
+  // sums still run over the blocks in window order.
+  float mean[kChannelCount], lo[kChannelCount], hi[kChannelCount];
+  float first_half[kChannelCount], second_half[kChannelCount], m2[kChannelCount], spread[kChannelCount];
+  {
+    const Block& b0 = blocks_[first];
+    for (int c = 0; c < kChannelCount; ++c) {
+      mean[c] = 0.0f;
+      lo[c] = b0.min[c];
+      hi[c] = b0.max[c];
+      first_half[c] = 0.0f;
+      second_half[c] = 0.0f;
+      m2[c] = 0.0f;
+      spread[c] = 0.0f;
+    }
+  }
+  for (int k = 0; k < nb; ++k) {
+    const Block& b = blocks_[(first + k) % kMaxBlocks];
+    for (int c = 0; c < kChannelCount; ++c) {
+      mean[c] += b.mean[c];
+      lo[c] = b.min[c] < lo[c] ? b.min[c] : lo[c];
+      hi[c] = b.max[c] > hi[c] ? b.max[c] : hi[c];
+    }
+    if (k < half) {
+      for (int c = 0; c < kChannelCount; ++c) first_half[c] += b.mean[c];
+    }
+    if (k >= nb - half) {
+      for (int c = 0; c < kChannelCount; ++c) second_half[c] += b.mean[c];
+    }
+  }
+  for (int c = 0; c < kChannelCount; ++c) mean[c] *= inv_nb;
+  // Chan et al.: M2 = sum of block M2 + n_block * sum of (block mean - mean)^2.
+  for (int k = 0; k < nb; ++k) {
+    const Block& b = blocks_[(first + k) % kMaxBlocks];
+    for (int c = 0; c < kChannelCount; ++c) {
+      const float d = b.mean[c] - mean[c];
+      m2[c] += b.m2[c];
+      spread[c] += d * d;
+    }
+  }
   float* out = features_;
   for (int c = 0; c < kChannelCount; ++c) {
-    float mean = 0.0f, lo = blocks_[first].min[c], hi = blocks_[first].max[c];
-    float first_half = 0.0f, second_half = 0.0f;
-    for (int k = 0; k < nb; ++k) {
-      const Block& b = blocks_[(first + k) % kMaxBlocks];
-      mean += b.mean[c];
-      if (b.min[c] < lo) lo = b.min[c];
-      if (b.max[c] > hi) hi = b.max[c];
-      if (k < half) first_half += b.mean[c];
-      if (k >= nb - half) second_half += b.mean[c];
-    }
-    mean *= inv_nb;
-    // Chan et al.: M2 = sum of block M2 + n_block * sum of (block mean - mean)^2.
-    float m2 = 0.0f, spread = 0.0f;
-    for (int k = 0; k < nb; ++k) {
-      const Block& b = blocks_[(first + k) % kMaxBlocks];
-      const float d = b.mean[c] - mean;
-      m2 += b.m2[c];
-      spread += d * d;
-    }
-    m2 += spread * static_cast<float>(block_ticks_);
-    const float var = m2 * inv_total;
-    out[0] = mean;
+    const float var = (m2[c] + spread[c] * static_cast<float>(block_ticks_)) * inv_total;
+    out[0] = mean[c];
     out[1] = var > 0.0f ? std::sqrt(var) : 0.0f;
-    out[2] = lo;
-    out[3] = hi;
-    out[4] = (second_half - first_half) * inv_half;
+    out[2] = lo[c];
+    out[3] = hi[c];
+    out[4] = (second_half[c] - first_half[c]) * inv_half;
     out += kStatsPerChannel;
   }
-  compute_spectrum(out);
+  float power[kSpectralChannels];
+  compute_spectrum(out, power);
   out += kSpectralChannels * kSpectralPerChannel;
   // Posture against the walking reference (see the header).
   const Vec3 up = Vec3{features_[kUpX * kStatsPerChannel], features_[kUpY * kStatsPerChannel],
@@ -299,6 +332,18 @@ void ActivityFeatures::compute_window() {
   } else {
     out[0] = kNoReference;
   }
+  // Turn of the up direction between the window's halves (see the header).
+  if (half > 0) {
+    const Vec3 up_first = Vec3{first_half[kUpX], first_half[kUpY], first_half[kUpZ]}.normalized();
+    const Vec3 up_second = Vec3{second_half[kUpX], second_half[kUpY], second_half[kUpZ]}.normalized();
+    float c = up_first.dot(up_second);
+    c = c > 1.0f ? 1.0f : (c < -1.0f ? -1.0f : c);
+    out[1] = std::acos(c);
+  } else {
+    out[1] = 0.0f;
+  }
+  out += kPostureFeatures;
+  out[0] = power[0] / (power[0] + power[1] + kPowerFloor);
   const int64_t window_span_us = static_cast<int64_t>(window_ticks() - 1) * tick_period_us_;
   window_.t_end_us = last_tick_us_;
   window_.t_start_us = last_tick_us_ - window_span_us;
@@ -316,16 +361,25 @@ void ActivityFeatures::power_spectra(const float* a, const float* b, float* powe
   mean_a *= inv_count_[fft_span_ticks_];
   mean_b *= inv_count_[fft_span_ticks_];
   // Bit-reversed load: the iterative radix-2 FFT below then works in place.
-  constexpr int kBits = 6;
-  static_assert((1 << kBits) == kFftSize, "kBits must match kFftSize");
-  for (int i = 0; i < kFftSize; ++i) {
-    int r = 0;
-    for (int bit = 0; bit < kBits; ++bit) r |= ((i >> bit) & 1) << (kBits - 1 - bit);
-    const bool in_span = i < fft_span_ticks_;
-    re[r] = in_span ? (a[i] - mean_a) * hann_[i] : 0.0f;
-    im[r] = in_span ? (b[i] - mean_b) * hann_[i] : 0.0f;
+  for (int i = 0; i < fft_span_ticks_; ++i) {
+    const int r = bit_reverse_[i];
+    re[r] = (a[i] - mean_a) * hann_[i];
+    im[r] = (b[i] - mean_b) * hann_[i];
   }
-  for (int m = 2; m <= kFftSize; m <<= 1) {
+  for (int i = fft_span_ticks_; i < kFftSize; ++i) {
+    const int r = bit_reverse_[i];
+    re[r] = 0.0f;
+    im[r] = 0.0f;
+  }
+  // First stage: every twiddle is exactly 1, so no products (same result).
+  for (int p = 0; p < kFftSize; p += 2) {
+    const float tr = re[p + 1], ti = im[p + 1];
+    re[p + 1] = re[p] - tr;
+    im[p + 1] = im[p] - ti;
+    re[p] += tr;
+    im[p] += ti;
+  }
+  for (int m = 4; m <= kFftSize; m <<= 1) {
     const int half = m >> 1;
     const int stride = kFftSize / m;
     for (int k = 0; k < kFftSize; k += m) {
@@ -352,7 +406,7 @@ void ActivityFeatures::power_spectra(const float* a, const float* b, float* powe
   }
 }
 
-void ActivityFeatures::compute_spectrum(float* out) {
+void ActivityFeatures::compute_spectrum(float* out, float* power_out) {
   // The span is centred on the window's centre.
   const int window = window_ticks();
   const int start_offset = (window - fft_span_ticks_) / 2;
@@ -379,6 +433,12 @@ void ActivityFeatures::compute_spectrum(float* out) {
     for (int b = 0; b < kBandCount; ++b) out[b] = bands[b] * inv_total;
     out[kBandCount] = peak * bin_hz;
     out[kBandCount + 1] = std::log(total / hann_power_ + kPowerFloor);
+    // The peak and its neighbours: a Hann window spreads a pure tone over three bins.
+    // Bin 0 (the mean, removed) is not part of the total.
+    const float near_peak = (peak > 1 ? power[s][peak - 1] : 0.0f) + power[s][peak] +
+                            (peak < kFftSize / 2 ? power[s][peak + 1] : 0.0f);
+    out[kBandCount + 2] = near_peak * inv_total;
+    power_out[s] = total / hann_power_;
     out += kSpectralPerChannel;
   }
 }

@@ -14,7 +14,11 @@
 //   * spectra of the vertical and horizontal linear acceleration from one
 //     64-point complex FFT (the two real signals packed as re + i im), Hann
 //     window centred on the window's centre: band power fractions, dominant
-//     frequency (gait cadence) and log total power.
+//     frequency (gait cadence), log total power, the share of the power at
+//     the dominant frequency (gait regularity), and the vertical share of the
+//     two channels' power;
+//   * posture: the tilt against the up direction held while last walking,
+//     and the turn of the up direction between the window's halves.
 //
 // Time-domain statistics are kept per hop-long block with Welford's update
 // (Welford 1962; blocks merged as in Chan, Golub & LeVeque 1979), so that the
@@ -33,7 +37,7 @@ namespace kinema {
 
 /// Feature layout version: bump when the meaning or order of features changes
 /// (a model file records the version it was trained with).
-constexpr uint16_t kActivityFeatureVersion = 1;
+constexpr uint16_t kActivityFeatureVersion = 2;
 
 struct ActivityFeatureSettings {
   /// Internal (resampled) rate, Hz. Default 50 (HAPT's rate; half of spsw's).
@@ -95,16 +99,27 @@ class ActivityFeatures {
   /// normal gait fundamentals, gait harmonics, impacts.
   static constexpr int kBandCount = 5;
   static constexpr float kBandEdges_hz[kBandCount + 1] = {0.3f, 1.2f, 2.0f, 3.0f, 5.0f, 12.0f};
-  static constexpr int kSpectralPerChannel = kBandCount + 2;  ///< bands, dominant freq, log power
+  /// Per spectral channel: band fractions, dominant frequency, log power, and
+  /// the share of the power within one bin of the dominant one (how regular
+  /// the gait is: level walking is periodic, stairs and shuffles less so).
+  static constexpr int kSpectralPerChannel = kBandCount + 3;
   /// Posture feature: the angle between the window's mean up direction and
   /// the up direction the device had while its wearer last walked (rad;
   /// kNoReference before any walking). The body is upright when walking, so
   /// this angle is the trunk's or thigh's tilt whatever the device's mount:
   /// what tells sitting from standing with a device on the waist or in a pocket.
-  static constexpr int kPostureFeatures = 1;
+  /// Second posture feature: the angle between the mean up direction of the
+  /// window's first half and of its second half (rad): a posture transition
+  /// (standing up, sitting down, lying down) turns the trunk or thigh by tens
+  /// of degrees, walking and turning on the spot leave it upright.
+  static constexpr int kPostureFeatures = 2;
+  /// Gait feature: the vertical share of the linear acceleration's power
+  /// (vertical / (vertical + horizontal)): climbing lifts the body at every
+  /// step, level walking mostly moves it forward.
+  static constexpr int kGaitFeatures = 1;
   static constexpr float kNoReference = -1.0f;  ///< posture feature before any walking
   static constexpr int kFeatureCount =
-      kChannelCount * kStatsPerChannel + kSpectralChannels * kSpectralPerChannel + kPostureFeatures;
+      kChannelCount * kStatsPerChannel + kSpectralChannels * kSpectralPerChannel + kPostureFeatures + kGaitFeatures;
 
   static constexpr int kFftSize = 64;          ///< points of the FFT (power of two)
   static constexpr int kMaxWindowTicks = 128;  ///< longest window, ticks
@@ -152,7 +167,9 @@ class ActivityFeatures {
   void channels_of(const ImuFrame& f, float* out);
   void push_tick(const float* ch);
   void compute_window();
-  void compute_spectrum(float* out);
+  /// Writes the spectral features; returns the total (Hann-normalised) power
+  /// of each spectral channel in `power_out`.
+  void compute_spectrum(float* out, float* power_out);
 
   ActivityFeatureSettings settings_;
   float tick_period_s_ = 0.0f;
@@ -193,6 +210,7 @@ class ActivityFeatures {
   // FFT tables. The FFT spans min(window, kFftSize) ticks centred on the
   // window's centre, Hann-weighted and zero-padded to kFftSize.
   Complex twiddle_[kFftSize / 2];
+  uint8_t bit_reverse_[kFftSize];  ///< load order of the in-place radix-2 FFT
   float hann_[kFftSize];
   float hann_power_ = 1.0f;    ///< sum of squared window weights
   int fft_span_ticks_ = kFftSize;

@@ -4,14 +4,14 @@
 // probe, whose figures are "without the model".
 #include "apps/embedded/kinema_engine.hpp"
 #if KINEMA_WITH_ACTIVITY
-#include "models/hapt-waist.inc"
+#include "models/spsw-phone.inc"
 #endif
 
 extern "C" {
 extern const kinema_activity_model* const kinema_fw_activity_model;
 #if KINEMA_WITH_ACTIVITY
 const kinema_activity_model* const kinema_fw_activity_model =
-    kinema::kinema_activity_model_of(kinema::models::hapt_waist::kModel);
+    kinema::kinema_activity_model_of(kinema::models::spsw_phone::kModel);
 #else
 const kinema_activity_model* const kinema_fw_activity_model = nullptr;
 #endif

@@ -1,10 +1,10 @@
 #include "apps/kinema/activity_models.hpp"
 
-#include "models/hapt-waist.inc"
+#include "models/spsw-phone.inc"
 
 namespace kinema::cli {
 
-const ActivityModel& default_activity_model() { return models::hapt_waist::kModel; }
+const ActivityModel& default_activity_model() { return models::spsw_phone::kModel; }
 
 const ActivityModel* select_activity_model(const std::string& path,
                                            std::unique_ptr<training::HostActivityModel>& holder,

@@ -1,6 +1,9 @@
 // kinema CLI — which activity model a command runs: a model file given with
-// --model, or the default compiled into the binary (models/hapt-waist.inc:
-// the six everyday activities, phone on the waist; see models/README.md).
+// --model, or the default compiled into the binary (models/spsw-phone.inc:
+// a phone in a trouser pocket, seated / standing_up / walking / turning /
+// sitting_down; it keeps calling a walk a walk in pockets, bags and pouches it
+// was not trained on, where hapt-waist, fitted to one waist mount, says
+// "lying"; see models/README.md).
 #pragma once
 #include <memory>
 #include <string>

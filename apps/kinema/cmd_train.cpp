@@ -29,7 +29,7 @@ namespace {
 constexpr const char* kHelp =
     "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
-    "         [--rate HZ] [--settle S] [--max-files N]\n"
+    "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
     "`label`), reports subject-wise K-fold cross-validation (`# subject:`) for\n"
@@ -45,6 +45,8 @@ constexpr const char* kHelp =
     "  --rate HZ         internal feature rate, Hz (default 50)\n"
     "  --settle S        scoring: seconds left out after a true change (default 2)\n"
     "  --trees N         random trees: forest size (default 40)\n"
+    "  --weak N          boosting: trees per class (default 60)\n"
+    "  --depth N         boosting: depth of each tree (default 3)\n"
     "  --confirm N, --smooth N  classifier hysteresis in the CV (defaults: the classifier's)\n"
     "  --max-files N     use only the first N files (quick runs, tests)\n";
 
@@ -102,6 +104,8 @@ int train_activity(Args& args) {
   if (args.value("max-files", value)) max_files = static_cast<size_t>(std::atol(value.c_str()));
   if (args.value("settle", value)) settle_s = std::atof(value.c_str());
   if (args.value("trees", value)) params.rtrees_trees = std::atoi(value.c_str());
+  if (args.value("weak", value)) params.boost_weak_count = std::atoi(value.c_str());
+  if (args.value("depth", value)) params.boost_max_depth = std::atoi(value.c_str());
   ActivityClassifierSettings decision;  // hysteresis used in the row-by-row CV
   if (args.value("confirm", value)) decision.confirm_windows = std::atoi(value.c_str());
   if (args.value("smooth", value)) decision.smoothing_windows = std::atoi(value.c_str());
@@ -109,6 +113,7 @@ int train_activity(Args& args) {
   if (args.value("window", value)) bad |= !parse_float(value, fs.window_s);
   if (args.value("hop", value)) bad |= !parse_float(value, fs.hop_s);
   if (args.value("rate", value)) bad |= !parse_float(value, fs.rate_hz);
+  bad |= params.boost_weak_count < 1 || params.boost_max_depth < 1;
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1 || out_path.empty() || bad || folds < 2 ||
       params.rtrees_trees < 1) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/kinema/activity_models.hpp"
 #include "apps/kinema/activity_score.hpp"
 #include "apps/kinema/attitude_score.hpp"
 #include "classifiers/training/activity_model_file.hpp"
@@ -78,6 +79,46 @@ TEST(ActivityEval, SpswWatch) {
   EXPECT_GE(s.accuracy(), kSpswMinAccuracy);
   EXPECT_GE(s.macro_f1(), kSpswWatchMinMacroF1);
   EXPECT_LE(s.median_latency_s(), kMaxMedianLatency_s);
+}
+
+/// Share of the rows of the recordings in `data` whose path contains `part`
+/// during which `model` reports "walking" (rows before its first event: not).
+double walking_share(const std::string& data, const std::string& part, const ActivityModel& model) {
+  ActivityClassifierSettings cs;
+  cs.model = &model;
+  std::string error;
+  uint64_t rows = 0, walking = 0;
+  for (const std::string& path : list_recordings(std::string(KINEMA_DATA_DIR) + "/" + data)) {
+    if (path.find(part) == std::string::npos) continue;
+    TruthRows truth;
+    std::vector<ActivityMark> events;
+    EXPECT_TRUE(read_truth_rows(path, truth, error)) << error;
+    EXPECT_TRUE(run_activity(path, cs, events, error)) << error;
+    size_t next = 0;
+    const char* in_force = "";
+    for (double t_s : truth.t_s) {
+      while (next < events.size() && static_cast<double>(events[next].t_us) * 1e-6 <= t_s) {
+        in_force = events[next++].label.c_str();
+      }
+      walking += std::string(in_force) == "walking";
+      ++rows;
+    }
+  }
+  return rows > 0 ? static_cast<double>(walking) / static_cast<double>(rows) : 0.0;
+}
+
+// The default model of `kinema events` must know a walking phone in a
+// trouser pocket, whatever its orientation there (oxford-steps: other
+// people, phones and pockets than any model was trained on; every recording
+// is a walk). Measured: spsw-phone (the default) 0.86; hapt-waist 0.00 (its
+// device-frame posture features, fitted to one waist mount, read "lying").
+constexpr double kDefaultModelMinPocketWalkingShare = 0.80;
+
+TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
+  if (!have("oxford-steps")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/oxford-steps";
+  const double share = walking_share("oxford-steps", "Pocket", cli::default_activity_model());
+  std::printf("default model: walking in %.4f of the pocket rows\n", share);
+  EXPECT_GE(share, kDefaultModelMinPocketWalkingShare);
 }
 
 }  // namespace

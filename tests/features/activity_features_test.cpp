@@ -110,6 +110,40 @@ TEST(ActivityFeatures, StatisticsAndSpectrumOfAKnownSignal) {
   EXPECT_GT(w[index_of("lin_vertical.band1")] + w[index_of("lin_vertical.band2")], 0.9);
   // Walking-like: the posture reference is set and the device did not tilt.
   EXPECT_NEAR(w[index_of("posture.tilt_from_gait")], 0.0, 1e-3);
+  // No turn of the up direction; all the motion vertical; a pure tone (its
+  // power within one bin of the peak).
+  EXPECT_NEAR(w[index_of("posture.up_change")], 0.0, 1e-3);
+  EXPECT_NEAR(w[index_of("gait.vertical_share")], 1.0, 1e-3);
+  EXPECT_GT(w[index_of("lin_vertical.peak_share")], 0.9);
+}
+
+TEST(ActivityFeatures, UpChangeIsTheTurnBetweenTheWindowHalves) {
+  // The device turns about its x axis at a steady 0.4 rad/s while its
+  // wearer sways horizontally: the halves of a 2.56 s window (8 blocks of
+  // 16 ticks at 50 Hz) are centred 64 ticks = 1.28 s apart.
+  ActivityFeatures f;
+  ImuSample sample;
+  ImuFrame frame;
+  constexpr double kRate_hz = 50.0, kTurn_rps = 0.4;
+  std::vector<float> w;
+  for (int i = 0; i < 500; ++i) {
+    const double t_s = i / kRate_hz, phi = kTurn_rps * t_s;
+    const Vec3 up{0.0f, static_cast<float>(std::sin(phi)), static_cast<float>(std::cos(phi))};
+    const float sway = static_cast<float>(1.0 * std::sin(2 * kPi * 1.0 * t_s));
+    sample.t_us = static_cast<int64_t>(std::llround(t_s * 1e6));
+    sample.accel_mps2 = up * 9.81f;
+    sample.gyro_rps = Vec3{static_cast<float>(kTurn_rps), 0.0f, 0.0f};
+    sample.has_gyro = true;
+    frame.sample = &sample;
+    frame.dt_s = static_cast<float>(1.0 / kRate_hz);
+    frame.gravity_device_mps2 = up * 9.81f;
+    frame.linear_accel_world_mps2 = Vec3{sway, 0.0f, 0.0f};
+    if (f.on_imu(frame)) w.assign(f.window().features, f.window().features + ActivityFeatures::kFeatureCount);
+  }
+  ASSERT_FALSE(w.empty());
+  EXPECT_NEAR(w[index_of("posture.up_change")], kTurn_rps * 1.28, 1e-3);
+  EXPECT_NEAR(w[index_of("gait.vertical_share")], 0.0, 1e-3);  // all the motion horizontal
+  EXPECT_NEAR(w[index_of("tilt_rate.mean")], kTurn_rps, 1e-4);
 }
 
 TEST(ActivityFeatures, InputRateDoesNotMatter) {
