@@ -9,7 +9,6 @@ ActivityClassifier::ActivityClassifier(const ActivityClassifierSettings& setting
 
 void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
   settings_ = settings;
-  if (settings_.confirm_windows < 1) settings_.confirm_windows = 1;
   if (settings_.smoothing_windows < 1) settings_.smoothing_windows = 1;
   if (settings_.smoothing_windows > kMaxSmoothingWindows) settings_.smoothing_windows = kMaxSmoothingWindows;
   model_ = nullptr;
@@ -22,7 +21,9 @@ void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
     fs.window_s = m->features.window_s;
     fs.hop_s = m->features.hop_s;
     features_.configure(fs);
+    if (settings_.confirm_windows <= 0) settings_.confirm_windows = m->confirm_windows;
   }
+  if (settings_.confirm_windows <= 0) settings_.confirm_windows = kDefaultConfirmWindows;
   hop_us_ = static_cast<int64_t>(features_.hop_ticks()) *
             static_cast<int64_t>(features_.tick_period_s() * kUsPerS + 0.5f);
   // A moving average over S windows lags its input by (S - 1) / 2 hops.

@@ -27,8 +27,10 @@ struct ActivityClassifierSettings {
   /// The model; nullptr (or a model that does not fit the features) = no events.
   /// Default nullptr.
   const ActivityModel* model = nullptr;
-  /// Windows in a row a new activity must win before it is reported. Default 2.
-  int confirm_windows = 2;
+  /// Windows in a row a new activity must win before it is reported; 0 = the
+  /// model's choice (ActivityModel::confirm_windows), kDefaultConfirmWindows
+  /// when the model gives none. Default 0.
+  int confirm_windows = 0;
   /// Windows whose class probabilities are averaged (1 = none), at most
   /// kMaxSmoothingWindows. Default 1.
   int smoothing_windows = 1;
@@ -40,6 +42,7 @@ struct ActivityClassifierSettings {
 class ActivityClassifier final : public Detector {
  public:
   static constexpr int kMaxSmoothingWindows = 8;
+  static constexpr int kDefaultConfirmWindows = 2;  ///< for a model that names no confirm_windows
   static constexpr int kNone = -1;
 
   explicit ActivityClassifier(const ActivityClassifierSettings& settings = {});

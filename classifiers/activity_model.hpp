@@ -68,6 +68,11 @@ struct ActivityModel {
   const float* output_scale = nullptr;  ///< 2 per output: y' = y * scale + shift
   float activation_alpha = 0.0f;
   float activation_beta = 0.0f;
+
+  /// Windows in a row a new activity must win before the classifier reports
+  /// it, as chosen by the model's row-by-row cross-validation (it depends on
+  /// the hop: one 0.1 s hop vs two 0.32 s hops); 0 = not given.
+  uint8_t confirm_windows = 0;
 };
 
 /// Size of the model's arrays in bytes (what it costs in flash).

@@ -47,7 +47,8 @@ constexpr const char* kHelp =
     "  --trees N         random trees: forest size (default 40)\n"
     "  --weak N          boosting: trees per class (default 60)\n"
     "  --depth N         boosting: depth of each tree (default 3)\n"
-    "  --confirm N, --smooth N  classifier hysteresis in the CV (defaults: the classifier's)\n"
+    "  --confirm N, --smooth N  classifier hysteresis in the CV (defaults: the classifier's);\n"
+    "                    the model file records the confirm count it was scored with\n"
     "  --max-files N     use only the first N files (quick runs, tests)\n";
 
 struct FileData {
@@ -107,6 +108,9 @@ int train_activity(Args& args) {
   if (args.value("weak", value)) params.boost_weak_count = std::atoi(value.c_str());
   if (args.value("depth", value)) params.boost_max_depth = std::atoi(value.c_str());
   ActivityClassifierSettings decision;  // hysteresis used in the row-by-row CV
+  // The CV scores with the classifier's default unless --confirm is given;
+  // either way the model records the value it was scored with.
+  decision.confirm_windows = ActivityClassifier::kDefaultConfirmWindows;
   if (args.value("confirm", value)) decision.confirm_windows = std::atoi(value.c_str());
   if (args.value("smooth", value)) decision.smoothing_windows = std::atoi(value.c_str());
   bool bad = false;
@@ -114,6 +118,7 @@ int train_activity(Args& args) {
   if (args.value("hop", value)) bad |= !parse_float(value, fs.hop_s);
   if (args.value("rate", value)) bad |= !parse_float(value, fs.rate_hz);
   bad |= params.boost_weak_count < 1 || params.boost_max_depth < 1;
+  bad |= decision.confirm_windows < 1 || decision.confirm_windows > 255;
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1 || out_path.empty() || bad || folds < 2 ||
       params.rtrees_trees < 1) {
@@ -286,6 +291,8 @@ int train_activity(Args& args) {
   training::TrainingSet all = gather(-1, false);
   auto final_model = training::train_model(best->type, all, static_cast<int>(labels.size()), params);
   auto core = final_model->export_model(labels, config);
+  // The hysteresis the CV scored with travels with the model.
+  core->confirm_windows = static_cast<uint8_t>(decision.confirm_windows);
   char line[256];
   std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", pos[0].c_str(),
                 device.empty() ? "" : ", device ", device.c_str(), files.size(), subjects.size(), all.rows());

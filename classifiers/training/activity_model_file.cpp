@@ -69,6 +69,7 @@ const ActivityModel& HostActivityModel::view() {
   view_.output_scale = output_scale.data();
   view_.activation_alpha = activation_alpha;
   view_.activation_beta = activation_beta;
+  view_.confirm_windows = confirm_windows;
   return view_;
 }
 
@@ -128,6 +129,10 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
       for (std::string& l : m->labels) {
         if (!(in >> l)) return fail("too few labels");
       }
+    } else if (key == "decision") {
+      int confirm = 0;
+      if (!(in >> confirm) || confirm < 0 || confirm > 255) return fail("bad decision line");
+      m->confirm_windows = static_cast<uint8_t>(confirm);
     } else if (key == "trees") {
       size_t trees = 0;
       if (!(in >> trees >> pending_nodes) || trees == 0 || pending_nodes == 0) return fail("bad trees line");
@@ -179,6 +184,7 @@ bool save_activity_model(HostActivityModel& m, const std::string& path, std::str
   out << "labels " << m.labels.size();
   for (const std::string& l : m.labels) out << ' ' << l;
   out << '\n';
+  if (m.confirm_windows > 0) out << "decision " << static_cast<int>(m.confirm_windows) << '\n';
   if (m.kind == ActivityModelKind::kMlp) {
     out << "mlp " << (m.layer_sizes.size() - 1);
     for (uint16_t s : m.layer_sizes) out << ' ' << s;
@@ -263,6 +269,7 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
     << "    " << v.tree_count << ", " << offsets << ", " << trees << ", " << v.node_count << ", " << classes << ",\n"
     << "    " << static_cast<int>(v.layer_count) << ", " << sizes << ", " << weights << ", " << v.weight_count << ", "
     << in_scale << ", " << out_scale << ", " << cfloat(v.activation_alpha) << ", " << cfloat(v.activation_beta) << ",\n"
+    << "    " << static_cast<int>(v.confirm_windows) << ",\n"
     << "};\n\n}  // namespace " << ns << '\n';
   return o.str();
 }

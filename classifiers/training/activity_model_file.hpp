@@ -8,6 +8,7 @@
 //   kind forest|boost|mlp
 //   features VERSION COUNT RATE_HZ WINDOW_S HOP_S
 //   labels N LABEL...
+//   decision CONFIRM_WINDOWS (optional; the classifier's confirm_windows)
 //   trees T NODES            (forest, boost) then `offsets O...`, for boost
 //                            `classes C...`, then NODES lines `node F R V`
 //   mlp L SIZE...            (mlp) then `activation ALPHA BETA`,
@@ -39,6 +40,7 @@ class HostActivityModel {
   std::vector<uint16_t> layer_sizes;
   std::vector<float> weights, input_scale, output_scale;
   float activation_alpha = 0.0f, activation_beta = 0.0f;
+  uint8_t confirm_windows = 0;  ///< ActivityModel::confirm_windows
   std::vector<std::string> comments;  ///< '#' lines: provenance, CV figures
 
   /// The core view of the arrays above; valid while this object lives and

@@ -1,9 +1,11 @@
 // Activity classification cost: features (resampling, block statistics, the
 // packed FFT, posture) plus model inference, per input sample, amortised over
 // the windows (one every hop). Frames come from the pipeline over the
-// simulator's walk_pocket scenario at 50 Hz (HAPT's rate, the default model's
-// internal rate) and 100 Hz (spsw's), computed once and cycled. Counters:
-// state bytes (ActivityFeatures, ActivityClassifier) and the model's bytes.
+// simulator's walk_pocket scenario at 50 Hz (HAPT's rate, the models'
+// internal rate) and 100 Hz (spsw's), computed once and cycled; hapt-waist
+// (one window every 0.32 s) and spsw-phone (the default of `kinema events`,
+// one every 0.1 s). Counters: state bytes (ActivityFeatures,
+// ActivityClassifier) and the model's bytes.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -98,10 +100,12 @@ void features_and_inference(benchmark::State& state, double rate_hz, const Activ
 
 void BM_ActivityHaptModel50Hz(benchmark::State& s) { features_and_inference(s, 50.0, models::hapt_waist::kModel); }
 void BM_ActivityHaptModel100Hz(benchmark::State& s) { features_and_inference(s, 100.0, models::hapt_waist::kModel); }
+void BM_ActivitySpswModel50Hz(benchmark::State& s) { features_and_inference(s, 50.0, models::spsw_phone::kModel); }
 void BM_ActivitySpswModel100Hz(benchmark::State& s) { features_and_inference(s, 100.0, models::spsw_phone::kModel); }
 
 BENCHMARK(BM_ActivityHaptModel50Hz);
 BENCHMARK(BM_ActivityHaptModel100Hz);
+BENCHMARK(BM_ActivitySpswModel50Hz);
 BENCHMARK(BM_ActivitySpswModel100Hz);
 
 }  // namespace

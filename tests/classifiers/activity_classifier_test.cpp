@@ -80,7 +80,22 @@ TEST(ActivityClassifier, ReportsChangesDatedWhenTheyBegan) {
   // The change is at 6 s in the stream's time; judged within half a window.
   EXPECT_NEAR(ev[1].t_us * 1e-6, 6.0, 0.5);
   EXPECT_GT(ev[1].t_emit_us, ev[1].t_us);
-  EXPECT_LT(ev[1].t_emit_us * 1e-6, 6.0 + 1.0 + 0.1 * s.confirm_windows);
+  // The model names no confirm count: the classifier's default applies.
+  EXPECT_LT(ev[1].t_emit_us * 1e-6, 6.0 + 1.0 + 0.1 * ActivityClassifier::kDefaultConfirmWindows);
+}
+
+TEST(ActivityClassifier, TheModelsConfirmCountUnlessTheSettingsGiveOne) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 20;  // 2 s: the 1.5 s bounce below does not last
+  ActivityClassifierSettings s;
+  s.model = &m;
+  std::vector<Event> ev = run(s, 5.0, 6.5);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].activity.label, 0);
+  s.confirm_windows = 1;  // an explicit setting wins over the model's
+  ev = run(s, 5.0, 6.5);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[1].activity.label, 1);
 }
 
 TEST(ActivityClassifier, HysteresisIgnoresABlip) {

@@ -18,14 +18,15 @@ namespace kinema::eval {
 namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
-// Measured: HAPT 1.0000 / 1.0000 (training subjects), latency 0.91 s;
-// spsw phone 0.9637 / F1 0.9429, latency 0.65 s; watch 0.9612 / F1 0.9392, 0.64 s.
-constexpr double kHaptMinAccuracy = 0.995;
-constexpr double kHaptMinMacroF1 = 0.995;
-constexpr double kSpswPhoneMinMacroF1 = 0.935;
-constexpr double kSpswWatchMinMacroF1 = 0.930;
-constexpr double kSpswMinAccuracy = 0.955;
+// Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 0.94 s;
+// spsw phone 0.9705 / F1 0.9557, latency 0.55 s; watch 0.9688 / F1 0.9546, 0.54 s.
+constexpr double kHaptMinAccuracy = 0.999;
+constexpr double kHaptMinMacroF1 = 0.999;
+constexpr double kSpswPhoneMinMacroF1 = 0.952;
+constexpr double kSpswWatchMinMacroF1 = 0.951;
+constexpr double kSpswMinAccuracy = 0.966;
 constexpr double kMaxMedianLatency_s = 1.0;
+constexpr double kSpswMaxMedianLatency_s = 0.6;
 constexpr double kHaptSettle_s = 2.0;   // the settling times
 constexpr double kSpswSettle_s = 0.25;
 
@@ -69,7 +70,7 @@ TEST(ActivityEval, SpswPhone) {
   std::printf("%s", format_activity_report(s).c_str());
   EXPECT_GE(s.accuracy(), kSpswMinAccuracy);
   EXPECT_GE(s.macro_f1(), kSpswPhoneMinMacroF1);
-  EXPECT_LE(s.median_latency_s(), kMaxMedianLatency_s);
+  EXPECT_LE(s.median_latency_s(), kSpswMaxMedianLatency_s);
 }
 
 TEST(ActivityEval, SpswWatch) {
@@ -78,7 +79,7 @@ TEST(ActivityEval, SpswWatch) {
   std::printf("%s", format_activity_report(s).c_str());
   EXPECT_GE(s.accuracy(), kSpswMinAccuracy);
   EXPECT_GE(s.macro_f1(), kSpswWatchMinMacroF1);
-  EXPECT_LE(s.median_latency_s(), kMaxMedianLatency_s);
+  EXPECT_LE(s.median_latency_s(), kSpswMaxMedianLatency_s);
 }
 
 /// Share of the rows of the recordings in `data` whose path contains `part`
@@ -110,9 +111,9 @@ double walking_share(const std::string& data, const std::string& part, const Act
 // The default model of `kinema events` must know a walking phone in a
 // trouser pocket, whatever its orientation there (oxford-steps: other
 // people, phones and pockets than any model was trained on; every recording
-// is a walk). Measured: spsw-phone (the default) 0.86; hapt-waist 0.00 (its
+// is a walk). Measured: spsw-phone (the default) 0.8614; hapt-waist 0 (its
 // device-frame posture features, fitted to one waist mount, read "lying").
-constexpr double kDefaultModelMinPocketWalkingShare = 0.80;
+constexpr double kDefaultModelMinPocketWalkingShare = 0.85;
 
 TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
   if (!have("oxford-steps")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/oxford-steps";
