@@ -362,7 +362,7 @@ inline constexpr kinema::ActivityModel kModel = {
     6, kLabels,
     180, kTreeOffsets, kNodes, 2348, kTreeClass,
     0, nullptr, nullptr, 0, nullptr, nullptr, 0.0f, 0.0f,
-    0,
+    2,
 };
 
 }  // namespace kinema::models::hapt_waist
