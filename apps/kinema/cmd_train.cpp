@@ -29,7 +29,7 @@ namespace {
 constexpr const char* kHelp =
     "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
-    "         [--rate HZ] [--settle S] [--max-files N]\n"
+    "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
     "`label`), reports subject-wise K-fold cross-validation (`# subject:`) for\n"
@@ -45,7 +45,10 @@ constexpr const char* kHelp =
     "  --rate HZ         internal feature rate, Hz (default 50)\n"
     "  --settle S        scoring: seconds left out after a true change (default 2)\n"
     "  --trees N         random trees: forest size (default 40)\n"
-    "  --confirm N, --smooth N  classifier hysteresis in the CV (defaults: the classifier's)\n"
+    "  --weak N          boosting: trees per class (default 60)\n"
+    "  --depth N         boosting: depth of each tree (default 3)\n"
+    "  --confirm N, --smooth N  classifier hysteresis in the CV (defaults: the classifier's);\n"
+    "                    the model file records the confirm count it was scored with\n"
     "  --max-files N     use only the first N files (quick runs, tests)\n";
 
 struct FileData {
@@ -102,13 +105,20 @@ int train_activity(Args& args) {
   if (args.value("max-files", value)) max_files = static_cast<size_t>(std::atol(value.c_str()));
   if (args.value("settle", value)) settle_s = std::atof(value.c_str());
   if (args.value("trees", value)) params.rtrees_trees = std::atoi(value.c_str());
+  if (args.value("weak", value)) params.boost_weak_count = std::atoi(value.c_str());
+  if (args.value("depth", value)) params.boost_max_depth = std::atoi(value.c_str());
   ActivityClassifierSettings decision;  // hysteresis used in the row-by-row CV
+  // The CV scores with the classifier's default unless --confirm is given;
+  // either way the model records the value it was scored with.
+  decision.confirm_windows = ActivityClassifier::kDefaultConfirmWindows;
   if (args.value("confirm", value)) decision.confirm_windows = std::atoi(value.c_str());
   if (args.value("smooth", value)) decision.smoothing_windows = std::atoi(value.c_str());
   bool bad = false;
   if (args.value("window", value)) bad |= !parse_float(value, fs.window_s);
   if (args.value("hop", value)) bad |= !parse_float(value, fs.hop_s);
   if (args.value("rate", value)) bad |= !parse_float(value, fs.rate_hz);
+  bad |= params.boost_weak_count < 1 || params.boost_max_depth < 1;
+  bad |= decision.confirm_windows < 1 || decision.confirm_windows > 255;
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1 || out_path.empty() || bad || folds < 2 ||
       params.rtrees_trees < 1) {
@@ -281,6 +291,8 @@ int train_activity(Args& args) {
   training::TrainingSet all = gather(-1, false);
   auto final_model = training::train_model(best->type, all, static_cast<int>(labels.size()), params);
   auto core = final_model->export_model(labels, config);
+  // The hysteresis the CV scored with travels with the model.
+  core->confirm_windows = static_cast<uint8_t>(decision.confirm_windows);
   char line[256];
   std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", pos[0].c_str(),
                 device.empty() ? "" : ", device ", device.c_str(), files.size(), subjects.size(), all.rows());

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/kinema/activity_models.hpp"
 #include "apps/kinema/activity_score.hpp"
 #include "apps/kinema/attitude_score.hpp"
 #include "classifiers/training/activity_model_file.hpp"
@@ -17,14 +18,15 @@ namespace kinema::eval {
 namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
-// Measured: HAPT 1.0000 / 1.0000 (training subjects), latency 0.91 s;
-// spsw phone 0.9637 / F1 0.9429, latency 0.65 s; watch 0.9612 / F1 0.9392, 0.64 s.
-constexpr double kHaptMinAccuracy = 0.995;
-constexpr double kHaptMinMacroF1 = 0.995;
-constexpr double kSpswPhoneMinMacroF1 = 0.935;
-constexpr double kSpswWatchMinMacroF1 = 0.930;
-constexpr double kSpswMinAccuracy = 0.955;
+// Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 0.94 s;
+// spsw phone 0.9705 / F1 0.9557, latency 0.55 s; watch 0.9688 / F1 0.9546, 0.54 s.
+constexpr double kHaptMinAccuracy = 0.999;
+constexpr double kHaptMinMacroF1 = 0.999;
+constexpr double kSpswPhoneMinMacroF1 = 0.952;
+constexpr double kSpswWatchMinMacroF1 = 0.951;
+constexpr double kSpswMinAccuracy = 0.966;
 constexpr double kMaxMedianLatency_s = 1.0;
+constexpr double kSpswMaxMedianLatency_s = 0.6;
 constexpr double kHaptSettle_s = 2.0;   // the settling times
 constexpr double kSpswSettle_s = 0.25;
 
@@ -68,7 +70,7 @@ TEST(ActivityEval, SpswPhone) {
   std::printf("%s", format_activity_report(s).c_str());
   EXPECT_GE(s.accuracy(), kSpswMinAccuracy);
   EXPECT_GE(s.macro_f1(), kSpswPhoneMinMacroF1);
-  EXPECT_LE(s.median_latency_s(), kMaxMedianLatency_s);
+  EXPECT_LE(s.median_latency_s(), kSpswMaxMedianLatency_s);
 }
 
 TEST(ActivityEval, SpswWatch) {
@@ -77,7 +79,47 @@ TEST(ActivityEval, SpswWatch) {
   std::printf("%s", format_activity_report(s).c_str());
   EXPECT_GE(s.accuracy(), kSpswMinAccuracy);
   EXPECT_GE(s.macro_f1(), kSpswWatchMinMacroF1);
-  EXPECT_LE(s.median_latency_s(), kMaxMedianLatency_s);
+  EXPECT_LE(s.median_latency_s(), kSpswMaxMedianLatency_s);
+}
+
+/// Share of the rows of the recordings in `data` whose path contains `part`
+/// during which `model` reports "walking" (rows before its first event: not).
+double walking_share(const std::string& data, const std::string& part, const ActivityModel& model) {
+  ActivityClassifierSettings cs;
+  cs.model = &model;
+  std::string error;
+  uint64_t rows = 0, walking = 0;
+  for (const std::string& path : list_recordings(std::string(KINEMA_DATA_DIR) + "/" + data)) {
+    if (path.find(part) == std::string::npos) continue;
+    TruthRows truth;
+    std::vector<ActivityMark> events;
+    EXPECT_TRUE(read_truth_rows(path, truth, error)) << error;
+    EXPECT_TRUE(run_activity(path, cs, events, error)) << error;
+    size_t next = 0;
+    const char* in_force = "";
+    for (double t_s : truth.t_s) {
+      while (next < events.size() && static_cast<double>(events[next].t_us) * 1e-6 <= t_s) {
+        in_force = events[next++].label.c_str();
+      }
+      walking += std::string(in_force) == "walking";
+      ++rows;
+    }
+  }
+  return rows > 0 ? static_cast<double>(walking) / static_cast<double>(rows) : 0.0;
+}
+
+// The default model of `kinema events` must know a walking phone in a
+// trouser pocket, whatever its orientation there (oxford-steps: other
+// people, phones and pockets than any model was trained on; every recording
+// is a walk). Measured: spsw-phone (the default) 0.8614; hapt-waist 0 (its
+// device-frame posture features, fitted to one waist mount, read "lying").
+constexpr double kDefaultModelMinPocketWalkingShare = 0.85;
+
+TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
+  if (!have("oxford-steps")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/oxford-steps";
+  const double share = walking_share("oxford-steps", "Pocket", cli::default_activity_model());
+  std::printf("default model: walking in %.4f of the pocket rows\n", share);
+  EXPECT_GE(share, kDefaultModelMinPocketWalkingShare);
 }
 
 }  // namespace
