@@ -17,6 +17,8 @@ constexpr float kRetuneFraction = 0.1f;
 constexpr float kNoiseReferencePressure_hpa = 1000.0f;
 /// Longest prediction step, s: a longer hole is a gap and restarts the filter.
 constexpr float kMaxPredictStep_s = 1.0f;
+/// Gain of the running mean of the barometer's period (about ten readings).
+constexpr float kPeriodGain = 0.1f;
 
 float seconds_between(int64_t later_us, int64_t earlier_us) {
   return static_cast<float>(later_us - earlier_us) * kSecondsPerMicro;
@@ -59,6 +61,11 @@ void VerticalMotion::reset() {
   floors_ = 0;
   baro_lp_us_ = 0;
   baro_lp_m_ = 0.0f;
+  baro_period_s_ = 0.0f;
+  baro_lp_n_ = 0;
+  stop_ref_m_ = stop_baro_sum_m_ = 0.0f;
+  stop_ref_us_ = 0;
+  stop_baro_count_ = 0;
 }
 
 void VerticalMotion::on_gap(int64_t /*t_us*/) {
@@ -149,6 +156,15 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
     p_hv_ += dt_s * p_vv_ + q * dt_s * dt_s * 0.5f;
     p_vv_ += q * dt_s;
   }
+  if (last_accepted_us_ != 0) {
+    // The barometer's period, from the accepted readings' intervals (a hole
+    // longer than kMaxPredictStep_s is a gap, not the rate).
+    const float interval_s = seconds_between(sample.t_us, last_accepted_us_);
+    if (interval_s > 0.0f && interval_s <= kMaxPredictStep_s) {
+      baro_period_s_ = baro_period_s_ > 0.0f ? baro_period_s_ + kPeriodGain * (interval_s - baro_period_s_)
+                                             : interval_s;
+    }
+  }
   last_pressure_hpa_ = sample.pressure_hpa;
   last_accepted_us_ = sample.t_us;
   // The first start_fit_s of readings, for a line through them: where a
@@ -185,12 +201,20 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   // (dt / (tau + dt): the backward-Euler gain, close to 1 - exp(-dt / tau)
   // without an exponential per reading)
   const float lp_dt_s = seconds_between(sample.t_us, baro_lp_us_);
-  const float k_level = lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s);
+  // It starts as the running mean of the readings: a first reading alone
+  // carries their whole noise.
+  ++baro_lp_n_;
+  const float k_level = std::fmax(lp_dt_s / (baro_span_s(settings_.level_altitude_tau_s) + lp_dt_s),
+                                  1.0f / static_cast<float>(baro_lp_n_));
   baro_lp_m_ = baro_lp_us_ != 0 ? baro_lp_m_ + k_level * (altitude_m - baro_lp_m_) : altitude_m;
   baro_lp_us_ = sample.t_us;
   if (holding_) {
     hold_baro_sum_m_ += altitude_m;
     ++hold_baro_count_;
+  }
+  if (state_ != VerticalState::kLevel) {
+    stop_baro_sum_m_ += altitude_m;
+    ++stop_baro_count_;
   }
   const float k_h = p_hh_ / s, k_v = p_hv_ / s;
   h_m_ += k_h * innovation;
@@ -253,26 +277,57 @@ void VerticalMotion::start_move(int64_t t_us, EventSink& sink) {
   const bool continues = candidate_dir_ == last_move_dir_ &&
                          seconds_between(t_us, last_move_end_us_) <= settings_.floor_continue_s;
   if (!continues) floor_ref_m_ = candidate_h_m_;
+  stop_ref_m_ = baro_lp_m_;
+  stop_ref_us_ = t_us;
+  stop_baro_sum_m_ = 0.0f;
+  stop_baro_count_ = 0;
   emit_vertical(sink, candidate_t_us_, t_us, report_h_m_);
 }
 
-void VerticalMotion::end_move(int64_t t_us, EventSink& sink) {
-  last_move_dir_ = state_ == VerticalState::kAscending ? 1 : -1;
+float VerticalMotion::baro_span_s(float duration_s) const {
+  return std::fmax(duration_s, settings_.min_baro_periods * baro_period_s_);
+}
+
+void VerticalMotion::count_floors(int dir, float altitude_m, int64_t t_us, EventSink& sink) {
+  // A change within floor_tolerance_floors of a whole floor is one: the
+  // readings' noise must not decide a ride that stops at a floor's height.
+  const float reach_m = settings_.floor_height_m * (1.0f - settings_.floor_tolerance_floors);
+  while (static_cast<float>(dir) * (altitude_m - floor_ref_m_) >= reach_m) {
+    floor_ref_m_ += static_cast<float>(dir) * settings_.floor_height_m;
+    floors_ += dir;
+    Event e;
+    e.cls = EventClass::kFloor;
+    e.t_us = t_us;
+    e.t_emit_us = t_us;
+    e.floor = FloorPayload{static_cast<int8_t>(dir), via_, h_m_};
+    sink.emit(e);
+  }
+}
+
+void VerticalMotion::end_move(int64_t t_us, int64_t since_us, float end_h_m, EventSink& sink) {
+  const int dir = state_ == VerticalState::kAscending ? 1 : -1;
+  // The floor the readings over the stop reached (the smoothed one lags).
+  count_floors(dir, end_h_m, t_us, sink);
+  last_move_dir_ = static_cast<int8_t>(dir);
   last_move_end_us_ = t_us;
   state_ = VerticalState::kLevel;
   via_ = pending_via_ = VerticalVia::kUnknown;
   candidate_dir_ = 0;
   holding_ = false;
+  // The next move starts from this level.
+  level_h_m_ = end_h_m;
+  level_since_us_ = since_us;
+  level_lp_started_ = true;
+  emit_vertical(sink, since_us, t_us, end_h_m);
+}
+
+void VerticalMotion::end_move_at_hold(int64_t t_us, EventSink& sink) {
   // Reported when the move ended, at the altitude it ended at: the mean
   // barometric altitude over the hold, when the device was level (the
   // filter's constant-speed model overshoots a lift's stop a little).
   const float end_h_m = hold_baro_count_ > 0 ? hold_baro_sum_m_ / static_cast<float>(hold_baro_count_)
                                               : (slow_ ? slow_h_m_ : hold_h_m_);
-  // The next move starts from this level.
-  level_h_m_ = end_h_m;
-  level_since_us_ = hold_start_us_;
-  level_lp_started_ = true;
-  emit_vertical(sink, slow_ ? slow_since_us_ : hold_start_us_, t_us, end_h_m);
+  end_move(t_us, slow_ ? slow_since_us_ : hold_start_us_, end_h_m, sink);
 }
 
 void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
@@ -286,7 +341,7 @@ void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
   }
   // Already slower than level_speed_mps: the move ended; a clip cut while
   // the ride is still going ends moving.
-  if (holding_) end_move(t_us, sink);
+  if (holding_) end_move_at_hold(t_us, sink);
 }
 
 void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
@@ -306,8 +361,8 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       // a ride stays where it got to.
       motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
       motion_time_s_ += dt_s;
-      if (candidate_dir_ * (h_m_ - candidate_h_m_) >= settings_.confirm_change_m) {
-        if (seconds_between(t_us, confirm_since_us_) >= settings_.confirm_hold_s) start_move(t_us, sink);
+      if (candidate_dir_ * (baro_lp_m_ - candidate_h_m_) >= settings_.confirm_change_m) {
+        if (seconds_between(t_us, confirm_since_us_) >= baro_span_s(settings_.confirm_hold_s)) start_move(t_us, sink);
         return;
       }
       confirming_ = false;
@@ -316,7 +371,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     const int8_t dir = v > settings_.onset_speed_mps ? 1 : (v < -settings_.onset_speed_mps ? -1 : 0);
     if (dir != 0) candidate_seen_us_ = t_us;
     // A candidate back behind where it started from was the speed's noise.
-    const bool went_back = candidate_dir_ * (h_m_ - candidate_h_m_) < 0.0f;
+    const bool went_back = candidate_dir_ * (baro_lp_m_ - candidate_h_m_) < 0.0f;
     if (dir == 0 && candidate_dir_ != 0 && !went_back &&
         seconds_between(t_us, candidate_seen_us_) < settings_.level_hold_s) {
       return;  // a slow step or a landing inside a move keeps its onset (as the move's end needs the hold)
@@ -324,8 +379,10 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     if (dir == 0) {
       // The level's own altitude, smoothed: where a climb or descent starts
       // from (the speed passes the onset only once the move is under way).
+      // From the readings: the filter's altitude overshoots a stop and
+      // would make its way back a move.
       if (!level_lp_started_) level_since_us_ = t_us;
-      level_h_m_ = level_lp_started_ ? level_h_m_ + level_k_ * (h_m_ - level_h_m_) : h_m_;
+      level_h_m_ = level_lp_started_ ? level_h_m_ + level_k_ * (baro_lp_m_ - level_h_m_) : baro_lp_m_;
       level_lp_started_ = true;
       candidate_dir_ = 0;
       return;
@@ -333,7 +390,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     if (dir != candidate_dir_) {
       candidate_dir_ = dir;
       candidate_t_us_ = t_us;
-      candidate_h_m_ = level_lp_started_ ? level_h_m_ : h_m_;
+      candidate_h_m_ = level_lp_started_ ? level_h_m_ : baro_lp_m_;
       // Without a level of level_hold_s before it, the move was already
       // under way at the first reading (a clip cut mid-ride).
       const bool had_level = level_lp_started_ && seconds_between(t_us, level_since_us_) >= settings_.level_hold_s;
@@ -347,7 +404,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     }
     motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
     motion_time_s_ += dt_s;
-    if (dir * (h_m_ - candidate_h_m_) >= settings_.confirm_change_m &&
+    if (dir * (baro_lp_m_ - candidate_h_m_) >= settings_.confirm_change_m &&
         dir * v >= settings_.move_speed_mps) {
       confirming_ = true;
       confirm_since_us_ = t_us;
@@ -358,16 +415,20 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   const int dir = state_ == VerticalState::kAscending ? 1 : -1;
   motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
   motion_time_s_ += dt_s;
-  // Floors: one event per floor height changed since the onset.
-  while (dir * (h_m_ - floor_ref_m_) >= settings_.floor_height_m) {
-    floor_ref_m_ += static_cast<float>(dir) * settings_.floor_height_m;
-    floors_ += dir;
-    Event e;
-    e.cls = EventClass::kFloor;
-    e.t_us = t_us;
-    e.t_emit_us = t_us;
-    e.floor = FloorPayload{static_cast<int8_t>(dir), via_, h_m_};
-    sink.emit(e);
+  // Floors: one event per floor height changed since the onset, on the
+  // smoothed readings (the filter overshoots a lift's stop by up to a metre,
+  // past a floor's line).
+  count_floors(dir, baro_lp_m_, t_us, sink);
+  // Stopped: the readings have not gone on by a fraction of a floor for
+  // the hold (the filter's speed may still be coasting on past the stop).
+  if (dir * (baro_lp_m_ - stop_ref_m_) > settings_.stop_hysteresis_floors * settings_.floor_height_m) {
+    stop_ref_m_ = baro_lp_m_;
+    stop_ref_us_ = t_us;
+    stop_baro_sum_m_ = 0.0f;
+    stop_baro_count_ = 0;
+  } else if (seconds_between(t_us, stop_ref_us_) >= baro_span_s(settings_.level_hold_s) && stop_baro_count_ > 0) {
+    end_move(t_us, stop_ref_us_, stop_baro_sum_m_ / static_cast<float>(stop_baro_count_), sink);
+    return;
   }
   // The move ended where the speed fell below the moving speed for good.
   if (dir * v >= settings_.move_speed_mps) {
@@ -388,7 +449,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       hold_baro_sum_m_ = 0.0f;
       hold_baro_count_ = 0;
     }
-    if (seconds_between(t_us, hold_start_us_) >= settings_.level_hold_s) end_move(t_us, sink);
+    if (seconds_between(t_us, hold_start_us_) >= baro_span_s(settings_.level_hold_s)) end_move_at_hold(t_us, sink);
     return;
   }
   holding_ = false;

@@ -95,6 +95,17 @@ struct VerticalMotionSettings {
   float level_speed_mps = 0.08f;
   /// s. Default 4 (a landing between flights is shorter).
   float level_hold_s = 4.0f;
+  /// The level, the confirmation of a move and its stop are judged on the
+  /// barometric altitude (which, unlike the filter's, does not overshoot a
+  /// lift's stop); their times span at least this many barometer periods,
+  /// so that a slow barometer's noise averages out (0.1 hPa is 0.85 m per
+  /// reading; 4 readings halve it). Default 4.
+  float min_baro_periods = 4.0f;
+  /// A move has stopped when the smoothed barometric altitude has not gone
+  /// on by this fraction of a floor for level_hold_s. Default 0.15 (0.45 m:
+  /// 4 sigma of the smoothed readings' noise at 1 Hz, a tenth of what a
+  /// flight of stairs climbs in that time).
+  float stop_hysteresis_floors = 0.15f;
 
   /// Stairs need at least this much body motion (RMS), m/s^2. Default 0.8.
   float stairs_min_motion_mps2 = 0.8f;
@@ -109,6 +120,11 @@ struct VerticalMotionSettings {
   float floor_continue_s = 60.0f;
   /// Height of one floor, m. Default 3.
   float floor_height_m = 3.0f;
+  /// A change short of a whole floor by at most this fraction of it counts
+  /// as the floor (the next one is still a whole floor_height_m on), so that
+  /// the noise of the readings does not decide a ride that stops exactly a
+  /// floor's height on. Default 0.15 (0.45 m).
+  float floor_tolerance_floors = 0.15f;
 };
 
 class VerticalMotion final : public Detector {
@@ -138,9 +154,15 @@ class VerticalMotion final : public Detector {
   bool start_fit_ok() const;
   /// The candidate is a move: ascending or descending from its onset.
   void start_move(int64_t t_us, EventSink& sink);
-  /// The move is over: level again, reported at the hold's altitude.
-  void end_move(int64_t t_us, EventSink& sink);
+  /// The move is over: level again since since_us, reported at end_h_m.
+  void end_move(int64_t t_us, int64_t since_us, float end_h_m, EventSink& sink);
+  /// end_move once the filter's speed has held below the level speed.
+  void end_move_at_hold(int64_t t_us, EventSink& sink);
   void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
+  /// FLOOR events for every floor_height_m that altitude_m is past floor_ref_m_.
+  void count_floors(int dir, float altitude_m, int64_t t_us, EventSink& sink);
+  /// A duration in s, at least min_baro_periods barometer periods.
+  float baro_span_s(float duration_s) const;
 
   VerticalMotionSettings settings_;
   // Kalman filter
@@ -199,10 +221,16 @@ class VerticalMotion final : public Detector {
   float floor_ref_m_ = 0.0f;
   float baro_lp_m_ = 0.0f;         ///< barometric altitude smoothed over level_altitude_tau_s
   int64_t baro_lp_us_ = 0;         ///< its last reading (0: none yet)
+  uint32_t baro_lp_n_ = 0;         ///< readings in it (it starts as their running mean)
   int8_t last_move_dir_ = 0;       ///< direction of the last move (0: none since the start)
   int64_t last_move_end_us_ = 0;
   int32_t floors_ = 0;
   int64_t last_t_us_ = 0;
+  float baro_period_s_ = 0.0f;     ///< mean interval of the accepted readings (0: none yet)
+  float stop_ref_m_ = 0.0f;        ///< smoothed barometric altitude where the move last went on
+  int64_t stop_ref_us_ = 0;        ///< and when
+  float stop_baro_sum_m_ = 0.0f;   ///< barometric altitudes accepted since stop_ref_us_
+  int32_t stop_baro_count_ = 0;
 };
 
 }  // namespace kinema

@@ -134,15 +134,15 @@ TEST_P(VerticalSim, DirectionMeansFloorsAndAltitude) {
     const Result r = run(c.scenario, gyro, seed, 0.0, baro_rate_hz);
     const auto m = moves(r);
     ASSERT_FALSE(m.empty()) << c.scenario << " seed " << seed;
-    // Every reported move has the scenario's direction; the last word on
-    // the means (it is re-judged as the move goes on) is the right one.
-    for (const auto& mv : m) EXPECT_EQ(mv.first, c.state) << c.scenario << " seed " << seed;
-    EXPECT_EQ(m.back().second, c.via) << c.scenario << " seed " << seed << " gyro " << gyro;
     std::string trace;
     for (const Event& e : r.vertical) {
       trace += " " + std::to_string(static_cast<int>(e.vertical.state)) + "@" + std::to_string(e.t_us * 1e-6) + ":" +
                std::to_string(e.vertical.altitude_m);
     }
+    // Every reported move has the scenario's direction; the last word on
+    // the means (it is re-judged as the move goes on) is the right one.
+    for (const auto& mv : m) EXPECT_EQ(mv.first, c.state) << c.scenario << " seed " << seed << trace;
+    EXPECT_EQ(m.back().second, c.via) << c.scenario << " seed " << seed << " gyro " << gyro;
     EXPECT_EQ(r.floors, c.floors) << c.scenario << " seed " << seed << trace;
     // The weather trend adds about 1 hPa/h * duration to the pressure (a
     // descent of 8.5 m/h) that no detector can tell from a slow move.
