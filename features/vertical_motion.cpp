@@ -17,6 +17,9 @@ constexpr float kRetuneFraction = 0.1f;
 constexpr float kNoiseReferencePressure_hpa = 1000.0f;
 /// Longest prediction step, s: a longer hole is a gap and restarts the filter.
 constexpr float kMaxPredictStep_s = 1.0f;
+/// The stop's hysteresis is at least this many standard deviations of the
+/// smoothed readings' noise.
+constexpr float kStopNoiseSigmas = 3.0f;
 /// Gain of the running mean of the barometer's period (about ten readings).
 constexpr float kPeriodGain = 0.1f;
 
@@ -46,7 +49,7 @@ void VerticalMotion::reset() {
   magnitude_lp_.reset();
   motion_sq_.reset();
   speed_lp_.reset();
-  lp_dt_s_ = speed_dt_s_ = 0.0f;
+  lp_dt_s_ = speed_dt_s_ = speed_tau_used_s_ = 0.0f;
   motion_sq_mps4_ = 0.0f;
   imu_seen_ = false;
   last_imu_us_ = 0;
@@ -119,6 +122,8 @@ void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
     const float per_motion = settings_.accel_noise_per_motion;
     q = settings_.accel_noise_mps2 * settings_.accel_noise_mps2 + per_motion * per_motion * motion_sq_mps4_;
   }
+  // A slow barometer's readings must correct more of the model's error.
+  q *= period_noise_scale();
   const float dt2 = dt_s * dt_s;
   h_m_ += v_mps_ * dt_s + 0.5f * a_up * dt2;
   v_mps_ += a_up * dt_s;
@@ -150,7 +155,7 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   } else if (!imu_seen_) {
     // No inertial input: predict with zero acceleration from the last reading.
     const float dt_s = std::fmin(seconds_between(sample.t_us, last_accepted_us_), kMaxPredictStep_s);
-    const float q = settings_.accel_noise_mps2 * settings_.accel_noise_mps2;
+    const float q = settings_.accel_noise_mps2 * settings_.accel_noise_mps2 * period_noise_scale();
     h_m_ += v_mps_ * dt_s;
     p_hh_ += dt_s * (2.0f * p_hv_ + dt_s * p_vv_) + q * dt_s * dt_s * dt_s / 3.0f;
     p_hv_ += dt_s * p_vv_ + q * dt_s * dt_s * 0.5f;
@@ -204,7 +209,7 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   // It starts as the running mean of the readings: a first reading alone
   // carries their whole noise.
   ++baro_lp_n_;
-  const float k_level = std::fmax(lp_dt_s / (baro_span_s(settings_.level_altitude_tau_s) + lp_dt_s),
+  const float k_level = std::fmax(lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s),
                                   1.0f / static_cast<float>(baro_lp_n_));
   baro_lp_m_ = baro_lp_us_ != 0 ? baro_lp_m_ + k_level * (altitude_m - baro_lp_m_) : altitude_m;
   baro_lp_us_ = sample.t_us;
@@ -284,6 +289,28 @@ void VerticalMotion::start_move(int64_t t_us, EventSink& sink) {
   emit_vertical(sink, candidate_t_us_, t_us, report_h_m_);
 }
 
+float VerticalMotion::period_noise_scale() const {
+  // The filter's response time goes as (R T / q)^(1/4) for readings of
+  // variance R every T s: a slower barometer would leave the filter coasting
+  // on an unmodelled acceleration (a lift's stop) for several readings.
+  // Growing q with T keeps the response of the reference period.
+  return std::fmax(1.0f, baro_period_s_ / settings_.noise_reference_period_s);
+}
+
+float VerticalMotion::stop_hysteresis_m() const {
+  // At least three standard deviations of the smoothed readings' noise
+  // (a one-pole low-pass of gain k passes k / (2 - k) of the variance), or
+  // the noise alone would make a stopped ride go on.
+  const float k = baro_period_s_ / (settings_.level_altitude_tau_s + baro_period_s_);
+  const float sd_m = std::sqrt(baro_var_m2_ * k / (2.0f - k));
+  return std::fmax(settings_.stop_hysteresis_floors * settings_.floor_height_m, kStopNoiseSigmas * sd_m);
+}
+
+float VerticalMotion::stop_span_s() const {
+  // Long enough for the slowest move to go on by the hysteresis.
+  return std::fmax(baro_span_s(settings_.level_hold_s), stop_hysteresis_m() / settings_.move_speed_mps);
+}
+
 float VerticalMotion::baro_span_s(float duration_s) const {
   return std::fmax(duration_s, settings_.min_baro_periods * baro_period_s_);
 }
@@ -347,8 +374,13 @@ void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
 void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   const float dt_s = last_t_us_ != 0 ? seconds_between(t_us, last_t_us_) : 0.0f;
   last_t_us_ = t_us;
-  if (dt_s > 0.0f && std::fabs(dt_s - speed_dt_s_) > kRetuneFraction * speed_dt_s_) {
-    speed_lp_.configure(settings_.speed_tau_s, dt_s);
+  // The speed is smoothed over at least a few barometer periods: between
+  // slow readings it is the acceleration's guess alone.
+  const float speed_tau_s = baro_span_s(settings_.speed_tau_s);
+  if (dt_s > 0.0f && (std::fabs(dt_s - speed_dt_s_) > kRetuneFraction * speed_dt_s_ ||
+                      std::fabs(speed_tau_s - speed_tau_used_s_) > kRetuneFraction * speed_tau_used_s_)) {
+    speed_lp_.configure(speed_tau_s, dt_s);
+    speed_tau_used_s_ = speed_tau_s;
     level_k_ = 1.0f - std::exp(-dt_s / settings_.level_altitude_tau_s);
     speed_dt_s_ = dt_s;
   }
@@ -368,7 +400,9 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       confirming_ = false;
       candidate_dir_ = 0;
     }
-    const int8_t dir = v > settings_.onset_speed_mps ? 1 : (v < -settings_.onset_speed_mps ? -1 : 0);
+    int8_t dir = v > settings_.onset_speed_mps ? 1 : (v < -settings_.onset_speed_mps ? -1 : 0);
+    // No level to move from before a few readings have placed it.
+    if (static_cast<float>(baro_lp_n_) < settings_.min_baro_periods) dir = 0;
     if (dir != 0) candidate_seen_us_ = t_us;
     // A candidate back behind where it started from was the speed's noise.
     const bool went_back = candidate_dir_ * (baro_lp_m_ - candidate_h_m_) < 0.0f;
@@ -419,14 +453,16 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   // smoothed readings (the filter overshoots a lift's stop by up to a metre,
   // past a floor's line).
   count_floors(dir, baro_lp_m_, t_us, sink);
-  // Stopped: the readings have not gone on by a fraction of a floor for
-  // the hold (the filter's speed may still be coasting on past the stop).
-  if (dir * (baro_lp_m_ - stop_ref_m_) > settings_.stop_hysteresis_floors * settings_.floor_height_m) {
+  // A lift stopped: the readings have not gone on by a fraction of a floor
+  // for the hold, while the filter's speed may still be coasting on past the
+  // stop (in a smooth ride it trusts the acceleration). Stairs pause on the
+  // landings, and there the filter follows the readings.
+  if (dir * (baro_lp_m_ - stop_ref_m_) > stop_hysteresis_m()) {
     stop_ref_m_ = baro_lp_m_;
     stop_ref_us_ = t_us;
     stop_baro_sum_m_ = 0.0f;
     stop_baro_count_ = 0;
-  } else if (seconds_between(t_us, stop_ref_us_) >= baro_span_s(settings_.level_hold_s) && stop_baro_count_ > 0) {
+  } else if (seconds_between(t_us, stop_ref_us_) >= stop_span_s() && stop_baro_count_ > 0) {
     end_move(t_us, stop_ref_us_, stop_baro_sum_m_ / static_cast<float>(stop_baro_count_), sink);
     return;
   }

@@ -60,6 +60,11 @@ struct VerticalMotionSettings {
   /// the altitude of a line fitted to the readings of this long from the
   /// first, s. Default 4 (a lift's or a flight's speed is steady that long).
   float start_fit_s = 4.0f;
+  /// The acceleration noise densities hold for a barometer read at least
+  /// this often, s; for a slower one they grow (in variance) with its
+  /// period, so that the filter follows the readings as quickly in seconds
+  /// instead of coasting past a lift's stop. Default 0.04 (25 Hz).
+  float noise_reference_period_s = 0.2f;
   /// Vertical acceleration noise density at rest, m/s^2. Default 0.3.
   float accel_noise_mps2 = 0.3f;
   /// Without a gyroscope: the random vertical acceleration the filter allows
@@ -161,6 +166,12 @@ class VerticalMotion final : public Detector {
   void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
   /// FLOOR events for every floor_height_m that altitude_m is past floor_ref_m_.
   void count_floors(int dir, float altitude_m, int64_t t_us, EventSink& sink);
+  /// Factor on the process noise for the barometer's period (>= 1).
+  float period_noise_scale() const;
+  /// How far the smoothed readings must go on for a move to go on, m.
+  float stop_hysteresis_m() const;
+  /// How long the readings must stay within the hysteresis for a stop, s.
+  float stop_span_s() const;
   /// A duration in s, at least min_baro_periods barometer periods.
   float baro_span_s(float duration_s) const;
 
@@ -185,6 +196,7 @@ class VerticalMotion final : public Detector {
   float motion_sq_mps4_ = 0.0f;  ///< mean square of the body motion
   Lowpass1 speed_lp_;
   float speed_dt_s_ = 0.0f;
+  float speed_tau_used_s_ = 0.0f;   ///< the speed low-pass's time constant, s
   int64_t last_imu_us_ = 0;
   bool imu_seen_ = false;
   // state machine

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "drivers/sim/motion_simulator.hpp"
+#include "engine/altitude.hpp"
 #include "engine/pipeline.hpp"
 #include "features/vertical_motion.hpp"
 
@@ -25,10 +26,25 @@ constexpr double kWeatherTrend_hpa_per_h = 1.0;
 constexpr double kAltitudeTolerance_m = 0.5;
 /// Every scenario here starts with this long at rest, s; the start altitude
 /// is the fused one averaged from kSettle_s to then, the end altitude that
-/// of the last kTailSamples barometer-and-IMU rows (the final 2 s of rest).
+/// of the final kTail_s of rest (at least kTailReadings barometer periods).
 constexpr double kRestBefore_s = 5.0;
 constexpr double kSettle_s = 1.0;
-constexpr size_t kTailSamples = 250;
+constexpr double kTail_s = 2.0;
+constexpr double kTailReadings = 4.0;
+constexpr size_t kTailMaxSamples = 1024;  ///< rows kept for the tail (the IMU runs at 125 Hz)
+
+/// The altitude change tolerance at a barometer rate, m: kAltitudeTolerance_m,
+/// or, when the barometer is too slow for that, four standard deviations of
+/// the difference between two means of the readings over the 4 s the start
+/// and end are averaged on (1 Hz: 4 readings of 0.85 m each, 2.4 m; four,
+/// as even a perfect average would pass three for all 42 runs at a rate
+/// only 9 times in 10).
+double altitude_tolerance_m(double baro_rate_hz) {
+  constexpr double kSigmas = 4.0;
+  const double reading_sd_m = pressure_altitude_m(1000.0f) - pressure_altitude_m(1000.0f + kIssueBaroNoise_hpa);
+  const double readings = (kRestBefore_s - kSettle_s) * baro_rate_hz;
+  return std::max(kAltitudeTolerance_m, kSigmas * reading_sd_m * std::sqrt(2.0 / readings));
+}
 
 struct Result {
   std::vector<Event> vertical;  ///< VERTICAL events
@@ -78,8 +94,7 @@ Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double dur
   };
   double start_sum_m = 0.0;
   int start_n = 0;
-  std::vector<double> tail_m(kTailSamples, 0.0);
-  size_t tail_i = 0;
+  std::vector<double> tail_m(kTailMaxSamples, 0.0), tail_t_s(kTailMaxSamples, 0.0);
   size_t tail_n = 0;
   std::string error;
   const bool ok = sim::simulate(scenario, s, [&](const sim::SimFrame& f) {
@@ -92,7 +107,8 @@ Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double dur
         start_sum_m += det.altitude_m();
         ++start_n;
       }
-      tail_m[tail_i++ % kTailSamples] = det.altitude_m();
+      tail_m[tail_n % kTailMaxSamples] = det.altitude_m();
+      tail_t_s[tail_n % kTailMaxSamples] = f.row.t_s;
       ++tail_n;
     }
   }, &error);
@@ -101,9 +117,16 @@ Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double dur
   drain();
   r.start_altitude_m = start_n > 0 ? start_sum_m / start_n : 0.0;
   double tail_sum_m = 0.0;
-  const size_t kept = std::min(tail_n, kTailSamples);
-  for (size_t i = 0; i < kept; ++i) tail_sum_m += tail_m[i];
-  r.end_altitude_m = kept > 0 ? tail_sum_m / static_cast<double>(kept) : 0.0;
+  size_t tail_used = 0;
+  const size_t kept = std::min(tail_n, kTailMaxSamples);
+  const double tail_s = std::max(kTail_s, kTailReadings / baro_rate_hz);
+  const double last_t_s = kept > 0 ? tail_t_s[(tail_n - 1) % kTailMaxSamples] : 0.0;
+  for (size_t i = 0; i < kept; ++i) {
+    if (tail_t_s[i] < last_t_s - tail_s) continue;
+    tail_sum_m += tail_m[i];
+    ++tail_used;
+  }
+  r.end_altitude_m = tail_used > 0 ? tail_sum_m / static_cast<double>(tail_used) : 0.0;
   return r;
 }
 
@@ -146,8 +169,8 @@ TEST_P(VerticalSim, DirectionMeansFloorsAndAltitude) {
     EXPECT_EQ(r.floors, c.floors) << c.scenario << " seed " << seed << trace;
     // The weather trend adds about 1 hPa/h * duration to the pressure (a
     // descent of 8.5 m/h) that no detector can tell from a slow move.
-    EXPECT_NEAR(r.end_altitude_m - r.start_altitude_m, c.rise_m, kAltitudeTolerance_m)
-        << c.scenario << " seed " << seed;
+    EXPECT_NEAR(r.end_altitude_m - r.start_altitude_m, c.rise_m, altitude_tolerance_m(baro_rate_hz))
+        << c.scenario << " seed " << seed << trace << " start " << r.start_altitude_m;
   }
 }
 
@@ -157,34 +180,27 @@ INSTANTIATE_TEST_SUITE_P(
                                          Case{"stairs_down", VerticalState::kDescending, VerticalVia::kStairs, -2, -6.8},
                                          // 31.5 m is 10.5 of the detector's 3 m floors.
                                          Case{"lift_tall", VerticalState::kAscending, VerticalVia::kElevator, 10, 31.5},
+                                         // 13.6 m is 4.5 floors: 4, not 5 (the filter overshoots a 1 m/s stop)
+                                         Case{"lift_medium", VerticalState::kDescending, VerticalVia::kElevator, -4, -13.6},
                                          Case{"lift_slow", VerticalState::kDescending, VerticalVia::kElevator, -1, -3.4},
                                          // one floor of 3.4 m is one of the detector's 3 m floors
                                          Case{"stairs_up_fast", VerticalState::kAscending, VerticalVia::kStairs, 1, 3.4}),
                        ::testing::Bool(),
-                       // phone barometers (25 Hz) and fast ones (50 Hz); 1 Hz below
-                       ::testing::Values(kDefaultBaroRate_hz, 50.0)));
+                       // slow barometers (1 Hz: 0.85 m of noise per reading), phone
+                       // ones (25 Hz) and fast ones (50 Hz)
+                       ::testing::Values(1.0, kDefaultBaroRate_hz, 50.0)));
 
-// Not there yet (README): at 1 Hz the filter overshoots a fast lift's stop
-// by metres and its way back reads as a descent; ten minutes still raise a
-// move for some seeds. Run with --gtest_also_run_disabled_tests.
-TEST(VerticalSim, DISABLED_OneHertzBarometer) {
-  // A barometer read once a second with 0.1 hPa (0.85 m) of noise: the rides
-  // are found, in the right direction and mode first, and ten minutes still
-  // through the weather drift stay level. (Floors and the altitude change of
-  // fast lifts are not asserted at 1 Hz: see README, not there yet.)
+TEST(VerticalSim, OneHertzBarometerStillStaysLevel) {
+  // A barometer read once a second with 0.1 hPa (0.85 m) of noise, ten
+  // minutes on a table through the weather drift, with and without a
+  // gyroscope: no move and no floor (the rides at 1 Hz are in the scenarios
+  // above).
   constexpr double kRate_hz = 1.0;
   for (bool gyro : {false, true}) {
     for (uint64_t seed : {1u, 2u, 3u}) {
-      const std::string where = "gyro " + std::to_string(gyro) + " seed " + std::to_string(seed);
-      const auto tall = moves(run("lift_tall", gyro, seed, 0.0, kRate_hz));
-      ASSERT_FALSE(tall.empty()) << where;
-      EXPECT_EQ(tall.front(), std::make_pair(VerticalState::kAscending, VerticalVia::kElevator)) << where;
-      const auto medium = moves(run("lift_medium", gyro, seed, 0.0, kRate_hz));
-      ASSERT_FALSE(medium.empty()) << where;
-      EXPECT_EQ(medium.front(), std::make_pair(VerticalState::kDescending, VerticalVia::kElevator)) << where;
       const Result still = run("still", gyro, seed, 600.0, kRate_hz);
-      EXPECT_TRUE(moves(still).empty()) << where;
-      EXPECT_EQ(still.floors, 0) << where;
+      EXPECT_TRUE(moves(still).empty()) << "gyro " << gyro << " seed " << seed;
+      EXPECT_EQ(still.floors, 0) << "gyro " << gyro << " seed " << seed;
     }
   }
 }
