@@ -20,6 +20,9 @@ constexpr float kMaxPredictStep_s = 1.0f;
 /// The stop's hysteresis is at least this many standard deviations of the
 /// smoothed readings' noise.
 constexpr float kStopNoiseSigmas = 3.0f;
+/// Longest interval between readings taken as the barometer's period, s
+/// (the slowest rate of issue 12, 1 Hz, with a reading lost).
+constexpr float kMaxBaroPeriod_s = 2.0f;
 /// Gain of the running mean of the barometer's period (about ten readings).
 constexpr float kPeriodGain = 0.1f;
 
@@ -69,6 +72,7 @@ void VerticalMotion::reset() {
   stop_ref_m_ = stop_baro_sum_m_ = 0.0f;
   stop_ref_us_ = 0;
   stop_baro_count_ = 0;
+  update_period_terms();
 }
 
 void VerticalMotion::on_gap(int64_t /*t_us*/) {
@@ -123,7 +127,7 @@ void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
     q = settings_.accel_noise_mps2 * settings_.accel_noise_mps2 + per_motion * per_motion * motion_sq_mps4_;
   }
   // A slow barometer's readings must correct more of the model's error.
-  q *= period_noise_scale();
+  q *= noise_scale_;
   const float dt2 = dt_s * dt_s;
   h_m_ += v_mps_ * dt_s + 0.5f * a_up * dt2;
   v_mps_ += a_up * dt_s;
@@ -155,19 +159,20 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   } else if (!imu_seen_) {
     // No inertial input: predict with zero acceleration from the last reading.
     const float dt_s = std::fmin(seconds_between(sample.t_us, last_accepted_us_), kMaxPredictStep_s);
-    const float q = settings_.accel_noise_mps2 * settings_.accel_noise_mps2 * period_noise_scale();
+    const float q = settings_.accel_noise_mps2 * settings_.accel_noise_mps2 * noise_scale_;
     h_m_ += v_mps_ * dt_s;
     p_hh_ += dt_s * (2.0f * p_hv_ + dt_s * p_vv_) + q * dt_s * dt_s * dt_s / 3.0f;
     p_hv_ += dt_s * p_vv_ + q * dt_s * dt_s * 0.5f;
     p_vv_ += q * dt_s;
   }
   if (last_accepted_us_ != 0) {
-    // The barometer's period, from the accepted readings' intervals (a hole
-    // longer than kMaxPredictStep_s is a gap, not the rate).
+    // The barometer's period, from the accepted readings' intervals (a
+    // longer hole is a gap or a lost reading, not the rate).
     const float interval_s = seconds_between(sample.t_us, last_accepted_us_);
-    if (interval_s > 0.0f && interval_s <= kMaxPredictStep_s) {
+    if (interval_s > 0.0f && interval_s <= kMaxBaroPeriod_s) {
       baro_period_s_ = baro_period_s_ > 0.0f ? baro_period_s_ + kPeriodGain * (interval_s - baro_period_s_)
                                              : interval_s;
+      update_period_terms();
     }
   }
   last_pressure_hpa_ = sample.pressure_hpa;
@@ -289,6 +294,15 @@ void VerticalMotion::start_move(int64_t t_us, EventSink& sink) {
   emit_vertical(sink, candidate_t_us_, t_us, report_h_m_);
 }
 
+void VerticalMotion::update_period_terms() {
+  noise_scale_ = period_noise_scale();
+  stop_hysteresis_m_ = stop_hysteresis_m();
+  stop_span_s_ = stop_span_s();
+  confirm_hold_s_ = baro_span_s(settings_.confirm_hold_s);
+  level_hold_s_ = baro_span_s(settings_.level_hold_s);
+  speed_tau_s_ = baro_span_s(settings_.speed_tau_s);
+}
+
 float VerticalMotion::period_noise_scale() const {
   // The filter's response time goes as (R T / q)^(1/4) for readings of
   // variance R every T s: a slower barometer would leave the filter coasting
@@ -376,7 +390,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   last_t_us_ = t_us;
   // The speed is smoothed over at least a few barometer periods: between
   // slow readings it is the acceleration's guess alone.
-  const float speed_tau_s = baro_span_s(settings_.speed_tau_s);
+  const float speed_tau_s = speed_tau_s_;
   if (dt_s > 0.0f && (std::fabs(dt_s - speed_dt_s_) > kRetuneFraction * speed_dt_s_ ||
                       std::fabs(speed_tau_s - speed_tau_used_s_) > kRetuneFraction * speed_tau_used_s_)) {
     speed_lp_.configure(speed_tau_s, dt_s);
@@ -394,7 +408,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
       motion_time_s_ += dt_s;
       if (candidate_dir_ * (baro_lp_m_ - candidate_h_m_) >= settings_.confirm_change_m) {
-        if (seconds_between(t_us, confirm_since_us_) >= baro_span_s(settings_.confirm_hold_s)) start_move(t_us, sink);
+        if (seconds_between(t_us, confirm_since_us_) >= confirm_hold_s_) start_move(t_us, sink);
         return;
       }
       confirming_ = false;
@@ -457,12 +471,12 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   // for the hold, while the filter's speed may still be coasting on past the
   // stop (in a smooth ride it trusts the acceleration). Stairs pause on the
   // landings, and there the filter follows the readings.
-  if (dir * (baro_lp_m_ - stop_ref_m_) > stop_hysteresis_m()) {
+  if (dir * (baro_lp_m_ - stop_ref_m_) > stop_hysteresis_m_) {
     stop_ref_m_ = baro_lp_m_;
     stop_ref_us_ = t_us;
     stop_baro_sum_m_ = 0.0f;
     stop_baro_count_ = 0;
-  } else if (seconds_between(t_us, stop_ref_us_) >= stop_span_s() && stop_baro_count_ > 0) {
+  } else if (seconds_between(t_us, stop_ref_us_) >= stop_span_s_ && stop_baro_count_ > 0) {
     end_move(t_us, stop_ref_us_, stop_baro_sum_m_ / static_cast<float>(stop_baro_count_), sink);
     return;
   }
@@ -485,7 +499,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       hold_baro_sum_m_ = 0.0f;
       hold_baro_count_ = 0;
     }
-    if (seconds_between(t_us, hold_start_us_) >= baro_span_s(settings_.level_hold_s)) end_move_at_hold(t_us, sink);
+    if (seconds_between(t_us, hold_start_us_) >= level_hold_s_) end_move_at_hold(t_us, sink);
     return;
   }
   holding_ = false;

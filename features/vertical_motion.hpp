@@ -166,6 +166,8 @@ class VerticalMotion final : public Detector {
   void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
   /// FLOOR events for every floor_height_m that altitude_m is past floor_ref_m_.
   void count_floors(int dir, float altitude_m, int64_t t_us, EventSink& sink);
+  /// The terms below from the barometer's period, once per reading.
+  void update_period_terms();
   /// Factor on the process noise for the barometer's period (>= 1).
   float period_noise_scale() const;
   /// How far the smoothed readings must go on for a move to go on, m.
@@ -239,6 +241,13 @@ class VerticalMotion final : public Detector {
   int32_t floors_ = 0;
   int64_t last_t_us_ = 0;
   float baro_period_s_ = 0.0f;     ///< mean interval of the accepted readings (0: none yet)
+  // from baro_period_s_ (update_period_terms)
+  float noise_scale_ = 1.0f;       ///< period_noise_scale()
+  float stop_hysteresis_m_ = 0.0f; ///< stop_hysteresis_m()
+  float stop_span_s_ = 0.0f;       ///< stop_span_s()
+  float confirm_hold_s_ = 0.0f;    ///< confirm_hold_s, at least min_baro_periods periods
+  float level_hold_s_ = 0.0f;      ///< level_hold_s, likewise
+  float speed_tau_s_ = 0.0f;       ///< speed_tau_s, likewise
   float stop_ref_m_ = 0.0f;        ///< smoothed barometric altitude where the move last went on
   int64_t stop_ref_us_ = 0;        ///< and when
   float stop_baro_sum_m_ = 0.0f;   ///< barometric altitudes accepted since stop_ref_us_
