@@ -23,6 +23,8 @@ constexpr float kStopNoiseSigmas = 3.0f;
 /// Longest interval between readings taken as the barometer's period, s
 /// (the slowest rate of issue 12, 1 Hz, with a reading lost).
 constexpr float kMaxBaroPeriod_s = 2.0f;
+/// The readings are counted up to this (only the first few matter).
+constexpr uint32_t kReadingsCountMax = 1000;
 /// Gain of the running mean of the barometer's period (about ten readings).
 constexpr float kPeriodGain = 0.1f;
 
@@ -52,7 +54,7 @@ void VerticalMotion::reset() {
   magnitude_lp_.reset();
   motion_sq_.reset();
   speed_lp_.reset();
-  lp_dt_s_ = speed_dt_s_ = speed_tau_used_s_ = 0.0f;
+  lp_dt_s_ = speed_dt_s_ = 0.0f;
   motion_sq_mps4_ = 0.0f;
   imu_seen_ = false;
   last_imu_us_ = 0;
@@ -69,6 +71,7 @@ void VerticalMotion::reset() {
   baro_lp_m_ = 0.0f;
   baro_period_s_ = 0.0f;
   baro_lp_n_ = 0;
+  baro_lp_startup_ = true;
   stop_ref_m_ = stop_baro_sum_m_ = 0.0f;
   stop_ref_us_ = 0;
   stop_baro_count_ = 0;
@@ -172,7 +175,7 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
     if (interval_s > 0.0f && interval_s <= kMaxBaroPeriod_s) {
       baro_period_s_ = baro_period_s_ > 0.0f ? baro_period_s_ + kPeriodGain * (interval_s - baro_period_s_)
                                              : interval_s;
-      update_period_terms();
+      if (std::fabs(baro_period_s_ - terms_period_s_) > kRetuneFraction * terms_period_s_) update_period_terms();
     }
   }
   last_pressure_hpa_ = sample.pressure_hpa;
@@ -213,9 +216,12 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   const float lp_dt_s = seconds_between(sample.t_us, baro_lp_us_);
   // It starts as the running mean of the readings: a first reading alone
   // carries their whole noise.
-  ++baro_lp_n_;
-  const float k_level = std::fmax(lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s),
-                                  1.0f / static_cast<float>(baro_lp_n_));
+  float k_level = lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s);
+  if (baro_lp_n_ < kReadingsCountMax) ++baro_lp_n_;
+  if (baro_lp_startup_) {
+    const float mean_k = 1.0f / static_cast<float>(baro_lp_n_);
+    if (mean_k > k_level) k_level = mean_k; else baro_lp_startup_ = false;
+  }
   baro_lp_m_ = baro_lp_us_ != 0 ? baro_lp_m_ + k_level * (altitude_m - baro_lp_m_) : altitude_m;
   baro_lp_us_ = sample.t_us;
   if (holding_) {
@@ -295,12 +301,17 @@ void VerticalMotion::start_move(int64_t t_us, EventSink& sink) {
 }
 
 void VerticalMotion::update_period_terms() {
+  terms_period_s_ = baro_period_s_;
   noise_scale_ = period_noise_scale();
   stop_hysteresis_m_ = stop_hysteresis_m();
   stop_span_s_ = stop_span_s();
   confirm_hold_s_ = baro_span_s(settings_.confirm_hold_s);
   level_hold_s_ = baro_span_s(settings_.level_hold_s);
+  // The speed is smoothed over at least a few barometer periods: between
+  // slow readings it is the acceleration's guess alone. Re-tuned at the
+  // next sample.
   speed_tau_s_ = baro_span_s(settings_.speed_tau_s);
+  speed_dt_s_ = 0.0f;
 }
 
 float VerticalMotion::period_noise_scale() const {
@@ -388,13 +399,9 @@ void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
 void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   const float dt_s = last_t_us_ != 0 ? seconds_between(t_us, last_t_us_) : 0.0f;
   last_t_us_ = t_us;
-  // The speed is smoothed over at least a few barometer periods: between
-  // slow readings it is the acceleration's guess alone.
-  const float speed_tau_s = speed_tau_s_;
-  if (dt_s > 0.0f && (std::fabs(dt_s - speed_dt_s_) > kRetuneFraction * speed_dt_s_ ||
-                      std::fabs(speed_tau_s - speed_tau_used_s_) > kRetuneFraction * speed_tau_used_s_)) {
-    speed_lp_.configure(speed_tau_s, dt_s);
-    speed_tau_used_s_ = speed_tau_s;
+  // (update_period_terms clears speed_dt_s_ when speed_tau_s_ changes)
+  if (dt_s > 0.0f && std::fabs(dt_s - speed_dt_s_) > kRetuneFraction * speed_dt_s_) {
+    speed_lp_.configure(speed_tau_s_, dt_s);
     level_k_ = 1.0f - std::exp(-dt_s / settings_.level_altitude_tau_s);
     speed_dt_s_ = dt_s;
   }

@@ -198,7 +198,6 @@ class VerticalMotion final : public Detector {
   float motion_sq_mps4_ = 0.0f;  ///< mean square of the body motion
   Lowpass1 speed_lp_;
   float speed_dt_s_ = 0.0f;
-  float speed_tau_used_s_ = 0.0f;   ///< the speed low-pass's time constant, s
   int64_t last_imu_us_ = 0;
   bool imu_seen_ = false;
   // state machine
@@ -235,13 +234,15 @@ class VerticalMotion final : public Detector {
   float floor_ref_m_ = 0.0f;
   float baro_lp_m_ = 0.0f;         ///< barometric altitude smoothed over level_altitude_tau_s
   int64_t baro_lp_us_ = 0;         ///< its last reading (0: none yet)
-  uint32_t baro_lp_n_ = 0;         ///< readings in it (it starts as their running mean)
+  uint32_t baro_lp_n_ = 0;         ///< readings in it (counted up to a thousand)
+  bool baro_lp_startup_ = true;    ///< still the running mean
   int8_t last_move_dir_ = 0;       ///< direction of the last move (0: none since the start)
   int64_t last_move_end_us_ = 0;
   int32_t floors_ = 0;
   int64_t last_t_us_ = 0;
   float baro_period_s_ = 0.0f;     ///< mean interval of the accepted readings (0: none yet)
   // from baro_period_s_ (update_period_terms)
+  float terms_period_s_ = 0.0f;    ///< the period they are for
   float noise_scale_ = 1.0f;       ///< period_noise_scale()
   float stop_hysteresis_m_ = 0.0f; ///< stop_hysteresis_m()
   float stop_span_s_ = 0.0f;       ///< stop_span_s()
