@@ -37,7 +37,7 @@ constexpr size_t kTailMaxSamples = 1024;  ///< rows kept for the tail (the IMU r
 /// or, when the barometer is too slow for that, four standard deviations of
 /// the difference between two means of the readings over the 4 s the start
 /// and end are averaged on (1 Hz: 4 readings of 0.85 m each, 2.4 m; four,
-/// as even a perfect average would pass three for all 42 runs at a rate
+/// as even a perfect average would pass three for all 36 runs at a rate
 /// only 9 times in 10).
 double altitude_tolerance_m(double baro_rate_hz) {
   constexpr double kSigmas = 4.0;
