@@ -53,7 +53,7 @@ void StepDetector::reset() {
   lowpass_.reset();
   baseline_.reset();
   signal_ = 0.0f;
-  vertical_energy_ = horizontal_energy_ = 0.0f;
+  vertical_energy_ = horizontal_energy_ = rotation_energy_ = 0.0f;
   gravity_dir_mean_ = Vec3{0.0f, 0.0f, 0.0f};
   uses_vertical_ = fused_ = false;
   in_lobe_ = false;
@@ -140,6 +140,8 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
     x = lin.z;
     vertical_energy_ += energy_k_ * (lin.z * lin.z - vertical_energy_);
     horizontal_energy_ += energy_k_ * (lin.x * lin.x + lin.y * lin.y - horizontal_energy_);
+    const Vec3& w = frame.sample->gyro_rps;
+    rotation_energy_ += energy_k_ * (w.x * w.x + w.y * w.y + w.z * w.z - rotation_energy_);
   } else {
     const Vec3& a = frame.sample->accel_mps2;
     const float mag = lowpass_.update(Vec3{std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z), 0.0f, 0.0f}).x;
@@ -313,7 +315,7 @@ bool StepDetector::run_is_regular(int n) const {
   if (hmax > s.max_height_ratio * hmin) return false;
   // Walking moves the body up and down at every step; a hand waving a device
   // about moves it as much or more sideways.
-  if (uses_vertical_ && vertical_energy_ < s.min_vertical_to_horizontal * horizontal_energy_) return false;
+  if (uses_vertical_ && !vertical_ok()) return false;
   if (fused_ && !tilt_ok()) return false;
   // Regularity is judged per stride (same foot to same foot): with the device
   // on one side of the body (a front pocket) the two steps of a stride can
@@ -338,6 +340,17 @@ bool StepDetector::run_is_regular(int n) const {
     return false;
   }
   return true;
+}
+
+bool StepDetector::vertical_ok() const {
+  const StepDetectorSettings& s = settings_;
+  if (vertical_energy_ >= s.min_vertical_to_horizontal * horizontal_energy_) return true;
+  // A limb's swing (pocket, wrist) may put more in horizontally. The body's
+  // bounce then still stands out against the device's rotation, and the
+  // horizontal excess is no more than a swing of that rotation rate makes.
+  const float k = s.min_vertical_per_rotation_mps, c = s.max_horizontal_per_rotation_mps;
+  return fused_ && k > 0.0f && vertical_energy_ >= k * k * rotation_energy_ &&
+         horizontal_energy_ <= vertical_energy_ + c * c * rotation_energy_;
 }
 
 bool StepDetector::tilt_ok() const {

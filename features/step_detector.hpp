@@ -113,6 +113,28 @@ struct StepDetectorSettings {
   /// horizontal linear-acceleration energy (both low-passed as the signal,
   /// averaged over energy_tau_s) for a run to confirm walking. Default 1.
   float min_vertical_to_horizontal = 1.0f;
+  /// With a gyroscope, a run that fails the vertical-over-horizontal check
+  /// (a limb's swing puts more energy in horizontally: a pocket on the thigh,
+  /// a watch on the wrist) still confirms when both of these hold, with
+  /// rms(.) over energy_tau_s and |gyro| the device's rotation rate:
+  /// - rms(vertical) >= min_vertical_per_rotation_mps x rms(|gyro|), m/s^2
+  ///   per rad/s (= m/s). The body bounces at every step whatever the device
+  ///   does, and a device on a limb rotates no more than the limb swings; a
+  ///   device turned in the hand gets its linear acceleration from being
+  ///   turned about a point a few cm off, so per rad/s it moves little
+  ///   vertically. Default 0.7; <= 0 disables the alternative.
+  /// - rms(horizontal excess) = sqrt(H - V) <= max_horizontal_per_rotation_mps
+  ///   x rms(|gyro|), m/s: the tangential acceleration of a device at radius
+  ///   r on a limb swinging at angular frequency W is r x W per rad/s of its
+  ///   rotation rate (thigh pocket ~0.33 m at W ~ 6 rad/s: 2 m/s); a device
+  ///   translated by the hand moves sideways without rotating. Default 2.
+  /// Measured at the runs that would confirm without the vertical check
+  /// (README section on steps): spsw pocket rms ratio 0.68 m/s and watch
+  /// 0.52 m/s at the 5th percentile, BROAD hand motions at most 0.61;
+  /// horizontal excess at most 1.7 (pocket) / 1.95 m/s (watch), BROAD
+  /// translation 5.6.
+  float min_vertical_per_rotation_mps = 0.7f;
+  float max_horizontal_per_rotation_mps = 2.0f;
   /// Averaging time of those energies, s. Default 2.
   float energy_tau_s = 2.0f;
   /// With a gyroscope (fused attitude): largest spread of the device's tilt,
@@ -226,6 +248,9 @@ class StepDetector final : public Detector {
   float energy_k_ = 0.0f;
   float vertical_energy_ = 0.0f;    ///< EMA of the filtered vertical acceleration squared
   float horizontal_energy_ = 0.0f;  ///< same, horizontal
+  float rotation_energy_ = 0.0f;    ///< EMA of |gyro|^2, (rad/s)^2
+  /// The vertical-dominance check of the walking gate (vertical signal only).
+  bool vertical_ok() const;
   Vec3 gravity_dir_mean_;           ///< EMA of the unit gravity direction, device frame
   float tilt_k_ = 0.0f;             ///< per-sample gain of that EMA
   float min_tilt_resultant_ = 0.0f; ///< cos(max_tilt_spread_deg)

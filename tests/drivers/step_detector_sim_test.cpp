@@ -52,17 +52,13 @@ Result run(const std::string& scenario, bool gyro) {
   return r;
 }
 
-// Known gap (issue 10, item 5): with a gyroscope the detector uses the world
-// vertical acceleration, and the walking gate asks for vertical energy at
-// least the horizontal one. In a pocket that is physically wrong: the thigh
-// swing (+-25 deg, the phone 0.2 m below the hip) puts more horizontal than
-// vertical energy into the signal at the stride frequency, here as on the
-// real spsw pocket walks (ratio 0.2-1.15 at their confirmations). With the
-// ratio check off this scenario counts its 90 steps; but the check is what
-// keeps 6 BROAD hand-motion trials (111 steps, ratio 0.07-0.69) out, and no
-// replacement measured so far (tilt spread, >3 Hz energy, stride
-// autocorrelation) separates the two. The magnitude counts it (below).
-TEST(StepDetectorSim, DISABLED_WalkPocketFused) {
+// With a gyroscope the detector uses the world vertical acceleration. In a
+// pocket the thigh swing (+-25 deg, the phone 0.2 m below the hip) puts more
+// horizontal than vertical energy into it, so the vertical-over-horizontal
+// check alone never confirmed this walk; the walking gate now also accepts a
+// bounce that is large against the device's rotation with a horizontal excess
+// a limb's swing of that rotation can make (StepDetectorSettings).
+TEST(StepDetectorSim, WalkPocketFused) {
   const Result r = run("walk_pocket", true);
   EXPECT_NEAR(static_cast<int>(r.total), kWalkSteps, kTolerance);
   EXPECT_LE(r.worst_delay_us, kMaxDelayUs);

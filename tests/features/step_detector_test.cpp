@@ -84,8 +84,13 @@ std::vector<Event> run(StepDetector& det, float rate_hz, float duration_s, F ext
 /// Feeds a fused stream (gyroscope present): the gait as world-vertical linear
 /// acceleration, with the device's gravity direction turning about its x axis
 /// at `tumble_hz` (0: held still) — a device turned over in the hand.
+struct Swing {
+  float hz = 0.0f;
+  float horizontal_mps2 = 0.0f;  ///< amplitude along world x
+  float rotation_rps = 0.0f;     ///< amplitude about device x
+};
 template <typename F>
-uint32_t run_fused(float rate_hz, float duration_s, F vertical_mps2, float tumble_hz) {
+uint32_t run_fused(float rate_hz, float duration_s, F vertical_mps2, float tumble_hz, Swing swing = {}) {
   StepDetector det;
   Collect sink;
   const float dt = 1.0f / rate_hz;
@@ -101,9 +106,12 @@ uint32_t run_fused(float rate_hz, float duration_s, F vertical_mps2, float tumbl
     const float angle = 2.0f * kPi * tumble_hz * t;
     const Vec3 up{0.0f, std::sin(angle), std::cos(angle)};
     const float a = vertical_mps2(t);
+    const float phase = 2.0f * kPi * swing.hz * t;
+    const float h = swing.horizontal_mps2 * std::sin(phase);
+    s.gyro_rps = Vec3{swing.rotation_rps * std::cos(phase), 0.0f, 0.0f};
     f.gravity_device_mps2 = up * kG;
-    s.accel_mps2 = up * (kG + a);
-    f.linear_accel_world_mps2 = Vec3{0.0f, 0.0f, a};
+    s.accel_mps2 = up * (kG + a) + Vec3{h, 0.0f, 0.0f};
+    f.linear_accel_world_mps2 = Vec3{h, 0.0f, a};
     det.on_imu(f, sink);
   }
   return det.state().total;
@@ -116,6 +124,31 @@ TEST(StepDetector, FusedGaitCountsOnlyWhileTheTiltStaysBounded) {
   // The same bounce with the device tumbling (hand rotation, BROAD's
   // rotation trials) is not a walk.
   EXPECT_EQ(run_fused(100.0f, 40.0f, gait, 0.25f), 0u);
+}
+
+/// A fused gait whose device also swings horizontally at the stride
+/// frequency by `swing_mps2` (amplitude) while rotating at up to
+/// `rotation_rps` about its x axis (gravity direction held: the tilt check
+/// passes): a limb's swing, or a hand moving the device.
+uint32_t run_swinging(float swing_mps2, float rotation_rps) {
+  Gait g;
+  return run_fused(100.0f, 40.0f, [&](float t) { return g.extra(t); }, 0.0f,
+                   Swing{0.5f * g.step_hz, swing_mps2, rotation_rps});
+}
+
+TEST(StepDetector, FusedLimbSwingStillCountsButHandMotionDoesNot) {
+  const int steps = Gait{}.steps;
+  // A thigh's swing: more horizontal than vertical energy, with the rotation
+  // of a limb (3 rad/s): the body's bounce stands out against it (pocket).
+  EXPECT_NEAR(static_cast<int>(run_swinging(5.0f, 3.0f)), steps, 2);
+  // Without the swing the vertical dominates anyway.
+  EXPECT_NEAR(static_cast<int>(run_swinging(0.0f, 0.0f)), steps, 2);
+  // The same horizontal motion without rotation: a device translated by the
+  // hand (BROAD's translation trials); no limb swings without turning.
+  EXPECT_EQ(run_swinging(5.0f, 0.0f), 0u);
+  // ... and with a fast rotation (6 rad/s, a device turned in the hand) the
+  // bounce is too small for it.
+  EXPECT_EQ(run_swinging(5.0f, 6.0f), 0u);
 }
 
 TEST(StepDetector, CountsAGaitAtEveryRateWithinTheDelayContract) {
