@@ -1,10 +1,14 @@
-// Step counting on the Oxford recordings (../shared/data/oxford-steps), and
-// false steps where nobody walks (BROAD, Wiimote gestures), scored as
+// Step counting on the Oxford recordings (../shared/data/oxford-steps), with
+// a gyroscope on the spsw pocket and wrist walks (no true counts: steps per
+// minute of walking), and false steps where nobody walks (BROAD, Wiimote
+// gestures), scored as
 // `kinema eval steps` scores them, against regression floors. Skips when the
 // data is absent.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/kinema/attitude_score.hpp"
@@ -33,6 +37,13 @@ constexpr double kMaxDelayS = 0.5;
 constexpr int64_t kMaxBroadFalseSteps = 5;
 /// Wiimote gestures: most files with any step, fraction (goal <= 5 %) [1 of 378].
 constexpr double kMaxWiimoteFilesWithSteps = 0.01;
+/// spsw with the gyroscope (fused): STEP events in walking+turning rows per
+/// minute of those rows, phone in a pocket [43.5; 3.4 before the limb-swing
+/// alternative of the vertical check] and watch [33.5; 6.1].
+constexpr double kMinSpswPhoneStepsPerMin = 41.0;
+constexpr double kMinSpswWatchStepsPerMin = 31.0;
+/// Most STEP events in seated rows over one device's 155 files [phone 0, watch 1].
+constexpr int kMaxSpswSeatedSteps = 3;
 static_assert(kMinMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");
 
 std::vector<kinema::eval::StepScore> score_dir(const std::string& dir) {
@@ -61,6 +72,59 @@ TEST(OxfordSteps, AccuracyF1AndDelayFloors) {
       EXPECT_LE(d, kMaxDelayS) << sc.run.file;
       EXPECT_GE(d, 0.0) << sc.run.file;
     }
+  }
+}
+
+struct LabelledSteps {
+  double walking_s = 0.0;  ///< duration of walking and turning rows
+  int walking_steps = 0, seated_steps = 0;
+  int files = 0;
+};
+
+/// Each detected step takes the label of the last row at or before its time.
+LabelledSteps tally_spsw(const std::string& dir, const std::string& suffix) {
+  LabelledSteps out;
+  for (const std::string& f : kinema::eval::list_recordings(dir)) {
+    if (f.find(suffix) == std::string::npos) continue;
+    kinema::log::LabelledLogReader reader;
+    reader.set_diagnostic_sink([](const std::string&) {});
+    if (!reader.open(f)) {
+      ADD_FAILURE() << f << ": " << reader.error();
+      continue;
+    }
+    std::vector<std::pair<double, std::string>> rows;
+    const kinema::eval::StepRun run = kinema::eval::run_steps(
+        reader, kinema::MotionEngineSettings{},
+        [&](const kinema::log::LogRow& row, const kinema::MotionEngine&) {
+          rows.emplace_back(row.t_s, std::string(row.label));
+        });
+    EXPECT_TRUE(run.ok) << f << ": " << run.error;
+    ++out.files;
+    const auto walking = [](const std::string& l) { return l == "walking" || l == "turning"; };
+    for (size_t i = 1; i < rows.size(); ++i) {
+      if (walking(rows[i].second)) out.walking_s += rows[i].first - rows[i - 1].first;
+    }
+    for (const auto& step : run.detected) {
+      auto it = std::upper_bound(rows.begin(), rows.end(), std::make_pair(step.t_s, std::string("\xff")));
+      if (it == rows.begin()) continue;
+      const std::string& label = std::prev(it)->second;
+      if (walking(label)) ++out.walking_steps;
+      if (label == "seated") ++out.seated_steps;
+    }
+  }
+  return out;
+}
+
+TEST(SpswSteps, PocketAndWristWalksCountWithAGyroscope) {
+  const std::string dir = KINEMA_DATA_DIR "/spsw";
+  for (const auto& [suffix, floor] : {std::make_pair(std::string("_sp"), kMinSpswPhoneStepsPerMin),
+                                      std::make_pair(std::string("_sw"), kMinSpswWatchStepsPerMin)}) {
+    SCOPED_TRACE(suffix);
+    const LabelledSteps t = tally_spsw(dir, suffix);
+    if (t.files == 0) GTEST_SKIP() << "no recordings in " << dir;
+    ASSERT_GT(t.walking_s, 0.0);
+    EXPECT_GE(60.0 * t.walking_steps / t.walking_s, floor);
+    EXPECT_LE(t.seated_steps, kMaxSpswSeatedSteps);
   }
 }
 
