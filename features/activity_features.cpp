@@ -55,6 +55,21 @@ struct FeatureNames {
   }
 };
 
+// Per-channel updates of window accumulators from one block (each a single
+// contiguous loop, so that it vectorises).
+inline void copy_channels(const float* __restrict src, float* __restrict dst) {
+  for (int c = 0; c < ActivityFeatures::kChannelCount; ++c) dst[c] = src[c];
+}
+inline void add_channels(const float* __restrict src, float* __restrict acc) {
+  for (int c = 0; c < ActivityFeatures::kChannelCount; ++c) acc[c] += src[c];
+}
+inline void min_channels(const float* __restrict src, float* __restrict acc) {
+  for (int c = 0; c < ActivityFeatures::kChannelCount; ++c) acc[c] = src[c] < acc[c] ? src[c] : acc[c];
+}
+inline void max_channels(const float* __restrict src, float* __restrict acc) {
+  for (int c = 0; c < ActivityFeatures::kChannelCount; ++c) acc[c] = src[c] > acc[c] ? src[c] : acc[c];
+}
+
 }  // namespace
 
 constexpr float ActivityFeatures::kBandEdges_hz[];
@@ -262,42 +277,34 @@ void ActivityFeatures::compute_window() {
   const float inv_half = half > 0 ? inv_count_[half] : 0.0f;
   const float inv_total = 1.0f / static_cast<float>(nb * block_ticks_);
   // Blocks outer, channels inner (contiguous, vectorisable); each channel's
-  // sums still run over the blocks in window order.
+  // sums still run over the blocks in window order. One statistic per loop:
+  // a fused loop keeps 7 x 16 accumulators live, which the compiler spills
+  // instead of vectorising.
   float mean[kChannelCount], lo[kChannelCount], hi[kChannelCount];
   float first_half[kChannelCount], second_half[kChannelCount], m2[kChannelCount], spread[kChannelCount];
-  {
-    const Block& b0 = blocks_[first];
-    for (int c = 0; c < kChannelCount; ++c) {
-      mean[c] = 0.0f;
-      lo[c] = b0.min[c];
-      hi[c] = b0.max[c];
-      first_half[c] = 0.0f;
-      second_half[c] = 0.0f;
-      m2[c] = 0.0f;
-      spread[c] = 0.0f;
-    }
+  const Block* window_blocks[kMaxBlocks];
+  for (int k = 0, i = first; k < nb; ++k, i = i + 1 == kMaxBlocks ? 0 : i + 1) window_blocks[k] = &blocks_[i];
+  for (int c = 0; c < kChannelCount; ++c) {
+    mean[c] = 0.0f;
+    first_half[c] = 0.0f;
+    second_half[c] = 0.0f;
+    m2[c] = 0.0f;
+    spread[c] = 0.0f;
   }
-  for (int k = 0; k < nb; ++k) {
-    const Block& b = blocks_[(first + k) % kMaxBlocks];
-    for (int c = 0; c < kChannelCount; ++c) {
-      mean[c] += b.mean[c];
-      lo[c] = b.min[c] < lo[c] ? b.min[c] : lo[c];
-      hi[c] = b.max[c] > hi[c] ? b.max[c] : hi[c];
-    }
-    if (k < half) {
-      for (int c = 0; c < kChannelCount; ++c) first_half[c] += b.mean[c];
-    }
-    if (k >= nb - half) {
-      for (int c = 0; c < kChannelCount; ++c) second_half[c] += b.mean[c];
-    }
-  }
+  copy_channels(window_blocks[0]->min, lo);
+  copy_channels(window_blocks[0]->max, hi);
+  for (int k = 0; k < nb; ++k) add_channels(window_blocks[k]->mean, mean);
+  for (int k = 0; k < nb; ++k) min_channels(window_blocks[k]->min, lo);
+  for (int k = 0; k < nb; ++k) max_channels(window_blocks[k]->max, hi);
+  for (int k = 0; k < half; ++k) add_channels(window_blocks[k]->mean, first_half);
+  for (int k = nb - half; k < nb; ++k) add_channels(window_blocks[k]->mean, second_half);
+  for (int k = 0; k < nb; ++k) add_channels(window_blocks[k]->m2, m2);
   for (int c = 0; c < kChannelCount; ++c) mean[c] *= inv_nb;
   // Chan et al.: M2 = sum of block M2 + n_block * sum of (block mean - mean)^2.
   for (int k = 0; k < nb; ++k) {
-    const Block& b = blocks_[(first + k) % kMaxBlocks];
+    const float* block_mean = window_blocks[k]->mean;
     for (int c = 0; c < kChannelCount; ++c) {
-      const float d = b.mean[c] - mean[c];
-      m2[c] += b.m2[c];
+      const float d = block_mean[c] - mean[c];
       spread[c] += d * d;
     }
   }
