@@ -20,11 +20,15 @@ void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
     fs.rate_hz = m->features.rate_hz;
     fs.window_s = m->features.window_s;
     fs.hop_s = m->features.hop_s;
+    if (settings_.window_stride_hops <= 0) settings_.window_stride_hops = m->window_stride_hops;
+    if (settings_.window_stride_hops <= 0) settings_.window_stride_hops = 1;
+    fs.window_stride_hops = settings_.window_stride_hops;
     features_.configure(fs);
     if (settings_.confirm_windows <= 0) settings_.confirm_windows = m->confirm_windows;
   }
   if (settings_.confirm_windows <= 0) settings_.confirm_windows = kDefaultConfirmWindows;
-  hop_us_ = static_cast<int64_t>(features_.hop_ticks()) *
+  // Time between two classified windows.
+  hop_us_ = static_cast<int64_t>(features_.hop_ticks()) * features_.settings().window_stride_hops *
             static_cast<int64_t>(features_.tick_period_s() * kUsPerS + 0.5f);
   // A moving average over S windows lags its input by (S - 1) / 2 hops.
   smoothing_delay_us_ = (settings_.smoothing_windows - 1) * hop_us_ / 2;

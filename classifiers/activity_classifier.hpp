@@ -5,7 +5,8 @@
 // `smoothing_windows` windows; a class other than the reported one must then
 // win `confirm_windows` windows in a row before it is reported (against
 // flicker). The event's `t` is when the new activity is judged to have
-// started: half a hop before the centre of the first window it won (the
+// started: half the interval between evaluated windows (a hop times the
+// window stride) before the centre of the first window it won (the
 // midpoint between the last window of the old activity and the first of the
 // new one), moved back by the smoothing's own delay; the very first
 // activity after a start or a hole the features cannot bridge is dated to the first sample, since its
@@ -34,6 +35,10 @@ struct ActivityClassifierSettings {
   /// Windows whose class probabilities are averaged (1 = none), at most
   /// kMaxSmoothingWindows. Default 1.
   int smoothing_windows = 1;
+  /// A window is classified every this many hops; 0 = the model's choice
+  /// (ActivityModel::window_stride_hops), 1 when the model gives none.
+  /// Default 0.
+  int window_stride_hops = 0;
   /// Also emit the current activity every this many seconds (0 = only on
   /// changes), s. Default 0.
   float report_interval_s = 0.0f;

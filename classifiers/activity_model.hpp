@@ -73,6 +73,9 @@ struct ActivityModel {
   /// it, as chosen by the model's row-by-row cross-validation (it depends on
   /// the hop: one 0.1 s hop vs two 0.32 s hops); 0 = not given.
   uint8_t confirm_windows = 0;
+  /// Windows evaluated every this many hops (ActivityFeatureSettings::
+  /// window_stride_hops), as the cross-validation was scored; 0 = not given (1).
+  uint8_t window_stride_hops = 0;
 };
 
 /// Size of the model's arrays in bytes (what it costs in flash).

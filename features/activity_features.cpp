@@ -94,6 +94,7 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   if (blocks_per_window_ < 1) blocks_per_window_ = 1;
   if (blocks_per_window_ > kMaxBlocks) blocks_per_window_ = kMaxBlocks;
   while (blocks_per_window_ > 1 && blocks_per_window_ * block_ticks_ > kMaxWindowTicks) --blocks_per_window_;
+  if (settings_.window_stride_hops < 1) settings_.window_stride_hops = 1;
   inv_count_[0] = 0.0f;
   for (int n = 1; n <= kMaxWindowTicks; ++n) inv_count_[n] = 1.0f / static_cast<float>(n);
 
@@ -145,6 +146,7 @@ void ActivityFeatures::reset() {
   block_head_ = 0;
   block_fill_ = 0;
   blocks_done_ = 0;
+  hops_to_window_ = 0;  // the first full window is evaluated
   ring_head_ = 0;
   for (auto& ring : spectral_ring_) {
     for (float& v : ring) v = 0.0f;
@@ -227,8 +229,12 @@ bool ActivityFeatures::on_imu(const ImuFrame& frame) {
     next_tick_us_ += tick_period_us_;
     push_tick(tick);
     if (block_fill_ == 0 && blocks_done_ >= blocks_per_window_) {
-      compute_window();
-      completed = true;
+      if (hops_to_window_ == 0) {
+        compute_window();
+        completed = true;
+        hops_to_window_ = settings_.window_stride_hops;
+      }
+      --hops_to_window_;
     }
   }
   prev_t_us_ = t_us;

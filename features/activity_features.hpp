@@ -58,6 +58,13 @@ struct ActivityFeatureSettings {
   /// Weight of each walking window in the posture reference (exponential
   /// average). Default 0.2 (about five windows).
   float gait_reference_weight = 0.2f;
+  /// A window is evaluated every this many hops (1 = every hop). The block
+  /// statistics stay hop-long, so an evaluated window's features are the
+  /// ones it has with 1 — except the posture reference, which averages the
+  /// evaluated walking windows only (over stride times the time) — and a
+  /// model trained on windows every hop runs at 1/stride of the per-window
+  /// cost (features and inference). Default 1.
+  int window_stride_hops = 1;
   /// An IMU interval longer than this restarts the windows (as on_gap), s.
   /// Default 0.5: interpolating across a longer hole would invent motion.
   float max_interval_s = 0.5f;
@@ -191,6 +198,7 @@ class ActivityFeatures {
   int block_head_ = 0;         ///< block being filled
   int block_fill_ = 0;         ///< ticks in it so far
   int blocks_done_ = 0;        ///< completed blocks since reset (saturates)
+  int hops_to_window_ = 0;     ///< full windows to skip before the next evaluated one
   float spectral_ring_[kSpectralChannels][kMaxWindowTicks];
   int ring_head_ = 0;          ///< next write position
   int64_t last_tick_us_ = 0;

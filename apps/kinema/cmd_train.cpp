@@ -29,7 +29,8 @@ namespace {
 constexpr const char* kHelp =
     "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
-    "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--max-files N]\n"
+    "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--stride N]\n"
+    "         [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
     "`label`), reports subject-wise K-fold cross-validation (`# subject:`) for\n"
@@ -49,6 +50,9 @@ constexpr const char* kHelp =
     "  --depth N         boosting: depth of each tree (default 3)\n"
     "  --confirm N, --smooth N  classifier hysteresis in the CV (defaults: the classifier's);\n"
     "                    the model file records the confirm count it was scored with\n"
+    "  --stride N        the classifier evaluates a window every N hops (default 1):\n"
+    "                    trained on the windows of every hop, scored and recorded\n"
+    "                    with the stride (1/N of the per-window cost)\n"
     "  --max-files N     use only the first N files (quick runs, tests)\n";
 
 struct FileData {
@@ -113,12 +117,15 @@ int train_activity(Args& args) {
   decision.confirm_windows = ActivityClassifier::kDefaultConfirmWindows;
   if (args.value("confirm", value)) decision.confirm_windows = std::atoi(value.c_str());
   if (args.value("smooth", value)) decision.smoothing_windows = std::atoi(value.c_str());
+  decision.window_stride_hops = 1;
+  if (args.value("stride", value)) decision.window_stride_hops = std::atoi(value.c_str());
   bool bad = false;
   if (args.value("window", value)) bad |= !parse_float(value, fs.window_s);
   if (args.value("hop", value)) bad |= !parse_float(value, fs.hop_s);
   if (args.value("rate", value)) bad |= !parse_float(value, fs.rate_hz);
   bad |= params.boost_weak_count < 1 || params.boost_max_depth < 1;
   bad |= decision.confirm_windows < 1 || decision.confirm_windows > 255;
+  bad |= decision.window_stride_hops < 1 || decision.window_stride_hops > 255;
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1 || out_path.empty() || bad || folds < 2 ||
       params.rtrees_trees < 1) {
@@ -293,6 +300,7 @@ int train_activity(Args& args) {
   auto core = final_model->export_model(labels, config);
   // The hysteresis the CV scored with travels with the model.
   core->confirm_windows = static_cast<uint8_t>(decision.confirm_windows);
+  core->window_stride_hops = static_cast<uint8_t>(decision.window_stride_hops);
   char line[256];
   std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", pos[0].c_str(),
                 device.empty() ? "" : ", device ", device.c_str(), files.size(), subjects.size(), all.rows());

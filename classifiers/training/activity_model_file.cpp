@@ -70,6 +70,7 @@ const ActivityModel& HostActivityModel::view() {
   view_.activation_alpha = activation_alpha;
   view_.activation_beta = activation_beta;
   view_.confirm_windows = confirm_windows;
+  view_.window_stride_hops = window_stride_hops;
   return view_;
 }
 
@@ -133,6 +134,11 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
       int confirm = 0;
       if (!(in >> confirm) || confirm < 0 || confirm > 255) return fail("bad decision line");
       m->confirm_windows = static_cast<uint8_t>(confirm);
+      int stride = 0;
+      if (in >> stride) {
+        if (stride < 1 || stride > 255) return fail("bad decision line");
+        m->window_stride_hops = static_cast<uint8_t>(stride);
+      }
     } else if (key == "trees") {
       size_t trees = 0;
       if (!(in >> trees >> pending_nodes) || trees == 0 || pending_nodes == 0) return fail("bad trees line");
@@ -184,7 +190,11 @@ bool save_activity_model(HostActivityModel& m, const std::string& path, std::str
   out << "labels " << m.labels.size();
   for (const std::string& l : m.labels) out << ' ' << l;
   out << '\n';
-  if (m.confirm_windows > 0) out << "decision " << static_cast<int>(m.confirm_windows) << '\n';
+  if (m.confirm_windows > 0) {
+    out << "decision " << static_cast<int>(m.confirm_windows);
+    if (m.window_stride_hops > 1) out << ' ' << static_cast<int>(m.window_stride_hops);
+    out << '\n';
+  }
   if (m.kind == ActivityModelKind::kMlp) {
     out << "mlp " << (m.layer_sizes.size() - 1);
     for (uint16_t s : m.layer_sizes) out << ' ' << s;
@@ -269,7 +279,7 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
     << "    " << v.tree_count << ", " << offsets << ", " << trees << ", " << v.node_count << ", " << classes << ",\n"
     << "    " << static_cast<int>(v.layer_count) << ", " << sizes << ", " << weights << ", " << v.weight_count << ", "
     << in_scale << ", " << out_scale << ", " << cfloat(v.activation_alpha) << ", " << cfloat(v.activation_beta) << ",\n"
-    << "    " << static_cast<int>(v.confirm_windows) << ",\n"
+    << "    " << static_cast<int>(v.confirm_windows) << ", " << static_cast<int>(v.window_stride_hops) << ",\n"
     << "};\n\n}  // namespace " << ns << '\n';
   return o.str();
 }

@@ -8,7 +8,8 @@
 //   kind forest|boost|mlp
 //   features VERSION COUNT RATE_HZ WINDOW_S HOP_S
 //   labels N LABEL...
-//   decision CONFIRM_WINDOWS (optional; the classifier's confirm_windows)
+//   decision CONFIRM_WINDOWS [STRIDE_HOPS] (optional; the classifier's
+//                            confirm_windows and the features' window_stride_hops)
 //   trees T NODES            (forest, boost) then `offsets O...`, for boost
 //                            `classes C...`, then NODES lines `node F R V`
 //   mlp L SIZE...            (mlp) then `activation ALPHA BETA`,
@@ -41,6 +42,7 @@ class HostActivityModel {
   std::vector<float> weights, input_scale, output_scale;
   float activation_alpha = 0.0f, activation_beta = 0.0f;
   uint8_t confirm_windows = 0;  ///< ActivityModel::confirm_windows
+  uint8_t window_stride_hops = 0;  ///< ActivityModel::window_stride_hops
   std::vector<std::string> comments;  ///< '#' lines: provenance, CV figures
 
   /// The core view of the arrays above; valid while this object lives and

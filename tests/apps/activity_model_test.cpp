@@ -66,13 +66,15 @@ void expect_same_predictions(ModelType type) {
   const std::string path = testing::TempDir() + "/model_" + model_type_name(type) + ".kam";
   std::string error;
   core->comments.push_back("# test model");
-  core->confirm_windows = 3;  // the decision setting travels with the model
+  core->confirm_windows = 3;  // the decision settings travel with the model
+  core->window_stride_hops = 2;
   ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
   auto loaded = load_activity_model(path, error);
   ASSERT_TRUE(loaded) << error;
   EXPECT_EQ(loaded->labels, kLabelText);
   EXPECT_EQ(loaded->features.window_s, 2.56f);
   EXPECT_EQ(loaded->view().confirm_windows, 3);
+  EXPECT_EQ(loaded->view().window_stride_hops, 2);
   float p2[kMaxActivityClasses];
   for (size_t i = 0; i < test.rows(); ++i) {
     ASSERT_EQ(activity_model_predict(loaded->view(), test.row(i), p2), activity_model_predict(m, test.row(i), probs));
@@ -81,7 +83,7 @@ void expect_same_predictions(ModelType type) {
   const std::string src = activity_model_source(*loaded, "test_ns", "x.kam");
   EXPECT_NE(src.find("inline constexpr kinema::ActivityModel kModel"), std::string::npos);
   EXPECT_NE(src.find("\"b_c\""), std::string::npos);
-  EXPECT_NE(src.find("    3,\n};"), std::string::npos);  // confirm_windows, the last field
+  EXPECT_NE(src.find("    3, 2,\n};"), std::string::npos);  // confirm_windows, window_stride_hops: the last fields
   std::remove(path.c_str());
 }
 

@@ -4,7 +4,7 @@
 // simulator's walk_pocket scenario at 50 Hz (HAPT's rate, the models'
 // internal rate) and 100 Hz (spsw's), computed once and cycled; hapt-waist
 // (one window every 0.32 s) and spsw-phone (the default of `kinema events`,
-// one every 0.1 s). Counters: state bytes (ActivityFeatures,
+// 0.1 s hops, a window classified every second hop: one every 0.2 s). Counters: state bytes (ActivityFeatures,
 // ActivityClassifier) and the model's bytes.
 #include <benchmark/benchmark.h>
 
@@ -73,6 +73,7 @@ void features_and_inference(benchmark::State& state, double rate_hz, const Activ
   fs.rate_hz = model.features.rate_hz;
   fs.window_s = model.features.window_s;
   fs.hop_s = model.features.hop_s;
+  fs.window_stride_hops = model.window_stride_hops > 0 ? model.window_stride_hops : 1;  // as the classifier
   ActivityFeatures features(fs);
   float probs[kMaxActivityClasses];
   std::size_t i = 0;

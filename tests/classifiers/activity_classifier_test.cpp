@@ -98,6 +98,27 @@ TEST(ActivityClassifier, TheModelsConfirmCountUnlessTheSettingsGiveOne) {
   EXPECT_EQ(ev[1].activity.label, 1);
 }
 
+// The model's window stride: a window classified every 2 hops (0.2 s) with
+// confirm 10 needs 2 s of the new activity, against 1 s every hop.
+TEST(ActivityClassifier, TheModelsWindowStrideUnlessTheSettingsGiveOne) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 10;
+  m.window_stride_hops = 2;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  std::vector<Event> ev = run(s, 5.0, 6.7);  // a 1.7 s bounce: too short at 0.2 s per window
+  ASSERT_EQ(ev.size(), 1u);
+  s.window_stride_hops = 1;  // an explicit setting wins over the model's
+  ev = run(s, 5.0, 6.7);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[1].activity.label, 1);
+  s.window_stride_hops = 0;  // the model's 2 again, confirm 1: dated within half a window
+  s.confirm_windows = 1;
+  ev = run(s, 5.0, 7.0);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_NEAR(ev[1].t_us * 1e-6, 6.0, 0.5);
+}
+
 TEST(ActivityClassifier, HysteresisIgnoresABlip) {
   const ActivityModel m = stump_model();
   ActivityClassifierSettings s;

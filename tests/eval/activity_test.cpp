@@ -19,10 +19,10 @@ namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
 // Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 0.94 s;
-// spsw phone 0.9705 / F1 0.9557, latency 0.55 s; watch 0.9688 / F1 0.9546, 0.54 s.
+// spsw phone 0.9706 / F1 0.9606, latency 0.50 s; watch 0.9688 / F1 0.9546, 0.54 s.
 constexpr double kHaptMinAccuracy = 0.999;
 constexpr double kHaptMinMacroF1 = 0.999;
-constexpr double kSpswPhoneMinMacroF1 = 0.952;
+constexpr double kSpswPhoneMinMacroF1 = 0.958;
 constexpr double kSpswWatchMinMacroF1 = 0.951;
 constexpr double kSpswMinAccuracy = 0.966;
 constexpr double kMaxMedianLatency_s = 1.0;
@@ -111,9 +111,9 @@ double walking_share(const std::string& data, const std::string& part, const Act
 // The default model of `kinema events` must know a walking phone in a
 // trouser pocket, whatever its orientation there (oxford-steps: other
 // people, phones and pockets than any model was trained on; every recording
-// is a walk). Measured: spsw-phone (the default) 0.8614; hapt-waist 0 (its
+// is a walk). Measured: spsw-phone (the default) 0.9337; hapt-waist 0 (its
 // device-frame posture features, fitted to one waist mount, read "lying").
-constexpr double kDefaultModelMinPocketWalkingShare = 0.85;
+constexpr double kDefaultModelMinPocketWalkingShare = 0.92;
 
 TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
   if (!have("oxford-steps")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/oxford-steps";

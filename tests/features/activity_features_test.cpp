@@ -180,6 +180,36 @@ TEST(ActivityFeatures, WindowTimingAndHop) {
   EXPECT_EQ(windows, 1 + (199 * 10000 - 49 * 20000) / 100000);
 }
 
+// A stride of 2 evaluates every second window of stride 1, the first full
+// window included, with the very same features (what lets a model trained
+// on every hop run at half the window cost); the device's up direction is
+// steady here, so the posture reference is the same too.
+TEST(ActivityFeatures, WindowStrideEvaluatesEverySecondWindowUnchanged) {
+  ActivityFeatureSettings s;
+  s.window_s = 1.0f;
+  s.hop_s = 0.1f;
+  ActivityFeatures every(s);
+  s.window_stride_hops = 2;
+  ActivityFeatures second(s);
+  Synth syn;
+  int windows = 0, strided = 0;
+  for (int i = 0; i < 400; ++i) {  // 4 s at 100 Hz, walking
+    syn.at(i / 100.0, 1.8, 2.0);
+    const bool a = every.on_imu(syn.frame);
+    const bool b = second.on_imu(syn.frame);
+    if (a) ++windows;
+    EXPECT_EQ(b, a && windows % 2 == 1) << "sample " << i;
+    if (!b) continue;
+    ++strided;
+    EXPECT_EQ(second.window().t_end_us, every.window().t_end_us);
+    for (int k = 0; k < ActivityFeatures::kFeatureCount; ++k) {
+      ASSERT_EQ(second.window().features[k], every.window().features[k]) << ActivityFeatures::feature_name(k);
+    }
+  }
+  EXPECT_GT(windows, 20);
+  EXPECT_EQ(strided, (windows + 1) / 2);
+}
+
 TEST(ActivityFeatures, LongHoleRestartsTheWindows) {
   ActivityFeatures f;
   Synth syn;
