@@ -31,7 +31,7 @@ qemu_timeout_s=120
 # < 16 KiB RAM (static; the stack is reported on its own).
 full_flash_limit=$((64 * 1024))
 full_ram_limit=$((16 * 1024))
-# Pedometer only: goals < 16 KiB flash, < 2 KiB RAM; reached 9,952 / 1,528
+# Pedometer only: goals < 16 KiB flash, < 2 KiB RAM; reached 10,072 / 1,536
 # (README, "Firmware"): the floors sit just past that.
 ped_flash_limit=10500
 ped_ram_limit=1600
