@@ -10,6 +10,7 @@
 #include "drivers/sim/motion_simulator.hpp"
 #include "engine/pipeline.hpp"
 #include "features/gesture_detector.hpp"
+#include "tests/drivers/sim_feed.hpp"
 
 namespace kinema {
 namespace {
@@ -38,13 +39,7 @@ std::vector<Event> gestures(const std::string& scenario, bool gyro, uint64_t see
   s.baro_rate_hz = 0.0;
   std::string error;
   const bool ok = sim::simulate(scenario, s, [&](const sim::SimFrame& f) {
-    if (!f.imu) return;
-    ImuSample x;
-    x.t_us = f.row.t_us;
-    x.accel_mps2 = f.row.accel_mps2;
-    x.has_gyro = gyro;
-    x.gyro_rps = f.row.gyro_rps;
-    p.push_imu(x);
+    test::push_sim_frame(p, f, gyro, /*baro=*/false);
     drain();
   }, &error);
   EXPECT_TRUE(ok) << error;

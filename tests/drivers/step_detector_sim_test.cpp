@@ -8,6 +8,7 @@
 #include "drivers/sim/motion_simulator.hpp"
 #include "engine/pipeline.hpp"
 #include "features/step_detector.hpp"
+#include "tests/drivers/sim_feed.hpp"
 
 namespace kinema {
 namespace {
@@ -30,13 +31,7 @@ Result run(const std::string& scenario, bool gyro) {
   sim::SimSettings s;
   std::string error;
   const bool ok = sim::simulate(scenario, s, [&](const sim::SimFrame& f) {
-    if (!f.imu) return;
-    ImuSample x;
-    x.t_us = f.row.t_us;
-    x.accel_mps2 = f.row.accel_mps2;
-    x.has_gyro = gyro;
-    x.gyro_rps = f.row.gyro_rps;
-    p.push_imu(x);
+    test::push_sim_frame(p, f, gyro, /*baro=*/false);
     Event e[8];
     size_t n;
     while ((n = p.poll(e, 8)) > 0) {

@@ -15,6 +15,7 @@
 #include "engine/altitude.hpp"
 #include "engine/pipeline.hpp"
 #include "features/vertical_motion.hpp"
+#include "tests/drivers/sim_feed.hpp"
 
 namespace kinema {
 namespace {
@@ -53,18 +54,7 @@ struct Result {
   bool any_via_wrong = false;
 };
 
-/// One simulated row into the pipeline (gyroscope or accelerometer only).
-void push_frame(Pipeline& p, const sim::SimFrame& f, bool gyro) {
-  if (f.imu) {
-    ImuSample x;
-    x.t_us = f.row.t_us;
-    x.accel_mps2 = f.row.accel_mps2;
-    x.has_gyro = gyro;
-    x.gyro_rps = f.row.gyro_rps;
-    p.push_imu(x);
-  }
-  if (f.baro) p.push_baro(BaroSample{f.row.t_us, static_cast<float>(f.row.pressure_hpa)});
-}
+using test::push_sim_frame;
 
 /// Barometer rate of the simulated runs unless a test says otherwise, Hz.
 constexpr double kDefaultBaroRate_hz = 25.0;
@@ -98,7 +88,7 @@ Result run(const std::string& scenario, bool gyro, uint64_t seed = 1, double dur
   size_t tail_n = 0;
   std::string error;
   const bool ok = sim::simulate(scenario, s, [&](const sim::SimFrame& f) {
-    push_frame(p, f, gyro);
+    push_sim_frame(p, f, gyro);
     drain();
     if (det.has_altitude()) {
       // From the end of the scenarios' 5 s of rest (the filter has settled)
@@ -279,7 +269,7 @@ Clip run_clip(const std::string& scenario, sim::SimSettings s, bool gyro) {
   };
   std::string error;
   const bool ok = sim::simulate(scenario, s, [&](const sim::SimFrame& f) {
-    push_frame(p, f, gyro);
+    push_sim_frame(p, f, gyro);
     drain();
     c.truth_t_s.push_back(f.row.t_s);
     c.truth_m.push_back(f.true_altitude_m);
