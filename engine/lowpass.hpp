@@ -7,6 +7,7 @@
 // the filter starts at the signal's level instead of ringing up from zero.
 #pragma once
 #include <cmath>
+#include <cstdint>
 
 #include "engine/fast_math.hpp"
 #include "engine/vec3.hpp"
@@ -71,19 +72,48 @@ class Butterworth2 {
   Vec3 sum_, y_, s1_, s2_;
 };
 
+/// Gain of a first-order low-pass with time constant tau_s sampled every
+/// dt_s: 1 - exp(-dt / tau); tau_s <= 0 passes the input through.
+inline float lowpass_gain(float tau_s, float dt_s) {
+  return tau_s > 0.0f ? 1.0f - std::exp(-dt_s / tau_s) : 1.0f;
+}
+
 /// First-order low-pass (exponential smoothing) of a scalar, gain from tau.
 struct Lowpass1 {
   float k = 1.0f;  ///< 1 - exp(-dt / tau)
   float y = 0.0f;
   bool started = false;
-  void configure(float tau_s, float dt_s) {
-    k = tau_s > 0.0f ? 1.0f - std::exp(-dt_s / tau_s) : 1.0f;
-  }
+  void configure(float tau_s, float dt_s) { k = lowpass_gain(tau_s, dt_s); }
   float update(float x) {
     if (!started) { y = x; started = true; } else { y += k * (x - y); }
     return y;
   }
   void reset() { started = false; y = 0.0f; }
+};
+
+/// First-order low-pass of a scalar that starts as the running mean of its
+/// inputs: the gain is 1/n while that is larger than the low-pass's, so the
+/// level does not rest on a first sample alone (a mean of n samples has 1/n
+/// of their variance), then the low-pass's own. update(x) uses the
+/// configured gain; update(x, k) takes one per input (irregular readings).
+struct MeanStartLowpass1 {
+  float k = 1.0f;          ///< 1 - exp(-dt / tau)
+  float y = 0.0f;
+  uint32_t n = 0;          ///< inputs averaged while it is the running mean
+  bool averaging = true;
+  void configure(float tau_s, float dt_s) { k = lowpass_gain(tau_s, dt_s); }
+  float update(float x) { return update(x, k); }
+  float update(float x, float gain) {
+    if (averaging) {
+      ++n;
+      const float mean_gain = 1.0f / static_cast<float>(n);
+      if (mean_gain > gain) gain = mean_gain; else averaging = false;
+    }
+    y += gain * (x - y);
+    return y;
+  }
+  /// Forgets the inputs; the configured gain stays.
+  void reset() { y = 0.0f; n = 0; averaging = true; }
 };
 
 }  // namespace kinema

@@ -48,9 +48,6 @@ void VerticalMotion::reset() {
   last_pressure_hpa_ = 0.0f;
   last_accepted_us_ = 0;
   accel_offset_.reset();
-  accel_offset_y_ = 0.0f;
-  offset_samples_ = 0;
-  offset_startup_ = true;
   magnitude_lp_.reset();
   motion_sq_.reset();
   speed_lp_.reset();
@@ -68,10 +65,9 @@ void VerticalMotion::reset() {
   level_h_m_ = 0.0f;
   floors_ = 0;
   baro_lp_us_ = 0;
-  baro_lp_m_ = 0.0f;
+  baro_lp_.reset();
   baro_period_s_ = 0.0f;
   baro_lp_n_ = 0;
-  baro_lp_startup_ = true;
   stop_ref_m_ = stop_baro_sum_m_ = 0.0f;
   stop_ref_us_ = 0;
   stop_baro_count_ = 0;
@@ -116,14 +112,7 @@ void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
     const float raw_up = frame.linear_accel_world_mps2.z;
     // The offset starts as the running mean (a clip may start mid-step,
     // where one sample is no level), then smooths over accel_offset_tau_s.
-    float k = accel_offset_.k;
-    if (offset_startup_) {
-      ++offset_samples_;
-      const float startup_k = 1.0f / static_cast<float>(offset_samples_);
-      if (startup_k > k) k = startup_k; else offset_startup_ = false;
-    }
-    accel_offset_y_ += k * (raw_up - accel_offset_y_);
-    a_up = raw_up - accel_offset_y_;
+    a_up = raw_up - accel_offset_.update(raw_up);
     // The sensor's noise and the body's motion are independent: their
     // variances add.
     const float per_motion = settings_.accel_noise_per_motion;
@@ -216,13 +205,9 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   const float lp_dt_s = seconds_between(sample.t_us, baro_lp_us_);
   // It starts as the running mean of the readings: a first reading alone
   // carries their whole noise.
-  float k_level = lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s);
   if (baro_lp_n_ < kReadingsCountMax) ++baro_lp_n_;
-  if (baro_lp_startup_) {
-    const float mean_k = 1.0f / static_cast<float>(baro_lp_n_);
-    if (mean_k > k_level) k_level = mean_k; else baro_lp_startup_ = false;
-  }
-  baro_lp_m_ = baro_lp_us_ != 0 ? baro_lp_m_ + k_level * (altitude_m - baro_lp_m_) : altitude_m;
+  baro_lp_.update(altitude_m, lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s));
+  if (baro_lp_us_ == 0) baro_lp_.y = altitude_m;  // no reading yet (by its time stamp)
   baro_lp_us_ = sample.t_us;
   if (holding_) {
     hold_baro_sum_m_ += altitude_m;
@@ -293,7 +278,7 @@ void VerticalMotion::start_move(int64_t t_us, EventSink& sink) {
   const bool continues = candidate_dir_ == last_move_dir_ &&
                          seconds_between(t_us, last_move_end_us_) <= settings_.floor_continue_s;
   if (!continues) floor_ref_m_ = candidate_h_m_;
-  stop_ref_m_ = baro_lp_m_;
+  stop_ref_m_ = baro_lp_.y;
   stop_ref_us_ = t_us;
   stop_baro_sum_m_ = 0.0f;
   stop_baro_count_ = 0;
@@ -414,7 +399,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       // a ride stays where it got to.
       motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
       motion_time_s_ += dt_s;
-      if (candidate_dir_ * (baro_lp_m_ - candidate_h_m_) >= settings_.confirm_change_m) {
+      if (candidate_dir_ * (baro_lp_.y - candidate_h_m_) >= settings_.confirm_change_m) {
         if (seconds_between(t_us, confirm_since_us_) >= confirm_hold_s_) start_move(t_us, sink);
         return;
       }
@@ -426,7 +411,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     if (static_cast<float>(baro_lp_n_) < settings_.min_baro_periods) dir = 0;
     if (dir != 0) candidate_seen_us_ = t_us;
     // A candidate back behind where it started from was the speed's noise.
-    const bool went_back = candidate_dir_ * (baro_lp_m_ - candidate_h_m_) < 0.0f;
+    const bool went_back = candidate_dir_ * (baro_lp_.y - candidate_h_m_) < 0.0f;
     if (dir == 0 && candidate_dir_ != 0 && !went_back &&
         seconds_between(t_us, candidate_seen_us_) < settings_.level_hold_s) {
       return;  // a slow step or a landing inside a move keeps its onset (as the move's end needs the hold)
@@ -437,7 +422,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       // From the readings: the filter's altitude overshoots a stop and
       // would make its way back a move.
       if (!level_lp_started_) level_since_us_ = t_us;
-      level_h_m_ = level_lp_started_ ? level_h_m_ + level_k_ * (baro_lp_m_ - level_h_m_) : baro_lp_m_;
+      level_h_m_ = level_lp_started_ ? level_h_m_ + level_k_ * (baro_lp_.y - level_h_m_) : baro_lp_.y;
       level_lp_started_ = true;
       candidate_dir_ = 0;
       return;
@@ -445,7 +430,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     if (dir != candidate_dir_) {
       candidate_dir_ = dir;
       candidate_t_us_ = t_us;
-      candidate_h_m_ = level_lp_started_ ? level_h_m_ : baro_lp_m_;
+      candidate_h_m_ = level_lp_started_ ? level_h_m_ : baro_lp_.y;
       // Without a level of level_hold_s before it, the move was already
       // under way at the first reading (a clip cut mid-ride).
       const bool had_level = level_lp_started_ && seconds_between(t_us, level_since_us_) >= settings_.level_hold_s;
@@ -454,12 +439,12 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       // Reported from the readings themselves, which are unbiased where the
       // device was level; the filter's altitude takes up any bias of the
       // acceleration through its speed.
-      report_h_m_ = level_lp_started_ ? baro_lp_m_ : h_m_;
+      report_h_m_ = level_lp_started_ ? baro_lp_.y : h_m_;
       motion_sum_ = motion_time_s_ = 0.0f;
     }
     motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
     motion_time_s_ += dt_s;
-    if (dir * (baro_lp_m_ - candidate_h_m_) >= settings_.confirm_change_m &&
+    if (dir * (baro_lp_.y - candidate_h_m_) >= settings_.confirm_change_m &&
         dir * v >= settings_.move_speed_mps) {
       confirming_ = true;
       confirm_since_us_ = t_us;
@@ -473,13 +458,13 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   // Floors: one event per floor height changed since the onset, on the
   // smoothed readings (the filter overshoots a lift's stop by up to a metre,
   // past a floor's line).
-  count_floors(dir, baro_lp_m_, t_us, sink);
+  count_floors(dir, baro_lp_.y, t_us, sink);
   // A lift stopped: the readings have not gone on by a fraction of a floor
   // for the hold, while the filter's speed may still be coasting on past the
   // stop (in a smooth ride it trusts the acceleration). Stairs pause on the
   // landings, and there the filter follows the readings.
-  if (dir * (baro_lp_m_ - stop_ref_m_) > stop_hysteresis_m_) {
-    stop_ref_m_ = baro_lp_m_;
+  if (dir * (baro_lp_.y - stop_ref_m_) > stop_hysteresis_m_) {
+    stop_ref_m_ = baro_lp_.y;
     stop_ref_us_ = t_us;
     stop_baro_sum_m_ = 0.0f;
     stop_baro_count_ = 0;

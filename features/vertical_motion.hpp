@@ -188,10 +188,7 @@ class VerticalMotion final : public Detector {
   bool outlier_ = false;           ///< the readings since outlier_since_us_ were outside the gate
   int64_t outlier_since_us_ = 0;
   // acceleration and body motion
-  Lowpass1 accel_offset_;          ///< its gain; the value is accel_offset_y_
-  float accel_offset_y_ = 0.0f;     ///< slow offset of the vertical acceleration
-  uint32_t offset_samples_ = 0;     ///< samples since the offset started
-  bool offset_startup_ = true;      ///< still the running mean
+  MeanStartLowpass1 accel_offset_;  ///< slow offset of the vertical acceleration
   Lowpass1 magnitude_lp_;
   Lowpass1 motion_sq_;
   float lp_dt_s_ = 0.0f;
@@ -232,10 +229,9 @@ class VerticalMotion final : public Detector {
   VerticalVia pending_via_ = VerticalVia::kUnknown;
   int64_t pending_since_us_ = 0;
   float floor_ref_m_ = 0.0f;
-  float baro_lp_m_ = 0.0f;         ///< barometric altitude smoothed over level_altitude_tau_s
+  MeanStartLowpass1 baro_lp_;      ///< barometric altitude smoothed over level_altitude_tau_s, m
   int64_t baro_lp_us_ = 0;         ///< its last reading (0: none yet)
   uint32_t baro_lp_n_ = 0;         ///< readings in it (counted up to a thousand)
-  bool baro_lp_startup_ = true;    ///< still the running mean
   int8_t last_move_dir_ = 0;       ///< direction of the last move (0: none since the start)
   int64_t last_move_end_us_ = 0;
   int32_t floors_ = 0;
