@@ -57,7 +57,7 @@ GestureDetector::GestureDetector(const GestureDetectorSettings& settings) : sett
 void GestureDetector::reset() {
   for (Lowpass1& lp : lp_) lp.reset();
   background_.reset();
-  background_sq_ = background_before_sq_ = 0.0f;
+  background_sq_ = background_still_sq_ = background_before_sq_ = 0.0f;
   lp_dt_s_ = 0.0f;
   stream_s_ = 0.0f;
   for (AxisTrack& a : axes_) a = AxisTrack{};
@@ -123,7 +123,7 @@ void GestureDetector::start_episode(int64_t t_us) {
   active_ = true;
   spent_ = false;
   quiet_before_ = idle_since_start_ || idle_s_ >= settings_.flick_quiet_before_s;
-  background_before_sq_ = background_sq_;
+  background_before_sq_ = background_still_sq_;
   previous_peak_mps2_ = quiet_before_ ? 0.0f : std::fmax(previous_peak_mps2_, episode_peak_mps2_);
   episode_peak_mps2_ = 0.0f;
   idle_since_start_ = false;
@@ -293,7 +293,13 @@ void GestureDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
     if (frame.fused) rest_gravity_mps2_ += frame.gravity_device_mps2;
   }
   if (!active_ && loud) start_episode(frame.sample->t_us);
-  if (!active_) background_sq_ = background_.update(magnitude_sq);
+  if (!active_) {
+    background_sq_ = background_.update(magnitude_sq);
+    // The move begins where the hand leaves the dead band, which may be a few
+    // tenths of a second before the trigger (a smooth start): the background
+    // is what came before that, not the move's own onset.
+    if (magnitude_sq <= deadband_sq) background_still_sq_ = background_sq_;
+  }
   for (int i = 0; i < 3; ++i) track_lobe(axes_[i], lin[i], dt_s);
   if (!active_) {
     idle_s_ += dt_s;

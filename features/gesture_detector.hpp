@@ -88,7 +88,10 @@ struct GestureDetectorSettings {
   float flick_standout_ratio = 0.5f;
   /// Flick: largest RMS |linear acceleration| between episodes before it,
   /// m/s^2: a flick starts from a hand holding the device fairly still; a
-  /// walking body keeps shaking it below the trigger. Default 1.
+  /// walking body keeps shaking it below the trigger. Taken as it was at the
+  /// last sample inside the lobe dead band before the trigger: a move's
+  /// smooth start (up to a few tenths of a second just under the trigger) is
+  /// the move, not its background. Default 1.
   float flick_max_background_mps2 = 1.0f;
   /// Flick: averaging time of that background, s. Default 1.
   float flick_background_tau_s = 1.0f;
@@ -196,7 +199,9 @@ class GestureDetector final : public Detector {
   float scale_ = 1.0f;  ///< 1 / sensitivity
   Lowpass1 lp_[3];      ///< slow part of each axis; the signal is x - lp
   Lowpass1 background_; ///< mean square |a_lin| between episodes
-  float background_sq_ = 0.0f, background_before_sq_ = 0.0f;  ///< now; at the episode's start, m^2/s^4
+  float background_sq_ = 0.0f;         ///< mean square |a_lin| between episodes, now, m^2/s^4
+  float background_still_sq_ = 0.0f;   ///< background_sq_ at the last sample inside the dead band, m^2/s^4
+  float background_before_sq_ = 0.0f;  ///< background_still_sq_ as the episode began, m^2/s^4
   float lp_dt_s_ = 0.0f;
   float stream_s_ = 0.0f;  ///< time since the stream (re)started, counted up to the high-pass's time constant
   AxisTrack axes_[3];

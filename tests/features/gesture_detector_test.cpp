@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "features/gesture_detector.hpp"
@@ -148,6 +149,47 @@ TEST(GestureDetector, StillnessAndStepsAreSilent) {
     return Vec3{2.0f * std::sin(2.0f * kPi * 1.0f * t), 0.0f, 4.0f * std::sin(2.0f * kPi * 2.0f * t)};
   }, 60.0f);
   EXPECT_TRUE(ev.empty()) << ev.size() << " gestures while walking";
+}
+
+/// The acceleration along y whose 1 Hz high-passed value (what the detector
+/// reads) is `lin(t)`: lin plus its integral over the high-pass's time
+/// constant (the slow part the filter takes out). Called in time order.
+std::function<Vec3(float)> highpassed_y(const std::function<float(float)>& lin) {
+  const float tau_s = 1.0f / (2.0f * kPi);
+  auto integral = std::make_shared<float>(0.0f);
+  return [=](float t) {
+    const float a = lin(t);
+    *integral += a / kRate_hz;
+    return Vec3{0.0f, a + *integral / tau_s, 0.0f};
+  };
+}
+
+TEST(GestureDetector, SmoothStartUnderTheTriggerIsNotTheBackground) {
+  // A still hand, then a move along +y whose start swells to 2.5 m/s^2,
+  // between the dead band and the trigger, for 0.6 s before the push-brake
+  // (as move_away_from_screen-z0999 does): the stillness is judged before
+  // the hand left the dead band, so the move's own start does not veto it
+  // (measured up to the trigger, its RMS is above the 1 m/s^2 limit).
+  const auto lin = [](float t) {
+    if (t < 1.0f) return 0.0f;
+    if (t < 1.6f) return 2.5f * std::fmin(1.0f, (t - 1.0f) / 0.2f);
+    if (t < 1.9f) return 2.5f + 15.0f * std::sin(2.0f * kPi * (t - 1.6f) / 0.3f);
+    return 2.5f * std::fmax(0.0f, 1.0f - (t - 1.9f) / 0.2f);
+  };
+  GestureDetector d;
+  const auto ev = run(d, highpassed_y(lin), 3.5f);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].gesture.kind, GestureKind::kFlick);
+  EXPECT_EQ(ev[0].gesture.direction, Direction::kPosY);
+  // The same move made from a hand that kept trembling up to it (3 Hz,
+  // 2.5 m/s^2 on x, under the trigger, in and out of the dead band six
+  // times a second): that is a background, and no flick.
+  GestureDetector shaky;
+  const auto smooth = highpassed_y(lin);
+  const auto tremble = [&](float t) {
+    return smooth(t) + Vec3{t < 1.6f ? 2.5f * std::sin(2.0f * kPi * 3.0f * t) : 0.0f, 0.0f, 0.0f};
+  };
+  EXPECT_TRUE(run(shaky, tremble, 3.5f).empty());
 }
 
 TEST(GestureDetector, SensitivityScalesTheThresholds) {
