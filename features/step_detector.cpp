@@ -19,6 +19,8 @@ constexpr float kTiltCheckOffDeg = 90.0f;
 constexpr float kRetuneFraction = 0.1f;
 /// Time constant of the mean sampling interval, in samples.
 constexpr float kDtAverageSamples = 50.0f;
+/// Candidates of an early start: two step intervals.
+constexpr int kEarlyRun = 3;
 
 /// The decimated ring holds the signal as int16 at this scale (1 mm/s^2 per
 /// LSB): far finer than a step's 1-10 m/s^2 and the filter's noise, and the
@@ -42,6 +44,23 @@ int64_t micros(float s) {
   return static_cast<int32_t>(c * kUsPerS);
 }
 float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+/// Nearest integer, halves away from zero (as lround, without pulling libm's
+/// lroundf into a pedometer-only image: 104 B of flash).
+int32_t round_to_int(float x) { return static_cast<int32_t>(x >= 0.0f ? x + 0.5f : x - 0.5f); }
+/// min / max of finite values (the pipeline refuses non-finite samples):
+/// compares inline, where std::fmin / std::fmax, which handle NaN, are calls
+/// into libm (120 B of a pedometer-only image).
+float minf(float a, float b) { return b < a ? b : a; }
+float maxf(float a, float b) { return b > a ? b : a; }
+/// Lowest and highest height of n candidates.
+template <typename C>
+void height_range(const C* c, int n, float& lo, float& hi) {
+  lo = hi = c[0].height;
+  for (int i = 1; i < n; ++i) {
+    lo = minf(lo, c[i].height);
+    hi = maxf(hi, c[i].height);
+  }
+}
 
 }  // namespace
 
@@ -172,7 +191,7 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   if (decim_elapsed_s_ >= kDecimPeriodS) {
     const float mean = decim_acc_ / static_cast<float>(decim_n_);
     ring_[ring_head_] = static_cast<int16_t>(
-        std::lround(clampf(mean, -kRingFullScaleMps2, kRingFullScaleMps2) * kRingLsbPerMps2));
+        round_to_int(clampf(mean, -kRingFullScaleMps2, kRingFullScaleMps2) * kRingLsbPerMps2));
     ring_head_ = (ring_head_ + 1) % kRingSize;
     if (ring_count_ < kRingSize) ++ring_count_;
     decim_acc_ = 0.0f;
@@ -192,10 +211,10 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
 
   // 2. Lobes -> candidates.
   peak_height_ *= peak_decay_k_;
-  const float enter = std::fmax(settings_.min_peak_mps2, settings_.peak_fraction * peak_height_);
+  const float enter = maxf(settings_.min_peak_mps2, settings_.peak_fraction * peak_height_);
   const float leave = settings_.release_fraction * enter;
   if (!in_lobe_) {
-    valley_ = std::fmin(valley_, x);
+    valley_ = minf(valley_, x);
     if (x > enter) {
       in_lobe_ = true;
       lobe_max_ = x;
@@ -283,12 +302,19 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
   // Confirmed when the run's last min_regular_steps + 1 candidates are
   // regular, or, shortly after a walk ended (a turn, a door), when the last
   // resume_regular_steps + 1 are and keep that walk's cadence.
+  // Else, when the last three are alike and walking-sized (early start).
   int n = s.min_regular_steps + 1;
   if (!run_is_regular(n)) {
     n = s.resume_regular_steps + 1;
-    if (c.t_us > resume_until_us_ || !run_is_regular(n)) return;
-    const float stride_s = seconds(run_[run_len_ - 1].t_us - run_[run_len_ - 3].t_us);
-    if (std::fabs(stride_s - 2.0f * resume_interval_s_) > s.interval_tolerance * 2.0f * resume_interval_s_) return;
+    bool resumes = c.t_us <= resume_until_us_ && run_is_regular(n);
+    if (resumes) {
+      const float stride_s = seconds(run_[run_len_ - 1].t_us - run_[run_len_ - 3].t_us);
+      resumes = std::fabs(stride_s - 2.0f * resume_interval_s_) <= s.interval_tolerance * 2.0f * resume_interval_s_;
+    }
+    if (!resumes) {
+      n = early_start_length();
+      if (n == 0) return;
+    }
   }
   resume_until_us_ = 0;
   const Candidate* steps = run_ + run_len_ - n;
@@ -305,18 +331,14 @@ bool StepDetector::run_is_regular(int n) const {
   const StepDetectorSettings& s = settings_;
   if (n < 3 || n > kMaxRun || run_len_ < n) return false;
   const Candidate* c = run_ + run_len_ - n;
-  float hmin = c[0].height, hmax = c[0].height;
   for (int i = 1; i < n; ++i) {
     const float interval_s = seconds(c[i].t_us - c[i - 1].t_us);
     if (interval_s < s.min_step_interval_s || interval_s > s.max_step_interval_s) return false;
-    hmin = std::fmin(hmin, c[i].height);
-    hmax = std::fmax(hmax, c[i].height);
   }
+  float hmin, hmax;
+  height_range(c, n, hmin, hmax);
   if (hmax > s.max_height_ratio * hmin) return false;
-  // Walking moves the body up and down at every step; a hand waving a device
-  // about moves it as much or more sideways.
-  if (uses_vertical_ && !vertical_ok()) return false;
-  if (fused_ && !tilt_ok()) return false;
+  if (!carried_like_walking()) return false;
   // Regularity is judged per stride (same foot to same foot): with the device
   // on one side of the body (a front pocket) the two steps of a stride can
   // look, and be spaced, unevenly while the strides stay regular.
@@ -336,10 +358,49 @@ bool StepDetector::run_is_regular(int n) const {
   for (int i = 1; i < n; ++i) {
     if (seconds(c[i].t_us - c[i - 1].t_us) < s.min_step_share_of_stride * median_s) return false;
   }
-  if (s.min_stride_correlation > -1.0f && stride_correlation(median_s) < s.min_stride_correlation) {
+  if (s.min_stride_correlation > -1.0f && lag_correlation(median_s, median_s) < s.min_stride_correlation) {
     return false;
   }
+  // The candidates are the steps only if the signal does not repeat at half
+  // their interval too (then lobes between them merged or missed the threshold).
+  if (lag_correlation(0.25f * median_s, 0.5f * median_s) > s.max_half_step_correlation) return false;
   return true;
+}
+
+bool StepDetector::carried_like_walking() const {
+  // Walking moves the body up and down at every step; a hand waving a device
+  // about moves it as much or more sideways.
+  if (uses_vertical_ && !vertical_ok()) return false;
+  return !fused_ || tilt_ok();
+}
+
+int StepDetector::early_start_length() const {
+  const StepDetectorSettings& s = settings_;
+  if (run_len_ < kEarlyRun || s.early_min_step_correlation > 1.0f) return 0;
+  const Candidate* e = run_ + run_len_ - kEarlyRun;
+  float hmin, hmax;
+  height_range(e, kEarlyRun, hmin, hmax);
+  if (hmax > s.early_max_height_mps2 || hmax > s.early_max_height_ratio * hmin) return 0;
+  // Each interval back from the newest within early_max_interval_ratio of
+  // the mean step: the three's two, then earlier candidates of the run, with
+  // heights the full gate would take, that were the walk's first steps
+  // (counted, too old for events; the full gate would have counted them later).
+  const float step_s = 0.5f * seconds(e[2].t_us - e[0].t_us);
+  int n = 1;
+  for (; n < run_len_; ++n) {
+    const Candidate* f = run_ + run_len_ - n - 1;
+    const float i_s = seconds(f[1].t_us - f[0].t_us);
+    if (i_s < s.min_step_interval_s || i_s > s.max_step_interval_s || i_s * s.early_max_interval_ratio < step_s ||
+        i_s > s.early_max_interval_ratio * step_s ||
+        (n >= kEarlyRun && (f[0].height * s.max_height_ratio < hmax || f[0].height > s.max_height_ratio * hmin))) {
+      break;
+    }
+  }
+  if (n < kEarlyRun || !carried_like_walking() || lag_correlation(step_s, step_s) < s.early_min_step_correlation ||
+      lag_correlation(0.5f * step_s, step_s) > s.max_half_step_correlation) {
+    return 0;
+  }
+  return n;
 }
 
 bool StepDetector::vertical_ok() const {
@@ -359,22 +420,23 @@ bool StepDetector::tilt_ok() const {
   return m.x * m.x + m.y * m.y + m.z * m.z >= min_tilt_resultant_ * min_tilt_resultant_;
 }
 
-float StepDetector::stride_correlation(float stride_s) const {
-  const int lag = static_cast<int>(std::lround(stride_s * static_cast<float>(kDecimatedRateHz)));
-  if (lag < 1 || 2 * lag > ring_count_) return -1.0f;
-  // The latest stride against the one before it, means removed.
+float StepDetector::lag_correlation(float lag_s, float window_s) const {
+  const int lag = round_to_int(lag_s * static_cast<float>(kDecimatedRateHz));
+  const int window = round_to_int(window_s * static_cast<float>(kDecimatedRateHz));
+  if (lag < 1 || window < 1 || lag + window > ring_count_) return -1.0f;
+  // The latest window against the window lag earlier, means removed.
   float mean_a = 0.0f, mean_b = 0.0f;
   const auto at = [this](int back) {  // back = 1: latest sample
     return static_cast<float>(ring_[(ring_head_ - back + kRingSize) % kRingSize]);
   };
-  for (int i = 1; i <= lag; ++i) {
+  for (int i = 1; i <= window; ++i) {
     mean_a += at(i);
     mean_b += at(i + lag);
   }
-  mean_a /= static_cast<float>(lag);
-  mean_b /= static_cast<float>(lag);
+  mean_a /= static_cast<float>(window);
+  mean_b /= static_cast<float>(window);
   float ab = 0.0f, aa = 0.0f, bb = 0.0f;
-  for (int i = 1; i <= lag; ++i) {
+  for (int i = 1; i <= window; ++i) {
     const float a = at(i) - mean_a, b = at(i + lag) - mean_b;
     ab += a * b;
     aa += a * a;

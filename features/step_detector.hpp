@@ -15,7 +15,9 @@
 //     `min_regular_steps` consecutive intervals in the step-frequency band,
 //     close to their median, with steady heights, and a periodic signal
 //     (normalised autocorrelation of the decimated signal at one stride lag).
-//     The run's steps so far are then counted at once (retroactively). Soon
+//     The run's steps so far are then counted at once (retroactively).
+//     Three alike, walking-sized candidates (even intervals, similar heights
+//     under 1 g, a signal periodic over one step) confirm early. Soon
 //     after a walk broke off, fewer regular intervals at its cadence resume it.
 //     While walking, a candidate is a step when it closes a regular stride
 //     (same foot to same foot; the two steps of a stride may peak unevenly);
@@ -93,6 +95,33 @@ struct StepDetectorSettings {
   uint8_t resume_regular_steps = 2;
   /// How long after a walk's last step it may resume that way, s. Default 3.
   float resume_window_s = 3.0f;
+  /// Early start: a run of three candidates (two step intervals) already
+  /// confirms a walk when its steps are alike and walking-sized, so that a
+  /// walk's third step gets its event instead of its fifth (a candidate is
+  /// known ~0.2 s after its step, so the first two are too old either way).
+  /// Two intervals cannot show regular strides, nor fill two strides of the
+  /// autocorrelation ring, so the early test asks instead:
+  /// - the two step intervals within early_max_interval_ratio of each other
+  ///   (healthy gait's left/right step-time asymmetry is a few per cent; a
+  ///   device on one side of the body that peaks unevenly within a stride goes
+  ///   through the full gate instead). Default 1.2.
+  float early_max_interval_ratio = 1.2f;
+  /// - the three heights within this ratio of each other. Default 2.
+  float early_max_height_ratio = 2.0f;
+  /// - every height at most early_max_height_mps2: a walker's bounce, not a
+  ///   shake's or a run's. In walking a foot is always on the ground and the
+  ///   trunk's vertical acceleration is a fraction of 1 g (e.g. Menz, Lord &
+  ///   Fitzpatrick, Gait & Posture 2003, pelvis and head in level walking);
+  ///   three-candidate runs at the Oxford walk starts have mean heights of
+  ///   2.3-7.9 m/s^2 (5th-95th percentile). A device shaken by hand (the
+  ///   Wiimote shakes: 8-15 m/s^2), or a runner's bounce, waits for the full
+  ///   gate. Default 9.81 (1 g).
+  float early_max_height_mps2 = 9.81f;
+  /// - the normalised autocorrelation of the signal at a lag of one step
+  ///   interval (the last step against the one before) at least this: the
+  ///   two feet's steps look alike. Default 0.8; > 1 disables the early start.
+  ///   (The half-step check, max_half_step_correlation, applies too.)
+  float early_min_step_correlation = 0.8f;
   /// Largest relative deviation of a stride (two steps) from the run's
   /// median stride. Default 0.25.
   float interval_tolerance = 0.15f;
@@ -109,6 +138,13 @@ struct StepDetectorSettings {
   /// Smallest normalised autocorrelation of the signal at a lag of one stride
   /// (two steps) for a run to confirm walking; -1 disables. Default 0.3.
   float min_stride_correlation = 0.5f;
+  /// Largest normalised autocorrelation of the signal at a lag of half a step
+  /// interval for a run to confirm walking (both gates). A step signal is
+  /// about anti-periodic over half a step; one that repeats there too has
+  /// lobes between the candidates that merged (a 5 Hz shake's lobes 0.2 s
+  /// apart give candidates 0.4 s apart) or missed the threshold (candidates
+  /// at every other step: the walk would lock at half its cadence). Default 0.
+  float max_half_step_correlation = 0.0f;
   /// With the vertical signal (fused attitude): smallest ratio of vertical to
   /// horizontal linear-acceleration energy (both low-passed as the signal,
   /// averaged over energy_tau_s) for a run to confirm walking. Default 1.
@@ -227,7 +263,17 @@ class StepDetector final : public Detector {
   void configure_filters(float dt_s);
   void on_candidate(const Candidate& c, int64_t now_us, EventSink& sink);
   bool run_is_regular(int n) const;
-  float stride_correlation(float stride_s) const;
+  /// The early start's test on the run's last three candidates: 0 when it
+  /// fails, else the candidates it counts (the three and the run's earlier
+  /// ones at their step interval).
+  int early_start_length() const;
+  /// The fused-attitude checks of the gate: vertical dominance (vertical
+  /// signal only) and bounded tilt (true without a fused attitude).
+  bool carried_like_walking() const;
+  /// Normalised autocorrelation of the decimated signal: its latest window_s
+  /// against the window_s that ends lag_s earlier (-1 when the ring holds
+  /// less than lag_s + window_s).
+  float lag_correlation(float lag_s, float window_s) const;
   void count_step(const Candidate& c, int64_t now_us, EventSink& sink, bool emit);
   /// may_resume: the walk may resume on resume_regular_steps (a break in the
   /// steps, not a gap in the data or a tumbling device).

@@ -21,28 +21,31 @@ namespace {
 // fails, float noise does not. Tighten as the detector improves; never looser
 // than the Oxford algorithm's published 93.7 % mean (kOxfordMeanAccuracy).
 constexpr double kOxfordMeanAccuracy = 0.937;
-/// Mean accuracy over the 48 recordings [0.9877].
-constexpr double kMinMeanAccuracy = 0.985;
-/// Median accuracy [0.9931].
-constexpr double kMinMedianAccuracy = 0.991;
+/// Mean accuracy over the 48 recordings [0.9878].
+constexpr double kMinMeanAccuracy = 0.986;
+/// Median accuracy [0.9928].
+constexpr double kMinMedianAccuracy = 0.992;
 /// Worst carrying position's mean accuracy [swinging_arm 0.9445].
-constexpr double kMinPositionAccuracy = 0.940;
-/// Pooled step F1 (+-0.25 s after the median delay) [0.9779].
-constexpr double kMinStepF1 = 0.975;
+constexpr double kMinPositionAccuracy = 0.943;
+/// Pooled step F1 (+-0.25 s after the median delay) [0.9800; 0.9779 before
+/// the early start].
+constexpr double kMinStepF1 = 0.978;
 /// Every STEP event leaves within 0.5 s of its step (the event contract).
 constexpr double kMaxDelayS = 0.5;
 /// BROAD: most steps counted over the 17 trials (goal 0) [0; 47 in trials 14
 /// and 27 before the 50 steps/min cadence floor, 453 before the tilt check].
 /// A small margin: a false walk is confirmed with 5 steps at once.
 constexpr int64_t kMaxBroadFalseSteps = 5;
-/// Wiimote gestures: most files with any step, fraction (goal <= 5 %) [1 of 378].
-constexpr double kMaxWiimoteFilesWithSteps = 0.01;
+/// Wiimote gestures: most files with any step, fraction (goal <= 5 %) [0 of
+/// 378; 1 before the half-step check]. At most 1 file.
+constexpr double kMaxWiimoteFilesWithSteps = 0.005;
 /// spsw with the gyroscope (fused): STEP events in walking+turning rows per
-/// minute of those rows, phone in a pocket [43.5; 3.4 before the limb-swing
-/// alternative of the vertical check] and watch [33.5; 6.1].
-constexpr double kMinSpswPhoneStepsPerMin = 41.0;
-constexpr double kMinSpswWatchStepsPerMin = 31.0;
-/// Most STEP events in seated rows over one device's 155 files [phone 0, watch 1].
+/// minute of those rows, phone in a pocket [47.1; 43.5 before the early
+/// start; 3.4 before the limb-swing alternative of the vertical check] and
+/// watch [37.0; 33.5; 6.1].
+constexpr double kMinSpswPhoneStepsPerMin = 45.0;
+constexpr double kMinSpswWatchStepsPerMin = 35.0;
+/// Most STEP events in seated rows over one device's 155 files [phone 1, watch 1].
 constexpr int kMaxSpswSeatedSteps = 3;
 static_assert(kMinMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");
 

@@ -81,6 +81,11 @@ std::vector<Event> run(StepDetector& det, float rate_hz, float duration_s, F ext
   return sink.events;
 }
 
+/// The gait at 100 Hz for duration_s, accelerometer only.
+std::vector<Event> run_gait(StepDetector& det, const Gait& g, float duration_s) {
+  return run(det, 100.0f, duration_s, [&](float t) { return g.extra(t); });
+}
+
 /// Feeds a fused stream (gyroscope present): the gait as world-vertical linear
 /// acceleration, with the device's gravity direction turning about its x axis
 /// at `tumble_hz` (0: held still) — a device turned over in the hand.
@@ -221,13 +226,62 @@ TEST(StepDetector, NothingWhenStillOrNoisy) {
 }
 
 TEST(StepDetector, NothingFromAFewBumps) {
-  // Three knocks (a phone put down, picked up, tapped): too few for a walk.
+  // Two steps are too few for a walk.
+  {
+    StepDetector det;
+    Gait g;
+    g.steps = 2;
+    EXPECT_TRUE(run_gait(det, g, 10.0f).empty());
+    EXPECT_EQ(det.state().total, 0u);
+  }
+  // Three knocks of unlike strength (a phone put down, picked up, tapped), at
+  // walking-like intervals: not alike enough for an early start, too few for
+  // the full gate.
   StepDetector det;
-  Gait g;
-  g.steps = 3;
-  const auto events = run(det, 100.0f, 10.0f, [&](float t) { return g.extra(t); });
+  const float at_s[] = {2.0f, 2.55f, 3.1f}, knock_mps2[] = {4.0f, 9.0f, 2.5f};
+  const auto events = run(det, 100.0f, 10.0f, [&](float t) {
+    float a = 0.0f;
+    for (int k = 0; k < 3; ++k) {
+      const float u = (t - at_s[k]) / 0.05f;
+      if (std::fabs(u) < 6.0f) a += knock_mps2[k] * std::exp(-0.5f * u * u);
+    }
+    return a;
+  });
   EXPECT_TRUE(events.empty());
   EXPECT_EQ(det.state().total, 0u);
+}
+
+TEST(StepDetector, AlikeStepsStartAWalkOnTheThirdStep) {
+  // Even, walking-sized steps confirm on two intervals: the first two steps
+  // are counted (too old for events), the third has the first event.
+  {
+    StepDetector det;
+    const Gait g;
+    const auto events = run_gait(det, g, 40.0f);
+    ASSERT_FALSE(events.empty());
+    EXPECT_EQ(events.front().step.count, 3u);
+    EXPECT_EQ(det.state().unemitted, 2u);
+    EXPECT_EQ(det.state().walks, 1u);
+    EXPECT_NEAR(static_cast<int>(det.state().total), g.steps, 2);
+  }
+  // Steps above 1 g peak to valley (a run, or a shake) wait for the full
+  // gate's 4 regular intervals.
+  {
+    StepDetector det;
+    Gait g;
+    g.pulse_mps2 = 10.0f;
+    g.bounce_mps2 = 3.0f;
+    const auto events = run_gait(det, g, 40.0f);
+    ASSERT_FALSE(events.empty());
+    EXPECT_EQ(events.front().step.count, 5u);
+    EXPECT_EQ(det.state().unemitted, 4u);
+  }
+  // So do uneven steps (a front pocket's 0.33 / 0.79 s).
+  StepDetector det;
+  Gait g;
+  g.uneven_s = 0.23f;
+  ASSERT_FALSE(run_gait(det, g, 40.0f).empty());
+  EXPECT_EQ(det.state().unemitted, 4u);
 }
 
 TEST(StepDetector, UnevenStepsWithinRegularStridesAreOneWalk) {
@@ -254,9 +308,11 @@ TEST(StepDetector, OneMissedStepIsCountedAndTheWalkGoesOn) {
 TEST(StepDetector, AWalkResumesSoonAfterAPause) {
   // Two walks 1.5 s apart (a door): the second is taken up after 2 regular
   // intervals instead of 4, so fewer of its first steps go without an event.
+  // Uneven steps (a front pocket), which the early start does not take.
   const float period = 1.0f / 1.8f;
   Gait a, b;
   a.steps = b.steps = 30;
+  a.uneven_s = b.uneven_s = 0.15f;
   b.t_first_s = a.strike_s(a.steps - 1) + 1.5f;
   StepDetector det;
   const auto events = run(det, 100.0f, 50.0f, [&](float t) { return a.extra(t) + b.extra(t); });
@@ -313,7 +369,9 @@ TEST(StepDetector, AShortHoleInTheSamplesKeepsTheWalk) {
 }
 
 // Known gap (issue 10 report): random jolts at 0.3-1.5 s intervals still
-// form runs regular enough to count (23 steps here). Enabled when fixed.
+// count, 41 steps here in 4 walks (23 before the early start): two jolts
+// spaced alike start a walk, and the walking rule's stride tolerance then
+// takes about 10 more. Enabled when fixed.
 TEST(StepDetector, DISABLED_NothingFromIrregularJolts) {
   // Random jolts of walking size at random intervals (a bumpy ride).
   StepDetector det;
@@ -332,10 +390,10 @@ TEST(StepDetector, DISABLED_NothingFromIrregularJolts) {
   EXPECT_LE(det.state().total, 6u) << "irregular jolts counted as a walk";
 }
 
-// Known gap (issue 10 report): the 5 Hz shake's lobes merge into candidates
-// 0.4 s apart that pass as a walk. Enabled when fixed.
-TEST(StepDetector, DISABLED_NothingFromAShake) {
-  // A phone shaken in the hand at 5 Hz, +-20 m/s^2: above the step band.
+TEST(StepDetector, NothingFromAShake) {
+  // A phone shaken in the hand at 5 Hz, +-20 m/s^2: above the step band. Its
+  // lobes 0.2 s apart merge into candidates 0.4 s apart, which the half-step
+  // autocorrelation rejects (the signal repeats between them).
   StepDetector det;
   const auto events = run(det, 100.0f, 10.0f, [](float t) {
     return (t > 2.0f && t < 8.0f) ? 20.0f * std::sin(2.0f * kPi * 5.0f * t) : 0.0f;
