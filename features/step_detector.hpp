@@ -101,10 +101,11 @@ struct StepDetectorSettings {
   /// known ~0.2 s after its step, so the first two are too old either way).
   /// Two intervals cannot show regular strides, nor fill two strides of the
   /// autocorrelation ring, so the early test asks instead:
-  /// - the two step intervals within early_max_interval_ratio of each other
-  ///   (healthy gait's left/right step-time asymmetry is a few per cent; a
-  ///   device on one side of the body that peaks unevenly within a stride goes
-  ///   through the full gate instead). Default 1.2.
+  /// - each of the two step intervals within early_max_interval_ratio of
+  ///   their mean, either way: a healthy walker's step times vary by a few
+  ///   per cent (stride-time CV ~2 %, Hausdorff, J NeuroEng Rehabil 2005).
+  ///   A device on one side of the body that peaks unevenly within a stride
+  ///   goes through the full gate instead. Default 1.2.
   float early_max_interval_ratio = 1.2f;
   /// - the three heights within this ratio of each other. Default 2.
   float early_max_height_ratio = 2.0f;

@@ -42,7 +42,7 @@ constexpr double kMaxWiimoteFilesWithSteps = 0.005;
 /// spsw with the gyroscope (fused): STEP events in walking+turning rows per
 /// minute of those rows, phone in a pocket [47.1; 43.5 before the early
 /// start; 3.4 before the limb-swing alternative of the vertical check] and
-/// watch [37.0; 33.5; 6.1].
+/// watch [37.6; 33.5; 6.1].
 constexpr double kMinSpswPhoneStepsPerMin = 45.0;
 constexpr double kMinSpswWatchStepsPerMin = 35.0;
 /// Most STEP events in seated rows over one device's 155 files [phone 1, watch 1].
