@@ -54,7 +54,7 @@ void VerticalMotion::reset() {
   lp_dt_s_ = speed_dt_s_ = 0.0f;
   motion_sq_mps4_ = 0.0f;
   imu_seen_ = false;
-  last_imu_us_ = 0;
+  clock_started_ = false;
   state_ = VerticalState::kLevel;
   via_ = pending_via_ = VerticalVia::kUnknown;
   candidate_dir_ = 0;
@@ -95,7 +95,6 @@ void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
     lp_dt_s_ = dt_s;
   }
   imu_seen_ = true;
-  last_imu_us_ = frame.sample->t_us;
   // Body motion: how much |a| wanders about its slow level (steps, arm swing).
   const float magnitude = frame.sample->accel_mps2.norm();
   const float wander = magnitude - magnitude_lp_.update(magnitude);
@@ -131,6 +130,9 @@ void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
 
 void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSink& sink) {
   if (!std::isfinite(altitude_m)) return;
+  // (a reading may come at any time stamp, t = 0 too: "none yet" is the
+  // flag, never a time)
+  const bool had_reading = initialised_;
   if (initialised_ && sample.pressure_hpa == last_pressure_hpa_ &&
       seconds_between(sample.t_us, last_accepted_us_) < settings_.repeat_accept_s) {
     return;  // a held value, not a new reading
@@ -157,7 +159,7 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
     p_hv_ += dt_s * p_vv_ + q * dt_s * dt_s * 0.5f;
     p_vv_ += q * dt_s;
   }
-  if (last_accepted_us_ != 0) {
+  if (had_reading) {
     // The barometer's period, from the accepted readings' intervals (a
     // longer hole is a gap or a lost reading, not the rate).
     const float interval_s = seconds_between(sample.t_us, last_accepted_us_);
@@ -202,12 +204,12 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   // as reported.
   // (dt / (tau + dt): the backward-Euler gain, close to 1 - exp(-dt / tau)
   // without an exponential per reading)
-  const float lp_dt_s = seconds_between(sample.t_us, baro_lp_us_);
-  // It starts as the running mean of the readings: a first reading alone
-  // carries their whole noise.
+  // It starts as the running mean of the readings (the first one alone:
+  // gain 1, whatever its interval): a first reading alone carries their
+  // whole noise.
+  const float lp_dt_s = baro_lp_n_ > 0 ? seconds_between(sample.t_us, baro_lp_us_) : 0.0f;
   if (baro_lp_n_ < kReadingsCountMax) ++baro_lp_n_;
   baro_lp_.update(altitude_m, lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s));
-  if (baro_lp_us_ == 0) baro_lp_.y = altitude_m;  // no reading yet (by its time stamp)
   baro_lp_us_ = sample.t_us;
   if (holding_) {
     hold_baro_sum_m_ += altitude_m;
@@ -382,8 +384,9 @@ void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
 }
 
 void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
-  const float dt_s = last_t_us_ != 0 ? seconds_between(t_us, last_t_us_) : 0.0f;
+  const float dt_s = clock_started_ ? seconds_between(t_us, last_t_us_) : 0.0f;
   last_t_us_ = t_us;
+  clock_started_ = true;
   // (update_period_terms clears speed_dt_s_ when speed_tau_s_ changes)
   if (dt_s > 0.0f && std::fabs(dt_s - speed_dt_s_) > kRetuneFraction * speed_dt_s_) {
     speed_lp_.configure(speed_tau_s_, dt_s);

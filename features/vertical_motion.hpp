@@ -195,7 +195,6 @@ class VerticalMotion final : public Detector {
   float motion_sq_mps4_ = 0.0f;  ///< mean square of the body motion
   Lowpass1 speed_lp_;
   float speed_dt_s_ = 0.0f;
-  int64_t last_imu_us_ = 0;
   bool imu_seen_ = false;
   // state machine
   VerticalState state_ = VerticalState::kLevel;
@@ -230,12 +229,13 @@ class VerticalMotion final : public Detector {
   int64_t pending_since_us_ = 0;
   float floor_ref_m_ = 0.0f;
   MeanStartLowpass1 baro_lp_;      ///< barometric altitude smoothed over level_altitude_tau_s, m
-  int64_t baro_lp_us_ = 0;         ///< its last reading (0: none yet)
-  uint32_t baro_lp_n_ = 0;         ///< readings in it (counted up to a thousand)
+  int64_t baro_lp_us_ = 0;         ///< its last reading (when baro_lp_n_ > 0)
+  uint32_t baro_lp_n_ = 0;         ///< readings in it (0: none yet; counted up to a thousand)
   int8_t last_move_dir_ = 0;       ///< direction of the last move (0: none since the start)
   int64_t last_move_end_us_ = 0;
   int32_t floors_ = 0;
-  int64_t last_t_us_ = 0;
+  int64_t last_t_us_ = 0;          ///< the state machine's last sample (when clock_started_)
+  bool clock_started_ = false;
   float baro_period_s_ = 0.0f;     ///< mean interval of the accepted readings (0: none yet)
   // from baro_period_s_ (update_period_terms)
   float terms_period_s_ = 0.0f;    ///< the period they are for

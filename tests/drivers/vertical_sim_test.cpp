@@ -56,6 +56,9 @@ struct Result {
 
 using test::push_sim_frame;
 
+/// The simulator seeds every scenario runs with (noise, biases, timing).
+constexpr uint64_t kSeeds[] = {1, 2, 3};
+
 /// Barometer rate of the simulated runs unless a test says otherwise, Hz.
 constexpr double kDefaultBaroRate_hz = 25.0;
 
@@ -143,7 +146,7 @@ TEST_P(VerticalSim, DirectionMeansFloorsAndAltitude) {
   const Case c = std::get<0>(GetParam());
   const bool gyro = std::get<1>(GetParam());
   const double baro_rate_hz = std::get<2>(GetParam());
-  for (uint64_t seed : {1u, 2u, 3u}) {
+  for (uint64_t seed : kSeeds) {
     const Result r = run(c.scenario, gyro, seed, 0.0, baro_rate_hz);
     const auto m = moves(r);
     ASSERT_FALSE(m.empty()) << c.scenario << " seed " << seed;
@@ -155,7 +158,7 @@ TEST_P(VerticalSim, DirectionMeansFloorsAndAltitude) {
     // Every reported move has the scenario's direction; the last word on
     // the means (it is re-judged as the move goes on) is the right one.
     for (const auto& mv : m) EXPECT_EQ(mv.first, c.state) << c.scenario << " seed " << seed << trace;
-    EXPECT_EQ(m.back().second, c.via) << c.scenario << " seed " << seed << " gyro " << gyro;
+    EXPECT_EQ(m.back().second, c.via) << c.scenario << " seed " << seed << trace;
     EXPECT_EQ(r.floors, c.floors) << c.scenario << " seed " << seed << trace;
     // The weather trend adds about 1 hPa/h * duration to the pressure (a
     // descent of 8.5 m/h) that no detector can tell from a slow move.
@@ -178,7 +181,12 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Bool(),
                        // slow barometers (1 Hz: 0.85 m of noise per reading), phone
                        // ones (25 Hz) and fast ones (50 Hz)
-                       ::testing::Values(1.0, kDefaultBaroRate_hz, 50.0)));
+                       ::testing::Values(1.0, kDefaultBaroRate_hz, 50.0)),
+    [](const ::testing::TestParamInfo<VerticalSim::ParamType>& info) {
+      const Case& c = std::get<0>(info.param);
+      return std::string(c.scenario) + (std::get<1>(info.param) ? "_gyro_" : "_accel_only_") +
+             std::to_string(static_cast<int>(std::get<2>(info.param))) + "Hz";
+    });
 
 TEST(VerticalSim, OneHertzBarometerStillStaysLevel) {
   // A barometer read once a second with 0.1 hPa (0.85 m) of noise, ten

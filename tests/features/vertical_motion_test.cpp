@@ -56,7 +56,9 @@ Profile ride(float wait_s, float rise_m, float speed_mps) {
   return p;
 }
 
-std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, float noise_hpa, uint32_t seed = 1) {
+/// The stream's first sample is at t0_us (a recording's time base may start anywhere, 0 too).
+std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, float noise_hpa, uint32_t seed = 1,
+                       int64_t t0_us = 0) {
   Collect sink;
   std::mt19937 rng(seed);
   std::normal_distribution<float> noise(0.0f, 1.0f);
@@ -70,7 +72,7 @@ std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, fl
   float held_hpa = 0.0f;
   for (int i = 0; i < n; ++i) {
     const float t = static_cast<float>(i) / kImuRate_hz;
-    s.t_us = static_cast<int64_t>(i) * 20000;
+    s.t_us = t0_us + static_cast<int64_t>(i) * 20000;
     const float bounce = prof.steps && prof.moving(t) ? 3.0f * std::sin(2.0f * kPi * 2.0f * t) : 0.0f;
     s.accel_mps2 = Vec3{0.0f, 0.0f, kG + bounce};
     d.on_imu(f, sink);
@@ -220,6 +222,30 @@ TEST(VerticalMotion, LongLandingKeepsCountingFloors) {
   EXPECT_EQ(d.floors(), 3);
   EXPECT_EQ(d.state(), VerticalState::kLevel);
   EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 9.0f, 0.5f);
+}
+
+TEST(VerticalMotion, FirstReadingAtTimeZeroCounts) {
+  // The same stream with its first barometer reading at t = 0 and with its
+  // time base 1 s later: a reading at t = 0 is a reading like any other
+  // (no time stamp means "none yet"), so the events are the same, shifted.
+  // A ride 5 s in, with 0.1 hPa of noise, so that the first readings still
+  // weigh in the level it starts from.
+  constexpr int64_t kShift_us = 1000000;
+  const Profile p = ride(5.0f, 9.0f, 1.0f);
+  VerticalMotion at_zero, later;
+  const auto a = run(at_zero, p, 30.0f, 0.1f, 7, 0);
+  const auto b = run(later, p, 30.0f, 0.1f, 7, kShift_us);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GE(count(a, EventClass::kVertical), 2);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].cls, b[i].cls) << i;
+    EXPECT_EQ(a[i].t_us + kShift_us, b[i].t_us) << i;
+    if (a[i].cls == EventClass::kVertical) {
+      EXPECT_EQ(a[i].vertical.state, b[i].vertical.state) << i;
+      // Bit for bit: every computation uses time differences only.
+      EXPECT_EQ(a[i].vertical.altitude_m, b[i].vertical.altitude_m) << i;
+    }
+  }
 }
 
 TEST(VerticalMotion, StateIsSmall) { EXPECT_LT(sizeof(VerticalMotion), 2048u); }
