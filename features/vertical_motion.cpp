@@ -20,6 +20,9 @@ constexpr float kMaxPredictStep_s = 1.0f;
 /// The stop's hysteresis is at least this many standard deviations of the
 /// smoothed readings' noise.
 constexpr float kStopNoiseSigmas = 3.0f;
+/// The slowest move must go on by the hysteresis plus this many standard
+/// deviations of the difference of two smoothed readings within the stop's span.
+constexpr float kStopSpanSigmas = 2.0f;
 /// Longest interval between readings taken as the barometer's period, s
 /// (the slowest rate of issue 12, 1 Hz, with a reading lost).
 constexpr float kMaxBaroPeriod_s = 2.0f;
@@ -195,8 +198,18 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
       outlier_ = true;
       outlier_since_us_ = sample.t_us;
     }
-    if (seconds_between(sample.t_us, outlier_since_us_) < settings_.outlier_reset_s) return;
+    const float out_s = seconds_between(sample.t_us, outlier_since_us_);
+    if (out_s < settings_.outlier_reset_s) return;
+    // The jump is the new truth: a speed the filter did not follow (a lift
+    // starting without a gyroscope, its ramp beyond the random acceleration
+    // allowed, seen by a slow barometer) moved it there since the readings
+    // left the gate. That speed, innovation / out_s, enters the covariance
+    // as one direction (h = v t), so the correction takes up the speed too
+    // and not only the altitude.
+    const float speed_mps = innovation / out_s;
     p_hh_ += innovation * innovation;
+    p_hv_ += innovation * speed_mps;
+    p_vv_ += speed_mps * speed_mps;
     s = p_hh_ + baro_var_m2_;
   }
   outlier_ = false;
@@ -309,18 +322,28 @@ float VerticalMotion::period_noise_scale() const {
   return std::fmax(1.0f, baro_period_s_ / settings_.noise_reference_period_s);
 }
 
-float VerticalMotion::stop_hysteresis_m() const {
-  // At least three standard deviations of the smoothed readings' noise
-  // (a one-pole low-pass of gain k passes k / (2 - k) of the variance), or
-  // the noise alone would make a stopped ride go on.
+float VerticalMotion::smoothed_reading_sd_m() const {
+  // A one-pole low-pass of gain k passes k / (2 - k) of white noise's variance.
   const float k = baro_period_s_ / (settings_.level_altitude_tau_s + baro_period_s_);
-  const float sd_m = std::sqrt(baro_var_m2_ * k / (2.0f - k));
-  return std::fmax(settings_.stop_hysteresis_floors * settings_.floor_height_m, kStopNoiseSigmas * sd_m);
+  return std::sqrt(baro_var_m2_ * k / (2.0f - k));
+}
+
+float VerticalMotion::stop_hysteresis_m() const {
+  // At least three standard deviations of the smoothed readings' noise, or
+  // the noise alone would make a stopped ride go on.
+  return std::fmax(settings_.stop_hysteresis_floors * settings_.floor_height_m,
+                   kStopNoiseSigmas * smoothed_reading_sd_m());
 }
 
 float VerticalMotion::stop_span_s() const {
-  // Long enough for the slowest move to go on by the hysteresis.
-  return std::fmax(baro_span_s(settings_.level_hold_s), stop_hysteresis_m() / settings_.move_speed_mps);
+  // Long enough for the slowest move to go on by the hysteresis, and by the
+  // noise of the two smoothed readings it is judged between (the one it last
+  // went on at and the latest): at 1 Hz a climb of stairs with landings goes
+  // on by little more than the hysteresis in level_hold_s, and a reading
+  // low by noise would end it a flight early.
+  const float difference_sd_m = std::sqrt(2.0f) * smoothed_reading_sd_m();
+  return std::fmax(baro_span_s(settings_.level_hold_s),
+                   (stop_hysteresis_m() + kStopSpanSigmas * difference_sd_m) / settings_.move_speed_mps);
 }
 
 float VerticalMotion::baro_span_s(float duration_s) const {
@@ -458,20 +481,26 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   const int dir = state_ == VerticalState::kAscending ? 1 : -1;
   motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
   motion_time_s_ += dt_s;
-  // Floors: one event per floor height changed since the onset, on the
-  // smoothed readings (the filter overshoots a lift's stop by up to a metre,
-  // past a floor's line).
-  count_floors(dir, baro_lp_.y, t_us, sink);
   // A lift stopped: the readings have not gone on by a fraction of a floor
   // for the hold, while the filter's speed may still be coasting on past the
   // stop (in a smooth ride it trusts the acceleration). Stairs pause on the
   // landings, and there the filter follows the readings.
-  if (dir * (baro_lp_.y - stop_ref_m_) > stop_hysteresis_m_) {
+  const bool went_on = dir * (baro_lp_.y - stop_ref_m_) > stop_hysteresis_m_;
+  if (went_on) {
     stop_ref_m_ = baro_lp_.y;
     stop_ref_us_ = t_us;
     stop_baro_sum_m_ = 0.0f;
     stop_baro_count_ = 0;
-  } else if (seconds_between(t_us, stop_ref_us_) >= stop_span_s_ && stop_baro_count_ > 0) {
+  }
+  const float since_went_on_s = seconds_between(t_us, stop_ref_us_);
+  // Floors: one event per floor height changed since the onset, on the
+  // smoothed readings (the filter overshoots a lift's stop by up to a metre,
+  // past a floor's line) while they go on; once they have stayed put for
+  // the hold, the mean of the readings over the stop decides the last floor
+  // (end_move), not the smoothed readings' noise over a long wait (a slow
+  // barometer's stop takes long to tell from a slow climb).
+  if (since_went_on_s < level_hold_s_) count_floors(dir, baro_lp_.y, t_us, sink);
+  if (!went_on && since_went_on_s >= stop_span_s_ && stop_baro_count_ > 0) {
     end_move(t_us, stop_ref_us_, stop_baro_sum_m_ / static_cast<float>(stop_baro_count_), sink);
     return;
   }

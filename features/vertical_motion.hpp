@@ -170,6 +170,8 @@ class VerticalMotion final : public Detector {
   void update_period_terms();
   /// Factor on the process noise for the barometer's period (>= 1).
   float period_noise_scale() const;
+  /// Standard deviation of the smoothed readings' noise, m.
+  float smoothed_reading_sd_m() const;
   /// How far the smoothed readings must go on for a move to go on, m.
   float stop_hysteresis_m() const;
   /// How long the readings must stay within the hysteresis for a stop, s.
