@@ -58,7 +58,7 @@ Profile ride(float wait_s, float rise_m, float speed_mps) {
 
 /// The stream's first sample is at t0_us (a recording's time base may start anywhere, 0 too).
 std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, float noise_hpa, uint32_t seed = 1,
-                       int64_t t0_us = 0) {
+                       int64_t t0_us = 0, float baro_rate_hz = kBaroRate_hz) {
   Collect sink;
   std::mt19937 rng(seed);
   std::normal_distribution<float> noise(0.0f, 1.0f);
@@ -68,7 +68,7 @@ std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, fl
   f.sample = &s;
   f.dt_s = 1.0f / kImuRate_hz;
   const int n = static_cast<int>(seconds * kImuRate_hz);
-  const int per_baro = static_cast<int>(kImuRate_hz / kBaroRate_hz);
+  const int per_baro = static_cast<int>(kImuRate_hz / baro_rate_hz);
   float held_hpa = 0.0f;
   for (int i = 0; i < n; ++i) {
     const float t = static_cast<float>(i) / kImuRate_hz;
@@ -246,6 +246,26 @@ TEST(VerticalMotion, FirstReadingAtTimeZeroCounts) {
       EXPECT_EQ(a[i].vertical.altitude_m, b[i].vertical.altitude_m) << i;
     }
   }
+}
+
+TEST(VerticalMotion, ReadingsLeftBehindByAFastStartReanchorWithItsSpeed) {
+  // No gyroscope (the filter allows a random acceleration of a tenth of
+  // m/s^2) and a barometer read once a second: a tall building's lift
+  // starting at 6 m/s from 20 s moves the readings metres past the filter's
+  // gate, and after outlier_reset_s (the readings at 21, 22 and 23 s) they
+  // re-anchor it. The filter then rides at about the lift's speed, not at
+  // the one it had (else the next readings leave the gate again, and again);
+  // the ride (49.5 m) is one ascent of 16 floors, level again at its altitude.
+  const Profile lift = ride(20.0f, 49.5f, 6.0f);
+  VerticalMotion riding;
+  run(riding, lift, 25.5f, 0.1f, 1, 0, 1.0f);
+  EXPECT_NEAR(riding.vertical_speed_mps(), 6.0f, 1.5f);
+  VerticalMotion d;
+  const auto ev = run(d, lift, 70.0f, 0.1f, 1, 0, 1.0f);
+  EXPECT_EQ(count_moves(ev, VerticalState::kAscending, VerticalVia::kElevator), 1);
+  EXPECT_EQ(d.floors(), 16);
+  EXPECT_EQ(d.state(), VerticalState::kLevel);
+  EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 49.5f, 1.0f);
 }
 
 TEST(VerticalMotion, StateIsSmall) { EXPECT_LT(sizeof(VerticalMotion), 2048u); }
