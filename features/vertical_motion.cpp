@@ -18,11 +18,8 @@ constexpr float kNoiseReferencePressure_hpa = 1000.0f;
 /// Longest prediction step, s: a longer hole is a gap and restarts the filter.
 constexpr float kMaxPredictStep_s = 1.0f;
 /// The stop's hysteresis is at least this many standard deviations of the
-/// smoothed readings' noise.
+/// difference of two smoothed readings' noise.
 constexpr float kStopNoiseSigmas = 3.0f;
-/// The slowest move must go on by the hysteresis plus this many standard
-/// deviations of the difference of two smoothed readings within the stop's span.
-constexpr float kStopSpanSigmas = 2.0f;
 /// Longest interval between readings taken as the barometer's period, s
 /// (the slowest rate of issue 12, 1 Hz, with a reading lost).
 constexpr float kMaxBaroPeriod_s = 2.0f;
@@ -329,21 +326,16 @@ float VerticalMotion::smoothed_reading_sd_m() const {
 }
 
 float VerticalMotion::stop_hysteresis_m() const {
-  // At least three standard deviations of the smoothed readings' noise, or
-  // the noise alone would make a stopped ride go on.
+  // At least three standard deviations of the difference between two
+  // smoothed readings (the one the move last went on at, and the latest),
+  // or the noise alone would make a stopped ride go on.
   return std::fmax(settings_.stop_hysteresis_floors * settings_.floor_height_m,
-                   kStopNoiseSigmas * smoothed_reading_sd_m());
+                   kStopNoiseSigmas * std::sqrt(2.0f) * smoothed_reading_sd_m());
 }
 
 float VerticalMotion::stop_span_s() const {
-  // Long enough for the slowest move to go on by the hysteresis, and by the
-  // noise of the two smoothed readings it is judged between (the one it last
-  // went on at and the latest): at 1 Hz a climb of stairs with landings goes
-  // on by little more than the hysteresis in level_hold_s, and a reading
-  // low by noise would end it a flight early.
-  const float difference_sd_m = std::sqrt(2.0f) * smoothed_reading_sd_m();
-  return std::fmax(baro_span_s(settings_.level_hold_s),
-                   (stop_hysteresis_m() + kStopSpanSigmas * difference_sd_m) / settings_.move_speed_mps);
+  // Long enough for the slowest move to go on by the hysteresis.
+  return std::fmax(baro_span_s(settings_.level_hold_s), stop_hysteresis_m() / settings_.move_speed_mps);
 }
 
 float VerticalMotion::baro_span_s(float duration_s) const {
@@ -380,13 +372,47 @@ void VerticalMotion::end_move(int64_t t_us, int64_t since_us, float end_h_m, Eve
   level_h_m_ = end_h_m;
   level_since_us_ = since_us;
   level_lp_started_ = true;
+  start_level_snapshots(t_us, true);
   emit_vertical(sink, since_us, t_us, end_h_m);
+}
+
+void VerticalMotion::start_level_snapshots(int64_t t_us, bool settled) {
+  level_snap_h_m_ = level_old_h_m_ = level_h_m_;
+  level_snap_us_ = t_us;
+  level_snaps_ = settled ? 2 : 0;
+}
+
+void VerticalMotion::update_level(int64_t t_us) {
+  // It runs on while a candidate waits to be confirmed (the candidate keeps
+  // the level it started from), so that a candidate of the speed's noise
+  // does not hold it at a noisy value.
+  // While the smoothed readings are still the running mean of all of them
+  // (their first level_altitude_tau_s), they are the level: smoothing them
+  // again would keep the first few readings' noise for seconds (a first
+  // reading 1.5 m high made a false descent from the start).
+  level_h_m_ = baro_lp_.averaging ? baro_lp_.y : level_h_m_ + level_k_ * (baro_lp_.y - level_h_m_);
+  // The level as it was between one and two holds ago: the speed passes
+  // the onset only a while after the move began (its smoothing, and at
+  // 1 Hz four readings), and until then the level follows the move.
+  if (seconds_between(t_us, level_snap_us_) >= level_hold_s_) {
+    level_old_h_m_ = level_snap_h_m_;
+    level_snap_h_m_ = level_h_m_;
+    level_snap_us_ = t_us;
+    if (level_snaps_ < 2) ++level_snaps_;
+  }
 }
 
 void VerticalMotion::end_move_at_hold(int64_t t_us, EventSink& sink) {
   // Reported when the move ended, at the altitude it ended at: the mean
   // barometric altitude over the hold, when the device was level (the
   // filter's constant-speed model overshoots a lift's stop a little).
+  // When the readings stopped going on before the hold began and more of
+  // them lie since (a slow barometer, a stream that ends early in the
+  // hold), their mean is the better one.
+  if (stop_baro_count_ > hold_baro_count_) {
+    end_move(t_us, stop_ref_us_, stop_baro_sum_m_ / static_cast<float>(stop_baro_count_), sink);
+    return;
+  }
   const float end_h_m = hold_baro_count_ > 0 ? hold_baro_sum_m_ / static_cast<float>(hold_baro_count_)
                                               : (slow_ ? slow_h_m_ : hold_h_m_);
   end_move(t_us, slow_ ? slow_since_us_ : hold_start_us_, end_h_m, sink);
@@ -432,6 +458,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       confirming_ = false;
       candidate_dir_ = 0;
     }
+    if (level_lp_started_) update_level(t_us);
     int8_t dir = v > settings_.onset_speed_mps ? 1 : (v < -settings_.onset_speed_mps ? -1 : 0);
     // No level to move from before a few readings have placed it.
     if (static_cast<float>(baro_lp_n_) < settings_.min_baro_periods) dir = 0;
@@ -447,16 +474,21 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       // from (the speed passes the onset only once the move is under way).
       // From the readings: the filter's altitude overshoots a stop and
       // would make its way back a move.
-      if (!level_lp_started_) level_since_us_ = t_us;
-      level_h_m_ = level_lp_started_ ? level_h_m_ + level_k_ * (baro_lp_.y - level_h_m_) : baro_lp_.y;
-      level_lp_started_ = true;
+      if (!level_lp_started_) {
+        level_since_us_ = t_us;
+        level_h_m_ = baro_lp_.y;
+        start_level_snapshots(t_us, false);
+        level_lp_started_ = true;
+      }
       candidate_dir_ = 0;
       return;
     }
     if (dir != candidate_dir_) {
       candidate_dir_ = dir;
       candidate_t_us_ = t_us;
-      candidate_h_m_ = level_lp_started_ ? level_h_m_ : baro_lp_.y;
+      // The move starts from the level before it: the one a hold or two
+      // ago, once there is one (the first readings' level is their noise).
+      candidate_h_m_ = !level_lp_started_ ? baro_lp_.y : (level_snaps_ >= 2 ? level_old_h_m_ : level_h_m_);
       // Without a level of level_hold_s before it, the move was already
       // under way at the first reading (a clip cut mid-ride).
       const bool had_level = level_lp_started_ && seconds_between(t_us, level_since_us_) >= settings_.level_hold_s;
@@ -481,26 +513,20 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   const int dir = state_ == VerticalState::kAscending ? 1 : -1;
   motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
   motion_time_s_ += dt_s;
+  // Floors: one event per floor height changed since the onset, on the
+  // smoothed readings (the filter overshoots a lift's stop by up to a metre,
+  // past a floor's line).
+  count_floors(dir, baro_lp_.y, t_us, sink);
   // A lift stopped: the readings have not gone on by a fraction of a floor
   // for the hold, while the filter's speed may still be coasting on past the
   // stop (in a smooth ride it trusts the acceleration). Stairs pause on the
   // landings, and there the filter follows the readings.
-  const bool went_on = dir * (baro_lp_.y - stop_ref_m_) > stop_hysteresis_m_;
-  if (went_on) {
+  if (dir * (baro_lp_.y - stop_ref_m_) > stop_hysteresis_m_) {
     stop_ref_m_ = baro_lp_.y;
     stop_ref_us_ = t_us;
     stop_baro_sum_m_ = 0.0f;
     stop_baro_count_ = 0;
-  }
-  const float since_went_on_s = seconds_between(t_us, stop_ref_us_);
-  // Floors: one event per floor height changed since the onset, on the
-  // smoothed readings (the filter overshoots a lift's stop by up to a metre,
-  // past a floor's line) while they go on; once they have stayed put for
-  // the hold, the mean of the readings over the stop decides the last floor
-  // (end_move), not the smoothed readings' noise over a long wait (a slow
-  // barometer's stop takes long to tell from a slow climb).
-  if (since_went_on_s < level_hold_s_) count_floors(dir, baro_lp_.y, t_us, sink);
-  if (!went_on && since_went_on_s >= stop_span_s_ && stop_baro_count_ > 0) {
+  } else if (seconds_between(t_us, stop_ref_us_) >= stop_span_s_ && stop_baro_count_ > 0) {
     end_move(t_us, stop_ref_us_, stop_baro_sum_m_ / static_cast<float>(stop_baro_count_), sink);
     return;
   }

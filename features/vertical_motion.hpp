@@ -161,6 +161,11 @@ class VerticalMotion final : public Detector {
   void start_move(int64_t t_us, EventSink& sink);
   /// The move is over: level again since since_us, reported at end_h_m.
   void end_move(int64_t t_us, int64_t since_us, float end_h_m, EventSink& sink);
+  /// The level's snapshots start from the level now (settled: a stop's mean,
+  /// not the first readings).
+  void start_level_snapshots(int64_t t_us, bool settled);
+  /// The level's smoothing and snapshots, while level.
+  void update_level(int64_t t_us);
   /// end_move once the filter's speed has held below the level speed.
   void end_move_at_hold(int64_t t_us, EventSink& sink);
   void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
@@ -218,6 +223,10 @@ class VerticalMotion final : public Detector {
   float slow_h_m_ = 0.0f;          ///< altitude at slow_since_us_
   float level_h_m_ = 0.0f;         ///< smoothed altitude while level
   int64_t level_since_us_ = 0;     ///< the level smoothing's first sample
+  float level_snap_h_m_ = 0.0f;    ///< level_h_m_ at level_snap_us_
+  float level_old_h_m_ = 0.0f;     ///< level_h_m_ at the snapshot before
+  int64_t level_snap_us_ = 0;
+  uint8_t level_snaps_ = 0;        ///< snapshots since the level started (up to 2: level_old_h_m_ is one)
   int64_t start_us_ = 0;           ///< the first barometer reading
   float start_h0_m_ = 0.0f;        ///< its altitude
   float fit_n_ = 0.0f, fit_t_ = 0.0f, fit_tt_ = 0.0f, fit_h_ = 0.0f, fit_th_ = 0.0f;  ///< line-fit sums

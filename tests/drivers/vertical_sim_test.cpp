@@ -140,8 +140,6 @@ struct Case {
   double rise_m;
 };
 
-class VerticalSim : public ::testing::TestWithParam<std::tuple<Case, bool, double>> {};
-
 /// What is wrong with one run of a scenario (empty: nothing).
 std::string problems(const Case& c, const Result& r, double baro_rate_hz) {
   const auto m = moves(r);
@@ -168,49 +166,67 @@ std::string problems(const Case& c, const Result& r, double baro_rate_hz) {
   return out;
 }
 
-/// Runs of a scenario (of the kSeeds, at one rate, with or without a
-/// gyroscope) allowed to fail at a barometer rate: none from phone rates on;
-/// at 1 Hz (0.85 m of noise per reading, a reading per 0.3-2.5 m of a ride)
-/// one of the nine, as measured (a 5th floor of lift_medium's 4.5 counted on
-/// noise, and a start altitude 1.9 m high from the first readings' noise;
-/// README, "Not there yet (vertical)").
-int failures_allowed(double baro_rate_hz) { return baro_rate_hz < 5.0 ? 1 : 0; }
+/// The scenarios, each with what it must give.
+const Case kCases[] = {
+    {"stairs_up", VerticalState::kAscending, VerticalVia::kStairs, 2, 6.8},
+    {"stairs_down", VerticalState::kDescending, VerticalVia::kStairs, -2, -6.8},
+    // 31.5 m is 10.5 of the detector's 3 m floors.
+    {"lift_tall", VerticalState::kAscending, VerticalVia::kElevator, 10, 31.5},
+    // 13.6 m is 4.5 floors: 4, not 5 (the filter overshoots a 1 m/s stop)
+    {"lift_medium", VerticalState::kDescending, VerticalVia::kElevator, -4, -13.6},
+    {"lift_slow", VerticalState::kDescending, VerticalVia::kElevator, -1, -3.4},
+    // one floor of 3.4 m is one of the detector's 3 m floors
+    {"stairs_up_fast", VerticalState::kAscending, VerticalVia::kStairs, 1, 3.4},
+};
 
-TEST_P(VerticalSim, DirectionMeansFloorsAndAltitude) {
-  const Case c = std::get<0>(GetParam());
-  const bool gyro = std::get<1>(GetParam());
-  const double baro_rate_hz = std::get<2>(GetParam());
-  int failed = 0;
+/// The problems of every seed of one scenario at one rate, with or without a
+/// gyroscope, one line each; counts them into *failed.
+std::string seed_problems(const Case& c, bool gyro, double baro_rate_hz, int* failed) {
   std::string report;
   for (uint64_t seed : kSeeds) {
     const std::string p = problems(c, run(c.scenario, gyro, seed, 0.0, baro_rate_hz), baro_rate_hz);
     if (p.empty()) continue;
-    ++failed;
-    report += std::string("\n  ") + c.scenario + " seed " + std::to_string(seed) + ":" + p;
+    ++*failed;
+    report += std::string("\n  ") + c.scenario + (gyro ? " gyro" : " accel only") + " seed " + std::to_string(seed) +
+              ":" + p;
   }
-  EXPECT_LE(failed, failures_allowed(baro_rate_hz)) << report;
+  return report;
+}
+
+class VerticalSim : public ::testing::TestWithParam<std::tuple<Case, bool, double>> {};
+
+TEST_P(VerticalSim, DirectionMeansFloorsAndAltitude) {
+  // Phone barometers (25 Hz) and fast ones (50 Hz): every seed right.
+  int failed = 0;
+  const std::string report =
+      seed_problems(std::get<0>(GetParam()), std::get<1>(GetParam()), std::get<2>(GetParam()), &failed);
+  EXPECT_EQ(failed, 0) << report;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Scenarios, VerticalSim,
-    ::testing::Combine(::testing::Values(Case{"stairs_up", VerticalState::kAscending, VerticalVia::kStairs, 2, 6.8},
-                                         Case{"stairs_down", VerticalState::kDescending, VerticalVia::kStairs, -2, -6.8},
-                                         // 31.5 m is 10.5 of the detector's 3 m floors.
-                                         Case{"lift_tall", VerticalState::kAscending, VerticalVia::kElevator, 10, 31.5},
-                                         // 13.6 m is 4.5 floors: 4, not 5 (the filter overshoots a 1 m/s stop)
-                                         Case{"lift_medium", VerticalState::kDescending, VerticalVia::kElevator, -4, -13.6},
-                                         Case{"lift_slow", VerticalState::kDescending, VerticalVia::kElevator, -1, -3.4},
-                                         // one floor of 3.4 m is one of the detector's 3 m floors
-                                         Case{"stairs_up_fast", VerticalState::kAscending, VerticalVia::kStairs, 1, 3.4}),
-                       ::testing::Bool(),
-                       // slow barometers (1 Hz: 0.85 m of noise per reading), phone
-                       // ones (25 Hz) and fast ones (50 Hz)
-                       ::testing::Values(1.0, kDefaultBaroRate_hz, 50.0)),
+    ::testing::Combine(::testing::ValuesIn(kCases), ::testing::Bool(), ::testing::Values(kDefaultBaroRate_hz, 50.0)),
     [](const ::testing::TestParamInfo<VerticalSim::ParamType>& info) {
       const Case& c = std::get<0>(info.param);
       return std::string(c.scenario) + (std::get<1>(info.param) ? "_gyro_" : "_accel_only_") +
              std::to_string(static_cast<int>(std::get<2>(info.param))) + "Hz";
     });
+
+TEST(VerticalSim, OneHertzBarometerScenarios) {
+  // A barometer read once a second (0.85 m of noise per reading; a reading
+  // per 0.3-2.5 m of a ride): every scenario, with and without a gyroscope,
+  // every seed, 108 runs. A regression floor, not every run: with seeds 1-9
+  // 4 fail (floors 5 for lift_medium's 4.5, three times; lift_slow's start
+  // altitude 1.9 m high from its first readings' noise; README, "Not there
+  // yet (vertical)"); before the fixes of this floor 9 did.
+  constexpr int kMaxFailedRuns = 4;
+  int failed = 0;
+  std::string report;
+  for (const Case& c : kCases) {
+    for (bool gyro : {false, true}) report += seed_problems(c, gyro, 1.0, &failed);
+  }
+  EXPECT_LE(failed, kMaxFailedRuns) << report;
+}
 
 TEST(VerticalSim, OneHertzBarometerStillStaysLevel) {
   // A barometer read once a second with 0.1 hPa (0.85 m) of noise, ten

@@ -268,6 +268,37 @@ TEST(VerticalMotion, ReadingsLeftBehindByAFastStartReanchorWithItsSpeed) {
   EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 49.5f, 1.0f);
 }
 
+TEST(VerticalMotion, AFirstReadingOffByItsNoiseIsNoMove) {
+  // Level throughout, 25 readings a second, but the first reading 1.5 m
+  // high (0.18 hPa: two standard deviations of 0.1 hPa of noise, one
+  // recording in twenty). The filter's speed, free at the start (a clip may
+  // start in a riding lift), swings down as the next readings come lower;
+  // the level the smoothed speed's candidate starts from must be the
+  // readings' mean by then, not that first reading, or the 1.5 m read as a
+  // descent from the first sample.
+  VerticalMotion d;
+  Collect sink;
+  ImuSample s;
+  s.has_gyro = false;
+  s.accel_mps2 = Vec3{0.0f, 0.0f, kG};
+  ImuFrame f;
+  f.sample = &s;
+  f.dt_s = 1.0f / kImuRate_hz;
+  constexpr float kFirstHigh_m = 1.5f;
+  const float level_hpa = kP0_hpa;
+  const float first_hpa = kP0_hpa * std::pow(1.0f - kFirstHigh_m / 44330.8f, 5.25588f);
+  for (int i = 0; i < static_cast<int>(30.0f * kImuRate_hz); ++i) {
+    s.t_us = static_cast<int64_t>(i) * 20000;
+    d.on_imu(f, sink);
+    // A reading every other sample, each one new (25 Hz).
+    const float hpa = (i == 0 ? first_hpa : level_hpa) + (i % 4 == 2 ? 0.001f : 0.0f);
+    if (i % 2 == 0) d.on_baro(BaroSample{s.t_us, hpa}, pressure_altitude_m(hpa), sink);
+  }
+  d.on_end(s.t_us, sink);
+  EXPECT_EQ(count(sink.events, EventClass::kVertical), 0);
+  EXPECT_EQ(d.floors(), 0);
+}
+
 TEST(VerticalMotion, StateIsSmall) { EXPECT_LT(sizeof(VerticalMotion), 2048u); }
 
 }  // namespace
