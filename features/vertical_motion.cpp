@@ -301,6 +301,9 @@ void VerticalMotion::update_period_terms() {
   terms_period_s_ = baro_period_s_;
   noise_scale_ = period_noise_scale();
   stop_hysteresis_m_ = stop_hysteresis_m();
+  // A move is confirmed by a change beyond the noise of the difference it
+  // is judged on (the smoothed readings against the level), as its stop.
+  confirm_change_m_ = std::fmax(settings_.confirm_change_m, stop_noise_m());
   stop_span_s_ = stop_span_s();
   confirm_hold_s_ = baro_span_s(settings_.confirm_hold_s);
   level_hold_s_ = baro_span_s(settings_.level_hold_s);
@@ -329,8 +332,11 @@ float VerticalMotion::stop_hysteresis_m() const {
   // At least three standard deviations of the difference between two
   // smoothed readings (the one the move last went on at, and the latest),
   // or the noise alone would make a stopped ride go on.
-  return std::fmax(settings_.stop_hysteresis_floors * settings_.floor_height_m,
-                   kStopNoiseSigmas * std::sqrt(2.0f) * smoothed_reading_sd_m());
+  return std::fmax(settings_.stop_hysteresis_floors * settings_.floor_height_m, stop_noise_m());
+}
+
+float VerticalMotion::stop_noise_m() const {
+  return kStopNoiseSigmas * std::sqrt(2.0f) * smoothed_reading_sd_m();
 }
 
 float VerticalMotion::stop_span_s() const {
@@ -342,7 +348,7 @@ float VerticalMotion::baro_span_s(float duration_s) const {
   return std::fmax(duration_s, settings_.min_baro_periods * baro_period_s_);
 }
 
-void VerticalMotion::count_floors(int dir, float altitude_m, int64_t t_us, EventSink& sink) {
+void VerticalMotion::count_floors(int dir, float altitude_m, float report_m, int64_t t_us, EventSink& sink) {
   // A change within floor_tolerance_floors of a whole floor is one: the
   // readings' noise must not decide a ride that stops at a floor's height.
   const float reach_m = settings_.floor_height_m * (1.0f - settings_.floor_tolerance_floors);
@@ -353,7 +359,7 @@ void VerticalMotion::count_floors(int dir, float altitude_m, int64_t t_us, Event
     e.cls = EventClass::kFloor;
     e.t_us = t_us;
     e.t_emit_us = t_us;
-    e.floor = FloorPayload{static_cast<int8_t>(dir), via_, h_m_};
+    e.floor = FloorPayload{static_cast<int8_t>(dir), via_, report_m};
     sink.emit(e);
   }
 }
@@ -361,7 +367,8 @@ void VerticalMotion::count_floors(int dir, float altitude_m, int64_t t_us, Event
 void VerticalMotion::end_move(int64_t t_us, int64_t since_us, float end_h_m, EventSink& sink) {
   const int dir = state_ == VerticalState::kAscending ? 1 : -1;
   // The floor the readings over the stop reached (the smoothed one lags).
-  count_floors(dir, end_h_m, t_us, sink);
+  // (at the stop's altitude: the filter's may still be coasting past it)
+  count_floors(dir, end_h_m, end_h_m, t_us, sink);
   last_move_dir_ = static_cast<int8_t>(dir);
   last_move_end_us_ = t_us;
   state_ = VerticalState::kLevel;
@@ -451,7 +458,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       // a ride stays where it got to.
       motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
       motion_time_s_ += dt_s;
-      if (candidate_dir_ * (baro_lp_.y - candidate_h_m_) >= settings_.confirm_change_m) {
+      if (candidate_dir_ * (baro_lp_.y - candidate_h_m_) >= confirm_change_m_) {
         if (seconds_between(t_us, confirm_since_us_) >= confirm_hold_s_) start_move(t_us, sink);
         return;
       }
@@ -502,7 +509,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     }
     motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
     motion_time_s_ += dt_s;
-    if (dir * (baro_lp_.y - candidate_h_m_) >= settings_.confirm_change_m &&
+    if (dir * (baro_lp_.y - candidate_h_m_) >= confirm_change_m_ &&
         dir * v >= settings_.move_speed_mps) {
       confirming_ = true;
       confirm_since_us_ = t_us;
@@ -516,7 +523,8 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   // Floors: one event per floor height changed since the onset, on the
   // smoothed readings (the filter overshoots a lift's stop by up to a metre,
   // past a floor's line).
-  count_floors(dir, baro_lp_.y, t_us, sink);
+  // Reported at the filter's altitude: the smoothed readings lag a ride.
+  count_floors(dir, baro_lp_.y, h_m_, t_us, sink);
   // A lift stopped: the readings have not gone on by a fraction of a floor
   // for the hold, while the filter's speed may still be coasting on past the
   // stop (in a smooth ride it trusts the acceleration). Stairs pause on the

@@ -169,14 +169,17 @@ class VerticalMotion final : public Detector {
   /// end_move once the filter's speed has held below the level speed.
   void end_move_at_hold(int64_t t_us, EventSink& sink);
   void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
-  /// FLOOR events for every floor_height_m that altitude_m is past floor_ref_m_.
-  void count_floors(int dir, float altitude_m, int64_t t_us, EventSink& sink);
+  /// FLOOR events, reported at report_m, for every floor_height_m that
+  /// altitude_m is past floor_ref_m_.
+  void count_floors(int dir, float altitude_m, float report_m, int64_t t_us, EventSink& sink);
   /// The terms below from the barometer's period, once per reading.
   void update_period_terms();
   /// Factor on the process noise for the barometer's period (>= 1).
   float period_noise_scale() const;
   /// Standard deviation of the smoothed readings' noise, m.
   float smoothed_reading_sd_m() const;
+  /// kStopNoiseSigmas standard deviations of the difference of two smoothed readings, m.
+  float stop_noise_m() const;
   /// How far the smoothed readings must go on for a move to go on, m.
   float stop_hysteresis_m() const;
   /// How long the readings must stay within the hysteresis for a stop, s.
@@ -252,6 +255,7 @@ class VerticalMotion final : public Detector {
   float terms_period_s_ = 0.0f;    ///< the period they are for
   float noise_scale_ = 1.0f;       ///< period_noise_scale()
   float stop_hysteresis_m_ = 0.0f; ///< stop_hysteresis_m()
+  float confirm_change_m_ = 0.0f;  ///< confirm_change_m, at least stop_noise_m()
   float stop_span_s_ = 0.0f;       ///< stop_span_s()
   float confirm_hold_s_ = 0.0f;    ///< confirm_hold_s, at least min_baro_periods periods
   float level_hold_s_ = 0.0f;      ///< level_hold_s, likewise

@@ -19,8 +19,8 @@ namespace {
 constexpr int kMinSegmentsFound = 5;
 /// False alarms in the session [0] (goal 0).
 constexpr int kMaxFalseAlarms = 0;
-/// Mean |altitude change error| over the segments, m [0.29] (goal <= 0.3).
-constexpr double kMaxAltitudeErrorM = 0.30;
+/// Mean |altitude change error| over the segments, m [0.20] (goal <= 0.3).
+constexpr double kMaxAltitudeErrorM = 0.21;
 
 const std::string kDir = KINEMA_DATA_DIR "/stairs-lift";
 
