@@ -17,7 +17,10 @@
 //  3. State from the smoothed vertical speed: a climb or descent starts where
 //     the speed first passed `onset_speed_mps` and is confirmed once the
 //     altitude has changed by `confirm_change_m` (a floor is ~3 m; wrist and
-//     pressure noise move the altitude by well under a metre); it ends after
+//     pressure noise move the altitude by well under a metre; a slow
+//     barometer's noise by more, and then the change must exceed three of
+//     its standard deviations) from the level of a hold or two before the
+//     onset (until the speed passes, the level follows the move); it ends after
 //     `level_hold_s` below `level_speed_mps` (until the move resumes above
 //     `move_speed_mps`). The onset is reported at the level of the readings
 //     themselves; a move already under way at the first reading (a clip cut
@@ -90,7 +93,9 @@ struct VerticalMotionSettings {
   float onset_speed_mps = 0.1f;
   /// Speed that, with the altitude change, confirms it, m/s. Default 0.15.
   float move_speed_mps = 0.15f;
-  /// Altitude change since the onset that confirms it, m. Default 1.2.
+  /// Altitude change since the onset that confirms it, m, or three standard
+  /// deviations of the difference of two smoothed readings when that is
+  /// more (1.6 m at 1 Hz with 0.1 hPa). Default 1.2.
   float confirm_change_m = 1.2f;
   /// The change must have held this long before the climb or descent is
   /// reported (its t stays the onset), s. Default 2 (pressure transients of
@@ -107,9 +112,10 @@ struct VerticalMotionSettings {
   /// reading; 4 readings halve it). Default 4.
   float min_baro_periods = 4.0f;
   /// A move has stopped when the smoothed barometric altitude has not gone
-  /// on by this fraction of a floor for level_hold_s. Default 0.15 (0.45 m:
-  /// 4 sigma of the smoothed readings' noise at 1 Hz, a tenth of what a
-  /// flight of stairs climbs in that time).
+  /// on by this fraction of a floor for level_hold_s, or by three standard
+  /// deviations of the difference of two smoothed readings when that is
+  /// more (1.6 m at 1 Hz with 0.1 hPa). Default 0.15 (0.45 m, a tenth of
+  /// what a flight of stairs climbs in that time).
   float stop_hysteresis_floors = 0.15f;
 
   /// Stairs need at least this much body motion (RMS), m/s^2. Default 0.8.
