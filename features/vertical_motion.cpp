@@ -18,7 +18,7 @@ constexpr float kNoiseReferencePressure_hpa = 1000.0f;
 /// Longest prediction step, s: a longer hole is a gap and restarts the filter.
 constexpr float kMaxPredictStep_s = 1.0f;
 /// The stop's hysteresis is at least this many standard deviations of the
-/// smoothed readings' noise.
+/// difference of two smoothed readings' noise.
 constexpr float kStopNoiseSigmas = 3.0f;
 /// Longest interval between readings taken as the barometer's period, s
 /// (the slowest rate of issue 12, 1 Hz, with a reading lost).
@@ -54,7 +54,7 @@ void VerticalMotion::reset() {
   lp_dt_s_ = speed_dt_s_ = 0.0f;
   motion_sq_mps4_ = 0.0f;
   imu_seen_ = false;
-  last_imu_us_ = 0;
+  clock_started_ = false;
   state_ = VerticalState::kLevel;
   via_ = pending_via_ = VerticalVia::kUnknown;
   candidate_dir_ = 0;
@@ -95,7 +95,6 @@ void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
     lp_dt_s_ = dt_s;
   }
   imu_seen_ = true;
-  last_imu_us_ = frame.sample->t_us;
   // Body motion: how much |a| wanders about its slow level (steps, arm swing).
   const float magnitude = frame.sample->accel_mps2.norm();
   const float wander = magnitude - magnitude_lp_.update(magnitude);
@@ -131,6 +130,9 @@ void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
 
 void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSink& sink) {
   if (!std::isfinite(altitude_m)) return;
+  // (a reading may come at any time stamp, t = 0 too: "none yet" is the
+  // flag, never a time)
+  const bool had_reading = initialised_;
   if (initialised_ && sample.pressure_hpa == last_pressure_hpa_ &&
       seconds_between(sample.t_us, last_accepted_us_) < settings_.repeat_accept_s) {
     return;  // a held value, not a new reading
@@ -157,7 +159,7 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
     p_hv_ += dt_s * p_vv_ + q * dt_s * dt_s * 0.5f;
     p_vv_ += q * dt_s;
   }
-  if (last_accepted_us_ != 0) {
+  if (had_reading) {
     // The barometer's period, from the accepted readings' intervals (a
     // longer hole is a gap or a lost reading, not the rate).
     const float interval_s = seconds_between(sample.t_us, last_accepted_us_);
@@ -193,8 +195,18 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
       outlier_ = true;
       outlier_since_us_ = sample.t_us;
     }
-    if (seconds_between(sample.t_us, outlier_since_us_) < settings_.outlier_reset_s) return;
+    const float out_s = seconds_between(sample.t_us, outlier_since_us_);
+    if (out_s < settings_.outlier_reset_s) return;
+    // The jump is the new truth: a speed the filter did not follow (a lift
+    // starting without a gyroscope, its ramp beyond the random acceleration
+    // allowed, seen by a slow barometer) moved it there since the readings
+    // left the gate. That speed, innovation / out_s, enters the covariance
+    // as one direction (h = v t), so the correction takes up the speed too
+    // and not only the altitude.
+    const float speed_mps = innovation / out_s;
     p_hh_ += innovation * innovation;
+    p_hv_ += innovation * speed_mps;
+    p_vv_ += speed_mps * speed_mps;
     s = p_hh_ + baro_var_m2_;
   }
   outlier_ = false;
@@ -202,12 +214,12 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   // as reported.
   // (dt / (tau + dt): the backward-Euler gain, close to 1 - exp(-dt / tau)
   // without an exponential per reading)
-  const float lp_dt_s = seconds_between(sample.t_us, baro_lp_us_);
-  // It starts as the running mean of the readings: a first reading alone
-  // carries their whole noise.
+  // It starts as the running mean of the readings (the first one alone:
+  // gain 1, whatever its interval): a first reading alone carries their
+  // whole noise.
+  const float lp_dt_s = baro_lp_n_ > 0 ? seconds_between(sample.t_us, baro_lp_us_) : 0.0f;
   if (baro_lp_n_ < kReadingsCountMax) ++baro_lp_n_;
   baro_lp_.update(altitude_m, lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s));
-  if (baro_lp_us_ == 0) baro_lp_.y = altitude_m;  // no reading yet (by its time stamp)
   baro_lp_us_ = sample.t_us;
   if (holding_) {
     hold_baro_sum_m_ += altitude_m;
@@ -289,6 +301,9 @@ void VerticalMotion::update_period_terms() {
   terms_period_s_ = baro_period_s_;
   noise_scale_ = period_noise_scale();
   stop_hysteresis_m_ = stop_hysteresis_m();
+  // A move is confirmed by a change beyond the noise of the difference it
+  // is judged on (the smoothed readings against the level), as its stop.
+  confirm_change_m_ = std::fmax(settings_.confirm_change_m, stop_noise_m());
   stop_span_s_ = stop_span_s();
   confirm_hold_s_ = baro_span_s(settings_.confirm_hold_s);
   level_hold_s_ = baro_span_s(settings_.level_hold_s);
@@ -307,13 +322,21 @@ float VerticalMotion::period_noise_scale() const {
   return std::fmax(1.0f, baro_period_s_ / settings_.noise_reference_period_s);
 }
 
-float VerticalMotion::stop_hysteresis_m() const {
-  // At least three standard deviations of the smoothed readings' noise
-  // (a one-pole low-pass of gain k passes k / (2 - k) of the variance), or
-  // the noise alone would make a stopped ride go on.
+float VerticalMotion::smoothed_reading_sd_m() const {
+  // A one-pole low-pass of gain k passes k / (2 - k) of white noise's variance.
   const float k = baro_period_s_ / (settings_.level_altitude_tau_s + baro_period_s_);
-  const float sd_m = std::sqrt(baro_var_m2_ * k / (2.0f - k));
-  return std::fmax(settings_.stop_hysteresis_floors * settings_.floor_height_m, kStopNoiseSigmas * sd_m);
+  return std::sqrt(baro_var_m2_ * k / (2.0f - k));
+}
+
+float VerticalMotion::stop_hysteresis_m() const {
+  // At least three standard deviations of the difference between two
+  // smoothed readings (the one the move last went on at, and the latest),
+  // or the noise alone would make a stopped ride go on.
+  return std::fmax(settings_.stop_hysteresis_floors * settings_.floor_height_m, stop_noise_m());
+}
+
+float VerticalMotion::stop_noise_m() const {
+  return kStopNoiseSigmas * std::sqrt(2.0f) * smoothed_reading_sd_m();
 }
 
 float VerticalMotion::stop_span_s() const {
@@ -325,7 +348,7 @@ float VerticalMotion::baro_span_s(float duration_s) const {
   return std::fmax(duration_s, settings_.min_baro_periods * baro_period_s_);
 }
 
-void VerticalMotion::count_floors(int dir, float altitude_m, int64_t t_us, EventSink& sink) {
+void VerticalMotion::count_floors(int dir, float altitude_m, float report_m, int64_t t_us, EventSink& sink) {
   // A change within floor_tolerance_floors of a whole floor is one: the
   // readings' noise must not decide a ride that stops at a floor's height.
   const float reach_m = settings_.floor_height_m * (1.0f - settings_.floor_tolerance_floors);
@@ -336,7 +359,7 @@ void VerticalMotion::count_floors(int dir, float altitude_m, int64_t t_us, Event
     e.cls = EventClass::kFloor;
     e.t_us = t_us;
     e.t_emit_us = t_us;
-    e.floor = FloorPayload{static_cast<int8_t>(dir), via_, h_m_};
+    e.floor = FloorPayload{static_cast<int8_t>(dir), via_, report_m};
     sink.emit(e);
   }
 }
@@ -344,7 +367,8 @@ void VerticalMotion::count_floors(int dir, float altitude_m, int64_t t_us, Event
 void VerticalMotion::end_move(int64_t t_us, int64_t since_us, float end_h_m, EventSink& sink) {
   const int dir = state_ == VerticalState::kAscending ? 1 : -1;
   // The floor the readings over the stop reached (the smoothed one lags).
-  count_floors(dir, end_h_m, t_us, sink);
+  // (at the stop's altitude: the filter's may still be coasting past it)
+  count_floors(dir, end_h_m, end_h_m, t_us, sink);
   last_move_dir_ = static_cast<int8_t>(dir);
   last_move_end_us_ = t_us;
   state_ = VerticalState::kLevel;
@@ -355,13 +379,47 @@ void VerticalMotion::end_move(int64_t t_us, int64_t since_us, float end_h_m, Eve
   level_h_m_ = end_h_m;
   level_since_us_ = since_us;
   level_lp_started_ = true;
+  start_level_snapshots(t_us, true);
   emit_vertical(sink, since_us, t_us, end_h_m);
+}
+
+void VerticalMotion::start_level_snapshots(int64_t t_us, bool settled) {
+  level_snap_h_m_ = level_old_h_m_ = level_h_m_;
+  level_snap_us_ = t_us;
+  level_snaps_ = settled ? 2 : 0;
+}
+
+void VerticalMotion::update_level(int64_t t_us) {
+  // It runs on while a candidate waits to be confirmed (the candidate keeps
+  // the level it started from), so that a candidate of the speed's noise
+  // does not hold it at a noisy value.
+  // While the smoothed readings are still the running mean of all of them
+  // (their first level_altitude_tau_s), they are the level: smoothing them
+  // again would keep the first few readings' noise for seconds (a first
+  // reading 1.5 m high made a false descent from the start).
+  level_h_m_ = baro_lp_.averaging ? baro_lp_.y : level_h_m_ + level_k_ * (baro_lp_.y - level_h_m_);
+  // The level as it was between one and two holds ago: the speed passes
+  // the onset only a while after the move began (its smoothing, and at
+  // 1 Hz four readings), and until then the level follows the move.
+  if (seconds_between(t_us, level_snap_us_) >= level_hold_s_) {
+    level_old_h_m_ = level_snap_h_m_;
+    level_snap_h_m_ = level_h_m_;
+    level_snap_us_ = t_us;
+    if (level_snaps_ < 2) ++level_snaps_;
+  }
 }
 
 void VerticalMotion::end_move_at_hold(int64_t t_us, EventSink& sink) {
   // Reported when the move ended, at the altitude it ended at: the mean
   // barometric altitude over the hold, when the device was level (the
   // filter's constant-speed model overshoots a lift's stop a little).
+  // When the readings stopped going on before the hold began and more of
+  // them lie since (a slow barometer, a stream that ends early in the
+  // hold), their mean is the better one.
+  if (stop_baro_count_ > hold_baro_count_) {
+    end_move(t_us, stop_ref_us_, stop_baro_sum_m_ / static_cast<float>(stop_baro_count_), sink);
+    return;
+  }
   const float end_h_m = hold_baro_count_ > 0 ? hold_baro_sum_m_ / static_cast<float>(hold_baro_count_)
                                               : (slow_ ? slow_h_m_ : hold_h_m_);
   end_move(t_us, slow_ ? slow_since_us_ : hold_start_us_, end_h_m, sink);
@@ -382,8 +440,9 @@ void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
 }
 
 void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
-  const float dt_s = last_t_us_ != 0 ? seconds_between(t_us, last_t_us_) : 0.0f;
+  const float dt_s = clock_started_ ? seconds_between(t_us, last_t_us_) : 0.0f;
   last_t_us_ = t_us;
+  clock_started_ = true;
   // (update_period_terms clears speed_dt_s_ when speed_tau_s_ changes)
   if (dt_s > 0.0f && std::fabs(dt_s - speed_dt_s_) > kRetuneFraction * speed_dt_s_) {
     speed_lp_.configure(speed_tau_s_, dt_s);
@@ -399,13 +458,14 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       // a ride stays where it got to.
       motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
       motion_time_s_ += dt_s;
-      if (candidate_dir_ * (baro_lp_.y - candidate_h_m_) >= settings_.confirm_change_m) {
+      if (candidate_dir_ * (baro_lp_.y - candidate_h_m_) >= confirm_change_m_) {
         if (seconds_between(t_us, confirm_since_us_) >= confirm_hold_s_) start_move(t_us, sink);
         return;
       }
       confirming_ = false;
       candidate_dir_ = 0;
     }
+    if (level_lp_started_) update_level(t_us);
     int8_t dir = v > settings_.onset_speed_mps ? 1 : (v < -settings_.onset_speed_mps ? -1 : 0);
     // No level to move from before a few readings have placed it.
     if (static_cast<float>(baro_lp_n_) < settings_.min_baro_periods) dir = 0;
@@ -421,16 +481,21 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       // from (the speed passes the onset only once the move is under way).
       // From the readings: the filter's altitude overshoots a stop and
       // would make its way back a move.
-      if (!level_lp_started_) level_since_us_ = t_us;
-      level_h_m_ = level_lp_started_ ? level_h_m_ + level_k_ * (baro_lp_.y - level_h_m_) : baro_lp_.y;
-      level_lp_started_ = true;
+      if (!level_lp_started_) {
+        level_since_us_ = t_us;
+        level_h_m_ = baro_lp_.y;
+        start_level_snapshots(t_us, false);
+        level_lp_started_ = true;
+      }
       candidate_dir_ = 0;
       return;
     }
     if (dir != candidate_dir_) {
       candidate_dir_ = dir;
       candidate_t_us_ = t_us;
-      candidate_h_m_ = level_lp_started_ ? level_h_m_ : baro_lp_.y;
+      // The move starts from the level before it: the one a hold or two
+      // ago, once there is one (the first readings' level is their noise).
+      candidate_h_m_ = !level_lp_started_ ? baro_lp_.y : (level_snaps_ >= 2 ? level_old_h_m_ : level_h_m_);
       // Without a level of level_hold_s before it, the move was already
       // under way at the first reading (a clip cut mid-ride).
       const bool had_level = level_lp_started_ && seconds_between(t_us, level_since_us_) >= settings_.level_hold_s;
@@ -444,7 +509,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     }
     motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
     motion_time_s_ += dt_s;
-    if (dir * (baro_lp_.y - candidate_h_m_) >= settings_.confirm_change_m &&
+    if (dir * (baro_lp_.y - candidate_h_m_) >= confirm_change_m_ &&
         dir * v >= settings_.move_speed_mps) {
       confirming_ = true;
       confirm_since_us_ = t_us;
@@ -458,7 +523,8 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   // Floors: one event per floor height changed since the onset, on the
   // smoothed readings (the filter overshoots a lift's stop by up to a metre,
   // past a floor's line).
-  count_floors(dir, baro_lp_.y, t_us, sink);
+  // Reported at the filter's altitude: the smoothed readings lag a ride.
+  count_floors(dir, baro_lp_.y, h_m_, t_us, sink);
   // A lift stopped: the readings have not gone on by a fraction of a floor
   // for the hold, while the filter's speed may still be coasting on past the
   // stop (in a smooth ride it trusts the acceleration). Stairs pause on the

@@ -17,7 +17,10 @@
 //  3. State from the smoothed vertical speed: a climb or descent starts where
 //     the speed first passed `onset_speed_mps` and is confirmed once the
 //     altitude has changed by `confirm_change_m` (a floor is ~3 m; wrist and
-//     pressure noise move the altitude by well under a metre); it ends after
+//     pressure noise move the altitude by well under a metre; a slow
+//     barometer's noise by more, and then the change must exceed three of
+//     its standard deviations) from the level of a hold or two before the
+//     onset (until the speed passes, the level follows the move); it ends after
 //     `level_hold_s` below `level_speed_mps` (until the move resumes above
 //     `move_speed_mps`). The onset is reported at the level of the readings
 //     themselves; a move already under way at the first reading (a clip cut
@@ -90,7 +93,9 @@ struct VerticalMotionSettings {
   float onset_speed_mps = 0.1f;
   /// Speed that, with the altitude change, confirms it, m/s. Default 0.15.
   float move_speed_mps = 0.15f;
-  /// Altitude change since the onset that confirms it, m. Default 1.2.
+  /// Altitude change since the onset that confirms it, m, or three standard
+  /// deviations of the difference of two smoothed readings when that is
+  /// more (1.6 m at 1 Hz with 0.1 hPa). Default 1.2.
   float confirm_change_m = 1.2f;
   /// The change must have held this long before the climb or descent is
   /// reported (its t stays the onset), s. Default 2 (pressure transients of
@@ -107,9 +112,10 @@ struct VerticalMotionSettings {
   /// reading; 4 readings halve it). Default 4.
   float min_baro_periods = 4.0f;
   /// A move has stopped when the smoothed barometric altitude has not gone
-  /// on by this fraction of a floor for level_hold_s. Default 0.15 (0.45 m:
-  /// 4 sigma of the smoothed readings' noise at 1 Hz, a tenth of what a
-  /// flight of stairs climbs in that time).
+  /// on by this fraction of a floor for level_hold_s, or by three standard
+  /// deviations of the difference of two smoothed readings when that is
+  /// more (1.6 m at 1 Hz with 0.1 hPa). Default 0.15 (0.45 m, a tenth of
+  /// what a flight of stairs climbs in that time).
   float stop_hysteresis_floors = 0.15f;
 
   /// Stairs need at least this much body motion (RMS), m/s^2. Default 0.8.
@@ -161,15 +167,25 @@ class VerticalMotion final : public Detector {
   void start_move(int64_t t_us, EventSink& sink);
   /// The move is over: level again since since_us, reported at end_h_m.
   void end_move(int64_t t_us, int64_t since_us, float end_h_m, EventSink& sink);
+  /// The level's snapshots start from the level now (settled: a stop's mean,
+  /// not the first readings).
+  void start_level_snapshots(int64_t t_us, bool settled);
+  /// The level's smoothing and snapshots, while level.
+  void update_level(int64_t t_us);
   /// end_move once the filter's speed has held below the level speed.
   void end_move_at_hold(int64_t t_us, EventSink& sink);
   void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
-  /// FLOOR events for every floor_height_m that altitude_m is past floor_ref_m_.
-  void count_floors(int dir, float altitude_m, int64_t t_us, EventSink& sink);
+  /// FLOOR events, reported at report_m, for every floor_height_m that
+  /// altitude_m is past floor_ref_m_.
+  void count_floors(int dir, float altitude_m, float report_m, int64_t t_us, EventSink& sink);
   /// The terms below from the barometer's period, once per reading.
   void update_period_terms();
   /// Factor on the process noise for the barometer's period (>= 1).
   float period_noise_scale() const;
+  /// Standard deviation of the smoothed readings' noise, m.
+  float smoothed_reading_sd_m() const;
+  /// kStopNoiseSigmas standard deviations of the difference of two smoothed readings, m.
+  float stop_noise_m() const;
   /// How far the smoothed readings must go on for a move to go on, m.
   float stop_hysteresis_m() const;
   /// How long the readings must stay within the hysteresis for a stop, s.
@@ -195,7 +211,6 @@ class VerticalMotion final : public Detector {
   float motion_sq_mps4_ = 0.0f;  ///< mean square of the body motion
   Lowpass1 speed_lp_;
   float speed_dt_s_ = 0.0f;
-  int64_t last_imu_us_ = 0;
   bool imu_seen_ = false;
   // state machine
   VerticalState state_ = VerticalState::kLevel;
@@ -217,6 +232,10 @@ class VerticalMotion final : public Detector {
   float slow_h_m_ = 0.0f;          ///< altitude at slow_since_us_
   float level_h_m_ = 0.0f;         ///< smoothed altitude while level
   int64_t level_since_us_ = 0;     ///< the level smoothing's first sample
+  float level_snap_h_m_ = 0.0f;    ///< level_h_m_ at level_snap_us_
+  float level_old_h_m_ = 0.0f;     ///< level_h_m_ at the snapshot before
+  int64_t level_snap_us_ = 0;
+  uint8_t level_snaps_ = 0;        ///< snapshots since the level started (up to 2: level_old_h_m_ is one)
   int64_t start_us_ = 0;           ///< the first barometer reading
   float start_h0_m_ = 0.0f;        ///< its altitude
   float fit_n_ = 0.0f, fit_t_ = 0.0f, fit_tt_ = 0.0f, fit_h_ = 0.0f, fit_th_ = 0.0f;  ///< line-fit sums
@@ -230,17 +249,19 @@ class VerticalMotion final : public Detector {
   int64_t pending_since_us_ = 0;
   float floor_ref_m_ = 0.0f;
   MeanStartLowpass1 baro_lp_;      ///< barometric altitude smoothed over level_altitude_tau_s, m
-  int64_t baro_lp_us_ = 0;         ///< its last reading (0: none yet)
-  uint32_t baro_lp_n_ = 0;         ///< readings in it (counted up to a thousand)
+  int64_t baro_lp_us_ = 0;         ///< its last reading (when baro_lp_n_ > 0)
+  uint32_t baro_lp_n_ = 0;         ///< readings in it (0: none yet; counted up to a thousand)
   int8_t last_move_dir_ = 0;       ///< direction of the last move (0: none since the start)
   int64_t last_move_end_us_ = 0;
   int32_t floors_ = 0;
-  int64_t last_t_us_ = 0;
+  int64_t last_t_us_ = 0;          ///< the state machine's last sample (when clock_started_)
+  bool clock_started_ = false;
   float baro_period_s_ = 0.0f;     ///< mean interval of the accepted readings (0: none yet)
   // from baro_period_s_ (update_period_terms)
   float terms_period_s_ = 0.0f;    ///< the period they are for
   float noise_scale_ = 1.0f;       ///< period_noise_scale()
   float stop_hysteresis_m_ = 0.0f; ///< stop_hysteresis_m()
+  float confirm_change_m_ = 0.0f;  ///< confirm_change_m, at least stop_noise_m()
   float stop_span_s_ = 0.0f;       ///< stop_span_s()
   float confirm_hold_s_ = 0.0f;    ///< confirm_hold_s, at least min_baro_periods periods
   float level_hold_s_ = 0.0f;      ///< level_hold_s, likewise

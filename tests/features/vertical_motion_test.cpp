@@ -56,7 +56,9 @@ Profile ride(float wait_s, float rise_m, float speed_mps) {
   return p;
 }
 
-std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, float noise_hpa, uint32_t seed = 1) {
+/// The stream's first sample is at t0_us (a recording's time base may start anywhere, 0 too).
+std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, float noise_hpa, uint32_t seed = 1,
+                       int64_t t0_us = 0, float baro_rate_hz = kBaroRate_hz) {
   Collect sink;
   std::mt19937 rng(seed);
   std::normal_distribution<float> noise(0.0f, 1.0f);
@@ -66,11 +68,11 @@ std::vector<Event> run(VerticalMotion& d, const Profile& prof, float seconds, fl
   f.sample = &s;
   f.dt_s = 1.0f / kImuRate_hz;
   const int n = static_cast<int>(seconds * kImuRate_hz);
-  const int per_baro = static_cast<int>(kImuRate_hz / kBaroRate_hz);
+  const int per_baro = static_cast<int>(kImuRate_hz / baro_rate_hz);
   float held_hpa = 0.0f;
   for (int i = 0; i < n; ++i) {
     const float t = static_cast<float>(i) / kImuRate_hz;
-    s.t_us = static_cast<int64_t>(i) * 20000;
+    s.t_us = t0_us + static_cast<int64_t>(i) * 20000;
     const float bounce = prof.steps && prof.moving(t) ? 3.0f * std::sin(2.0f * kPi * 2.0f * t) : 0.0f;
     s.accel_mps2 = Vec3{0.0f, 0.0f, kG + bounce};
     d.on_imu(f, sink);
@@ -220,6 +222,81 @@ TEST(VerticalMotion, LongLandingKeepsCountingFloors) {
   EXPECT_EQ(d.floors(), 3);
   EXPECT_EQ(d.state(), VerticalState::kLevel);
   EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 9.0f, 0.5f);
+}
+
+TEST(VerticalMotion, FirstReadingAtTimeZeroCounts) {
+  // The same stream with its first barometer reading at t = 0 and with its
+  // time base 1 s later: a reading at t = 0 is a reading like any other
+  // (no time stamp means "none yet"), so the events are the same, shifted.
+  // A ride 5 s in, with 0.1 hPa of noise, so that the first readings still
+  // weigh in the level it starts from.
+  constexpr int64_t kShift_us = 1000000;
+  const Profile p = ride(5.0f, 9.0f, 1.0f);
+  VerticalMotion at_zero, later;
+  const auto a = run(at_zero, p, 30.0f, 0.1f, 7, 0);
+  const auto b = run(later, p, 30.0f, 0.1f, 7, kShift_us);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GE(count(a, EventClass::kVertical), 2);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].cls, b[i].cls) << i;
+    EXPECT_EQ(a[i].t_us + kShift_us, b[i].t_us) << i;
+    if (a[i].cls == EventClass::kVertical) {
+      EXPECT_EQ(a[i].vertical.state, b[i].vertical.state) << i;
+      // Bit for bit: every computation uses time differences only.
+      EXPECT_EQ(a[i].vertical.altitude_m, b[i].vertical.altitude_m) << i;
+    }
+  }
+}
+
+TEST(VerticalMotion, ReadingsLeftBehindByAFastStartReanchorWithItsSpeed) {
+  // No gyroscope (the filter allows a random acceleration of a tenth of
+  // m/s^2) and a barometer read once a second: a tall building's lift
+  // starting at 6 m/s from 20 s moves the readings metres past the filter's
+  // gate, and after outlier_reset_s (the readings at 21, 22 and 23 s) they
+  // re-anchor it. The filter then rides at about the lift's speed, not at
+  // the one it had (else the next readings leave the gate again, and again);
+  // the ride (49.5 m) is one ascent of 16 floors, level again at its altitude.
+  const Profile lift = ride(20.0f, 49.5f, 6.0f);
+  VerticalMotion riding;
+  run(riding, lift, 25.5f, 0.1f, 1, 0, 1.0f);
+  EXPECT_NEAR(riding.vertical_speed_mps(), 6.0f, 1.5f);
+  VerticalMotion d;
+  const auto ev = run(d, lift, 70.0f, 0.1f, 1, 0, 1.0f);
+  EXPECT_EQ(count_moves(ev, VerticalState::kAscending, VerticalVia::kElevator), 1);
+  EXPECT_EQ(d.floors(), 16);
+  EXPECT_EQ(d.state(), VerticalState::kLevel);
+  EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 49.5f, 1.0f);
+}
+
+TEST(VerticalMotion, AFirstReadingOffByItsNoiseIsNoMove) {
+  // Level throughout, 25 readings a second, but the first reading 1.5 m
+  // high (0.18 hPa: two standard deviations of 0.1 hPa of noise, one
+  // recording in twenty). The filter's speed, free at the start (a clip may
+  // start in a riding lift), swings down as the next readings come lower;
+  // the level the smoothed speed's candidate starts from must be the
+  // readings' mean by then, not that first reading, or the 1.5 m read as a
+  // descent from the first sample.
+  VerticalMotion d;
+  Collect sink;
+  ImuSample s;
+  s.has_gyro = false;
+  s.accel_mps2 = Vec3{0.0f, 0.0f, kG};
+  ImuFrame f;
+  f.sample = &s;
+  f.dt_s = 1.0f / kImuRate_hz;
+  constexpr float kFirstHigh_m = 1.5f;
+  const float level_hpa = kP0_hpa;
+  const float first_hpa = kP0_hpa * std::pow(1.0f - kFirstHigh_m / 44330.8f, 5.25588f);
+  for (int i = 0; i < static_cast<int>(30.0f * kImuRate_hz); ++i) {
+    s.t_us = static_cast<int64_t>(i) * 20000;
+    d.on_imu(f, sink);
+    // A reading every other sample, each one new (25 Hz).
+    const float hpa = (i == 0 ? first_hpa : level_hpa) + (i % 4 == 2 ? 0.001f : 0.0f);
+    if (i % 2 == 0) d.on_baro(BaroSample{s.t_us, hpa}, pressure_altitude_m(hpa), sink);
+  }
+  d.on_end(s.t_us, sink);
+  EXPECT_EQ(count(sink.events, EventClass::kVertical), 0);
+  EXPECT_EQ(d.floors(), 0);
 }
 
 TEST(VerticalMotion, StateIsSmall) { EXPECT_LT(sizeof(VerticalMotion), 2048u); }
