@@ -1,9 +1,27 @@
 #include "classifiers/activity_classifier.hpp"
 
+#include <cmath>
+
 namespace kinema {
 namespace {
 constexpr float kUsPerS = 1e6f;
 }  // namespace
+
+// How far class c's probability is above the best other class's.
+float ActivityClassifier::margin(const float* p, int k, int c) {
+  float other = -1.0f;
+  for (int j = 0; j < k; ++j) {
+    if (j != c && p[j] > other) other = p[j];
+  }
+  return p[c] - other;
+}
+
+float ActivityClassifier::crossing_fraction(const float* previous, const float* now, int k, int c) {
+  const float m0 = margin(previous, k, c), m1 = margin(now, k, c);
+  if (!(m1 > m0) || m0 > 0.0f) return 0.5f;
+  const float f = -m0 / (m1 - m0);
+  return f > 1.0f ? 1.0f : f;
+}
 
 ActivityClassifier::ActivityClassifier(const ActivityClassifierSettings& settings) { configure(settings); }
 
@@ -25,7 +43,13 @@ void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
     fs.window_stride_hops = settings_.window_stride_hops;
     features_.configure(fs);
     if (settings_.confirm_windows <= 0) settings_.confirm_windows = m->confirm_windows;
+    filter_ = settings_.use_transitions && m->transitions != nullptr;
+  } else {
+    filter_ = false;
   }
+  evidence_exponent_ = settings_.evidence_exponent > 0.0f ? settings_.evidence_exponent
+                       : model_ != nullptr && model_->evidence_exponent > 0.0f ? model_->evidence_exponent
+                                                                              : 1.0f;
   if (settings_.confirm_windows <= 0) settings_.confirm_windows = kDefaultConfirmWindows;
   // Time between two classified windows.
   hop_us_ = static_cast<int64_t>(features_.hop_ticks()) * features_.settings().window_stride_hops *
@@ -44,6 +68,13 @@ void ActivityClassifier::restart_decision() {
   history_head_ = 0;
   history_fill_ = 0;
   for (float& p : smoothed_) p = 0.0f;
+  for (float& p : previous_smoothed_) p = 0.0f;
+  for (int c = 0; c < kMaxActivityClasses; ++c) {
+    belief_[c] = filter_ && c < model_->class_count ? model_->class_prior[c] : 0.0f;
+  }
+  window_best_ = kNone;
+  window_run_start_us_ = 0;
+  last_event_t_us_ = INT64_MIN;
   current_ = kNone;
   current_confidence_ = 0.0f;
   candidate_ = kNone;
@@ -90,6 +121,7 @@ void ActivityClassifier::emit(int64_t t_us, int64_t t_emit_us, int label, float 
   e.activity.confidence = confidence;
   sink.emit(e);
   last_report_us_ = t_emit_us;
+  last_event_t_us_ = t_us;
 }
 
 void ActivityClassifier::classify(const ActivityWindow& w, int64_t t_emit_us, EventSink& sink) {
@@ -99,7 +131,10 @@ void ActivityClassifier::classify(const ActivityWindow& w, int64_t t_emit_us, Ev
   activity_model_predict(*model_, w.features, slot);
   history_head_ = (history_head_ + 1) % settings_.smoothing_windows;
   if (history_fill_ < settings_.smoothing_windows) ++history_fill_;
-  for (int c = 0; c < k; ++c) smoothed_[c] = 0.0f;
+  for (int c = 0; c < k; ++c) {
+    previous_smoothed_[c] = smoothed_[c];
+    smoothed_[c] = 0.0f;
+  }
   for (int h = 0; h < history_fill_; ++h) {
     for (int c = 0; c < k; ++c) smoothed_[c] += history_[h][c];
   }
@@ -108,17 +143,37 @@ void ActivityClassifier::classify(const ActivityWindow& w, int64_t t_emit_us, Ev
     smoothed_[c] /= static_cast<float>(history_fill_);
     if (smoothed_[c] > smoothed_[best]) best = c;
   }
-  // Where this window's activity is judged to start if it wins (see header).
-  const int64_t boundary_us = w.t_centre_us - hop_us_ / 2 - smoothing_delay_us_;
+  // Where this window's activity is judged to start if it wins (see header):
+  // between the previous window's centre and this one's, where its
+  // probability overtook the others'.
+  const int64_t previous_centre_us = w.t_centre_us - hop_us_ - smoothing_delay_us_;
+  const auto boundary = [&](const float* previous, const float* now, int c) {
+    if (windows_ == 1) return w.t_centre_us - hop_us_ / 2 - smoothing_delay_us_;
+    return previous_centre_us + static_cast<int64_t>(crossing_fraction(previous, now, k, c) * static_cast<float>(hop_us_));
+  };
+  if (best != window_best_) {
+    window_run_start_us_ = current_ == kNone ? features_.stream_start_us() : boundary(previous_smoothed_, smoothed_, best);
+    window_best_ = best;
+  }
+  const float* decided = probabilities();
+  if (filter_) {
+    for (int c = 0; c < k; ++c) previous_belief_[c] = belief_[c];
+    filter_step();
+    best = 0;
+    for (int c = 1; c < k; ++c) {
+      if (belief_[c] > belief_[best]) best = c;
+    }
+  }
+  const float* decided_before = filter_ ? previous_belief_ : previous_smoothed_;
+  // Periodic reports: dated no later than any change still to come can be.
+  const int64_t report_us = w.t_centre_us - hop_us_ / 2 - smoothing_delay_us_;
   if (best == current_) {
     candidate_ = kNone;
     run_ = 0;
-    current_confidence_ = smoothed_[best];
+    current_confidence_ = decided[best];
     const float interval_s = settings_.report_interval_s;
     if (interval_s > 0.0f && static_cast<float>(t_emit_us - last_report_us_) >= interval_s * kUsPerS) {
-      // Dated no later than any change still to come can be, so that the
-      // events stay in time order.
-      emit(boundary_us, t_emit_us, current_, current_confidence_, sink);
+      emit(report_us < last_event_t_us_ ? last_event_t_us_ : report_us, t_emit_us, current_, current_confidence_, sink);
     }
     return;
   }
@@ -126,10 +181,14 @@ void ActivityClassifier::classify(const ActivityWindow& w, int64_t t_emit_us, Ev
     candidate_ = best;
     run_ = 0;
     run_confidence_sum_ = 0.0f;
-    run_start_us_ = current_ == kNone ? features_.stream_start_us() : boundary_us;
+    run_start_us_ = current_ == kNone ? features_.stream_start_us() : boundary(decided_before, decided, best);
+    // The filter lags the windows: their own run of this class began earlier,
+    // though not before the last event (events stay in time order).
+    if (best == window_best_ && window_run_start_us_ < run_start_us_) run_start_us_ = window_run_start_us_;
+    if (run_start_us_ < last_event_t_us_) run_start_us_ = last_event_t_us_;
   }
   ++run_;
-  run_confidence_sum_ += smoothed_[best];
+  run_confidence_sum_ += decided[best];
   if (run_ >= settings_.confirm_windows) {
     current_ = best;
     current_confidence_ = run_confidence_sum_ / static_cast<float>(run_);
@@ -137,6 +196,35 @@ void ActivityClassifier::classify(const ActivityWindow& w, int64_t t_emit_us, Ev
     run_ = 0;
     emit(run_start_us_, t_emit_us, current_, current_confidence_, sink);
   }
+}
+
+// One step of the forward recursion: belief <- normalise(A^T belief .*
+// (p / prior)^exponent), p the smoothed window probabilities floored at
+// evidence_floor.
+void ActivityClassifier::filter_step() {
+  const int k = model_->class_count;
+  const float* a = model_->transitions;
+  float predicted[kMaxActivityClasses] = {};
+  for (int i = 0; i < k; ++i) {
+    const float b = belief_[i];
+    const float* row = a + i * k;
+    for (int j = 0; j < k; ++j) predicted[j] += b * row[j];
+  }
+  float sum = 0.0f;
+  for (int j = 0; j < k; ++j) {
+    const float p = smoothed_[j] < settings_.evidence_floor ? settings_.evidence_floor : smoothed_[j];
+    float likelihood = p / model_->class_prior[j];
+    if (evidence_exponent_ != 1.0f) likelihood = std::pow(likelihood, evidence_exponent_);
+    belief_[j] = predicted[j] * likelihood;
+    sum += belief_[j];
+  }
+  if (!(sum > 0.0f) || !std::isfinite(sum)) {
+    // Only a zero floor with a zero-probability row can get here: start over.
+    for (int j = 0; j < k; ++j) belief_[j] = model_->class_prior[j];
+    return;
+  }
+  const float inv = 1.0f / sum;
+  for (int j = 0; j < k; ++j) belief_[j] *= inv;
 }
 
 }  // namespace kinema

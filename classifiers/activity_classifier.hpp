@@ -2,13 +2,20 @@
 // ActivityModel, with hysteresis, as ACTIVITY events.
 //
 // Each window's class probabilities are averaged over the last
-// `smoothing_windows` windows; a class other than the reported one must then
-// win `confirm_windows` windows in a row before it is reported (against
-// flicker). The event's `t` is when the new activity is judged to have
+// `smoothing_windows` windows; when the model carries a transition matrix
+// (learned from the training labels: how long each activity lasts and which
+// follows which), they then drive a forward filter (the HMM forward
+// recursion, one K x K step per classified window, with the probabilities
+// divided by the class prior as scaled likelihoods: Bourlard & Morgan,
+// "Connectionist Speech Recognition", 1994), whose belief is what is decided
+// on; a class other than the reported one must then win `confirm_windows`
+// windows in a row before it is reported (against flicker). The event's `t` is when the new activity is judged to have
 // started: half the interval between evaluated windows (a hop times the
 // window stride) before the centre of the first window it won (the
 // midpoint between the last window of the old activity and the first of the
-// new one), moved back by the smoothing's own delay; the very first
+// new one), moved back by the smoothing's own delay; when the windows' own
+// most probable class had already been the new one for longer (the filter
+// waits for evidence to pile up), from the first window of that run; the very first
 // activity after a start or a hole the features cannot bridge is dated to the first sample, since its
 // windows cover the stream from there. `t_emit` is the sample that completed
 // the deciding window, so t_emit - t is the decision latency.
@@ -42,6 +49,17 @@ struct ActivityClassifierSettings {
   /// Also emit the current activity every this many seconds (0 = only on
   /// changes), s. Default 0.
   float report_interval_s = 0.0f;
+  /// Decide on the forward filter's belief when the model has a transition
+  /// matrix (false: on the window probabilities alone). Default true.
+  bool use_transitions = true;
+  /// Exponent on each window's scaled likelihoods in the filter; 0 = the
+  /// model's (ActivityModel::evidence_exponent), 1 when it gives none.
+  /// Default 0.
+  float evidence_exponent = 0.0f;
+  /// Smallest window probability the filter takes at face value: a forest of
+  /// 25 trees resolves 0.04, and one window's zero vote must not veto a class
+  /// for good. Default 0.01.
+  float evidence_floor = 0.01f;
 };
 
 class ActivityClassifier final : public Detector {
@@ -69,11 +87,23 @@ class ActivityClassifier final : public Detector {
   /// Windows evaluated since the last reset.
   uint32_t windows() const { return windows_; }
   const ActivityFeatures& features() const { return features_; }
-  /// Probabilities of the latest window (smoothed), class_count values.
-  const float* probabilities() const { return smoothed_; }
+  /// Probabilities decided on for the latest window (the filter's belief
+  /// with a transition model, else the smoothed window probabilities),
+  /// class_count values.
+  const float* probabilities() const { return filter_ ? belief_ : smoothed_; }
+  /// Whether the forward filter is in use.
+  bool filtering() const { return filter_; }
+
+  /// Where between two windows (0: the previous, 1: this one) class c, which
+  /// did not win the previous window's probabilities and wins these, overtook
+  /// the best other class: the zero crossing of its margin, linearly
+  /// interpolated; 1/2 when the margins give none. k: classes.
+  static float crossing_fraction(const float* previous, const float* now, int k, int c);
 
  private:
   void classify(const ActivityWindow& w, int64_t t_emit_us, EventSink& sink);
+  void filter_step();
+  static float margin(const float* p, int k, int c);
   void restart_decision();
   void emit(int64_t t_us, int64_t t_emit_us, int label, float confidence, EventSink& sink);
 
@@ -87,6 +117,14 @@ class ActivityClassifier final : public Detector {
   int history_head_ = 0;
   int history_fill_ = 0;
   float smoothed_[kMaxActivityClasses];
+  float previous_smoothed_[kMaxActivityClasses];  ///< the previous window's (boundary interpolation)
+  float previous_belief_[kMaxActivityClasses];
+  bool filter_ = false;
+  float evidence_exponent_ = 1.0f;
+  float belief_[kMaxActivityClasses];
+  int window_best_ = kNone;         ///< most probable class of the latest window (smoothed)
+  int64_t window_run_start_us_ = 0; ///< where that class's current run of windows began
+  int64_t last_event_t_us_ = INT64_MIN;  ///< t of the last event emitted (events stay in time order)
 
   int current_ = kNone;
   float current_confidence_ = 0.0f;

@@ -26,6 +26,8 @@ namespace kinema {
 constexpr int kMaxActivityClasses = 16;
 constexpr int kMaxMlpWidth = 128;  ///< widest MLP layer the core evaluates
 constexpr int kMaxMlpLayers = 4;   ///< weight layers (hidden layers + output)
+/// How far a stored probability row may sum from 1 (9-digit floats summed in float).
+constexpr float kProbabilitySumTolerance = 1e-3f;
 
 enum class ActivityModelKind : uint8_t { kForest, kBoost, kMlp };
 
@@ -76,6 +78,21 @@ struct ActivityModel {
   /// Windows evaluated every this many hops (ActivityFeatureSettings::
   /// window_stride_hops), as the cross-validation was scored; 0 = not given (1).
   uint8_t window_stride_hops = 0;
+
+  /// Temporal model of the activities, learned from the training labels (both
+  /// nullptr = none: the classifier decides on each window's probabilities).
+  /// transitions: class_count x class_count, row-major, P(class j at the next
+  /// classified window | class i now), rows summing to 1 (a forward filter,
+  /// ActivityClassifier). class_prior: class_count shares of the training
+  /// windows, which turn the model's posteriors into scaled likelihoods
+  /// p(class | x) / p(class) (Bourlard & Morgan's hybrid HMM).
+  const float* transitions = nullptr;
+  const float* class_prior = nullptr;
+  /// Exponent on each window's scaled likelihoods in the filter, as the
+  /// cross-validation chose it: overlapping windows share most of their
+  /// samples, so each is less than one independent piece of evidence; 0 = not
+  /// given (1).
+  float evidence_exponent = 0.0f;
 };
 
 /// Size of the model's arrays in bytes (what it costs in flash).
@@ -89,6 +106,7 @@ inline uint32_t activity_model_bytes(const ActivityModel& m) {
   bytes += m.tree_count * static_cast<uint32_t>(sizeof(uint32_t));
   bytes += m.node_count * static_cast<uint32_t>(sizeof(ActivityTreeNode));
   if (m.tree_class != nullptr) bytes += m.tree_count * static_cast<uint32_t>(sizeof(uint16_t));
+  if (m.transitions != nullptr) bytes += (m.class_count + 1u) * m.class_count * static_cast<uint32_t>(sizeof(float));
   if (m.kind == ActivityModelKind::kMlp && m.layer_sizes != nullptr) {
     bytes += (m.layer_count + 1u) * static_cast<uint32_t>(sizeof(uint16_t));
     bytes += m.weight_count * static_cast<uint32_t>(sizeof(float));
@@ -105,6 +123,24 @@ inline bool activity_model_valid(const ActivityModel& m, uint16_t feature_count)
   if (m.features.feature_count != feature_count) return false;
   for (uint16_t i = 0; i < m.class_count; ++i) {
     if (m.labels[i] == nullptr) return false;
+  }
+  if ((m.transitions == nullptr) != (m.class_prior == nullptr)) return false;
+  if (m.transitions != nullptr) {
+    // Probabilities: each row and the prior sum to 1; every prior share is
+    // positive (it divides).
+    float prior_sum = 0.0f;
+    for (uint16_t i = 0; i < m.class_count; ++i) {
+      if (!(m.class_prior[i] > 0.0f && m.class_prior[i] <= 1.0f)) return false;
+      prior_sum += m.class_prior[i];
+      float row_sum = 0.0f;
+      for (uint16_t j = 0; j < m.class_count; ++j) {
+        const float a = m.transitions[i * m.class_count + j];
+        if (!(a >= 0.0f && a <= 1.0f)) return false;
+        row_sum += a;
+      }
+      if (std::fabs(row_sum - 1.0f) > kProbabilitySumTolerance) return false;
+    }
+    if (std::fabs(prior_sum - 1.0f) > kProbabilitySumTolerance) return false;
   }
   if (m.kind == ActivityModelKind::kMlp) {
     if (m.layer_count == 0 || m.layer_count > kMaxMlpLayers || m.layer_sizes == nullptr ||

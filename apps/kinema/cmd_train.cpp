@@ -30,7 +30,7 @@ constexpr const char* kHelp =
     "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
     "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--stride N]\n"
-    "         [--max-files N]\n"
+    "         [--evidence LIST] [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
     "`label`), reports subject-wise K-fold cross-validation (`# subject:`) for\n"
@@ -53,6 +53,11 @@ constexpr const char* kHelp =
     "  --stride N        the classifier evaluates a window every N hops (default 1):\n"
     "                    trained on the windows of every hop, scored and recorded\n"
     "                    with the stride (1/N of the per-window cost)\n"
+    "  --evidence LIST   temporal decoding in the CV, each scored (default 1): a number\n"
+    "                    E decodes with a forward filter over the transition matrix\n"
+    "                    learned from the training labels, E the exponent on each\n"
+    "                    window's evidence; `off` decides on the windows alone. The\n"
+    "                    model gets the best (type, decoding) pair\n"
     "  --max-files N     use only the first N files (quick runs, tests)\n";
 
 struct FileData {
@@ -61,6 +66,7 @@ struct FileData {
   int fold = 0;
   eval::TruthRows truth;
   training::TrainingSet windows;  ///< labelled windows only
+  std::vector<int> sequence;      ///< class index of every window in time order, -1: none
 };
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -85,8 +91,17 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// A temporal decoding the CV scores: evidence exponent, 0 = no filter.
+std::string decoding_name(float evidence) {
+  if (evidence <= 0.0f) return "windows";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "filter %g", static_cast<double>(evidence));
+  return buf;
+}
+
 struct CvResult {
   training::ModelType type;
+  float evidence = 0.0f;  ///< the decoding (decoding_name)
   double window_accuracy = 0.0;
   bool rows_scored = false;
   double accuracy = 0.0, macro_f1 = 0.0, latency_s = 0.0;
@@ -95,7 +110,8 @@ struct CvResult {
 };
 
 int train_activity(Args& args) {
-  std::string out_path, device, classes_arg, types_arg = "rtrees,boost,mlp,svm", value;
+  std::string out_path, device, classes_arg, types_arg = "rtrees,boost,mlp,svm", evidence_arg = "1", value;
+  args.value("evidence", evidence_arg);
   args.value("out", out_path);
   args.value("device", device);
   args.value("classes", classes_arg);
@@ -126,6 +142,14 @@ int train_activity(Args& args) {
   bad |= params.boost_weak_count < 1 || params.boost_max_depth < 1;
   bad |= decision.confirm_windows < 1 || decision.confirm_windows > 255;
   bad |= decision.window_stride_hops < 1 || decision.window_stride_hops > 255;
+  std::vector<float> decodings;
+  for (const std::string& e : split_list(evidence_arg)) {
+    float v = 0.0f;
+    if (e == "off") decodings.push_back(0.0f);
+    else if (parse_float(e, v)) decodings.push_back(v);
+    else bad = true;
+  }
+  bad |= decodings.empty();
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1 || out_path.empty() || bad || folds < 2 ||
       params.rtrees_trees < 1) {
@@ -198,6 +222,7 @@ int train_activity(Args& args) {
     files[i].windows.feature_count = ActivityFeatures::kFeatureCount;
     for (const auto& w : raw[i]) {
       const auto it = label_index.find(w.label);
+      files[i].sequence.push_back(it == label_index.end() ? -1 : it->second);
       if (it == label_index.end()) continue;
       files[i].windows.x.insert(files[i].windows.x.end(), w.features, w.features + ActivityFeatures::kFeatureCount);
       files[i].windows.y.push_back(it->second);
@@ -229,12 +254,20 @@ int train_activity(Args& args) {
     }
     return set;
   };
+  const auto temporal_of = [&](int fold) {
+    std::vector<const std::vector<int>*> seqs;
+    for (const FileData& f : files) {
+      if (f.fold != fold) seqs.push_back(&f.sequence);
+    }
+    return training::estimate_temporal_model(seqs, static_cast<int>(labels.size()), decision.window_stride_hops);
+  };
   std::vector<CvResult> results;
   for (training::ModelType type : types) {
-    CvResult r;
-    r.type = type;
-    eval::ActivityScore score(labels);
+    std::vector<eval::ActivityScore> scores(decodings.size(), eval::ActivityScore(labels));
+    std::vector<CvResult> rs(decodings.size());
     uint64_t win_correct = 0, win_total = 0;
+    uint32_t model_bytes = 0;
+    bool rows_scored = false;
     const auto t_type = std::chrono::steady_clock::now();
     for (int fold = 0; fold < folds; ++fold) {
       const training::TrainingSet train = gather(fold, false);
@@ -249,37 +282,53 @@ int train_activity(Args& args) {
       }
       if (!model->exportable()) continue;
       auto core = model->export_model(labels, config);
-      ActivityClassifierSettings cs = decision;
-      cs.model = &core->view();
-      r.model_bytes = activity_model_bytes(*cs.model);
-      for (const FileData& f : files) {
-        if (f.fold != fold) continue;
-        std::vector<eval::ActivityMark> events;
-        std::string error;
-        if (!eval::run_activity(f.path, cs, events, error)) {
-          std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
-          return kExitBadInput;
+      const training::TemporalModel temporal = temporal_of(fold);
+      for (size_t d = 0; d < decodings.size(); ++d) {
+        const bool filter = decodings[d] > 0.0f;
+        core->class_prior = filter ? temporal.class_prior : std::vector<float>{};
+        core->transitions = filter ? temporal.transitions : std::vector<float>{};
+        core->evidence_exponent = decodings[d];
+        ActivityClassifierSettings cs = decision;
+        cs.model = &core->view();
+        model_bytes = activity_model_bytes(*cs.model);
+        for (const FileData& f : files) {
+          if (f.fold != fold) continue;
+          std::vector<eval::ActivityMark> events;
+          std::string error;
+          if (!eval::run_activity(f.path, cs, events, error)) {
+            std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
+            return kExitBadInput;
+          }
+          scores[d].add_file(f.truth, std::move(events), settle_s);
         }
-        score.add_file(f.truth, std::move(events), settle_s);
       }
-      r.rows_scored = true;
+      rows_scored = true;
     }
-    r.train_s = seconds_since(t_type);
-    r.window_accuracy = win_total ? static_cast<double>(win_correct) / win_total : 0.0;
-    if (r.rows_scored) {
-      r.accuracy = score.accuracy();
-      r.macro_f1 = score.macro_f1();
-      r.latency_s = score.median_latency_s();
-      std::printf("# cv %-6s windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | %.0f s\n",
-                  training::model_type_name(type), r.window_accuracy, r.accuracy, r.macro_f1, r.latency_s,
-                  r.model_bytes, r.train_s);
-      std::printf("%s", eval::format_activity_report(score).c_str());
-    } else {
-      std::printf("# cv %-6s windows %.4f | not exportable to the core | %.0f s\n", training::model_type_name(type),
-                  r.window_accuracy, r.train_s);
+    const double train_s = seconds_since(t_type);
+    for (size_t d = 0; d < decodings.size(); ++d) {
+      CvResult& r = rs[d];
+      r.type = type;
+      r.evidence = decodings[d];
+      r.train_s = train_s;
+      r.model_bytes = model_bytes;
+      r.rows_scored = rows_scored;
+      r.window_accuracy = win_total ? static_cast<double>(win_correct) / win_total : 0.0;
+      if (r.rows_scored) {
+        r.accuracy = scores[d].accuracy();
+        r.macro_f1 = scores[d].macro_f1();
+        r.latency_s = scores[d].median_latency_s();
+        std::printf(
+            "# cv %-6s %s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | %.0f s\n",
+            training::model_type_name(type), decoding_name(r.evidence).c_str(), r.window_accuracy, r.accuracy,
+            r.macro_f1, r.latency_s, r.model_bytes, r.train_s);
+        std::printf("%s", eval::format_activity_report(scores[d]).c_str());
+      } else if (d == 0) {
+        std::printf("# cv %-6s windows %.4f | not exportable to the core | %.0f s\n", training::model_type_name(type),
+                    r.window_accuracy, r.train_s);
+      }
+      std::fflush(stdout);
+      if (r.rows_scored || d == 0) results.push_back(r);
     }
-    std::fflush(stdout);
-    results.push_back(r);
   }
 
   // 3. The best exportable type, trained on everything.
@@ -301,6 +350,12 @@ int train_activity(Args& args) {
   // The hysteresis the CV scored with travels with the model.
   core->confirm_windows = static_cast<uint8_t>(decision.confirm_windows);
   core->window_stride_hops = static_cast<uint8_t>(decision.window_stride_hops);
+  if (best->evidence > 0.0f) {
+    training::TemporalModel temporal = temporal_of(-1);
+    core->class_prior = std::move(temporal.class_prior);
+    core->transitions = std::move(temporal.transitions);
+    core->evidence_exponent = best->evidence;
+  }
   char line[256];
   std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", pos[0].c_str(),
                 device.empty() ? "" : ", device ", device.c_str(), files.size(), subjects.size(), all.rows());
@@ -308,15 +363,16 @@ int train_activity(Args& args) {
   for (const CvResult& r : results) {
     if (r.rows_scored) {
       std::snprintf(line, sizeof line,
-                    "# cv %s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; windows %.4f",
-                    training::model_type_name(r.type), folds, settle_s, r.accuracy, r.macro_f1, r.window_accuracy);
+                    "# cv %s, %s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; windows %.4f",
+                    training::model_type_name(r.type), decoding_name(r.evidence).c_str(), folds, settle_s, r.accuracy, r.macro_f1, r.window_accuracy);
     } else {
       std::snprintf(line, sizeof line, "# cv %s (%d folds by subject): windows %.4f; not exportable",
                     training::model_type_name(r.type), folds, r.window_accuracy);
     }
     core->comments.push_back(line);
   }
-  std::snprintf(line, sizeof line, "# chosen: %s (best row-by-row CV macro F1)", training::model_type_name(best->type));
+  std::snprintf(line, sizeof line, "# chosen: %s, %s (best row-by-row CV macro F1)",
+                training::model_type_name(best->type), decoding_name(best->evidence).c_str());
   core->comments.push_back(line);
   std::string error;
   if (!training::save_activity_model(*core, out_path, error)) {

@@ -71,6 +71,9 @@ const ActivityModel& HostActivityModel::view() {
   view_.activation_beta = activation_beta;
   view_.confirm_windows = confirm_windows;
   view_.window_stride_hops = window_stride_hops;
+  view_.class_prior = class_prior.empty() ? nullptr : class_prior.data();
+  view_.transitions = transitions.empty() ? nullptr : transitions.data();
+  view_.evidence_exponent = evidence_exponent;
   return view_;
 }
 
@@ -139,6 +142,14 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
         if (stride < 1 || stride > 255) return fail("bad decision line");
         m->window_stride_hops = static_cast<uint8_t>(stride);
       }
+    } else if (key == "prior") {
+      if (m->labels.empty() || !read_n(in, m->labels.size(), m->class_prior)) return fail("bad prior (after labels)");
+    } else if (key == "transitions") {
+      if (m->labels.empty() || !read_n(in, m->labels.size() * m->labels.size(), m->transitions)) {
+        return fail("bad transitions (after labels)");
+      }
+    } else if (key == "evidence") {
+      if (!(in >> m->evidence_exponent) || !(m->evidence_exponent > 0.0f)) return fail("bad evidence exponent");
     } else if (key == "trees") {
       size_t trees = 0;
       if (!(in >> trees >> pending_nodes) || trees == 0 || pending_nodes == 0) return fail("bad trees line");
@@ -195,6 +206,16 @@ bool save_activity_model(HostActivityModel& m, const std::string& path, std::str
     if (m.window_stride_hops > 1) out << ' ' << static_cast<int>(m.window_stride_hops);
     out << '\n';
   }
+  const auto floats = [&](const char* key, const std::vector<float>& values) {
+    out << key;
+    for (float v : values) out << ' ' << fmt(v);
+    out << '\n';
+  };
+  if (!m.transitions.empty()) {
+    floats("prior", m.class_prior);
+    floats("transitions", m.transitions);
+  }
+  if (m.evidence_exponent > 0.0f) out << "evidence " << fmt(m.evidence_exponent) << '\n';
   if (m.kind == ActivityModelKind::kMlp) {
     out << "mlp " << (m.layer_sizes.size() - 1);
     for (uint16_t s : m.layer_sizes) out << ' ' << s;
@@ -248,7 +269,13 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
   const auto num = [&](auto x) { o << x; };
   const auto flt = [&](float x) { o << cfloat(x); };
   std::string trees = "nullptr", offsets = "nullptr", classes = "nullptr", sizes = "nullptr", weights = "nullptr",
-              in_scale = "nullptr", out_scale = "nullptr";
+              in_scale = "nullptr", out_scale = "nullptr", prior = "nullptr", transitions = "nullptr";
+  if (!m.transitions.empty()) {
+    array("float", "kClassPrior", m.class_prior, flt);
+    array("float", "kTransitions", m.transitions, flt);
+    prior = "kClassPrior";
+    transitions = "kTransitions";
+  }
   if (m.kind == ActivityModelKind::kMlp) {
     array("uint16_t", "kLayerSizes", m.layer_sizes, num);
     array("float", "kWeights", m.weights, flt);
@@ -280,6 +307,7 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
     << "    " << static_cast<int>(v.layer_count) << ", " << sizes << ", " << weights << ", " << v.weight_count << ", "
     << in_scale << ", " << out_scale << ", " << cfloat(v.activation_alpha) << ", " << cfloat(v.activation_beta) << ",\n"
     << "    " << static_cast<int>(v.confirm_windows) << ", " << static_cast<int>(v.window_stride_hops) << ",\n"
+    << "    " << transitions << ", " << prior << ", " << cfloat(v.evidence_exponent) << ",\n"
     << "};\n\n}  // namespace " << ns << '\n';
   return o.str();
 }

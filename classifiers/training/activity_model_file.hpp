@@ -10,6 +10,11 @@
 //   labels N LABEL...
 //   decision CONFIRM_WINDOWS [STRIDE_HOPS] (optional; the classifier's
 //                            confirm_windows and the features' window_stride_hops)
+//   prior P...               (optional, with transitions) class shares of the
+//                            training windows, one per label
+//   transitions A...         (optional) label x label transition probabilities
+//                            per classified window, row-major
+//   evidence E               (optional) the filter's evidence exponent
 //   trees T NODES            (forest, boost) then `offsets O...`, for boost
 //                            `classes C...`, then NODES lines `node F R V`
 //   mlp L SIZE...            (mlp) then `activation ALPHA BETA`,
@@ -43,6 +48,9 @@ class HostActivityModel {
   float activation_alpha = 0.0f, activation_beta = 0.0f;
   uint8_t confirm_windows = 0;  ///< ActivityModel::confirm_windows
   uint8_t window_stride_hops = 0;  ///< ActivityModel::window_stride_hops
+  std::vector<float> class_prior;  ///< ActivityModel::class_prior (empty: none)
+  std::vector<float> transitions;  ///< ActivityModel::transitions (empty: none)
+  float evidence_exponent = 0.0f;  ///< ActivityModel::evidence_exponent
   std::vector<std::string> comments;  ///< '#' lines: provenance, CV figures
 
   /// The core view of the arrays above; valid while this object lives and

@@ -262,6 +262,33 @@ bool parse_model_type(const std::string& name, ModelType& out) {
   return false;
 }
 
+TemporalModel estimate_temporal_model(const std::vector<const std::vector<int>*>& sequences, int class_count,
+                                      int stride) {
+  const size_t k = static_cast<size_t>(class_count);
+  std::vector<double> counts(k * k, 1.0), windows(k, 1.0);
+  const size_t step = stride < 1 ? 1 : static_cast<size_t>(stride);
+  for (const std::vector<int>* seq : sequences) {
+    int last = -1;
+    for (size_t i = 0; i < seq->size(); i += step) {
+      const int c = (*seq)[i];
+      if (c < 0 || c >= class_count) continue;
+      windows[static_cast<size_t>(c)] += 1.0;
+      if (last >= 0) counts[static_cast<size_t>(last) * k + static_cast<size_t>(c)] += 1.0;
+      last = c;
+    }
+  }
+  TemporalModel t;
+  double total = 0.0;
+  for (double w : windows) total += w;
+  for (double w : windows) t.class_prior.push_back(static_cast<float>(w / total));
+  for (size_t i = 0; i < k; ++i) {
+    double row = 0.0;
+    for (size_t j = 0; j < k; ++j) row += counts[i * k + j];
+    for (size_t j = 0; j < k; ++j) t.transitions.push_back(static_cast<float>(counts[i * k + j] / row));
+  }
+  return t;
+}
+
 std::unique_ptr<TrainedModel> train_model(ModelType type, const TrainingSet& data, int class_count,
                                           const TrainParams& params) {
   if (data.rows() == 0) throw std::runtime_error("no training windows");

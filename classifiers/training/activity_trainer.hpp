@@ -59,6 +59,21 @@ class TrainedModel {
                                                           const ActivityFeatureConfig& features) const = 0;
 };
 
+/// Class prior and transition probabilities (ActivityModel::class_prior,
+/// ::transitions) counted from label sequences.
+struct TemporalModel {
+  std::vector<float> class_prior;  ///< class_count shares
+  std::vector<float> transitions;  ///< class_count x class_count, rows sum to 1
+};
+
+/// `sequences`: the class index of every window of each recording in time
+/// order (-1: a window of none of the classes, skipped over). Windows are
+/// taken every `stride`-th, as the classifier evaluates them; one count is
+/// added to every cell (Laplace), so that no transition unseen in training is
+/// impossible to the filter.
+TemporalModel estimate_temporal_model(const std::vector<const std::vector<int>*>& sequences, int class_count,
+                                      int stride);
+
 std::unique_ptr<TrainedModel> train_model(ModelType type, const TrainingSet& data, int class_count,
                                           const TrainParams& params);
 

@@ -68,6 +68,9 @@ void expect_same_predictions(ModelType type) {
   core->comments.push_back("# test model");
   core->confirm_windows = 3;  // the decision settings travel with the model
   core->window_stride_hops = 2;
+  core->class_prior = {0.1f, 0.2f, 0.3f, 0.4f};
+  core->transitions = {0.7f, 0.1f, 0.1f, 0.1f, 0.25f, 0.25f, 0.25f, 0.25f, 0.0f, 0.0f, 1.0f, 0.0f, 0.1f, 0.2f, 0.3f, 0.4f};
+  core->evidence_exponent = 0.5f;
   ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
   auto loaded = load_activity_model(path, error);
   ASSERT_TRUE(loaded) << error;
@@ -75,6 +78,9 @@ void expect_same_predictions(ModelType type) {
   EXPECT_EQ(loaded->features.window_s, 2.56f);
   EXPECT_EQ(loaded->view().confirm_windows, 3);
   EXPECT_EQ(loaded->view().window_stride_hops, 2);
+  EXPECT_EQ(loaded->class_prior, core->class_prior);
+  EXPECT_EQ(loaded->transitions, core->transitions);
+  EXPECT_EQ(loaded->view().evidence_exponent, 0.5f);
   float p2[kMaxActivityClasses];
   for (size_t i = 0; i < test.rows(); ++i) {
     ASSERT_EQ(activity_model_predict(loaded->view(), test.row(i), p2), activity_model_predict(m, test.row(i), probs));
@@ -83,8 +89,27 @@ void expect_same_predictions(ModelType type) {
   const std::string src = activity_model_source(*loaded, "test_ns", "x.kam");
   EXPECT_NE(src.find("inline constexpr kinema::ActivityModel kModel"), std::string::npos);
   EXPECT_NE(src.find("\"b_c\""), std::string::npos);
-  EXPECT_NE(src.find("    3, 2,\n};"), std::string::npos);  // confirm_windows, window_stride_hops: the last fields
+  // confirm_windows, window_stride_hops, then the temporal model: the last fields
+  EXPECT_NE(src.find("    3, 2,\n    kTransitions, kClassPrior, 0.5f,\n};"), std::string::npos);
+  EXPECT_NE(src.find("kTransitions[] = {\n    0.699999988f, 0.100000001f,"), std::string::npos);
   std::remove(path.c_str());
+}
+
+// Transitions counted between the windows the classifier evaluates (every
+// stride-th), over windows of no class, plus one in every cell.
+TEST(TemporalModel, CountsTransitionsBetweenEvaluatedWindows) {
+  const std::vector<int> a = {0, 0, 0, 0, 1, 1, -1, -1, 1, 1}, b = {1, 1, 1, 1};
+  TemporalModel t = estimate_temporal_model({&a, &b}, 2, 1);
+  // From 0: 3 x 0->0, 1 x 0->1; from 1: 3 in a, 3 in b.
+  ASSERT_EQ(t.transitions.size(), 4u);
+  EXPECT_FLOAT_EQ(t.transitions[0], 4.0f / 6.0f);
+  EXPECT_FLOAT_EQ(t.transitions[1], 2.0f / 6.0f);
+  EXPECT_FLOAT_EQ(t.transitions[2], 1.0f / 8.0f);
+  EXPECT_FLOAT_EQ(t.transitions[3], 7.0f / 8.0f);
+  EXPECT_FLOAT_EQ(t.class_prior[0], 5.0f / 14.0f);  // 4 + 1 of 12 + 2 windows
+  t = estimate_temporal_model({&a}, 2, 2);  // windows 0, 2, 4, 6, 8: 0 0 1 - 1
+  EXPECT_FLOAT_EQ(t.transitions[0], 2.0f / 4.0f);
+  EXPECT_FLOAT_EQ(t.transitions[3], 2.0f / 3.0f);
 }
 
 TEST(ActivityModelVsOpenCV, RandomTrees) { expect_same_predictions(ModelType::kRTrees); }

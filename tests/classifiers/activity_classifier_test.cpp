@@ -84,6 +84,18 @@ TEST(ActivityClassifier, ReportsChangesDatedWhenTheyBegan) {
   EXPECT_LT(ev[1].t_emit_us * 1e-6, 6.0 + 1.0 + 0.1 * ActivityClassifier::kDefaultConfirmWindows);
 }
 
+// A change is dated where the new class's margin over the others crossed
+// zero between the two windows, not at their midpoint.
+TEST(ActivityClassifier, AChangeIsDatedWhereTheProbabilitiesCrossed) {
+  const float before[3] = {0.7f, 0.1f, 0.2f}, after[3] = {0.3f, 0.6f, 0.1f};
+  // Class 1's margin: 0.1 - 0.7 = -0.6, then 0.6 - 0.3 = +0.3: crossed two thirds of the way.
+  EXPECT_FLOAT_EQ(ActivityClassifier::crossing_fraction(before, after, 3, 1), 2.0f / 3.0f);
+  const float sure_before[2] = {1.0f, 0.0f}, sure_after[2] = {0.0f, 1.0f};  // 0/1 votes: the midpoint
+  EXPECT_FLOAT_EQ(ActivityClassifier::crossing_fraction(sure_before, sure_after, 2, 1), 0.5f);
+  const float tie[2] = {0.5f, 0.5f};  // a tie before: it crossed at the previous window
+  EXPECT_FLOAT_EQ(ActivityClassifier::crossing_fraction(tie, sure_after, 2, 1), 0.0f);
+}
+
 TEST(ActivityClassifier, TheModelsConfirmCountUnlessTheSettingsGiveOne) {
   ActivityModel m = stump_model();
   m.confirm_windows = 20;  // 2 s: the 1.5 s bounce below does not last
@@ -144,6 +156,73 @@ TEST(ActivityClassifier, PeriodicReportsKeepTimeOrder) {
     changes += ev[i].activity.label != ev[i - 1].activity.label;
   }
   EXPECT_EQ(changes, 1);
+}
+
+// A transition model: both classes equally common, a change between two
+// classified windows once in `1 / p_change` windows.
+struct Sticky {
+  float prior[2] = {0.5f, 0.5f};
+  float transitions[4];
+  explicit Sticky(float p_change) : transitions{1.0f - p_change, p_change, p_change, 1.0f - p_change} {}
+};
+
+// The forward filter takes a change only once the windows' evidence outweighs
+// the transitions' odds against it: with a stump's 0/1 votes floored at 0.01,
+// each window is worth a factor of 100, so odds of 1e-6 need three windows
+// where the windows alone need one; the event is still dated from the first
+// window that called the change.
+TEST(ActivityClassifier, TheFilterWaitsForTheEvidenceTheTransitionsAskFor) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 1;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  const std::vector<Event> alone = run(s, 5.0, 10.0);
+  const Sticky sticky(1e-6f);
+  m.transitions = sticky.transitions;
+  m.class_prior = sticky.prior;
+  EXPECT_TRUE(ActivityClassifier(s).filtering());
+  const std::vector<Event> filtered = run(s, 5.0, 10.0);
+  ASSERT_EQ(alone.size(), 2u);
+  ASSERT_EQ(filtered.size(), 2u);
+  EXPECT_EQ(filtered[1].activity.label, 1);
+  const int64_t window_us = 100000;  // one 0.1 s hop
+  EXPECT_GE(filtered[1].t_emit_us - alone[1].t_emit_us, 2 * window_us);
+  EXPECT_LE(filtered[1].t_emit_us - alone[1].t_emit_us, 3 * window_us);
+  EXPECT_EQ(filtered[1].t_us, alone[1].t_us);
+  EXPECT_GT(filtered[1].activity.confidence, 0.5f);
+
+  s.use_transitions = false;  // the settings can turn the filter off
+  EXPECT_FALSE(ActivityClassifier(s).filtering());
+  EXPECT_EQ(run(s, 5.0, 10.0)[1].t_emit_us, alone[1].t_emit_us);
+}
+
+// A bounce shorter than the evidence the transitions ask for is no change.
+TEST(ActivityClassifier, TheFilterIgnoresAnUnlikelyBlip) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 1;
+  const Sticky sticky(1e-30f);  // 15 windows of evidence
+  m.transitions = sticky.transitions;
+  m.class_prior = sticky.prior;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  s.evidence_exponent = 1.0f;
+  EXPECT_EQ(run(s, 5.0, 5.3).size(), 1u);
+  s.use_transitions = false;
+  EXPECT_EQ(run(s, 5.0, 5.3).size(), 2u);
+}
+
+TEST(ActivityClassifier, ATransitionModelThatIsNoProbabilityIsRefused) {
+  ActivityModel m = stump_model();
+  Sticky bad(0.1f);
+  bad.transitions[1] = 0.5f;  // the first row sums to 1.4
+  m.transitions = bad.transitions;
+  m.class_prior = bad.prior;
+  EXPECT_FALSE(activity_model_valid(m, ActivityFeatures::kFeatureCount));
+  const Sticky good(0.1f);
+  m.transitions = good.transitions;
+  EXPECT_TRUE(activity_model_valid(m, ActivityFeatures::kFeatureCount));
+  m.class_prior = nullptr;  // the prior goes with the transitions
+  EXPECT_FALSE(activity_model_valid(m, ActivityFeatures::kFeatureCount));
 }
 
 }  // namespace
