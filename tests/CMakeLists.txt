@@ -44,7 +44,7 @@ if(KINEMA_BENCHMARKS)
   target_compile_options(kinema_bench PRIVATE ${KINEMA_WARNINGS})
   target_include_directories(kinema_bench PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(kinema_bench PRIVATE KINEMA_DATA_DIR="${KINEMA_DATA_DIR}")
-  target_link_libraries(kinema_bench PRIVATE drivers features engine benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(kinema_bench PRIVATE drivers classifiers features engine benchmark::benchmark benchmark::benchmark_main)
 endif()
 
 if(KINEMA_FUZZ)

@@ -1,10 +1,12 @@
-// Activity classification cost: features (resampling, block statistics, the
-// packed FFT, posture) plus model inference, per input sample, amortised over
-// the windows (one every hop). Frames come from the pipeline over the
+// Activity classification cost: the whole detector (ActivityClassifier:
+// features — resampling, block statistics, the packed FFT, posture — model
+// inference and the decision: forward filter, hysteresis, dating), per input
+// sample, amortised over the windows. Frames come from the pipeline over the
 // simulator's walk_pocket scenario at 50 Hz (HAPT's rate, the models'
 // internal rate) and 100 Hz (spsw's), computed once and cycled; hapt-waist
 // (one window every 0.32 s) and spsw-phone (the default of `kinema events`,
-// 0.1 s hops, a window classified every second hop: one every 0.2 s). Counters: state bytes (ActivityFeatures,
+// 0.1 s hops, a window classified every second hop: one every 0.2 s), and
+// spsw-watch (the same windows). Counters: state bytes (ActivityFeatures,
 // ActivityClassifier) and the model's bytes.
 #include <benchmark/benchmark.h>
 
@@ -18,6 +20,7 @@
 #include "features/activity_features.hpp"
 #include "models/hapt-waist.inc"
 #include "models/spsw-phone.inc"
+#include "models/spsw-watch.inc"
 
 namespace {
 
@@ -69,13 +72,16 @@ void features_and_inference(benchmark::State& state, double rate_hz, const Activ
     state.SkipWithError("simulator failed");
     return;
   }
-  ActivityFeatureSettings fs;
-  fs.rate_hz = model.features.rate_hz;
-  fs.window_s = model.features.window_s;
-  fs.hop_s = model.features.hop_s;
-  fs.window_stride_hops = model.window_stride_hops > 0 ? model.window_stride_hops : 1;  // as the classifier
-  ActivityFeatures features(fs);
-  float probs[kMaxActivityClasses];
+  ActivityClassifierSettings cs;
+  cs.model = &model;
+  ActivityClassifier classifier(cs);
+  if (!classifier.enabled()) {
+    state.SkipWithError("model does not fit the features");
+    return;
+  }
+  struct Discard final : EventSink {
+    void emit(const Event& e) override { benchmark::DoNotOptimize(e); }
+  } sink;
   std::size_t i = 0;
   int64_t offset_us = 0;
   ImuSample s;
@@ -85,14 +91,13 @@ void features_and_inference(benchmark::State& state, double rate_hz, const Activ
     s = in.samples[i];
     s.t_us += offset_us;
     frame.sample = &s;
-    if (features.on_imu(frame)) {
-      benchmark::DoNotOptimize(activity_model_predict(model, features.window().features, probs));
-    }
+    classifier.on_imu(frame, sink);
     if (++i == kFrames) {
       i = 0;
       offset_us += in.span_us;
     }
   }
+  benchmark::DoNotOptimize(classifier.windows());
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
   state.counters["features_bytes"] = sizeof(ActivityFeatures);
   state.counters["classifier_bytes"] = sizeof(ActivityClassifier);
@@ -103,10 +108,14 @@ void BM_ActivityHaptModel50Hz(benchmark::State& s) { features_and_inference(s, 5
 void BM_ActivityHaptModel100Hz(benchmark::State& s) { features_and_inference(s, 100.0, models::hapt_waist::kModel); }
 void BM_ActivitySpswModel50Hz(benchmark::State& s) { features_and_inference(s, 50.0, models::spsw_phone::kModel); }
 void BM_ActivitySpswModel100Hz(benchmark::State& s) { features_and_inference(s, 100.0, models::spsw_phone::kModel); }
+void BM_ActivitySpswWatchModel100Hz(benchmark::State& s) {
+  features_and_inference(s, 100.0, models::spsw_watch::kModel);
+}
 
 BENCHMARK(BM_ActivityHaptModel50Hz);
 BENCHMARK(BM_ActivityHaptModel100Hz);
 BENCHMARK(BM_ActivitySpswModel50Hz);
 BENCHMARK(BM_ActivitySpswModel100Hz);
+BENCHMARK(BM_ActivitySpswWatchModel100Hz);
 
 }  // namespace

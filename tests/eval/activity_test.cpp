@@ -18,14 +18,15 @@ namespace kinema::eval {
 namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
-// Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 0.94 s;
-// spsw phone 0.9706 / F1 0.9606, latency 0.50 s; watch 0.9688 / F1 0.9546, 0.54 s.
+// Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 1.24 s (the
+// forward filter waits for evidence; it was 0.94 s with confirm 2 alone);
+// spsw phone 0.9730 / F1 0.9636, latency 0.50 s; watch 0.9710 / F1 0.9618, 0.49 s.
 constexpr double kHaptMinAccuracy = 0.999;
 constexpr double kHaptMinMacroF1 = 0.999;
-constexpr double kSpswPhoneMinMacroF1 = 0.958;
-constexpr double kSpswWatchMinMacroF1 = 0.951;
-constexpr double kSpswMinAccuracy = 0.966;
-constexpr double kMaxMedianLatency_s = 1.0;
+constexpr double kSpswPhoneMinMacroF1 = 0.962;
+constexpr double kSpswWatchMinMacroF1 = 0.960;
+constexpr double kSpswMinAccuracy = 0.970;
+constexpr double kMaxMedianLatency_s = 1.3;
 constexpr double kSpswMaxMedianLatency_s = 0.6;
 constexpr double kHaptSettle_s = 2.0;   // the settling times
 constexpr double kSpswSettle_s = 0.25;
@@ -111,9 +112,10 @@ double walking_share(const std::string& data, const std::string& part, const Act
 // The default model of `kinema events` must know a walking phone in a
 // trouser pocket, whatever its orientation there (oxford-steps: other
 // people, phones and pockets than any model was trained on; every recording
-// is a walk). Measured: spsw-phone (the default) 0.9337; hapt-waist 0 (its
-// device-frame posture features, fitted to one waist mount, read "lying").
-constexpr double kDefaultModelMinPocketWalkingShare = 0.92;
+// is a walk). Measured: spsw-phone (the default) 0.9384 (0.67 when it
+// decoded with the spsw transition filter: see models/README.md); hapt-waist
+// 0 (its device-frame posture features, fitted to one waist mount, read "lying").
+constexpr double kDefaultModelMinPocketWalkingShare = 0.93;
 
 TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
   if (!have("oxford-steps")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/oxford-steps";
