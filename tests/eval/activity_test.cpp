@@ -6,6 +6,8 @@
 // cross-validation of `kinema train activity` (models/README.md).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -122,6 +124,46 @@ TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
   const double share = walking_share("oxford-steps", "Pocket", cli::default_activity_model());
   std::printf("default model: walking in %.4f of the pocket rows\n", share);
   EXPECT_GE(share, kDefaultModelMinPocketWalkingShare);
+}
+
+// `kinema train` learns the temporal model from the training labels and
+// writes it with a filter decoding: the prior and transitions of the spsw
+// classes, which follow the recordings' order (seated is left for
+// standing_up more often than for any other class). A quick run: 8 files, 2
+// folds, a small forest.
+TEST(ActivityTrain, WritesTheTransitionsItLearntWithAFilterDecoding) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const std::string out = testing::TempDir() + "/train_filter.kam";
+  const std::string cmd = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
+                          "/spsw' --device phone --max-files 8 --folds 2 --window 0.8 --hop 0.1 --settle 0.25 "
+                          "--types rtrees --trees 5 --confirm 1 --stride 2 --evidence 2 --out '" + out +
+                          "' >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::string error;
+  auto model = training::load_activity_model(out, error);
+  ASSERT_TRUE(model) << error;
+  const size_t k = model->labels.size();
+  ASSERT_EQ(model->class_prior.size(), k);
+  ASSERT_EQ(model->transitions.size(), k * k);
+  EXPECT_EQ(model->evidence_exponent, 2.0f);
+  const auto index = [&](const std::string& label) {
+    for (size_t i = 0; i < k; ++i) {
+      if (model->labels[i] == label) return i;
+    }
+    ADD_FAILURE() << "no label " << label;
+    return size_t{0};
+  };
+  const size_t seated = index("seated"), standing_up = index("standing_up"), walking = index("walking");
+  for (size_t j = 0; j < k; ++j) {
+    if (j == seated || j == standing_up) continue;
+    EXPECT_GT(model->transitions[seated * k + standing_up], model->transitions[seated * k + j]) << model->labels[j];
+  }
+  EXPECT_GT(model->transitions[walking * k + walking], 0.5f);  // walks last several classified windows
+  // The classifier decodes with it.
+  ActivityClassifierSettings cs;
+  cs.model = &model->view();
+  EXPECT_TRUE(ActivityClassifier(cs).filtering());
+  std::remove(out.c_str());
 }
 
 }  // namespace
