@@ -214,7 +214,9 @@ void ActivityClassifier::filter_step() {
   for (int j = 0; j < k; ++j) {
     const float p = smoothed_[j] < settings_.evidence_floor ? settings_.evidence_floor : smoothed_[j];
     float likelihood = p / model_->class_prior[j];
-    if (evidence_exponent_ != 1.0f) likelihood = std::pow(likelihood, evidence_exponent_);
+    // x^e as exp(e ln x): expf and logf are linked anyway, powf would add
+    // about 1.9 KB of flash on the M4F (newlib).
+    if (evidence_exponent_ != 1.0f) likelihood = std::exp(evidence_exponent_ * std::log(likelihood));
     belief_[j] = predicted[j] * likelihood;
     sum += belief_[j];
   }
