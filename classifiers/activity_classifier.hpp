@@ -9,13 +9,15 @@
 // divided by the class prior as scaled likelihoods: Bourlard & Morgan,
 // "Connectionist Speech Recognition", 1994), whose belief is what is decided
 // on; a class other than the reported one must then win `confirm_windows`
-// windows in a row before it is reported (against flicker). The event's `t` is when the new activity is judged to have
-// started: half the interval between evaluated windows (a hop times the
-// window stride) before the centre of the first window it won (the
-// midpoint between the last window of the old activity and the first of the
-// new one), moved back by the smoothing's own delay; when the windows' own
-// most probable class had already been the new one for longer (the filter
-// waits for evidence to pile up), from the first window of that run; the very first
+// windows in a row before it is reported (against flicker). The event's `t`
+// is when the new activity is judged to have started: between the centres
+// of the last window of the old activity and the first the new one won (a
+// hop times the window stride apart), where the new class's margin over the
+// others crossed zero, linearly interpolated (the midpoint for 0/1 votes),
+// moved back by the smoothing's own delay; when the windows' own most
+// probable class had already been the new one for longer (the filter waits
+// for evidence to pile up), from the first window of that run; never before
+// the previous event; the very first
 // activity after a start or a hole the features cannot bridge is dated to the first sample, since its
 // windows cover the stream from there. `t_emit` is the sample that completed
 // the deciding window, so t_emit - t is the decision latency.

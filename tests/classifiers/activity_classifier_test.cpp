@@ -196,6 +196,27 @@ TEST(ActivityClassifier, TheFilterWaitsForTheEvidenceTheTransitionsAskFor) {
   EXPECT_EQ(run(s, 5.0, 10.0)[1].t_emit_us, alone[1].t_emit_us);
 }
 
+// A change the filter takes late is dated back to the windows' own run of
+// it, but never before an event already emitted (a periodic report).
+TEST(ActivityClassifier, FilteredChangesAndReportsKeepTimeOrder) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 1;
+  const Sticky sticky(1e-6f);
+  m.transitions = sticky.transitions;
+  m.class_prior = sticky.prior;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  s.report_interval_s = 0.1f;  // a report every window
+  const std::vector<Event> ev = run(s, 5.0, 10.0);
+  ASSERT_GE(ev.size(), 40u);
+  int changes = 0;
+  for (size_t i = 1; i < ev.size(); ++i) {
+    EXPECT_GE(ev[i].t_us, ev[i - 1].t_us);
+    changes += ev[i].activity.label != ev[i - 1].activity.label;
+  }
+  EXPECT_EQ(changes, 1);
+}
+
 // A bounce shorter than the evidence the transitions ask for is no change.
 TEST(ActivityClassifier, TheFilterIgnoresAnUnlikelyBlip) {
   ActivityModel m = stump_model();
