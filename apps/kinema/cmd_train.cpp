@@ -53,7 +53,7 @@ constexpr const char* kHelp =
     "  --stride N        the classifier evaluates a window every N hops (default 1):\n"
     "                    trained on the windows of every hop, scored and recorded\n"
     "                    with the stride (1/N of the per-window cost)\n"
-    "  --evidence LIST   temporal decoding in the CV, each scored (default 1): a number\n"
+    "  --evidence LIST   temporal decoding in the CV, each scored (default off): a number\n"
     "                    E decodes with a forward filter over the transition matrix\n"
     "                    learned from the training labels, E the exponent on each\n"
     "                    window's evidence; `off` decides on the windows alone. The\n"
@@ -110,7 +110,7 @@ struct CvResult {
 };
 
 int train_activity(Args& args) {
-  std::string out_path, device, classes_arg, types_arg = "rtrees,boost,mlp,svm", evidence_arg = "1", value;
+  std::string out_path, device, classes_arg, types_arg = "rtrees,boost,mlp,svm", evidence_arg = "off", value;
   args.value("evidence", evidence_arg);
   args.value("out", out_path);
   args.value("device", device);
