@@ -6,6 +6,8 @@
 // cross-validation of `kinema train activity` (models/README.md).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -18,14 +20,15 @@ namespace kinema::eval {
 namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
-// Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 0.94 s;
-// spsw phone 0.9706 / F1 0.9606, latency 0.50 s; watch 0.9688 / F1 0.9546, 0.54 s.
+// Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 1.24 s (the
+// forward filter waits for evidence; it was 0.94 s with confirm 2 alone);
+// spsw phone 0.9730 / F1 0.9636, latency 0.50 s; watch 0.9710 / F1 0.9618, 0.49 s.
 constexpr double kHaptMinAccuracy = 0.999;
 constexpr double kHaptMinMacroF1 = 0.999;
-constexpr double kSpswPhoneMinMacroF1 = 0.958;
-constexpr double kSpswWatchMinMacroF1 = 0.951;
-constexpr double kSpswMinAccuracy = 0.966;
-constexpr double kMaxMedianLatency_s = 1.0;
+constexpr double kSpswPhoneMinMacroF1 = 0.962;
+constexpr double kSpswWatchMinMacroF1 = 0.960;
+constexpr double kSpswMinAccuracy = 0.970;
+constexpr double kMaxMedianLatency_s = 1.3;
 constexpr double kSpswMaxMedianLatency_s = 0.6;
 constexpr double kHaptSettle_s = 2.0;   // the settling times
 constexpr double kSpswSettle_s = 0.25;
@@ -111,15 +114,56 @@ double walking_share(const std::string& data, const std::string& part, const Act
 // The default model of `kinema events` must know a walking phone in a
 // trouser pocket, whatever its orientation there (oxford-steps: other
 // people, phones and pockets than any model was trained on; every recording
-// is a walk). Measured: spsw-phone (the default) 0.9337; hapt-waist 0 (its
-// device-frame posture features, fitted to one waist mount, read "lying").
-constexpr double kDefaultModelMinPocketWalkingShare = 0.92;
+// is a walk). Measured: spsw-phone (the default) 0.9384 (0.67 when it
+// decoded with the spsw transition filter: see models/README.md); hapt-waist
+// 0 (its device-frame posture features, fitted to one waist mount, read "lying").
+constexpr double kDefaultModelMinPocketWalkingShare = 0.93;
 
 TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
   if (!have("oxford-steps")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/oxford-steps";
   const double share = walking_share("oxford-steps", "Pocket", cli::default_activity_model());
   std::printf("default model: walking in %.4f of the pocket rows\n", share);
   EXPECT_GE(share, kDefaultModelMinPocketWalkingShare);
+}
+
+// `kinema train` learns the temporal model from the training labels and
+// writes it with a filter decoding: the prior and transitions of the spsw
+// classes, which follow the recordings' order (seated is left for
+// standing_up more often than for any other class). A quick run: 8 files, 2
+// folds, a small forest.
+TEST(ActivityTrain, WritesTheTransitionsItLearntWithAFilterDecoding) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const std::string out = testing::TempDir() + "/train_filter.kam";
+  const std::string cmd = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
+                          "/spsw' --device phone --max-files 8 --folds 2 --window 0.8 --hop 0.1 --settle 0.25 "
+                          "--types rtrees --trees 5 --confirm 1 --stride 2 --evidence 2 --out '" + out +
+                          "' >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::string error;
+  auto model = training::load_activity_model(out, error);
+  ASSERT_TRUE(model) << error;
+  const size_t k = model->labels.size();
+  ASSERT_EQ(model->class_prior.size(), k);
+  ASSERT_EQ(model->transitions.size(), k * k);
+  EXPECT_EQ(model->evidence_exponent, 2.0f);
+  const auto index = [&](const std::string& label) {
+    for (size_t i = 0; i < k; ++i) {
+      if (model->labels[i] == label) return i;
+    }
+    ADD_FAILURE() << "no label " << label;
+    return size_t{0};
+  };
+  const size_t seated = index("seated"), standing_up = index("standing_up"), walking = index("walking");
+  for (size_t j = 0; j < k; ++j) {
+    if (j == seated || j == standing_up) continue;
+    EXPECT_GT(model->transitions[seated * k + standing_up], model->transitions[seated * k + j]) << model->labels[j];
+  }
+  EXPECT_GT(model->transitions[walking * k + walking], 0.5f);  // walks last several classified windows
+  // The classifier decodes with it.
+  ActivityClassifierSettings cs;
+  cs.model = &model->view();
+  EXPECT_TRUE(ActivityClassifier(cs).filtering());
+  std::remove(out.c_str());
 }
 
 }  // namespace
