@@ -66,7 +66,8 @@ struct VerticalMotionSettings {
   /// The acceleration noise densities hold for a barometer read at least
   /// this often, s; for a slower one they grow (in variance) with its
   /// period, so that the filter follows the readings as quickly in seconds
-  /// instead of coasting past a lift's stop. Default 0.04 (25 Hz).
+  /// instead of coasting past a lift's stop. Default 0.2 (5 Hz: the real
+  /// session's watch, a new reading every ~0.15 s, keeps them as they are).
   float noise_reference_period_s = 0.2f;
   /// Vertical acceleration noise density at rest, m/s^2. Default 0.3.
   float accel_noise_mps2 = 0.3f;
