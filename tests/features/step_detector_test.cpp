@@ -368,26 +368,59 @@ TEST(StepDetector, AShortHoleInTheSamplesKeepsTheWalk) {
   EXPECT_NEAR(static_cast<int>(det.state().total), g.steps, 3);
 }
 
-// Known gap (issue 10 report): random jolts at 0.3-1.5 s intervals still
-// count, 41 steps here in 4 walks (23 before the early start): two jolts
-// spaced alike start a walk, and the walking rule's stride tolerance then
-// takes about 10 more. Enabled when fixed.
-TEST(StepDetector, DISABLED_NothingFromIrregularJolts) {
-  // Random jolts of walking size at random intervals (a bumpy ride).
-  StepDetector det;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> gap(0.3f, 1.5f);
-  std::vector<float> at;
-  for (float t = 1.0f; t < 60.0f; t += gap(rng)) at.push_back(t);
-  const auto events = run(det, 100.0f, 60.0f, [&](float t) {
+/// Identical pulses of `height_mps2` and Gaussian width `width_s` at the given
+/// times, along gravity.
+std::vector<Event> run_pulses(StepDetector& det, const std::vector<float>& at_s, float height_mps2, float width_s,
+                              float duration_s) {
+  return run(det, 100.0f, duration_s, [&](float t) {
     float a = 0.0f;
-    for (float c : at) {
-      const float u = (t - c) / 0.05f;
-      if (std::fabs(u) < 6.0f) a += 4.0f * std::exp(-0.5f * u * u);
+    for (float c : at_s) {
+      const float u = (t - c) / width_s;
+      if (std::fabs(u) < 6.0f) a += height_mps2 * std::exp(-0.5f * u * u);
     }
     return a;
   });
+}
+
+/// Times from t0_s to t1_s with uniformly random gaps in [gap_lo_s, gap_hi_s].
+std::vector<float> random_times(uint32_t seed, float gap_lo_s, float gap_hi_s, float t0_s, float t1_s) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> gap(gap_lo_s, gap_hi_s);
+  std::vector<float> at;
+  for (float t = t0_s; t < t1_s; t += gap(rng)) at.push_back(t);
+  return at;
+}
+
+// Known gap (issue 10): random jolts at 0.3-1.5 s still count, 41 steps here
+// in 4 walks (over seeds 1-20 of this stream 12-55, median 41.5): now and then
+// two to four intervals fall regular by chance, start a walk, and the walking
+// rule's stride tolerance takes more. Refusing either gate a run with an
+// earlier candidate off its cadence (plus a stride autocorrelation of 0.6)
+// brings this seed to 4 and the 20 seeds to median 21.5, but the spsw walks,
+// which start right after standing up, drop from 47.1 / 37.6 to 27.6 / 26.9
+// steps/min (README section on steps). Enabled when fixed.
+TEST(StepDetector, DISABLED_NothingFromIrregularJolts) {
+  // Random jolts of walking size at random intervals (a bumpy ride).
+  StepDetector det;
+  run_pulses(det, random_times(3, 0.3f, 1.5f, 1.0f, 60.0f), 4.0f, 0.05f, 60.0f);
   EXPECT_LE(det.state().total, 6u) << "irregular jolts counted as a walk";
+}
+
+// Known gap (issue 10): counts 90 steps. Random 2-4 Hz taps make strides (two
+// candidate intervals) that vary by about 14 % rms, about as much as the
+// Oxford walks' irregular stretches (same-foot interval spread 0.12 at their
+// 95th percentile): once a walk is confirmed, a tap always lands near the next
+// expected step. Ending walks on a running spread of 0.12-0.15 still counts
+// 67-75 here and costs the Oxford F1 0.004-0.012 (README section on steps).
+// Enabled when fixed.
+TEST(StepDetector, DISABLED_NothingFromIrregularTapping) {
+  // A finger tapping the device at an irregular 2-4 Hz (gaps 0.25-0.5 s) for
+  // 40 s: sharp taps (8 m/s^2, 20 ms) whose low-passed lobes are step-sized.
+  // Taps closer than the shortest step interval merge, so the candidates fall
+  // at 0.29-1 s, in the walking band but off any cadence.
+  StepDetector det;
+  run_pulses(det, random_times(5, 0.25f, 0.5f, 1.0f, 41.0f), 8.0f, 0.02f, 42.0f);
+  EXPECT_LE(det.state().total, 6u) << "irregular tapping counted as a walk";
 }
 
 TEST(StepDetector, NothingFromAShake) {
