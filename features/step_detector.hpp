@@ -124,7 +124,7 @@ struct StepDetectorSettings {
   ///   (The half-step check, max_half_step_correlation, applies too.)
   float early_min_step_correlation = 0.8f;
   /// Largest relative deviation of a stride (two steps) from the run's
-  /// median stride. Default 0.25.
+  /// median stride. Default 0.15.
   float interval_tolerance = 0.15f;
   /// Shortest step interval of the run as a share of its median stride: how
   /// uneven the two steps of a stride may be. Default 0.25.
@@ -137,7 +137,7 @@ struct StepDetectorSettings {
   /// confirming run. Default 4.
   float max_height_ratio = 4.0f;
   /// Smallest normalised autocorrelation of the signal at a lag of one stride
-  /// (two steps) for a run to confirm walking; -1 disables. Default 0.3.
+  /// (two steps) for a run to confirm walking; -1 disables. Default 0.5.
   float min_stride_correlation = 0.5f;
   /// Largest normalised autocorrelation of the signal at a lag of half a step
   /// interval for a run to confirm walking (both gates). A step signal is
