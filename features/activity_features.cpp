@@ -18,6 +18,15 @@ constexpr float kGaitMax_hz = 3.5f;
 /// and brisk walkers): a window in this band updates the posture reference.
 constexpr float kWalkStepMin_hz = 1.2f;
 constexpr float kWalkStepMax_hz = 2.8f;
+/// Floor under the sway standard deviations before their log, rad/s: below
+/// the noise of any MEMS gyroscope, so a perfectly still or simulated signal
+/// gives a finite level.
+constexpr float kSwayStdFloor = 1e-4f;
+/// A turn of the up direction between a window's halves above this restarts
+/// the sway levels, rad (~9 deg: sitting down tilts the pelvis ~20 deg).
+constexpr float kSwayRestartTurn_rad = 0.15f;
+/// Winsorising limit of the wander's deviations, running stds (Huber-type).
+constexpr float kSwayClipStd = 2.5f;
 /// A gravity estimate shorter than this has no direction (start-up), m/s^2.
 constexpr float kMinGravity_mps2 = 1e-3f;
 
@@ -45,6 +54,8 @@ struct FeatureNames {
     join(text[i++], "posture", "tilt_from_gait");
     join(text[i++], "posture", "up_change");
     join(text[i++], "gait", "vertical_share");
+    join(text[i++], "sway", "yaw_rate_log_std");
+    join(text[i++], "sway", "yaw_wander_log_std");
   }
   static void join(char* out, const char* a, const char* b) {
     int n = 0;
@@ -95,6 +106,11 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   if (blocks_per_window_ > kMaxBlocks) blocks_per_window_ = kMaxBlocks;
   while (blocks_per_window_ > 1 && blocks_per_window_ * block_ticks_ > kMaxWindowTicks) --blocks_per_window_;
   if (settings_.window_stride_hops < 1) settings_.window_stride_hops = 1;
+  {
+    const float hop_s = static_cast<float>(block_ticks_) / rate_hz;
+    const float tau_s = settings_.sway_tau_s > 0.0f ? settings_.sway_tau_s : 0.0f;
+    sway_weight_ = hop_s / (tau_s + hop_s);
+  }
   inv_count_[0] = 0.0f;
   for (int n = 1; n <= kMaxWindowTicks; ++n) inv_count_[n] = 1.0f / static_cast<float>(n);
 
@@ -147,6 +163,10 @@ void ActivityFeatures::reset() {
   block_fill_ = 0;
   blocks_done_ = 0;
   hops_to_window_ = 0;  // the first full window is evaluated
+  sway_blocks_ = 0;
+  sway_log_std_ = 0.0f;
+  sway_mean_rps_ = 0.0f;
+  sway_var_rps2_ = 0.0f;
   ring_head_ = 0;
   for (auto& ring : spectral_ring_) {
     for (float& v : ring) v = 0.0f;
@@ -269,10 +289,34 @@ void ActivityFeatures::push_tick(const float* ch) {
   spectral_ring_[1][ring_head_] = ch[kLinHorizontal];
   ring_head_ = (ring_head_ + 1) & (kMaxWindowTicks - 1);
   if (n == block_ticks_) {
+    update_sway(b);
     block_fill_ = 0;
     block_head_ = (block_head_ + 1) % kMaxBlocks;
     if (blocks_done_ < kMaxBlocks) ++blocks_done_;
   }
+}
+
+void ActivityFeatures::update_sway(const Block& b) {
+  // Plain mean over the first blocks, then the exponential one: no start-up bias.
+  float w = sway_weight_;
+  const float plain = 1.0f / static_cast<float>(sway_blocks_ + 1);
+  if (plain > w) {
+    ++sway_blocks_;
+    w = plain;
+  }
+  const float var = b.m2[kYawRate] * inv_count_[block_ticks_];
+  sway_log_std_ += w * (0.5f * std::log(var + kSwayStdFloor * kSwayStdFloor) - sway_log_std_);
+  // The wander: exponentially weighted variance of the hop means (with 1/n
+  // weights: the exact running one), each deviation clipped to
+  // kSwayClipStd running stds once warm, so that a posture transition (yaw
+  // rates ten times the sway's) raises it by a bounded factor.
+  float d = b.mean[kYawRate] - sway_mean_rps_;
+  if (w <= sway_weight_) {
+    const float limit = kSwayClipStd * std::sqrt(sway_var_rps2_) + kSwayStdFloor;
+    d = d > limit ? limit : (d < -limit ? -limit : d);
+  }
+  sway_mean_rps_ += w * d;
+  sway_var_rps2_ = (1.0f - w) * (sway_var_rps2_ + w * d * d);
 }
 
 void ActivityFeatures::compute_window() {
@@ -355,8 +399,14 @@ void ActivityFeatures::compute_window() {
   } else {
     out[1] = 0.0f;
   }
+  // A posture transition restarts the sway levels: what came before it is
+  // another posture.
+  if (out[1] > kSwayRestartTurn_rad) sway_blocks_ = 0;
   out += kPostureFeatures;
   out[0] = power[0] / (power[0] + power[1] + kPowerFloor);
+  out += kGaitFeatures;
+  out[0] = sway_log_std_;
+  out[1] = 0.5f * std::log(sway_var_rps2_ + kSwayStdFloor * kSwayStdFloor);
   const int64_t window_span_us = static_cast<int64_t>(window_ticks() - 1) * tick_period_us_;
   window_.t_end_us = last_tick_us_;
   window_.t_start_us = last_tick_us_ - window_span_us;

@@ -18,7 +18,16 @@
 //     the dominant frequency (gait regularity), and the vertical share of the
 //     two channels' power;
 //   * posture: the tilt against the up direction held while last walking,
-//     and the turn of the up direction between the window's halves.
+//     and the turn of the up direction between the window's halves;
+//   * sway: over the last `sway_tau_s` (first-order running means, longer
+//     than a window), the level of the yaw rate (mean of the log of each
+//     hop's standard deviation) and its slow wander (log standard deviation
+//     of the hops' means): a standing body sways about its vertical axis
+//     (postural sway, ~0.1-1 Hz; Winter, Gait & Posture 3 (1995)), a seated
+//     one is held by the seat. Measured on HAPT's waist phone (21 subjects,
+//     8 s spans): standing's yaw wander is higher for every subject, d' 1.4,
+//     against 1.1 for the 2.56 s window's own yaw-rate std; the horizontal
+//     linear acceleration and the tilt rate barely differ (d' 0.1-0.2).
 //
 // Time-domain statistics are kept per hop-long block with Welford's update
 // (Welford 1962; blocks merged as in Chan, Golub & LeVeque 1979), so that the
@@ -37,7 +46,7 @@ namespace kinema {
 
 /// Feature layout version: bump when the meaning or order of features changes
 /// (a model file records the version it was trained with).
-constexpr uint16_t kActivityFeatureVersion = 2;
+constexpr uint16_t kActivityFeatureVersion = 3;
 
 struct ActivityFeatureSettings {
   /// Internal (resampled) rate, Hz. Default 50 (HAPT's rate; half of spsw's).
@@ -65,6 +74,10 @@ struct ActivityFeatureSettings {
   /// model trained on windows every hop runs at 1/stride of the per-window
   /// cost (features and inference). Default 1.
   int window_stride_hops = 1;
+  /// Time constant of the running sway levels (see the header), s. Default 15:
+  /// postural sway needs several of its 1-10 s periods to be told from a
+  /// still seat; HAPT's sitting and standing segments last 15-20 s.
+  float sway_tau_s = 15.0f;
   /// An IMU interval longer than this restarts the windows (as on_gap), s.
   /// Default 0.5: interpolating across a longer hole would invent motion.
   float max_interval_s = 0.5f;
@@ -124,9 +137,12 @@ class ActivityFeatures {
   /// (vertical / (vertical + horizontal)): climbing lifts the body at every
   /// step, level walking mostly moves it forward.
   static constexpr int kGaitFeatures = 1;
+  /// Sway features: the yaw rate's running log-std level within hops and
+  /// its running log-std across hop means (both log rad/s).
+  static constexpr int kSwayFeatures = 2;
   static constexpr float kNoReference = -1.0f;  ///< posture feature before any walking
-  static constexpr int kFeatureCount =
-      kChannelCount * kStatsPerChannel + kSpectralChannels * kSpectralPerChannel + kPostureFeatures + kGaitFeatures;
+  static constexpr int kFeatureCount = kChannelCount * kStatsPerChannel + kSpectralChannels * kSpectralPerChannel +
+                                       kPostureFeatures + kGaitFeatures + kSwayFeatures;
 
   static constexpr int kFftSize = 64;          ///< points of the FFT (power of two)
   static constexpr int kMaxWindowTicks = 128;  ///< longest window, ticks
@@ -174,6 +190,8 @@ class ActivityFeatures {
   void channels_of(const ImuFrame& f, float* out);
   void push_tick(const float* ch);
   void compute_window();
+  /// Folds a completed block into the running sway levels.
+  void update_sway(const Block& b);
   /// Writes the spectral features; returns the total (Hann-normalised) power
   /// of each spectral channel in `power_out`.
   void compute_spectrum(float* out, float* power_out);
@@ -208,6 +226,15 @@ class ActivityFeatures {
   // Posture reference (unit up vector while walking), kept across gaps.
   Vec3 gait_up_;
   bool gait_up_valid_ = false;
+
+  // Sway: the running mean of log(block std) of the yaw rate, the running
+  // mean and variance of its block means, and the blocks seen since reset
+  // (1/n weights until the time constant).
+  float sway_log_std_ = 0.0f;
+  float sway_mean_rps_ = 0.0f;
+  float sway_var_rps2_ = 0.0f;
+  int sway_blocks_ = 0;
+  float sway_weight_ = 1.0f;  ///< hop / (sway_tau_s + hop)
 
   // Barometer vertical speed.
   bool baro_seen_ = false;

@@ -30,7 +30,7 @@ constexpr const char* kHelp =
     "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
     "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--stride N]\n"
-    "         [--evidence LIST] [--max-files N]\n"
+    "         [--evidence LIST] [--drop-features NAMES] [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
     "`label`), reports subject-wise K-fold cross-validation (`# subject:`) for\n"
@@ -58,6 +58,10 @@ constexpr const char* kHelp =
     "                    learned from the training labels, E the exponent on each\n"
     "                    window's evidence; `off` decides on the windows alone. The\n"
     "                    model gets the best (type, decoding) pair\n"
+    "  --drop-features NAMES  features (names as in the core, e.g.\n"
+    "                    sway.yaw_rate_log_std) the model leaves out: trained on the\n"
+    "                    others, it never reads them (features of another\n"
+    "                    placement); the model file's comments list them\n"
     "  --max-files N     use only the first N files (quick runs, tests)\n";
 
 struct FileData {
@@ -111,6 +115,8 @@ struct CvResult {
 
 int train_activity(Args& args) {
   std::string out_path, device, classes_arg, types_arg = "rtrees,boost,mlp,svm", evidence_arg = "off", value;
+  std::string drop_arg;
+  args.value("drop-features", drop_arg);
   args.value("evidence", evidence_arg);
   args.value("out", out_path);
   args.value("device", device);
@@ -168,6 +174,18 @@ int train_activity(Args& args) {
       return kExitUsage;
     }
     types.push_back(mt);
+  }
+  const std::vector<std::string> dropped = split_list(drop_arg);
+  for (const std::string& name : dropped) {
+    int index = -1;
+    for (int j = 0; j < ActivityFeatures::kFeatureCount; ++j) {
+      if (name == ActivityFeatures::feature_name(j)) index = j;
+    }
+    if (index < 0) {
+      std::fprintf(stderr, "kinema train activity: --drop-features: no feature named '%s'\n", name.c_str());
+      return kExitUsage;
+    }
+    params.dropped_features.push_back(index);
   }
   const auto t0 = std::chrono::steady_clock::now();
 
@@ -360,6 +378,7 @@ int train_activity(Args& args) {
   std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", pos[0].c_str(),
                 device.empty() ? "" : ", device ", device.c_str(), files.size(), subjects.size(), all.rows());
   core->comments.push_back(line);
+  if (!dropped.empty()) core->comments.push_back("# dropped features (not used by the model): " + drop_arg);
   for (const CvResult& r : results) {
     if (r.rows_scored) {
       std::snprintf(line, sizeof line,

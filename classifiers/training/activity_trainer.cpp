@@ -1,5 +1,6 @@
 #include "classifiers/training/activity_trainer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <opencv2/core.hpp>
@@ -234,6 +235,73 @@ class MlpModel final : public TrainedModel {
   Ptr<cv::ml::ANN_MLP> model_;
 };
 
+/// A model trained on the kept columns of the feature vector (the others
+/// dropped), predicting and exporting on the full one.
+class KeptColumnsModel final : public TrainedModel {
+ public:
+  KeptColumnsModel(std::unique_ptr<TrainedModel> inner, std::vector<int> kept, int feature_count)
+      : inner_(std::move(inner)), kept_(std::move(kept)), feature_count_(feature_count) {}
+  static TrainingSet reduce(const TrainingSet& d, const std::vector<int>& kept) {
+    TrainingSet r;
+    r.feature_count = static_cast<int>(kept.size());
+    r.y = d.y;
+    r.x.reserve(d.rows() * kept.size());
+    for (size_t i = 0; i < d.rows(); ++i) {
+      for (int j : kept) r.x.push_back(d.row(i)[j]);
+    }
+    return r;
+  }
+  int predict(const float* x) const override {
+    std::vector<float> kept_x;
+    kept_x.reserve(kept_.size());
+    for (int j : kept_) kept_x.push_back(x[j]);
+    return inner_->predict(kept_x.data());
+  }
+  bool exportable() const override { return inner_->exportable(); }
+  std::unique_ptr<HostActivityModel> export_model(const std::vector<std::string>& labels,
+                                                  const ActivityFeatureConfig& f) const override {
+    auto m = inner_->export_model(labels, f);
+    if (!m) return m;
+    for (ActivityTreeNode& n : m->nodes) {
+      if (n.feature != ActivityTreeNode::kLeaf) n.feature = static_cast<int16_t>(kept_[static_cast<size_t>(n.feature)]);
+    }
+    if (m->kind == ActivityModelKind::kMlp) {
+      // First layer: one row of n_out weights per input, then the bias row;
+      // a dropped input gets zero weights and a zero input scale.
+      const size_t n_out = m->layer_sizes.size() > 1 ? m->layer_sizes[1] : 0;
+      const size_t full = static_cast<size_t>(feature_count_);
+      std::vector<float> scale(2 * full, 0.0f), weights(full * n_out, 0.0f);
+      for (size_t k = 0; k < kept_.size(); ++k) {
+        const size_t j = static_cast<size_t>(kept_[k]);
+        scale[2 * j] = m->input_scale[2 * k];
+        scale[2 * j + 1] = m->input_scale[2 * k + 1];
+        std::copy(m->weights.begin() + k * n_out, m->weights.begin() + (k + 1) * n_out, weights.begin() + j * n_out);
+      }
+      weights.insert(weights.end(), m->weights.begin() + kept_.size() * n_out, m->weights.end());
+      m->input_scale = std::move(scale);
+      m->weights = std::move(weights);
+      m->layer_sizes[0] = static_cast<uint16_t>(full);
+    }
+    return m;
+  }
+
+ private:
+  std::unique_ptr<TrainedModel> inner_;
+  std::vector<int> kept_;
+  int feature_count_;
+};
+
+std::unique_ptr<TrainedModel> train_all_columns(ModelType type, const TrainingSet& data, int class_count,
+                                                const TrainParams& params) {
+  switch (type) {
+    case ModelType::kRTrees: return std::make_unique<RTreesModel>(data, params);
+    case ModelType::kBoost: return std::make_unique<BoostModel>(data, class_count, params);
+    case ModelType::kSvm: return std::make_unique<SvmModel>(data, params);
+    case ModelType::kMlp: return std::make_unique<MlpModel>(data, class_count, params);
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 void TrainingSet::append(const TrainingSet& other, size_t i) {
@@ -292,13 +360,16 @@ TemporalModel estimate_temporal_model(const std::vector<const std::vector<int>*>
 std::unique_ptr<TrainedModel> train_model(ModelType type, const TrainingSet& data, int class_count,
                                           const TrainParams& params) {
   if (data.rows() == 0) throw std::runtime_error("no training windows");
-  switch (type) {
-    case ModelType::kRTrees: return std::make_unique<RTreesModel>(data, params);
-    case ModelType::kBoost: return std::make_unique<BoostModel>(data, class_count, params);
-    case ModelType::kSvm: return std::make_unique<SvmModel>(data, params);
-    case ModelType::kMlp: return std::make_unique<MlpModel>(data, class_count, params);
+  if (params.dropped_features.empty()) return train_all_columns(type, data, class_count, params);
+  std::vector<int> kept;
+  for (int j = 0; j < data.feature_count; ++j) {
+    if (std::find(params.dropped_features.begin(), params.dropped_features.end(), j) == params.dropped_features.end()) {
+      kept.push_back(j);
+    }
   }
-  return nullptr;
+  if (kept.empty()) throw std::runtime_error("every feature dropped");
+  auto inner = train_all_columns(type, KeptColumnsModel::reduce(data, kept), class_count, params);
+  return std::make_unique<KeptColumnsModel>(std::move(inner), std::move(kept), data.feature_count);
 }
 
 }  // namespace kinema::training

@@ -44,6 +44,13 @@ struct TrainParams {
   float mlp_alpha = 2.0f / 3.0f;  ///< symmetric sigmoid slope (OpenCV's default)
   float mlp_beta = 1.7159f;       ///< symmetric sigmoid range (OpenCV's default)
   uint64_t seed = 1;
+  /// Feature indices the model may not use (`kinema train activity
+  /// --drop-features`: features the core computes for another placement).
+  /// The model is trained on the other columns only, so it is the model those
+  /// columns alone give, and exported on the full feature vector: trees never
+  /// reference the dropped indices, the MLP gives them zero weight and scale.
+  /// Default none.
+  std::vector<int> dropped_features;
 };
 
 class TrainedModel {

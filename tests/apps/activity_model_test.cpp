@@ -37,12 +37,18 @@ ActivityFeatureConfig config() {
 
 const std::vector<std::string> kLabelText = {"a", "b_c", "d", "e"};
 
-void expect_same_predictions(ModelType type) {
-  const TrainingSet train = make_set(1200, 1), test = make_set(600, 2);
+/// Small models: enough to learn make_set's classes, quick to train.
+TrainParams quick_params() {
   TrainParams p;
   p.rtrees_trees = 15;
   p.boost_weak_count = 20;
   p.mlp_iterations = 60;
+  return p;
+}
+
+void expect_same_predictions(ModelType type) {
+  const TrainingSet train = make_set(1200, 1), test = make_set(600, 2);
+  TrainParams p = quick_params();
   auto model = train_model(type, train, kClasses, p);
   ASSERT_TRUE(model->exportable());
   auto core = model->export_model(kLabelText, config());
@@ -115,6 +121,37 @@ TEST(TemporalModel, CountsTransitionsBetweenEvaluatedWindows) {
 TEST(ActivityModelVsOpenCV, RandomTrees) { expect_same_predictions(ModelType::kRTrees); }
 TEST(ActivityModelVsOpenCV, BoostOneVsRest) { expect_same_predictions(ModelType::kBoost); }
 TEST(ActivityModelVsOpenCV, Mlp) { expect_same_predictions(ModelType::kMlp); }
+
+// A dropped feature (`--drop-features`) changes nothing in the core's
+// predictions whatever value the core computes for it, and the core agrees
+// with OpenCV on the full vector. Features 0 and 5 carry class 0 (make_set),
+// so a model that used them would move when they are scrambled.
+void expect_dropped_feature_ignored(ModelType type) {
+  const TrainingSet train = make_set(1200, 1), test = make_set(600, 2);
+  TrainParams p = quick_params();
+  p.dropped_features = {0, 5};
+  auto model = train_model(type, train, kClasses, p);
+  auto core = model->export_model(kLabelText, config());
+  const ActivityModel& m = core->view();
+  ASSERT_TRUE(activity_model_valid(m, kF));
+  std::mt19937 rng(7);
+  std::normal_distribution<float> wild(0.0f, 20.0f);
+  float probs[kMaxActivityClasses], scrambled_probs[kMaxActivityClasses];
+  for (size_t i = 0; i < test.rows(); ++i) {
+    std::vector<float> zeroed(test.row(i), test.row(i) + kF), scrambled = zeroed;
+    zeroed[0] = zeroed[5] = 0.0f;
+    scrambled[0] = wild(rng);
+    scrambled[5] = wild(rng);
+    const int ours = activity_model_predict(m, scrambled.data(), scrambled_probs);
+    ASSERT_EQ(ours, activity_model_predict(m, zeroed.data(), probs)) << model_type_name(type) << " row " << i;
+    ASSERT_EQ(ours, model->predict(scrambled.data())) << model_type_name(type) << " row " << i;
+    for (int c = 0; c < kClasses; ++c) ASSERT_EQ(scrambled_probs[c], probs[c]) << model_type_name(type);
+  }
+}
+
+TEST(ActivityModelDroppedFeatures, RandomTreesIgnoreThem) { expect_dropped_feature_ignored(ModelType::kRTrees); }
+TEST(ActivityModelDroppedFeatures, BoostIgnoresThem) { expect_dropped_feature_ignored(ModelType::kBoost); }
+TEST(ActivityModelDroppedFeatures, MlpIgnoresThem) { expect_dropped_feature_ignored(ModelType::kMlp); }
 
 TEST(ActivityModelFile, RejectsBrokenFiles) {
   const std::string path = testing::TempDir() + "/broken.kam";

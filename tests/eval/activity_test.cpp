@@ -15,6 +15,7 @@
 #include "apps/kinema/activity_score.hpp"
 #include "apps/kinema/attitude_score.hpp"
 #include "classifiers/training/activity_model_file.hpp"
+#include "features/activity_features.hpp"
 
 namespace kinema::eval {
 namespace {
@@ -164,6 +165,41 @@ TEST(ActivityTrain, WritesTheTransitionsItLearntWithAFilterDecoding) {
   cs.model = &model->view();
   EXPECT_TRUE(ActivityClassifier(cs).filtering());
   std::remove(out.c_str());
+}
+
+// `--drop-features`: the named features are left out of the model (a quick
+// run as above), the model file says which, and an unknown name is refused.
+TEST(ActivityTrain, DroppedFeaturesAreNeverReadAndListed) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const std::string out = testing::TempDir() + "/train_drop.kam";
+  const std::string base = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
+                           "/spsw' --device phone --max-files 8 --folds 2 --window 0.8 --hop 0.1 --settle 0.25 "
+                           "--types rtrees,boost --trees 5 --weak 5 --confirm 1 --out '" + out + "' --drop-features ";
+  const std::string cmd = base + "sway.yaw_rate_log_std,sway.yaw_wander_log_std >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::string error;
+  auto model = training::load_activity_model(out, error);
+  ASSERT_TRUE(model) << error;
+  int level = -1, wander = -1;
+  for (int j = 0; j < ActivityFeatures::kFeatureCount; ++j) {
+    if (std::string(ActivityFeatures::feature_name(j)) == "sway.yaw_rate_log_std") level = j;
+    if (std::string(ActivityFeatures::feature_name(j)) == "sway.yaw_wander_log_std") wander = j;
+  }
+  ASSERT_GE(level, 0);
+  ASSERT_GE(wander, 0);
+  ASSERT_FALSE(model->nodes.empty());
+  for (const ActivityTreeNode& n : model->nodes) {
+    EXPECT_NE(n.feature, level);
+    EXPECT_NE(n.feature, wander);
+  }
+  bool listed = false;
+  for (const std::string& c : model->comments) {
+    listed |= c == "# dropped features (not used by the model): sway.yaw_rate_log_std,sway.yaw_wander_log_std";
+  }
+  EXPECT_TRUE(listed);
+  std::remove(out.c_str());
+  const std::string unknown = base + "sway.no_such_feature >/dev/null 2>&1";
+  EXPECT_NE(std::system(unknown.c_str()), 0) << unknown;
 }
 
 }  // namespace

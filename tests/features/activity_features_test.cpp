@@ -210,6 +210,86 @@ TEST(ActivityFeatures, WindowStrideEvaluatesEverySecondWindowUnchanged) {
   EXPECT_EQ(strided, (windows + 1) / 2);
 }
 
+/// Frames of an upright device turning about the vertical: a 6.25 Hz sine
+/// of yaw rate (8 ticks a period at 50 Hz, two whole periods per 16-tick
+/// hop: every hop's std is amplitude / sqrt 2, its mean 0) plus a slow
+/// wander of +-wander_rps that flips every hop (hop means +-wander_rps);
+/// amplitudes set per second. Returns {level, wander} at the end of each second.
+struct SwayAt {
+  float level, wander;
+};
+std::vector<SwayAt> sway_levels(const std::vector<double>& amplitude_rps, double wander_rps,
+                                double turn_at_s = -1.0) {
+  ActivityFeatureSettings settings;  // 50 Hz, 0.32 s hops
+  settings.sway_tau_s = 8.0f;
+  ActivityFeatures f(settings);
+  ImuSample sample;
+  ImuFrame frame;
+  const int level_i = index_of("sway.yaw_rate_log_std"), wander_i = index_of("sway.yaw_wander_log_std");
+  std::vector<SwayAt> per_s;
+  SwayAt now{0.0f, 0.0f};
+  for (size_t sec = 0; sec < amplitude_rps.size(); ++sec) {
+    for (int i = 0; i < 50; ++i) {
+      const int tick = static_cast<int>(sec) * 50 + i;
+      const double t_s = tick / 50.0;
+      const double slow = (tick / 16) % 2 == 0 ? wander_rps : -wander_rps;
+      const float yaw = static_cast<float>(amplitude_rps[sec] * std::sin(2 * kPi * 6.25 * t_s) + slow);
+      sample.t_us = static_cast<int64_t>(std::llround(t_s * 1e6));
+      // Optionally the device tilts by 0.5 rad about x at turn_at_s (sitting
+      // down), upright before and tilted after.
+      const float tilt = turn_at_s >= 0.0 && t_s >= turn_at_s ? 0.5f : 0.0f;
+      const Vec3 up{0.0f, std::sin(tilt), std::cos(tilt)};
+      sample.accel_mps2 = up * 9.81f;
+      sample.gyro_rps = up * yaw;
+      sample.has_gyro = true;
+      frame.sample = &sample;
+      frame.dt_s = 0.02f;
+      frame.gravity_device_mps2 = up * 9.81f;
+      frame.linear_accel_world_mps2 = Vec3{};
+      if (f.on_imu(frame)) now = {f.window().features[level_i], f.window().features[wander_i]};
+    }
+    per_s.push_back(now);
+  }
+  return per_s;
+}
+
+// The sway level is the running mean of log(hop std) of the yaw rate: from
+// the first windows on it is the level of a steady signal (no start-up
+// bias), and after a change it moves with the 8 s time constant, so a
+// window 2.56 s long still carries the seconds before it. The wander is the
+// spread of the hops' means, blind to what varies within a hop.
+TEST(ActivityFeatures, SwayLevelAndWanderOfTheYawRate) {
+  std::vector<double> amplitude(60, 0.1);      // 60 s swaying, 0.1 rad/s
+  amplitude.insert(amplitude.end(), 8, 0.01);  // then 8 s ten times stiller
+  constexpr double kWander_rps = 0.02;
+  const std::vector<SwayAt> s = sway_levels(amplitude, kWander_rps);
+  const double sway = std::log(0.1 / std::sqrt(2.0)), still = std::log(0.01 / std::sqrt(2.0));
+  EXPECT_NEAR(s[3].level, sway, 1e-3);  // first windows: the plain mean
+  EXPECT_NEAR(s[59].level, sway, 1e-3);
+  // 8 s (= tau) after the change: 1/e of the way left (to 3 %: hop-wise
+  // steps, and the hop that straddles the change).
+  EXPECT_NEAR(s[67].level, still + (sway - still) * std::exp(-1.0), 0.03 * (sway - still));
+  EXPECT_GT(s[62].level, still + 0.5 * (sway - still));  // 3 s after: still mostly the past
+  // Hop means +-0.02 rad/s: a std of 0.02 (the exponential weights' mean
+  // ripples by a few % of it), whatever the within-hop amplitude.
+  for (int sec : {3, 59, 67}) EXPECT_NEAR(s[sec].wander, std::log(kWander_rps), 0.05) << sec;
+  const std::vector<SwayAt> steady = sway_levels(std::vector<double>(20, 0.1), 0.0);
+  EXPECT_LT(steady[19].wander, std::log(kWander_rps) - 3.0);  // no wander: the floor
+}
+
+// A posture transition (the up direction turning between a window's halves)
+// restarts both levels: a few seconds after sitting down they are the seated
+// body's, not the standing one's before it.
+TEST(ActivityFeatures, APostureTransitionRestartsTheSwayLevels) {
+  std::vector<double> amplitude(40, 0.1);       // 40 s standing, 0.1 rad/s sway
+  amplitude.insert(amplitude.end(), 10, 0.01);  // then seated, ten times stiller
+  const std::vector<SwayAt> restarted = sway_levels(amplitude, 0.0, 40.0);
+  const std::vector<SwayAt> upright = sway_levels(amplitude, 0.0);
+  const double still = std::log(0.01 / std::sqrt(2.0));
+  EXPECT_NEAR(restarted[45].level, still, 0.05);       // 6 s after: the seated level
+  EXPECT_GT(upright[45].level, still + 1.0);           // without the turn: still the past
+}
+
 TEST(ActivityFeatures, LongHoleRestartsTheWindows) {
   ActivityFeatures f;
   Synth syn;
