@@ -21,8 +21,9 @@ namespace kinema::eval {
 namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
-// Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 1.24 s (the
-// forward filter waits for evidence; it was 0.94 s with confirm 2 alone);
+// Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 1.14 s with the
+// sway features (1.24 s without; the forward filter waits for evidence; it
+// was 0.94 s with confirm 2 alone);
 // spsw phone 0.9730 / F1 0.9636, latency 0.50 s; watch 0.9710 / F1 0.9618, 0.49 s.
 constexpr double kHaptMinAccuracy = 0.999;
 constexpr double kHaptMinMacroF1 = 0.999;
