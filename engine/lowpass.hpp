@@ -112,8 +112,14 @@ struct MeanStartLowpass1 {
     y += gain * (x - y);
     return y;
   }
+  /// The gain the latest update(x) gave its input (the configured one once
+  /// the running mean has handed over).
+  float gain() const { return averaging && n > 0 ? 1.0f / static_cast<float>(n) : k; }
+  /// Starts the running mean again from the next input, which replaces the
+  /// level; the configured gain stays.
+  void restart() { n = 0; averaging = true; }
   /// Forgets the inputs; the configured gain stays.
-  void reset() { y = 0.0f; n = 0; averaging = true; }
+  void reset() { y = 0.0f; restart(); }
 };
 
 }  // namespace kinema

@@ -109,7 +109,7 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   {
     const float hop_s = static_cast<float>(block_ticks_) / rate_hz;
     const float tau_s = settings_.sway_tau_s > 0.0f ? settings_.sway_tau_s : 0.0f;
-    sway_weight_ = hop_s / (tau_s + hop_s);
+    sway_level_.k = hop_s / (tau_s + hop_s);
   }
   inv_count_[0] = 0.0f;
   for (int n = 1; n <= kMaxWindowTicks; ++n) inv_count_[n] = 1.0f / static_cast<float>(n);
@@ -163,8 +163,7 @@ void ActivityFeatures::reset() {
   block_fill_ = 0;
   blocks_done_ = 0;
   hops_to_window_ = 0;  // the first full window is evaluated
-  sway_blocks_ = 0;
-  sway_log_std_ = 0.0f;
+  sway_level_.reset();
   sway_mean_rps_ = 0.0f;
   sway_var_rps2_ = 0.0f;
   ring_head_ = 0;
@@ -298,20 +297,15 @@ void ActivityFeatures::push_tick(const float* ch) {
 
 void ActivityFeatures::update_sway(const Block& b) {
   // Plain mean over the first blocks, then the exponential one: no start-up bias.
-  float w = sway_weight_;
-  const float plain = 1.0f / static_cast<float>(sway_blocks_ + 1);
-  if (plain > w) {
-    ++sway_blocks_;
-    w = plain;
-  }
   const float var = b.m2[kYawRate] * inv_count_[block_ticks_];
-  sway_log_std_ += w * (0.5f * std::log(var + kSwayStdFloor * kSwayStdFloor) - sway_log_std_);
-  // The wander: exponentially weighted variance of the hop means (with 1/n
-  // weights: the exact running one), each deviation clipped to
-  // kSwayClipStd running stds once warm, so that a posture transition (yaw
-  // rates ten times the sway's) raises it by a bounded factor.
+  sway_level_.update(0.5f * std::log(var + kSwayStdFloor * kSwayStdFloor));
+  // The wander: exponentially weighted variance of the hop means, with the
+  // level's weights (1/n at first: the exact running one), each deviation
+  // clipped to kSwayClipStd running stds once warm, so that a posture
+  // transition (yaw rates ten times the sway's) raises it by a bounded factor.
+  const float w = sway_level_.gain();
   float d = b.mean[kYawRate] - sway_mean_rps_;
-  if (w <= sway_weight_) {
+  if (!sway_level_.averaging) {
     const float limit = kSwayClipStd * std::sqrt(sway_var_rps2_) + kSwayStdFloor;
     d = d > limit ? limit : (d < -limit ? -limit : d);
   }
@@ -401,11 +395,11 @@ void ActivityFeatures::compute_window() {
   }
   // A posture transition restarts the sway levels: what came before it is
   // another posture.
-  if (out[1] > kSwayRestartTurn_rad) sway_blocks_ = 0;
+  if (out[1] > kSwayRestartTurn_rad) sway_level_.restart();
   out += kPostureFeatures;
   out[0] = power[0] / (power[0] + power[1] + kPowerFloor);
   out += kGaitFeatures;
-  out[0] = sway_log_std_;
+  out[0] = sway_level_.y;
   out[1] = 0.5f * std::log(sway_var_rps2_ + kSwayStdFloor * kSwayStdFloor);
   const int64_t window_span_us = static_cast<int64_t>(window_ticks() - 1) * tick_period_us_;
   window_.t_end_us = last_tick_us_;

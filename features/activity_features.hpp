@@ -41,6 +41,7 @@
 #include <cstdint>
 
 #include "engine/detector.hpp"
+#include "engine/lowpass.hpp"
 
 namespace kinema {
 
@@ -227,14 +228,12 @@ class ActivityFeatures {
   Vec3 gait_up_;
   bool gait_up_valid_ = false;
 
-  // Sway: the running mean of log(block std) of the yaw rate, the running
-  // mean and variance of its block means, and the blocks seen since reset
-  // (1/n weights until the time constant).
-  float sway_log_std_ = 0.0f;
+  // Sway: the running level of log(block std) of the yaw rate (1/n weights
+  // until the time constant; gain hop / (sway_tau_s + hop)), and the running
+  // mean and variance of its block means with the same weights.
+  MeanStartLowpass1 sway_level_;
   float sway_mean_rps_ = 0.0f;
   float sway_var_rps2_ = 0.0f;
-  int sway_blocks_ = 0;
-  float sway_weight_ = 1.0f;  ///< hop / (sway_tau_s + hop)
 
   // Barometer vertical speed.
   bool baro_seen_ = false;
