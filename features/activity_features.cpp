@@ -1,6 +1,7 @@
 #include "features/activity_features.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace kinema {
 namespace {
@@ -88,6 +89,13 @@ constexpr float ActivityFeatures::kBandEdges_hz[];
 const char* ActivityFeatures::feature_name(int i) {
   static const FeatureNames names;
   return (i >= 0 && i < kFeatureCount) ? names.text[i] : nullptr;
+}
+
+int ActivityFeatures::feature_index(const char* name) {
+  for (int i = 0; i < kFeatureCount; ++i) {
+    if (std::strcmp(feature_name(i), name) == 0) return i;
+  }
+  return -1;
 }
 
 ActivityFeatures::ActivityFeatures(const ActivityFeatureSettings& settings) { configure(settings); }

@@ -171,6 +171,8 @@ class ActivityFeatures {
   /// Name of feature i ("lin_vertical.std", "lin_horizontal.band2", ...), for
   /// training reports; nullptr out of range.
   static const char* feature_name(int i);
+  /// Index of the feature named `name` (as feature_name gives it); -1 if none.
+  static int feature_index(const char* name);
 
   /// Power spectra (bins 0..kFftSize/2) of two real kFftSize-point signals,
   /// Hann-windowed, from one packed complex FFT: what the spectral features

@@ -177,10 +177,7 @@ int train_activity(Args& args) {
   }
   const std::vector<std::string> dropped = split_list(drop_arg);
   for (const std::string& name : dropped) {
-    int index = -1;
-    for (int j = 0; j < ActivityFeatures::kFeatureCount; ++j) {
-      if (name == ActivityFeatures::feature_name(j)) index = j;
-    }
+    const int index = ActivityFeatures::feature_index(name.c_str());
     if (index < 0) {
       std::fprintf(stderr, "kinema train activity: --drop-features: no feature named '%s'\n", name.c_str());
       return kExitUsage;

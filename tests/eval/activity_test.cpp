@@ -181,11 +181,8 @@ TEST(ActivityTrain, DroppedFeaturesAreNeverReadAndListed) {
   std::string error;
   auto model = training::load_activity_model(out, error);
   ASSERT_TRUE(model) << error;
-  int level = -1, wander = -1;
-  for (int j = 0; j < ActivityFeatures::kFeatureCount; ++j) {
-    if (std::string(ActivityFeatures::feature_name(j)) == "sway.yaw_rate_log_std") level = j;
-    if (std::string(ActivityFeatures::feature_name(j)) == "sway.yaw_wander_log_std") wander = j;
-  }
+  const int level = ActivityFeatures::feature_index("sway.yaw_rate_log_std");
+  const int wander = ActivityFeatures::feature_index("sway.yaw_wander_log_std");
   ASSERT_GE(level, 0);
   ASSERT_GE(wander, 0);
   ASSERT_FALSE(model->nodes.empty());

@@ -86,12 +86,7 @@ std::vector<float> last_window(double rate_hz, double duration_s, int64_t* centr
   return out;
 }
 
-int index_of(const char* name) {
-  for (int i = 0; i < ActivityFeatures::kFeatureCount; ++i) {
-    if (std::string(ActivityFeatures::feature_name(i)) == name) return i;
-  }
-  return -1;
-}
+int index_of(const char* name) { return ActivityFeatures::feature_index(name); }
 
 TEST(ActivityFeatures, StatisticsAndSpectrumOfAKnownSignal) {
   const std::vector<float> w = last_window(50.0, 10.0);
