@@ -148,6 +148,16 @@ bool GestureDetector::lifted_off_level(int axis_index, int move_sign) const {
   return std::fabs(g.z) >= g_norm * std::cos(settings_.flick_lift_level_deg * kRadPerDeg);
 }
 
+bool GestureDetector::reverses_twice(const AxisTrack& axis, int push, int brake, float largest_mps) const {
+  const float fraction = settings_.flick_outer_lobe_fraction;
+  if (!(fraction > 0.0f)) return false;
+  const float outer = fraction * largest_mps;
+  bool before = false, after = false;
+  for (int i = 0; i < push; ++i) before = before || axis.lobes[i].area_mps >= outer;
+  for (int i = brake + 1; i < axis.count; ++i) after = after || axis.lobes[i].area_mps >= outer;
+  return before && after;
+}
+
 float GestureDetector::highpass_tau_s() const { return 1.0f / (kTwoPi * settings_.highpass_cutoff_hz); }
 
 int GestureDetector::dominant_axis() const {
@@ -222,13 +232,17 @@ bool GestureDetector::flick_direction(Direction& out) const {
   }
   const int sign = main.sign;
   int move_sign;
+  int push = largest, brake = largest;  // lobe indices; a lone lobe is both
   if (largest > 0 && axis.lobes[largest - 1].area_mps >= significant) {
     move_sign = -sign;  // braking (or the turn of out-and-back) after the push
+    push = largest - 1;
   } else if (largest + 1 < n && axis.lobes[largest + 1].area_mps >= significant) {
     move_sign = sign;   // the push itself, braking after it
+    brake = largest + 1;
   } else {
     move_sign = -sign;  // a lone lobe: the sharp stop of a smooth start
   }
+  if (reverses_twice(axis, push, brake, main.area_mps)) return false;
   if (lifted_off_level(dominant, move_sign)) return false;
   out = direction_of(dominant, move_sign);
   return true;

@@ -34,10 +34,12 @@
 //       `flick_max_cross_lobes` as large on any other axis (a circle draws a
 //       full cycle on two axes in quadrature), quick (the largest lobe's
 //       velocity change over its length squared: lifting and turning the
-//       device is slow), and, with a gyroscope, little rotation. A move up
-//       along z from a device lying level (gravity within
-//       flick_lift_level_deg of its z axis at the last still sample before
-//       the burst) is the device being picked up off a surface, not a flick.
+//       device is slow), its velocity reversing at most once (not lobes both
+//       before the push and after the brake), and, with a gyroscope, little
+//       rotation. A move up along z from a device lying level (gravity
+//       within flick_lift_level_deg of its z axis at the last still sample
+//       before the burst) is the device being picked up off a surface, not
+//       a flick.
 //     The direction is the sign of the acceleration lobe on the dominant
 //     axis: the largest lobe, if a significant opposite lobe precedes it, is
 //     the braking (or turning) lobe, so the move went the other way; if it
@@ -107,6 +109,17 @@ struct GestureDetectorSettings {
   /// (push and brake of the hand's arc are 2; a circle has 3 or more).
   /// Default 2.
   int flick_max_cross_lobes = 2;
+  /// Flick: a move starts from a still hand with its push and ends with its
+  /// brake, or goes out and back (push, brake, return: the velocity reverses
+  /// once). A lobe before the push (a wind-up, a lift) *and* one after the
+  /// brake, each with at least this fraction of the largest lobe's area on
+  /// the dominant axis, reverse it twice (back, out, back): no single move,
+  /// e.g. a device lifted off a table and brought down into the hand, whose
+  /// lobes go +small, -big, +bigger, -medium. A wind-up alone or a return
+  /// alone is still a flick. 0 turns the rule off. Default 0.2 (on
+  /// wiimote-gestures those pick-ups' outer lobes are 0.23-0.52 and
+  /// 0.27-0.40 of the largest; no move that scores has both above 0.17).
+  float flick_outer_lobe_fraction = 0.2f;
   /// Flick: smallest peak |linear acceleration| on the dominant axis, m/s^2.
   /// Default 4.
   float flick_min_peak_mps2 = 4.0f;
@@ -188,6 +201,10 @@ class GestureDetector final : public Detector {
   bool is_shake() const;
   /// The flick's direction, or false when the episode is no flick.
   bool flick_direction(Direction& out) const;
+  /// A lobe before the push and one after the brake (indices into the axis's
+  /// lobes), both at least flick_outer_lobe_fraction of the largest lobe's
+  /// area: the hand's velocity reversed twice, which no single move does.
+  bool reverses_twice(const AxisTrack& axis, int push, int brake, float largest_mps) const;
   /// The move on this axis and sign went up from a device lying level: a pick-up.
   bool lifted_off_level(int axis_index, int move_sign) const;
   float planarity() const;

@@ -22,10 +22,11 @@ constexpr double kMinShakeInShakeFilesPct = 98.0;
 constexpr double kMaxShakeInOtherFilesPct = 1.5;
 /// Worst single move: % of files whose first flick has the class's direction [90.6] (goal >= 95).
 constexpr double kMinWorstMovePct = 90.0;
-/// % of pick_up files with a flick [18.4] (goal <= 10). Was 17.0 [16.3]: the
-/// background judged before a move's smooth start gains move_away-z0999 and
-/// also lets pick_up-z0324 through (its background 1.03 -> 0.97 m/s^2).
-constexpr double kMaxPickUpFlickPct = 19.0;
+/// % of pick_up files with a flick [8.2] (goal <= 10). Was 19.0 [18.4]:
+/// flick_outer_lobe_fraction takes the five pick-ups whose lobes reverse the
+/// velocity twice (lobes both before the push and after the brake); one
+/// file more is 10.2.
+constexpr double kMaxPickUpFlickPct = 9.0;
 /// % of circle files with a flick [10.3] (goal <= 10).
 constexpr double kMaxCircleFlickPct = 11.0;
 /// False gestures per 10 minutes of Oxford walking [0.71] (goal <= 1).

@@ -192,6 +192,50 @@ TEST(GestureDetector, SmoothStartUnderTheTriggerIsNotTheBackground) {
   EXPECT_TRUE(run(shaky, tremble, 3.5f).empty());
 }
 
+/// Consecutive half-sine lobes of alternating sign starting at t0 (the first
+/// positive): lobe i has peak peaks[i], m/s^2, and length lengths[i], s.
+float lobes(float t, float t0, const std::vector<float>& peaks, const std::vector<float>& lengths) {
+  float start = t0, sign = 1.0f;
+  for (size_t i = 0; i < peaks.size(); ++i, sign = -sign) {
+    if (t >= start && t < start + lengths[i]) return sign * peaks[i] * std::sin(kPi * (t - start) / lengths[i]);
+    start += lengths[i];
+  }
+  return 0.0f;
+}
+
+TEST(GestureDetector, LobesBothBeforeThePushAndAfterTheBrakeAreNoFlick) {
+  // High-passed y: push (10 m/s^2) and brake (12 m/s^2), 0.12 s each, with a
+  // lobe of 3.5 m/s^2 before the push (0.22 of the brake's area) and one
+  // after the brake (0.28): each under significant_lobe_fraction, so the
+  // lobe count passes, but together the velocity reverses twice, as in the
+  // pick-ups of wiimote-gestures (+small, -big, +bigger, -medium). Either
+  // outer lobe alone (a wind-up, a return) is still a flick along -y.
+  const std::vector<float> lead_push_brake_return_peaks = {3.5f, 10.0f, 12.0f, 3.5f};
+  const std::vector<float> lengths = {0.1f, 0.12f, 0.12f, 0.12f};
+  const auto y = [&](std::vector<float> peaks, std::vector<float> lens, float t0) {
+    return highpassed_y([=](float t) { return lobes(t, t0, peaks, lens); });
+  };
+  GestureDetector both;
+  EXPECT_TRUE(run(both, y(lead_push_brake_return_peaks, lengths, 1.0f), 3.0f).empty());
+  GestureDetectorSettings off;
+  off.flick_outer_lobe_fraction = 0.0f;
+  GestureDetector no_rule(off);
+  const auto ev_off = run(no_rule, y(lead_push_brake_return_peaks, lengths, 1.0f), 3.0f);
+  ASSERT_EQ(ev_off.size(), 1u);
+  EXPECT_EQ(ev_off[0].gesture.direction, Direction::kNegY);
+  // Lead, push, brake; the push the largest here, since the last lobe takes
+  // the episode's quiet tail into its length (a slow lobe).
+  GestureDetector wind_up;
+  const auto ev_wind_up = run(wind_up, y({3.5f, 12.0f, 10.0f}, {0.1f, 0.12f, 0.12f}, 1.0f), 3.0f);
+  ASSERT_EQ(ev_wind_up.size(), 1u);
+  EXPECT_EQ(ev_wind_up[0].gesture.direction, Direction::kNegY);
+  GestureDetector back;  // push, brake, return: negated, so the push is -y again
+  const auto push_brake_return = y({10.0f, 12.0f, 3.5f}, {0.12f, 0.12f, 0.12f}, 1.0f);
+  const auto ev_back = run(back, [&](float t) { return Vec3{0.0f, -push_brake_return(t).y, 0.0f}; }, 3.0f);
+  ASSERT_EQ(ev_back.size(), 1u);
+  EXPECT_EQ(ev_back[0].gesture.direction, Direction::kNegY);
+}
+
 TEST(GestureDetector, SensitivityScalesTheThresholds) {
   // A gentle flick (peak 4 m/s^2) is below the default threshold, above it at sensitivity 2.
   GestureDetector normal;
