@@ -41,6 +41,85 @@ constexpr const char* kSpectralChannelNames[ActivityFeatures::kSpectralChannels]
 constexpr const char* kSpectralNames[ActivityFeatures::kSpectralPerChannel] = {
     "band0", "band1", "band2", "band3", "band4", "dominant_hz", "log_power", "peak_share"};
 
+/// Twiddle factors of the 64-point FFT, e^(-2 pi i k / 64) for k < 32: the
+/// values cosf and sinf (glibc) give for the float angle -2 kPi k / 64, which
+/// the features of the shipped models were computed with, as constant data
+/// (flash on the firmware, and the same on every target).
+struct Twiddle {
+  float re, im;
+};
+constexpr Twiddle kTwiddles[ActivityFeatures::kFftSize / 2] = {
+    {0x1p+0, -0x0p+0},
+    {0x1.fd88dap-1, -0x1.917a6cp-4},
+    {0x1.f6297cp-1, -0x1.8f8b84p-3},
+    {0x1.e9f416p-1, -0x1.294064p-2},
+    {0x1.d906bcp-1, -0x1.87de2cp-2},
+    {0x1.c38b2ep-1, -0x1.e2b5d4p-2},
+    {0x1.a9b662p-1, -0x1.1c73b4p-1},
+    {0x1.8bc806p-1, -0x1.44cf34p-1},
+    {0x1.6a09e6p-1, -0x1.6a09e6p-1},
+    {0x1.44cf32p-1, -0x1.8bc806p-1},
+    {0x1.1c73b2p-1, -0x1.a9b664p-1},
+    {0x1.e2b5cep-2, -0x1.c38b3p-1},
+    {0x1.87de2ap-2, -0x1.d906bcp-1},
+    {0x1.29406p-2, -0x1.e9f416p-1},
+    {0x1.8f8b78p-3, -0x1.f6297ep-1},
+    {0x1.917a6ap-4, -0x1.fd88dap-1},
+    {-0x1.777a5cp-25, -0x1p+0},
+    {-0x1.917a82p-4, -0x1.fd88dap-1},
+    {-0x1.8f8b84p-3, -0x1.f6297cp-1},
+    {-0x1.294066p-2, -0x1.e9f414p-1},
+    {-0x1.87de3p-2, -0x1.d906bcp-1},
+    {-0x1.e2b5dap-2, -0x1.c38b2ep-1},
+    {-0x1.1c73b8p-1, -0x1.a9b66p-1},
+    {-0x1.44cf32p-1, -0x1.8bc808p-1},
+    {-0x1.6a09e6p-1, -0x1.6a09e6p-1},
+    {-0x1.8bc808p-1, -0x1.44cf32p-1},
+    {-0x1.a9b664p-1, -0x1.1c73b2p-1},
+    {-0x1.c38b32p-1, -0x1.e2b5ccp-2},
+    {-0x1.d906cp-1, -0x1.87de2p-2},
+    {-0x1.e9f416p-1, -0x1.294066p-2},
+    {-0x1.f6297ep-1, -0x1.8f8b82p-3},
+    {-0x1.fd88dap-1, -0x1.917a6p-4},
+};
+
+/// The twiddles each stage of the FFT uses, contiguous (so that the
+/// butterflies of a stage vectorise), re and im apart: the stage of span m
+/// (half h = m / 2) reads w_j = kTwiddles[j * kFftSize / m], j < h, from
+/// offset h - 2 (stages 4 .. kFftSize; the first stage needs none).
+struct StageTwiddles {
+  float re[ActivityFeatures::kFftSize - 2];
+  float im[ActivityFeatures::kFftSize - 2];
+  constexpr StageTwiddles() : re(), im() {
+    for (int half = 2; half < ActivityFeatures::kFftSize; half <<= 1) {
+      const int stride = ActivityFeatures::kFftSize / (2 * half);
+      for (int j = 0; j < half; ++j) {
+        re[half - 2 + j] = kTwiddles[j * stride].re;
+        im[half - 2 + j] = kTwiddles[j * stride].im;
+      }
+    }
+  }
+};
+constexpr StageTwiddles kStageTwiddles;
+
+/// Load order of the in-place radix-2 FFT: the bit reversal of each index.
+struct BitReverse {
+  uint8_t index[ActivityFeatures::kFftSize];
+  constexpr BitReverse() : index() {
+    constexpr int kBits = 6;
+    static_assert((1 << kBits) == ActivityFeatures::kFftSize, "kBits must match kFftSize");
+    for (int i = 0; i < ActivityFeatures::kFftSize; ++i) {
+      int r = 0;
+      for (int bit = 0; bit < kBits; ++bit) r |= ((i >> bit) & 1) << (kBits - 1 - bit);
+      index[i] = static_cast<uint8_t>(r);
+    }
+  }
+};
+constexpr BitReverse kBitReverse;
+static_assert(kBitReverse.index[1] == ActivityFeatures::kFftSize / 2 &&
+                  kBitReverse.index[ActivityFeatures::kFftSize / 2] == 1,
+              "power_spectra's fused first stage pairs i and i + kFftSize / 2");
+
 // "channel.stat" for every feature, built once (host reports only).
 struct FeatureNames {
   char text[ActivityFeatures::kFeatureCount][32];
@@ -75,11 +154,16 @@ inline void copy_channels(const float* __restrict src, float* __restrict dst) {
 inline void add_channels(const float* __restrict src, float* __restrict acc) {
   for (int c = 0; c < ActivityFeatures::kChannelCount; ++c) acc[c] += src[c];
 }
+// min/max written accumulator-first: x86's minss/maxss then take the block's
+// value straight from memory (the compiler keeps the 16 accumulators in
+// registers and does not vectorise these). A tie keeps the block's value
+// instead of the accumulator's, which differ at most in the sign of a zero:
+// the same number to every comparison.
 inline void min_channels(const float* __restrict src, float* __restrict acc) {
-  for (int c = 0; c < ActivityFeatures::kChannelCount; ++c) acc[c] = src[c] < acc[c] ? src[c] : acc[c];
+  for (int c = 0; c < ActivityFeatures::kChannelCount; ++c) acc[c] = acc[c] < src[c] ? acc[c] : src[c];
 }
 inline void max_channels(const float* __restrict src, float* __restrict acc) {
-  for (int c = 0; c < ActivityFeatures::kChannelCount; ++c) acc[c] = src[c] > acc[c] ? src[c] : acc[c];
+  for (int c = 0; c < ActivityFeatures::kChannelCount; ++c) acc[c] = acc[c] > src[c] ? acc[c] : src[c];
 }
 
 }  // namespace
@@ -119,22 +203,10 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
     const float tau_s = settings_.sway_tau_s > 0.0f ? settings_.sway_tau_s : 0.0f;
     sway_level_.k = hop_s / (tau_s + hop_s);
   }
-  inv_count_[0] = 0.0f;
-  for (int n = 1; n <= kMaxWindowTicks; ++n) inv_count_[n] = 1.0f / static_cast<float>(n);
-
-  for (int k = 0; k < kFftSize / 2; ++k) {
-    const float a = -2.0f * kPi * static_cast<float>(k) / kFftSize;
-    twiddle_[k] = {std::cos(a), std::sin(a)};
-  }
-  constexpr int kBits = 6;
-  static_assert((1 << kBits) == kFftSize, "kBits must match kFftSize");
-  for (int i = 0; i < kFftSize; ++i) {
-    int r = 0;
-    for (int bit = 0; bit < kBits; ++bit) r |= ((i >> bit) & 1) << (kBits - 1 - bit);
-    bit_reverse_[i] = static_cast<uint8_t>(r);
-  }
+  inv_block_ticks_ = 1.0f / static_cast<float>(block_ticks_);
   const int window = window_ticks();
   fft_span_ticks_ = window < kFftSize ? window : kFftSize;
+  inv_fft_span_ = 1.0f / static_cast<float>(fft_span_ticks_);
   hann_power_ = 0.0f;
   for (int i = 0; i < kFftSize; ++i) {
     // Periodic Hann over the span; zero beyond it (zero padding).
@@ -144,12 +216,11 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
     hann_power_ += hann_[i] * hann_[i];
   }
   const float bin_hz = rate_hz / kFftSize;
-  for (int k = 0; k <= kFftSize / 2; ++k) {
-    const float f_hz = k * bin_hz;
-    bin_band_[k] = kBandCount;
-    for (int b = 0; b < kBandCount && k > 0; ++b) {
-      if (f_hz >= kBandEdges_hz[b] && f_hz < kBandEdges_hz[b + 1]) bin_band_[k] = static_cast<uint8_t>(b);
-    }
+  // Band b starts at its first bin (k >= 1) at or above its lower edge.
+  for (int b = 0; b <= kBandCount; ++b) {
+    int k = 1;
+    while (k <= kFftSize / 2 && k * bin_hz < kBandEdges_hz[b]) ++k;
+    band_first_bin_[b] = static_cast<uint8_t>(k);
   }
   gait_bin_lo_ = static_cast<int>(std::ceil(kGaitMin_hz / bin_hz));
   gait_bin_hi_ = static_cast<int>(std::floor(kGaitMax_hz / bin_hz));
@@ -281,7 +352,7 @@ void ActivityFeatures::push_tick(const float* ch) {
     }
   } else {
     // Branch-free min/max so that the channel loop vectorises.
-    const float inv_n = inv_count_[n];
+    const float inv_n = 1.0f / static_cast<float>(n);
     for (int c = 0; c < kChannelCount; ++c) {
       const float x = ch[c];
       const float delta = x - b.mean[c];
@@ -294,7 +365,7 @@ void ActivityFeatures::push_tick(const float* ch) {
   }
   spectral_ring_[0][ring_head_] = ch[kLinVertical];
   spectral_ring_[1][ring_head_] = ch[kLinHorizontal];
-  ring_head_ = (ring_head_ + 1) & (kMaxWindowTicks - 1);
+  ring_head_ = ring_head_ + 1 == kRingTicks ? 0 : ring_head_ + 1;
   if (n == block_ticks_) {
     update_sway(b);
     block_fill_ = 0;
@@ -305,7 +376,7 @@ void ActivityFeatures::push_tick(const float* ch) {
 
 void ActivityFeatures::update_sway(const Block& b) {
   // Plain mean over the first blocks, then the exponential one: no start-up bias.
-  const float var = b.m2[kYawRate] * inv_count_[block_ticks_];
+  const float var = b.m2[kYawRate] * inv_block_ticks_;
   sway_level_.update(0.5f * std::log(var + kSwayStdFloor * kSwayStdFloor));
   // The wander: exponentially weighted variance of the hop means, with the
   // level's weights (1/n at first: the exact running one), each deviation
@@ -325,8 +396,8 @@ void ActivityFeatures::compute_window() {
   const int nb = blocks_per_window_;
   const int first = (block_head_ - nb + kMaxBlocks) % kMaxBlocks;
   const int half = nb / 2;
-  const float inv_nb = inv_count_[nb];
-  const float inv_half = half > 0 ? inv_count_[half] : 0.0f;
+  const float inv_nb = 1.0f / static_cast<float>(nb);
+  const float inv_half = half > 0 ? 1.0f / static_cast<float>(half) : 0.0f;
   const float inv_total = 1.0f / static_cast<float>(nb * block_ticks_);
   // Blocks outer, channels inner (contiguous, vectorisable); each channel's
   // sums still run over the blocks in window order. One statistic per loop:
@@ -423,36 +494,51 @@ void ActivityFeatures::power_spectra(const float* a, const float* b, float* powe
     mean_a += a[i];
     mean_b += b[i];
   }
-  mean_a *= inv_count_[fft_span_ticks_];
-  mean_b *= inv_count_[fft_span_ticks_];
-  // Bit-reversed load: the iterative radix-2 FFT below then works in place.
-  for (int i = 0; i < fft_span_ticks_; ++i) {
-    const int r = bit_reverse_[i];
-    re[r] = (a[i] - mean_a) * hann_[i];
-    im[r] = (b[i] - mean_b) * hann_[i];
+  mean_a *= inv_fft_span_;
+  mean_b *= inv_fft_span_;
+  // Bit-reversed load fused with the first stage (every twiddle exactly 1):
+  // index i < kFftSize / 2 lands on an even r and i + kFftSize / 2 on r + 1,
+  // and the butterfly of that pair is their sum and difference (the same
+  // operations on the same operands as a separate pass). Past the span the
+  // signal is zero-padded.
+  constexpr int kHalf = kFftSize / 2;
+  const int span = fft_span_ticks_;
+  const int both = span > kHalf ? span - kHalf : 0;  // i and i + kHalf in the span
+  const int single = span < kHalf ? span : kHalf;    // i in the span
+  int i = 0;
+  for (; i < both; ++i) {
+    const int r = kBitReverse.index[i];
+    const float a0 = (a[i] - mean_a) * hann_[i], a1 = (a[i + kHalf] - mean_a) * hann_[i + kHalf];
+    const float b0 = (b[i] - mean_b) * hann_[i], b1 = (b[i + kHalf] - mean_b) * hann_[i + kHalf];
+    re[r] = a0 + a1;
+    re[r + 1] = a0 - a1;
+    im[r] = b0 + b1;
+    im[r + 1] = b0 - b1;
   }
-  for (int i = fft_span_ticks_; i < kFftSize; ++i) {
-    const int r = bit_reverse_[i];
+  for (; i < single; ++i) {
+    const int r = kBitReverse.index[i];
+    const float a0 = (a[i] - mean_a) * hann_[i], b0 = (b[i] - mean_b) * hann_[i];
+    re[r] = a0 + 0.0f;
+    re[r + 1] = a0 - 0.0f;
+    im[r] = b0 + 0.0f;
+    im[r + 1] = b0 - 0.0f;
+  }
+  for (; i < kHalf; ++i) {
+    const int r = kBitReverse.index[i];
     re[r] = 0.0f;
+    re[r + 1] = 0.0f;
     im[r] = 0.0f;
-  }
-  // First stage: every twiddle is exactly 1, so no products (same result).
-  for (int p = 0; p < kFftSize; p += 2) {
-    const float tr = re[p + 1], ti = im[p + 1];
-    re[p + 1] = re[p] - tr;
-    im[p + 1] = im[p] - ti;
-    re[p] += tr;
-    im[p] += ti;
+    im[r + 1] = 0.0f;
   }
   for (int m = 4; m <= kFftSize; m <<= 1) {
     const int half = m >> 1;
-    const int stride = kFftSize / m;
+    const float* w_re = kStageTwiddles.re + half - 2;
+    const float* w_im = kStageTwiddles.im + half - 2;
     for (int k = 0; k < kFftSize; k += m) {
       for (int j = 0; j < half; ++j) {
-        const Complex w = twiddle_[j * stride];
         const int p = k + j, q = p + half;
-        const float tr = w.re * re[q] - w.im * im[q];
-        const float ti = w.re * im[q] + w.im * re[q];
+        const float tr = w_re[j] * re[q] - w_im[j] * im[q];
+        const float ti = w_re[j] * im[q] + w_im[j] * re[q];
         re[q] = re[p] - tr;
         im[q] = im[p] - ti;
         re[p] += tr;
@@ -475,24 +561,41 @@ void ActivityFeatures::compute_spectrum(float* out, float* power_out) {
   // The span is centred on the window's centre.
   const int window = window_ticks();
   const int start_offset = (window - fft_span_ticks_) / 2;
-  const int start = (ring_head_ - window + start_offset + 2 * kMaxWindowTicks) & (kMaxWindowTicks - 1);
+  int start = ring_head_ - (window - start_offset);
+  if (start < 0) start += kRingTicks;
   float a[kFftSize], b[kFftSize];
-  for (int i = 0; i < fft_span_ticks_; ++i) {
-    const int r = (start + i) & (kMaxWindowTicks - 1);
-    a[i] = spectral_ring_[0][r];
-    b[i] = spectral_ring_[1][r];
+  // The span in at most two contiguous runs of the ring.
+  const int first_run = kRingTicks - start < fft_span_ticks_ ? kRingTicks - start : fft_span_ticks_;
+  for (int i = 0; i < first_run; ++i) {
+    a[i] = spectral_ring_[0][start + i];
+    b[i] = spectral_ring_[1][start + i];
+  }
+  for (int i = first_run; i < fft_span_ticks_; ++i) {
+    a[i] = spectral_ring_[0][i - first_run];
+    b[i] = spectral_ring_[1][i - first_run];
   }
   float power[kSpectralChannels][kFftSize / 2 + 1];
   power_spectra(a, b, power[0], power[1]);
   const float bin_hz = settings_.rate_hz / kFftSize;
   for (int s = 0; s < kSpectralChannels; ++s) {
-    float bands[kBandCount + 1] = {};
+    // The total in bin order, each band's sum over its own bins.
+    const float* p = power[s];
+    float bands[kBandCount];
     float total = 0.0f;
+    int k = 1;
+    for (; k < band_first_bin_[0]; ++k) total += p[k];
+    for (int b = 0; b < kBandCount; ++b) {
+      float sum = 0.0f;
+      for (; k < band_first_bin_[b + 1]; ++k) {
+        sum += p[k];
+        total += p[k];
+      }
+      bands[b] = sum;
+    }
+    for (; k <= kFftSize / 2; ++k) total += p[k];
     int peak = gait_bin_lo_;
-    for (int k = 1; k <= kFftSize / 2; ++k) {
-      bands[bin_band_[k]] += power[s][k];
-      total += power[s][k];
-      if (k >= gait_bin_lo_ && k <= gait_bin_hi_ && power[s][k] > power[s][peak]) peak = k;
+    for (k = gait_bin_lo_ + 1; k <= gait_bin_hi_; ++k) {
+      if (p[k] > p[peak]) peak = k;
     }
     const float inv_total = 1.0f / (total + kPowerFloor);
     for (int b = 0; b < kBandCount; ++b) out[b] = bands[b] * inv_total;

@@ -186,9 +186,6 @@ class ActivityFeatures {
     float min[kChannelCount];
     float max[kChannelCount];
   };
-  struct Complex {
-    float re, im;
-  };
 
   void channels_of(const ImuFrame& f, float* out);
   void push_tick(const float* ch);
@@ -204,7 +201,7 @@ class ActivityFeatures {
   int64_t tick_period_us_ = 0;
   int block_ticks_ = 1;        ///< ticks per block = per hop
   int blocks_per_window_ = 1;
-  float inv_count_[kMaxWindowTicks + 1];  ///< 1/n for Welford's update
+  float inv_block_ticks_ = 1.0f;  ///< 1 / block_ticks_
 
   // Resampling state: the previous frame's channels and time.
   bool have_prev_ = false;
@@ -220,7 +217,11 @@ class ActivityFeatures {
   int block_fill_ = 0;         ///< ticks in it so far
   int blocks_done_ = 0;        ///< completed blocks since reset (saturates)
   int hops_to_window_ = 0;     ///< full windows to skip before the next evaluated one
-  float spectral_ring_[kSpectralChannels][kMaxWindowTicks];
+  /// The spectral channels' newest ticks: the FFT span is centred on the
+  /// window, so the ring holds it and the half of the rest after it, never
+  /// the window's oldest ticks.
+  static constexpr int kRingTicks = kFftSize + (kMaxWindowTicks - kFftSize) / 2;
+  float spectral_ring_[kSpectralChannels][kRingTicks];
   int ring_head_ = 0;          ///< next write position
   int64_t last_tick_us_ = 0;
 
@@ -243,14 +244,16 @@ class ActivityFeatures {
   float baro_alt_m_ = 0.0f;
   float baro_speed_mps_ = 0.0f;
 
-  // FFT tables. The FFT spans min(window, kFftSize) ticks centred on the
-  // window's centre, Hann-weighted and zero-padded to kFftSize.
-  Complex twiddle_[kFftSize / 2];
-  uint8_t bit_reverse_[kFftSize];  ///< load order of the in-place radix-2 FFT
+  // FFT window (the twiddles and the load order are constant tables in the
+  // .cpp). The FFT spans min(window, kFftSize) ticks centred on the window's
+  // centre, Hann-weighted and zero-padded to kFftSize.
   float hann_[kFftSize];
   float hann_power_ = 1.0f;    ///< sum of squared window weights
   int fft_span_ticks_ = kFftSize;
-  uint8_t bin_band_[kFftSize / 2 + 1];  ///< band of each bin; kBandCount = none
+  float inv_fft_span_ = 1.0f;  ///< 1 / fft_span_ticks_
+  /// Band b's bins are band_first_bin_[b] .. band_first_bin_[b + 1] - 1 (the
+  /// bands are contiguous); bins outside them count in the total only.
+  uint8_t band_first_bin_[kBandCount + 1];
   int gait_bin_lo_ = 1, gait_bin_hi_ = 1;  ///< bins searched for the dominant frequency
 
   float features_[kFeatureCount];
