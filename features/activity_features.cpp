@@ -28,6 +28,10 @@ constexpr float kSwayStdFloor = 1e-4f;
 constexpr float kSwayRestartTurn_rad = 0.15f;
 /// Winsorising limit of the wander's deviations, running stds (Huber-type).
 constexpr float kSwayClipStd = 2.5f;
+/// Below this variance a window's skewness is 0 (a still device: the
+/// third moment is noise over nothing), (m/s^2)^2 and (m/s^3)^2 alike;
+/// walking is 1-10 m/s^2 and 10-100 m/s^3 in std.
+constexpr float kSkewMinVariance = 1e-4f;
 /// A gravity estimate shorter than this has no direction (start-up), m/s^2.
 constexpr float kMinGravity_mps2 = 1e-3f;
 
@@ -136,6 +140,9 @@ struct FeatureNames {
     join(text[i++], "gait", "vertical_share");
     join(text[i++], "sway", "yaw_rate_log_std");
     join(text[i++], "sway", "yaw_wander_log_std");
+    join(text[i++], "lin_vertical", "skew");
+    join(text[i++], "lin_vertical", "positive_share");
+    join(text[i++], "vertical_jerk", "skew");
   }
   static void join(char* out, const char* a, const char* b) {
     int n = 0;
@@ -154,6 +161,16 @@ inline void copy_channels(const float* __restrict src, float* __restrict dst) {
 inline void add_channels(const float* __restrict src, float* __restrict acc) {
   for (int c = 0; c < ActivityFeatures::kChannelCount; ++c) acc[c] += src[c];
 }
+// Skewness (third standardised moment) from the power sums of n values
+// (inv_n = 1 / n); 0 below kSkewMinVariance.
+inline float skewness(float s1, float s2, float s3, float inv_n) {
+  const float mean = s1 * inv_n;
+  const float var = s2 * inv_n - mean * mean;
+  if (!(var > kSkewMinVariance)) return 0.0f;
+  const float m3 = s3 * inv_n - 3.0f * mean * s2 * inv_n + 2.0f * mean * mean * mean;
+  return m3 / (var * std::sqrt(var));
+}
+
 // min/max written accumulator-first: x86's minss/maxss then take the block's
 // value straight from memory (the compiler keeps the 16 accumulators in
 // registers and does not vectorise these). A tie keeps the block's value
@@ -245,6 +262,8 @@ void ActivityFeatures::reset() {
   sway_level_.reset();
   sway_mean_rps_ = 0.0f;
   sway_var_rps2_ = 0.0f;
+  have_prev_tick_ = false;
+  prev_tick_vertical_mps2_ = 0.0f;
   ring_head_ = 0;
   for (auto& ring : spectral_ring_) {
     for (float& v : ring) v = 0.0f;
@@ -343,6 +362,13 @@ bool ActivityFeatures::on_imu(const ImuFrame& frame) {
 void ActivityFeatures::push_tick(const float* ch) {
   Block& b = blocks_[block_head_];
   const int n = ++block_fill_;
+  // Step shape: power sums (the window's moments come from their totals).
+  const float v = ch[kLinVertical];
+  const float j = have_prev_tick_ ? (v - prev_tick_vertical_mps2_) * settings_.rate_hz : 0.0f;
+  prev_tick_vertical_mps2_ = v;
+  have_prev_tick_ = true;
+  const float v2 = v * v, j2 = j * j;
+  const float shape[kShapeSums] = {v, v2, v2 * v, j, j2, j2 * j, v > 0.0f ? 1.0f : 0.0f};
   if (n == 1) {
     for (int c = 0; c < kChannelCount; ++c) {
       b.mean[c] = ch[c];
@@ -350,7 +376,9 @@ void ActivityFeatures::push_tick(const float* ch) {
       b.min[c] = ch[c];
       b.max[c] = ch[c];
     }
+    for (int s = 0; s < kShapeSums; ++s) b.shape[s] = shape[s];
   } else {
+    for (int s = 0; s < kShapeSums; ++s) b.shape[s] += shape[s];
     // Branch-free min/max so that the channel loop vectorises.
     const float inv_n = 1.0f / static_cast<float>(n);
     for (int c = 0; c < kChannelCount; ++c) {
@@ -480,6 +508,15 @@ void ActivityFeatures::compute_window() {
   out += kGaitFeatures;
   out[0] = sway_level_.y;
   out[1] = 0.5f * std::log(sway_var_rps2_ + kSwayStdFloor * kSwayStdFloor);
+  out += kSwayFeatures;
+  // Step shape from the blocks' power sums.
+  float shape[kShapeSums] = {};
+  for (int k = 0; k < nb; ++k) {
+    for (int s = 0; s < kShapeSums; ++s) shape[s] += window_blocks[k]->shape[s];
+  }
+  out[0] = skewness(shape[kV1], shape[kV2], shape[kV3], inv_total);
+  out[1] = shape[kVPositive] * inv_total;
+  out[2] = skewness(shape[kJ1], shape[kJ2], shape[kJ3], inv_total);
   const int64_t window_span_us = static_cast<int64_t>(window_ticks() - 1) * tick_period_us_;
   window_.t_end_us = last_tick_us_;
   window_.t_start_us = last_tick_us_ - window_span_us;

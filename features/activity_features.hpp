@@ -27,7 +27,15 @@
 //     one is held by the seat. Measured on HAPT's waist phone (21 subjects,
 //     8 s spans): standing's yaw wander is higher for every subject, d' 1.4,
 //     against 1.1 for the 2.56 s window's own yaw-rate std; the horizontal
-//     linear acceleration and the tilt rate barely differ (d' 0.1-0.2).
+//     linear acceleration and the tilt rate barely differ (d' 0.1-0.2);
+//   * step shape: the skewness of the world vertical linear acceleration and
+//     of its rate of change (vertical jerk), and the share of the window's
+//     ticks with the vertical acceleration above zero. Descending stairs
+//     lands each step on a short, sharp impact (a few ticks far above zero,
+//     a long dip below), climbing pushes up for longer. Measured on HAPT's
+//     waist phone (21 subjects, 2.56 s windows of the walking segments):
+//     walking vs downstairs d' -1.7 (positive share, 21 / 21 subjects),
+//     +2.1 (jerk skewness, 21 / 21), upstairs vs downstairs -1.4 and +1.4.
 //
 // Time-domain statistics are kept per hop-long block with Welford's update
 // (Welford 1962; blocks merged as in Chan, Golub & LeVeque 1979), so that the
@@ -47,7 +55,7 @@ namespace kinema {
 
 /// Feature layout version: bump when the meaning or order of features changes
 /// (a model file records the version it was trained with).
-constexpr uint16_t kActivityFeatureVersion = 3;
+constexpr uint16_t kActivityFeatureVersion = 4;
 
 struct ActivityFeatureSettings {
   /// Internal (resampled) rate, Hz. Default 50 (HAPT's rate; half of spsw's).
@@ -141,9 +149,13 @@ class ActivityFeatures {
   /// Sway features: the yaw rate's running log-std level within hops and
   /// its running log-std across hop means (both log rad/s).
   static constexpr int kSwayFeatures = 2;
+  /// Step-shape features (see the header): skewness of the vertical linear
+  /// acceleration, the share of ticks with it above zero, skewness of the
+  /// vertical jerk.
+  static constexpr int kShapeFeatures = 3;
   static constexpr float kNoReference = -1.0f;  ///< posture feature before any walking
   static constexpr int kFeatureCount = kChannelCount * kStatsPerChannel + kSpectralChannels * kSpectralPerChannel +
-                                       kPostureFeatures + kGaitFeatures + kSwayFeatures;
+                                       kPostureFeatures + kGaitFeatures + kSwayFeatures + kShapeFeatures;
 
   static constexpr int kFftSize = 64;          ///< points of the FFT (power of two)
   static constexpr int kMaxWindowTicks = 128;  ///< longest window, ticks
@@ -180,11 +192,17 @@ class ActivityFeatures {
   void power_spectra(const float* a, const float* b, float* power_a, float* power_b) const;
 
  private:
+  /// Step-shape sums of a block (see Block::shape).
+  enum ShapeSum : uint8_t { kV1, kV2, kV3, kJ1, kJ2, kJ3, kVPositive, kShapeSums };
   struct Block {
     float mean[kChannelCount];
     float m2[kChannelCount];  ///< sum of squared deviations from the block mean
     float min[kChannelCount];
     float max[kChannelCount];
+    /// Step shape: raw power sums of the vertical linear acceleration v and
+    /// of its tick-to-tick rate of change j (sum of v, v^2, v^3, j, j^2,
+    /// j^3) and the count of ticks with v > 0.
+    float shape[kShapeSums];
   };
 
   void channels_of(const ImuFrame& f, float* out);
@@ -227,6 +245,9 @@ class ActivityFeatures {
 
   // Jerk: the previous frame's linear acceleration.
   Vec3 prev_lin_mps2_;
+  // Vertical jerk: the previous tick's vertical linear acceleration.
+  float prev_tick_vertical_mps2_ = 0.0f;
+  bool have_prev_tick_ = false;
   // Posture reference (unit up vector while walking), kept across gaps.
   Vec3 gait_up_;
   bool gait_up_valid_ = false;

@@ -21,12 +21,13 @@ namespace kinema::eval {
 namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
-// Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 1.14 s with the
-// sway features (1.24 s without; the forward filter waits for evidence; it
-// was 0.94 s with confirm 2 alone);
+// Measured: HAPT 1.0000 / 1.0000 (training subjects; 16 of 472 111 rows
+// wrong, 0.9999 / 0.9999 before the step-shape features), latency 1.14 s
+// (1.24 s without the sway features; the forward filter waits for evidence;
+// it was 0.94 s with confirm 2 alone);
 // spsw phone 0.9730 / F1 0.9636, latency 0.50 s; watch 0.9710 / F1 0.9618, 0.49 s.
-constexpr double kHaptMinAccuracy = 0.999;
-constexpr double kHaptMinMacroF1 = 0.999;
+constexpr double kHaptMinAccuracy = 0.9995;
+constexpr double kHaptMinMacroF1 = 0.9995;
 constexpr double kSpswPhoneMinMacroF1 = 0.962;
 constexpr double kSpswWatchMinMacroF1 = 0.960;
 constexpr double kSpswMinAccuracy = 0.970;

@@ -112,6 +112,97 @@ TEST(ActivityFeatures, StatisticsAndSpectrumOfAKnownSignal) {
   EXPECT_GT(w[index_of("lin_vertical.peak_share")], 0.9);
 }
 
+/// The last window's features for a vertical linear acceleration v(t) at
+/// 50 Hz (the internal rate: ticks are the samples), and the reference step
+/// shape of its ticks by the definitions, in double.
+struct ShapeCase {
+  std::vector<float> features;
+  double skew = 0.0, positive_share = 0.0, jerk_skew = 0.0;
+};
+template <typename F>
+ShapeCase shape_of(F v_of_t) {
+  constexpr double kRate = 50.0;
+  ActivityFeatures f;
+  Synth syn;
+  ShapeCase out;
+  std::vector<double> v;
+  int64_t start_us = 0, end_us = 0;
+  for (int i = 0; i < 500; ++i) {
+    const double t = i / kRate;
+    syn.at(t, 1.8, 0.0);
+    const float lin = static_cast<float>(v_of_t(t));
+    syn.sample.accel_mps2.z = 9.81f + lin;
+    syn.frame.linear_accel_world_mps2 = Vec3{0.0f, 0.0f, lin};
+    syn.frame.dt_s = static_cast<float>(1.0 / kRate);
+    v.push_back(lin);
+    if (f.on_imu(syn.frame)) {
+      out.features.assign(f.window().features, f.window().features + ActivityFeatures::kFeatureCount);
+      start_us = f.window().t_start_us;
+      end_us = f.window().t_end_us;
+    }
+  }
+  const auto skew = [](const std::vector<double>& x) {
+    double m = 0, m2 = 0, m3 = 0;
+    for (double e : x) m += e / x.size();
+    for (double e : x) {
+      m2 += (e - m) * (e - m) / x.size();
+      m3 += (e - m) * (e - m) * (e - m) / x.size();
+    }
+    return m3 / std::pow(m2, 1.5);
+  };
+  const int first = static_cast<int>(std::llround(start_us * kRate / 1e6));
+  const int last = static_cast<int>(std::llround(end_us * kRate / 1e6));
+  std::vector<double> w(v.begin() + first, v.begin() + last + 1), jerk;
+  for (int i = first; i <= last; ++i) jerk.push_back((v[i] - v[i - 1]) * kRate);
+  out.skew = skew(w);
+  out.jerk_skew = skew(jerk);
+  for (double e : w) out.positive_share += (e > 0.0 ? 1.0 : 0.0) / w.size();
+  return out;
+}
+
+// Step shape: a sharp landing (a fast rise, a slow fall back below zero, as
+// descending stairs) is skewed up with few ticks above zero and a positive
+// jerk skew; the same played backwards (a slow push, a sudden drop) has the
+// opposite jerk skew; a sine is nearly symmetric. Each against the definitions.
+TEST(ActivityFeatures, StepShapeSkewnessAndPositiveShare) {
+  constexpr double kStep_s = 0.55;
+  const auto landing = [](double t) {
+    const double phase = std::fmod(t, kStep_s);
+    return 6.0 * std::exp(-phase / 0.06) - 6.0 * 0.06 / kStep_s;
+  };
+  const auto push = [&](double t) { return landing(1000.0 * kStep_s - t); };
+  const auto sine = [](double t) { return 2.0 * std::sin(2 * kPi * 1.8 * t); };
+  const int skew = index_of("lin_vertical.skew"), share = index_of("lin_vertical.positive_share"),
+            jerk = index_of("vertical_jerk.skew");
+  ASSERT_GE(skew, 0);
+  ASSERT_GE(share, 0);
+  ASSERT_GE(jerk, 0);
+  for (const ShapeCase& c : {shape_of(landing), shape_of(push), shape_of(sine)}) {
+    ASSERT_EQ(c.features.size(), static_cast<size_t>(ActivityFeatures::kFeatureCount));
+    EXPECT_NEAR(c.features[skew], c.skew, 1e-3 * std::fabs(c.skew) + 1e-3);
+    // One tick: a sample at a zero crossing may change sign in the resampling's rounding.
+    EXPECT_NEAR(c.features[share], c.positive_share, 1.5 / 128);
+    EXPECT_NEAR(c.features[jerk], c.jerk_skew, 1e-3 * std::fabs(c.jerk_skew) + 1e-3);
+  }
+  const ShapeCase l = shape_of(landing), p = shape_of(push), s = shape_of(sine);
+  EXPECT_GT(l.features[skew], 1.0);
+  EXPECT_LT(l.features[share], 0.35);
+  EXPECT_GT(l.features[jerk], 1.0);
+  EXPECT_LT(p.features[jerk], -1.0);
+  EXPECT_NEAR(s.features[skew], 0.0, 0.05);
+  EXPECT_NEAR(s.features[share], 0.5, 0.03);
+  EXPECT_NEAR(s.features[jerk], 0.0, 0.2);  // 4.6 periods in the window: not exactly 0
+}
+
+// A still device: no shape to speak of (the skewness of noise over nothing is 0).
+TEST(ActivityFeatures, StepShapeOfAStillDeviceIsZero) {
+  const ShapeCase c = shape_of([](double) { return 0.0; });
+  ASSERT_EQ(c.features.size(), static_cast<size_t>(ActivityFeatures::kFeatureCount));
+  EXPECT_EQ(c.features[index_of("lin_vertical.skew")], 0.0f);
+  EXPECT_EQ(c.features[index_of("vertical_jerk.skew")], 0.0f);
+  EXPECT_EQ(c.features[index_of("lin_vertical.positive_share")], 0.0f);
+}
+
 TEST(ActivityFeatures, UpChangeIsTheTurnBetweenTheWindowHalves) {
   // The device turns about its x axis at a steady 0.4 rad/s while its
   // wearer sways horizontally: the halves of a 2.56 s window (8 blocks of
