@@ -14,6 +14,8 @@
 #include "apps/kinema/activity_models.hpp"
 #include "apps/kinema/activity_score.hpp"
 #include "apps/kinema/attitude_score.hpp"
+#include "classifiers/activity_classifier.hpp"
+#include "classifiers/activity_model.hpp"
 #include "classifiers/training/activity_model_file.hpp"
 #include "features/activity_features.hpp"
 
@@ -59,6 +61,19 @@ ActivityScore score_dir(const std::string& data, const std::string& model_name, 
 
 bool have(const std::string& data) {
   return !list_recordings(std::string(KINEMA_DATA_DIR) + "/" + data).empty();
+}
+
+// The budget: the classifier's whole state (features, decision)
+// under 8 KiB, each shipped model under 256 KiB. Measured: 7 248 B; 29 215 /
+// 219 060 / 243 428 B (hapt-waist / spsw-phone / spsw-watch).
+TEST(ActivityEval, StateAndShippedModelsFitTheBudget) {
+  EXPECT_LT(sizeof(ActivityClassifier), 8u * 1024u);
+  for (const char* name : {"hapt-waist", "spsw-phone", "spsw-watch"}) {
+    std::string error;
+    auto model = training::load_activity_model(std::string(KINEMA_SOURCE_DIR) + "/models/" + name + ".kam", error);
+    ASSERT_TRUE(model) << name << ": " << error;
+    EXPECT_LT(activity_model_bytes(model->view()), 256u * 1024u) << name;
+  }
 }
 
 TEST(ActivityEval, HaptWaist) {
