@@ -34,8 +34,8 @@
 //     lands each step on a short, sharp impact (a few ticks far above zero,
 //     a long dip below), climbing pushes up for longer. Measured on HAPT's
 //     waist phone (21 subjects, 2.56 s windows of the walking segments):
-//     walking vs downstairs d' -1.7 (positive share, 21 / 21 subjects),
-//     +2.1 (jerk skewness, 21 / 21), upstairs vs downstairs -1.4 and +1.4.
+//     walking vs downstairs d' -1.5 (positive share, 21 / 21 subjects),
+//     +2.1 (jerk skewness, 21 / 21), upstairs vs downstairs -1.3 and +1.4.
 //
 // Time-domain statistics are kept per hop-long block with Welford's update
 // (Welford 1962; blocks merged as in Chan, Golub & LeVeque 1979), so that the
