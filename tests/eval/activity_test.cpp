@@ -14,6 +14,8 @@
 #include "apps/kinema/activity_models.hpp"
 #include "apps/kinema/activity_score.hpp"
 #include "apps/kinema/attitude_score.hpp"
+#include "classifiers/activity_classifier.hpp"
+#include "classifiers/activity_model.hpp"
 #include "classifiers/training/activity_model_file.hpp"
 #include "features/activity_features.hpp"
 
@@ -21,12 +23,13 @@ namespace kinema::eval {
 namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
-// Measured: HAPT 0.9999 / 0.9999 (training subjects), latency 1.14 s with the
-// sway features (1.24 s without; the forward filter waits for evidence; it
-// was 0.94 s with confirm 2 alone);
+// Measured: HAPT 1.0000 / 1.0000 (training subjects; 16 of 472 111 rows
+// wrong, 0.9999 / 0.9999 before the step-shape features), latency 1.14 s
+// (1.24 s without the sway features; the forward filter waits for evidence;
+// it was 0.94 s with confirm 2 alone);
 // spsw phone 0.9730 / F1 0.9636, latency 0.50 s; watch 0.9710 / F1 0.9618, 0.49 s.
-constexpr double kHaptMinAccuracy = 0.999;
-constexpr double kHaptMinMacroF1 = 0.999;
+constexpr double kHaptMinAccuracy = 0.9995;
+constexpr double kHaptMinMacroF1 = 0.9995;
 constexpr double kSpswPhoneMinMacroF1 = 0.962;
 constexpr double kSpswWatchMinMacroF1 = 0.960;
 constexpr double kSpswMinAccuracy = 0.970;
@@ -58,6 +61,19 @@ ActivityScore score_dir(const std::string& data, const std::string& model_name, 
 
 bool have(const std::string& data) {
   return !list_recordings(std::string(KINEMA_DATA_DIR) + "/" + data).empty();
+}
+
+// The budget: the classifier's whole state (features, decision)
+// under 8 KiB, each shipped model under 256 KiB. Measured: 7 248 B; 29 215 /
+// 219 060 / 243 428 B (hapt-waist / spsw-phone / spsw-watch).
+TEST(ActivityEval, StateAndShippedModelsFitTheBudget) {
+  EXPECT_LT(sizeof(ActivityClassifier), 8u * 1024u);
+  for (const char* name : {"hapt-waist", "spsw-phone", "spsw-watch"}) {
+    std::string error;
+    auto model = training::load_activity_model(std::string(KINEMA_SOURCE_DIR) + "/models/" + name + ".kam", error);
+    ASSERT_TRUE(model) << name << ": " << error;
+    EXPECT_LT(activity_model_bytes(model->view()), 256u * 1024u) << name;
+  }
 }
 
 TEST(ActivityEval, HaptWaist) {
