@@ -261,7 +261,9 @@ VerticalVia VerticalMotion::classify() const {
   // the speed left a little earlier): a late onset must not make a climb fast.
   const float mean_rate_mps = std::fabs(h_m_ - onset_h_m_) / elapsed_s;
   const float mean_motion = motion_time_s_ > 0.0f ? motion_sum_ / motion_time_s_ : 0.0f;
-  if (mean_rate_mps > settings_.stairs_max_speed_mps) return VerticalVia::kElevator;
+  // Faster than people climb by more than the readings' noise over that
+  // time (at 1 Hz a few seconds of a brisk flight read as a lift's rate).
+  if (mean_rate_mps > settings_.stairs_max_speed_mps + stop_noise_m_ / elapsed_s) return VerticalVia::kElevator;
   return mean_motion >= settings_.stairs_min_motion_mps2 ? VerticalVia::kStairs : VerticalVia::kElevator;
 }
 
@@ -303,10 +305,16 @@ void VerticalMotion::update_period_terms() {
   stop_hysteresis_m_ = stop_hysteresis_m();
   // A move is confirmed by a change beyond the noise of the difference it
   // is judged on (the smoothed readings against the level), as its stop.
-  confirm_change_m_ = std::fmax(settings_.confirm_change_m, stop_noise_m());
+  stop_noise_m_ = stop_noise_m();
+  confirm_change_m_ = std::fmax(settings_.confirm_change_m, stop_noise_m_);
   stop_span_s_ = stop_span_s();
   confirm_hold_s_ = baro_span_s(settings_.confirm_hold_s);
   level_hold_s_ = baro_span_s(settings_.level_hold_s);
+  // A hold of the speed ends a move only once a move at the moving speed
+  // would have taken the readings past their noise: a slow barometer's
+  // speed is its readings' noise over a few periods (at 1 Hz it dips below
+  // the level speed on a landing and ended climbs a flight early).
+  speed_hold_s_ = std::fmax(level_hold_s_, stop_noise_m_ / settings_.move_speed_mps);
   // The speed is smoothed over at least a few barometer periods: between
   // slow readings it is the acceleration's guess alone. Re-tuned at the
   // next sample.
@@ -436,7 +444,18 @@ void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
   }
   // Already slower than level_speed_mps: the move ended; a clip cut while
   // the ride is still going ends moving.
-  if (holding_) end_move_at_hold(t_us, sink);
+  if (holding_) {
+    end_move_at_hold(t_us, sink);
+    return;
+  }
+  // One whose readings have not gone on for a hold before the end has
+  // stopped, only not for long enough to be told: its floors are counted as
+  // at a stop, on the mean of those readings. (A ride still going on is
+  // left where it got to: the readings lag it.)
+  if (stop_baro_count_ > 0 && seconds_between(t_us, stop_ref_us_) >= level_hold_s_) {
+    const float reached_m = stop_baro_sum_m_ / static_cast<float>(stop_baro_count_);
+    count_floors(state_ == VerticalState::kAscending ? 1 : -1, reached_m, reached_m, t_us, sink);
+  }
 }
 
 void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
@@ -522,9 +541,14 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   motion_time_s_ += dt_s;
   // Floors: one event per floor height changed since the onset, on the
   // smoothed readings (the filter overshoots a lift's stop by up to a metre,
-  // past a floor's line).
+  // past a floor's line), where they last went on by the stop's hysteresis:
+  // on the way a floor is counted only as the readings go on past it; one a
+  // ride stops short of is counted at the stop, on the stop's mean. (Counted
+  // on every smoothed reading, their noise alone took them past a line a
+  // metre beyond a 1 Hz ride's stop while it waited there: lift_medium's
+  // 13.6 m gave a 5th floor in 12 of 54 runs.)
   // Reported at the filter's altitude: the smoothed readings lag a ride.
-  count_floors(dir, baro_lp_.y, h_m_, t_us, sink);
+  count_floors(dir, stop_ref_m_, h_m_, t_us, sink);
   // A lift stopped: the readings have not gone on by a fraction of a floor
   // for the hold, while the filter's speed may still be coasting on past the
   // stop (in a smooth ride it trusts the acceleration). Stairs pause on the
@@ -557,7 +581,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       hold_baro_sum_m_ = 0.0f;
       hold_baro_count_ = 0;
     }
-    if (seconds_between(t_us, hold_start_us_) >= level_hold_s_) end_move_at_hold(t_us, sink);
+    if (seconds_between(t_us, hold_start_us_) >= speed_hold_s_) end_move_at_hold(t_us, sink);
     return;
   }
   holding_ = false;

@@ -262,10 +262,12 @@ class VerticalMotion final : public Detector {
   float terms_period_s_ = 0.0f;    ///< the period they are for
   float noise_scale_ = 1.0f;       ///< period_noise_scale()
   float stop_hysteresis_m_ = 0.0f; ///< stop_hysteresis_m()
+  float stop_noise_m_ = 0.0f;      ///< stop_noise_m()
   float confirm_change_m_ = 0.0f;  ///< confirm_change_m, at least stop_noise_m()
   float stop_span_s_ = 0.0f;       ///< stop_span_s()
   float confirm_hold_s_ = 0.0f;    ///< confirm_hold_s, at least min_baro_periods periods
   float level_hold_s_ = 0.0f;      ///< level_hold_s, likewise
+  float speed_hold_s_ = 0.0f;      ///< how long the speed's hold ends a move, s (at least level_hold_s_)
   float speed_tau_s_ = 0.0f;       ///< speed_tau_s, likewise
   float stop_ref_m_ = 0.0f;        ///< smoothed barometric altitude where the move last went on
   int64_t stop_ref_us_ = 0;        ///< and when
