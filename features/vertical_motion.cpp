@@ -35,6 +35,7 @@ float seconds_between(int64_t later_us, int64_t earlier_us) {
 }  // namespace
 
 VerticalMotion::VerticalMotion(const VerticalMotionSettings& settings) : settings_(settings) {
+  slot_s_ = settings_.floor_window_s / static_cast<float>(kSlotsPerWindow);
   const float sigma_m = pressure_altitude_m(kNoiseReferencePressure_hpa) -
                         pressure_altitude_m(kNoiseReferencePressure_hpa + settings_.baro_noise_hpa);
   baro_var_m2_ = sigma_m * sigma_m;
@@ -66,6 +67,7 @@ void VerticalMotion::reset() {
   floors_ = 0;
   baro_lp_us_ = 0;
   baro_lp_.reset();
+  history_head_ = -1;
   baro_period_s_ = 0.0f;
   baro_lp_n_ = 0;
   stop_ref_m_ = stop_baro_sum_m_ = 0.0f;
@@ -220,6 +222,7 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   const float lp_dt_s = baro_lp_n_ > 0 ? seconds_between(sample.t_us, baro_lp_us_) : 0.0f;
   if (baro_lp_n_ < kReadingsCountMax) ++baro_lp_n_;
   baro_lp_.update(altitude_m, lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s));
+  record_reading(sample.t_us, altitude_m);
   baro_lp_us_ = sample.t_us;
   if (holding_) {
     hold_baro_sum_m_ += altitude_m;
@@ -319,6 +322,7 @@ void VerticalMotion::update_period_terms() {
   // slow readings it is the acceleration's guess alone. Re-tuned at the
   // next sample.
   speed_tau_s_ = baro_span_s(settings_.speed_tau_s);
+  window_slots_ = static_cast<int32_t>(std::lround(baro_span_s(settings_.floor_window_s) / slot_s_));
   speed_dt_s_ = 0.0f;
 }
 
@@ -356,17 +360,63 @@ float VerticalMotion::baro_span_s(float duration_s) const {
   return std::fmax(duration_s, settings_.min_baro_periods * baro_period_s_);
 }
 
-void VerticalMotion::count_floors(int dir, float altitude_m, float report_m, int64_t t_us, EventSink& sink) {
+void VerticalMotion::record_reading(int64_t t_us, float altitude_m) {
+  if (!(slot_s_ > 0.0f)) return;
+  const float since_s = seconds_between(t_us, start_us_);
+  const auto slot = static_cast<int32_t>(since_s / slot_s_);
+  if (history_head_ < 0 || slot > history_head_) {
+    // Slots skipped (or all of them, after a hole) start empty.
+    const int32_t first = history_head_ < 0 || slot - history_head_ > kHistorySlots ? slot - kHistorySlots + 1
+                                                                                    : history_head_ + 1;
+    for (int32_t k = first; k <= slot; ++k) history_[((k % kHistorySlots) + kHistorySlots) % kHistorySlots] = {};
+    history_head_ = slot;
+  } else if (slot <= history_head_ - kHistorySlots) {
+    return;  // older than the history (time stamps out of order)
+  }
+  ReadingSlot& r = history_[((slot % kHistorySlots) + kHistorySlots) % kHistorySlots];
+  r.sum_m += altitude_m - start_h0_m_;
+  r.sum_t_s += since_s - static_cast<float>(slot) * slot_s_;
+  if (r.n < UINT16_MAX) ++r.n;
+}
+
+bool VerticalMotion::window_mean(int64_t t_us, int64_t* mean_t_us, float* mean_m) const {
+  if (history_head_ < 0 || !(slot_s_ > 0.0f)) return false;
+  // The slots nearest a window centred on t_us, within the history.
+  const auto centre = static_cast<int32_t>(std::lround(seconds_between(t_us, start_us_) / slot_s_));
+  const int32_t half = window_slots_ / 2 > 0 ? window_slots_ / 2 : 1;
+  int32_t first = centre - half, last = centre + half - 1;
+  if (first <= history_head_ - kHistorySlots) first = history_head_ - kHistorySlots + 1;
+  if (last > history_head_) last = history_head_;
+  float sum_m = 0.0f, sum_t_s = 0.0f;
+  uint32_t n = 0;
+  for (int32_t k = first; k <= last; ++k) {
+    const ReadingSlot& r = history_[((k % kHistorySlots) + kHistorySlots) % kHistorySlots];
+    sum_m += r.sum_m;
+    sum_t_s += r.sum_t_s + static_cast<float>(r.n) * static_cast<float>(k) * slot_s_;
+    n += r.n;
+  }
+  if (n == 0) return false;
+  *mean_m = start_h0_m_ + sum_m / static_cast<float>(n);
+  *mean_t_us = start_us_ + static_cast<int64_t>(sum_t_s / static_cast<float>(n) / kSecondsPerMicro);
+  return true;
+}
+
+bool VerticalMotion::floor_reached(int dir, float altitude_m) const {
   // A change within floor_tolerance_floors of a whole floor is one: the
   // readings' noise must not decide a ride that stops at a floor's height.
   const float reach_m = settings_.floor_height_m * (1.0f - settings_.floor_tolerance_floors);
-  while (static_cast<float>(dir) * (altitude_m - floor_ref_m_) >= reach_m) {
+  return static_cast<float>(dir) * (altitude_m - floor_ref_m_) >= reach_m;
+}
+
+void VerticalMotion::count_floors(int dir, float altitude_m, float report_m, int64_t t_us, int64_t t_emit_us,
+                                  EventSink& sink) {
+  while (floor_reached(dir, altitude_m)) {
     floor_ref_m_ += static_cast<float>(dir) * settings_.floor_height_m;
     floors_ += dir;
     Event e;
     e.cls = EventClass::kFloor;
     e.t_us = t_us;
-    e.t_emit_us = t_us;
+    e.t_emit_us = t_emit_us;
     e.floor = FloorPayload{static_cast<int8_t>(dir), via_, report_m};
     sink.emit(e);
   }
@@ -376,7 +426,7 @@ void VerticalMotion::end_move(int64_t t_us, int64_t since_us, float end_h_m, Eve
   const int dir = state_ == VerticalState::kAscending ? 1 : -1;
   // The floor the readings over the stop reached (the smoothed one lags).
   // (at the stop's altitude: the filter's may still be coasting past it)
-  count_floors(dir, end_h_m, end_h_m, t_us, sink);
+  count_floors(dir, end_h_m, end_h_m, t_us, t_us, sink);
   last_move_dir_ = static_cast<int8_t>(dir);
   last_move_end_us_ = t_us;
   state_ = VerticalState::kLevel;
@@ -454,7 +504,7 @@ void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
   // left where it got to: the readings lag it.)
   if (stop_baro_count_ > 0 && seconds_between(t_us, stop_ref_us_) >= level_hold_s_) {
     const float reached_m = stop_baro_sum_m_ / static_cast<float>(stop_baro_count_);
-    count_floors(state_ == VerticalState::kAscending ? 1 : -1, reached_m, reached_m, t_us, sink);
+    count_floors(state_ == VerticalState::kAscending ? 1 : -1, reached_m, reached_m, t_us, t_us, sink);
   }
 }
 
@@ -547,8 +597,19 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   // on every smoothed reading, their noise alone took them past a line a
   // metre beyond a 1 Hz ride's stop while it waited there: lift_medium's
   // 13.6 m gave a 5th floor in 12 of 54 runs.)
-  // Reported at the filter's altitude: the smoothed readings lag a ride.
-  count_floors(dir, stop_ref_m_, h_m_, t_us, sink);
+  // Reported where and when the readings themselves put the device as it
+  // passed the line: the mean of those around the time the smoothed ones
+  // were there (level_altitude_tau_s earlier: a first-order low-pass follows
+  // a steady ride that late, whatever its speed). The filter's altitude,
+  // reported before, coasts past a lift's stop and lags its start without a
+  // gyroscope (up to 1.5 m at 25 Hz).
+  if (floor_reached(dir, stop_ref_m_)) {
+    const auto lag_us = static_cast<int64_t>(settings_.level_altitude_tau_s / kSecondsPerMicro);
+    int64_t floor_t_us = t_us;
+    float floor_m = h_m_;
+    window_mean(stop_ref_us_ - lag_us, &floor_t_us, &floor_m);
+    count_floors(dir, stop_ref_m_, floor_m, floor_t_us, t_us, sink);
+  }
   // A lift stopped: the readings have not gone on by a fraction of a floor
   // for the hold, while the filter's speed may still be coasting on past the
   // stop (in a smooth ride it trusts the acceleration). Stairs pause on the

@@ -137,6 +137,14 @@ struct VerticalMotionSettings {
   /// the noise of the readings does not decide a ride that stops exactly a
   /// floor's height on. Default 0.15 (0.45 m).
   float floor_tolerance_floors = 0.15f;
+  /// A FLOOR counted on the way is reported at the mean time and altitude
+  /// of the barometric readings over this long, centred where the smoothed
+  /// readings say the device passed it (they reach it level_altitude_tau_s
+  /// after the device did), s; at least min_baro_periods periods. Default 1
+  /// (25 readings of a 25 Hz barometer, 0.17 m of noise; a centred mean is
+  /// moved by a lift's acceleration of 1 m/s^2 by only 1/24 m, where the
+  /// filter's altitude coasts past a stop and lags a start without a gyroscope).
+  float floor_window_s = 2.0f;
 };
 
 class VerticalMotion final : public Detector {
@@ -176,9 +184,16 @@ class VerticalMotion final : public Detector {
   /// end_move once the filter's speed has held below the level speed.
   void end_move_at_hold(int64_t t_us, EventSink& sink);
   void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
-  /// FLOOR events, reported at report_m, for every floor_height_m that
-  /// altitude_m is past floor_ref_m_.
-  void count_floors(int dir, float altitude_m, float report_m, int64_t t_us, EventSink& sink);
+  /// altitude_m is past the next floor's line from floor_ref_m_.
+  bool floor_reached(int dir, float altitude_m) const;
+  /// FLOOR events, reported at report_m and t_us (emitted at t_emit_us),
+  /// for every floor_height_m that altitude_m is past floor_ref_m_.
+  void count_floors(int dir, float altitude_m, float report_m, int64_t t_us, int64_t t_emit_us, EventSink& sink);
+  /// An accepted barometric altitude into the readings' history.
+  void record_reading(int64_t t_us, float altitude_m);
+  /// Mean time and altitude of the readings over floor_window_s centred on
+  /// t_us (false: none kept there).
+  bool window_mean(int64_t t_us, int64_t* mean_t_us, float* mean_m) const;
   /// The terms below from the barometer's period, once per reading.
   void update_period_terms();
   /// Factor on the process noise for the barometer's period (>= 1).
@@ -193,6 +208,17 @@ class VerticalMotion final : public Detector {
   float stop_span_s() const;
   /// A duration in s, at least min_baro_periods barometer periods.
   float baro_span_s(float duration_s) const;
+
+  /// The readings' history for FLOOR altitudes, in slots of a quarter of
+  /// floor_window_s: 24 slots, 6 s, cover the level's 2 s lag and half a
+  /// window of 4 periods at 1 Hz.
+  static constexpr int kSlotsPerWindow = 4;
+  static constexpr int kHistorySlots = 24;
+  struct ReadingSlot {
+    float sum_m = 0.0f;    ///< altitudes less start_h0_m_
+    float sum_t_s = 0.0f;  ///< times since the slot's start
+    uint16_t n = 0;
+  };
 
   VerticalMotionSettings settings_;
   // Kalman filter
@@ -249,6 +275,10 @@ class VerticalMotion final : public Detector {
   VerticalVia pending_via_ = VerticalVia::kUnknown;
   int64_t pending_since_us_ = 0;
   float floor_ref_m_ = 0.0f;
+  ReadingSlot history_[kHistorySlots];
+  int32_t history_head_ = -1;      ///< the latest slot (its number since start_us_; -1: none)
+  float slot_s_ = 0.0f;            ///< a slot's length, s
+  int32_t window_slots_ = 0;       ///< the window, in slots
   MeanStartLowpass1 baro_lp_;      ///< barometric altitude smoothed over level_altitude_tau_s, m
   int64_t baro_lp_us_ = 0;         ///< its last reading (when baro_lp_n_ > 0)
   uint32_t baro_lp_n_ = 0;         ///< readings in it (0: none yet; counted up to a thousand)

@@ -444,6 +444,42 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(std::get<0>(info.param).name) + (std::get<1>(info.param) ? "_gyro" : "_accel_only");
     });
 
+TEST(VerticalSim, FloorsCarryTheAltitudeOfTheirTime) {
+  // Every FLOOR of the lift scenarios, with and without a gyroscope, every
+  // seed, at 25 and 50 Hz: its altitude_m is where the device was at its t
+  // (less the weather trend's apparent descent by then, which no detector
+  // can tell from a move). The filter's altitude, which they carried before,
+  // coasts past a stop and lags a start without a gyroscope: up to 1.48 m
+  // off at 25 Hz, 48 of 270 floors beyond 0.5 m. The readings around the
+  // time the device passed the floor: 2 of 270 beyond 0.5 m (0.54 m, the
+  // last floor of lift_tall seed 1 as it brakes; README, "Not there yet
+  // (vertical)"), none at 50 Hz.
+  constexpr double kFloorAltitudeTolerance_m = 0.6;
+  const float trend_m_per_hpa = pressure_altitude_m(1000.0f) - pressure_altitude_m(1001.0f);
+  for (const char* scenario : {"lift_tall", "lift_medium", "lift_slow"}) {
+    for (bool gyro : {false, true}) {
+      for (double rate_hz : {kDefaultBaroRate_hz, 50.0}) {
+        for (uint64_t seed : kSeeds) {
+          sim::SimSettings s;
+          s.seed = seed;
+          s.baro_rate_hz = rate_hz;
+          const Clip c = run_clip(scenario, s, gyro);
+          int floors = 0;
+          for (const Event& e : c.events) {
+            if (e.cls != EventClass::kFloor) continue;
+            ++floors;
+            const double t_s = e.t_us * 1e-6;
+            const double trend_m = trend_m_per_hpa * kWeatherTrend_hpa_per_h * t_s / 3600.0;
+            EXPECT_NEAR(e.floor.altitude_m + trend_m, truth_at(c, t_s), kFloorAltitudeTolerance_m)
+                << scenario << " gyro " << gyro << " rate " << rate_hz << " seed " << seed << " t " << t_s;
+          }
+          EXPECT_GT(floors, 0) << scenario << " seed " << seed;
+        }
+      }
+    }
+  }
+}
+
 TEST(VerticalClip, StairsCutMidFlightClimbAndEndRight) {
   // stairs_up climbs 8.3-40.8 s in 4 flights with landings: a clip from the
   // second flight on, and one that ends on the third. The climb is slow

@@ -122,6 +122,25 @@ TEST(VerticalMotion, LiftRideUp) {
   EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 9.0f, 0.5f);
 }
 
+TEST(VerticalMotion, FloorsCarryTheAltitudeOfTheirTime) {
+  // 12 m down at 1 m/s without a gyroscope (the filter, assuming no
+  // acceleration, lags the start and coasts past the stop by most of a
+  // metre): every FLOOR is where the ride was at its t, from the readings
+  // around the time the device passed the floor, and lies inside the ride.
+  VerticalMotion d;
+  const Profile p = ride(20.0f, -12.0f, 1.0f);
+  const auto ev = run(d, p, 60.0f, 0.0f);
+  const float base_m = pressure_altitude_m(kP0_hpa);
+  ASSERT_EQ(count(ev, EventClass::kFloor), 4);
+  for (const Event& e : ev) {
+    if (e.cls != EventClass::kFloor) continue;
+    const float t_s = static_cast<float>(e.t_us) * 1e-6f;
+    EXPECT_NEAR(e.floor.altitude_m - base_m, p.height(t_s), 0.1f) << "t " << t_s;
+    EXPECT_GE(t_s, p.wait_s);
+    EXPECT_LE(e.t_us, e.t_emit_us);
+  }
+}
+
 TEST(VerticalMotion, StairsDown) {
   VerticalMotion d;
   Profile p;
