@@ -31,7 +31,10 @@
 //     high-passed acceleration magnitude, step rhythm) and the mean vertical
 //     rate is a human one; elevator for a smooth ride or one faster than
 //     people climb.
-//  5. FLOOR events each `floor_height_m` of altitude changed while moving.
+//  5. FLOOR events each `floor_height_m` of altitude changed while moving:
+//     on the way as the smoothed readings go on past a floor's line, at the
+//     mean time and altitude of the readings around when the device passed
+//     it; at a stop (and a stream's end after one) on the stop's mean.
 //
 // Core rules: fixed-size state, float, no heap, O(1) work per sample.
 #pragma once
@@ -140,10 +143,11 @@ struct VerticalMotionSettings {
   /// A FLOOR counted on the way is reported at the mean time and altitude
   /// of the barometric readings over this long, centred where the smoothed
   /// readings say the device passed it (they reach it level_altitude_tau_s
-  /// after the device did), s; at least min_baro_periods periods. Default 1
-  /// (25 readings of a 25 Hz barometer, 0.17 m of noise; a centred mean is
-  /// moved by a lift's acceleration of 1 m/s^2 by only 1/24 m, where the
-  /// filter's altitude coasts past a stop and lags a start without a gyroscope).
+  /// after the device did), s; at least min_baro_periods periods. Default 2
+  /// (50 readings of a 25 Hz barometer, 0.12 m of noise; a centred mean is
+  /// moved by a lift's acceleration of 1 m/s^2 by a W^2 / 24, 1/6 m, where
+  /// the filter's altitude coasts past a stop and lags a start without a
+  /// gyroscope by up to 1.5 m).
   float floor_window_s = 2.0f;
 };
 
@@ -210,8 +214,8 @@ class VerticalMotion final : public Detector {
   float baro_span_s(float duration_s) const;
 
   /// The readings' history for FLOOR altitudes, in slots of a quarter of
-  /// floor_window_s: 24 slots, 6 s, cover the level's 2 s lag and half a
-  /// window of 4 periods at 1 Hz.
+  /// floor_window_s: 24 slots (12 s by default) cover the level's 2 s lag
+  /// and half a window (at 1 Hz 4 periods, 8 slots) with room to spare.
   static constexpr int kSlotsPerWindow = 4;
   static constexpr int kHistorySlots = 24;
   struct ReadingSlot {
