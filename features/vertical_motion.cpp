@@ -613,13 +613,18 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   // A lift stopped: the readings have not gone on by a fraction of a floor
   // for the hold, while the filter's speed may still be coasting on past the
   // stop (in a smooth ride it trusts the acceleration). Stairs pause on the
-  // landings, and there the filter follows the readings.
+  // landings, and there the filter follows the readings: a walking body
+  // (as much motion as stairs need) is ended by the speed's hold alone. (At
+  // 1 Hz a climb of 0.21 m/s with its landings goes on by 2.25 m in the
+  // 10.7 s the stop waits for 1.6 m, with 0.53 m of noise on that
+  // difference: the readings' stop ended climbs a flight early.)
+  const bool body_still = std::sqrt(motion_sq_mps4_) < settings_.stairs_min_motion_mps2;
   if (dir * (baro_lp_.y - stop_ref_m_) > stop_hysteresis_m_) {
     stop_ref_m_ = baro_lp_.y;
     stop_ref_us_ = t_us;
     stop_baro_sum_m_ = 0.0f;
     stop_baro_count_ = 0;
-  } else if (seconds_between(t_us, stop_ref_us_) >= stop_span_s_ && stop_baro_count_ > 0) {
+  } else if (body_still && seconds_between(t_us, stop_ref_us_) >= stop_span_s_ && stop_baro_count_ > 0) {
     end_move(t_us, stop_ref_us_, stop_baro_sum_m_ / static_cast<float>(stop_baro_count_), sink);
     return;
   }

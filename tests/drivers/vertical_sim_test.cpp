@@ -216,14 +216,14 @@ TEST(VerticalSim, OneHertzBarometerScenarios) {
   // A barometer read once a second (0.85 m of noise per reading; a reading
   // per 0.3-2.5 m of a ride): every scenario, with and without a gyroscope,
   // every seed, 108 runs. A regression floor, not every run: with seeds 1-9
-  // 6 fail (stairs_up 1 floor of 2 four times, a climb ended a flight early
-  // or its level placed up the first flight; stairs_up_fast 0 floors of 1
-  // once, its stop's mean 0.6 m low; lift_slow's start altitude 1.9 m high
-  // from its first readings' noise; README, "Not there yet (vertical)").
-  // Before floors were counted only where the readings go on, lift_medium
-  // gave 5 floors of its 4.5 twice and stairs_up_fast went by lift once;
-  // before the fixes of this floor 9 failed.
-  constexpr int kMaxFailedRuns = 6;
+  // 3 fail (stairs_up 1 floor of 2 with a gyroscope, seed 7, its level
+  // placed up the first flight; stairs_up_fast 0 floors of 1, seed 9, its
+  // stop's mean 0.6 m low; lift_slow's start altitude 1.9 m high from its
+  // first readings' noise; README, "Not there yet (vertical)"). Before this
+  // round 6 did (lift_medium 5 floors of its 4.5 twice, counted on the
+  // readings waiting at the stop; stairs_up ended a flight early by the
+  // readings' stop; stairs_up_fast by lift); before the round before, 9.
+  constexpr int kMaxFailedRuns = 3;
   int failed = 0;
   std::string report;
   for (const Case& c : kCases) {

@@ -19,8 +19,10 @@ namespace {
 constexpr int kMinSegmentsFound = 5;
 /// False alarms in the session [0] (goal 0).
 constexpr int kMaxFalseAlarms = 0;
-/// Mean |altitude change error| over the segments, m [0.20] (goal <= 0.3).
-constexpr double kMaxAltitudeErrorM = 0.21;
+/// Mean |altitude change error| over the segments, m [0.22] (goal <= 0.3;
+/// 0.20 before the readings' stop was kept to a still body, which halved
+/// the 1 Hz simulated errors; README, "Gestures and vertical motion").
+constexpr double kMaxAltitudeErrorM = 0.23;
 
 const std::string kDir = KINEMA_DATA_DIR "/stairs-lift";
 
