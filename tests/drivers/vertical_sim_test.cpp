@@ -452,11 +452,11 @@ TEST(VerticalSim, FloorsCarryTheAltitudeOfTheirTime) {
   // seed, at 25 and 50 Hz: its altitude_m is where the device was at its t
   // (less the weather trend's apparent descent by then, which no detector
   // can tell from a move). The filter's altitude, which they carried before,
-  // coasts past a stop and lags a start without a gyroscope: up to 1.48 m
-  // off at 25 Hz, 48 of 270 floors beyond 0.5 m. The readings around the
-  // time the device passed the floor: 2 of 270 beyond 0.5 m (0.54 m, the
-  // last floor of lift_tall seed 1 as it brakes; README, "Not there yet
-  // (vertical)"), none at 50 Hz.
+  // coasts past a stop and lags a start without a gyroscope: up to 1.55 m
+  // off at 25 Hz, 34 of 270 floors beyond 0.5 m (15 at 50 Hz). The readings
+  // around the time the device passed the floor: 2 of 270 beyond 0.5 m
+  // (0.54 m, the last floor of lift_tall seed 1 as it brakes; README, "Not
+  // there yet (vertical)"), none at 50 Hz.
   constexpr double kFloorAltitudeTolerance_m = 0.6;
   const float trend_m_per_hpa = pressure_altitude_m(1000.0f) - pressure_altitude_m(1001.0f);
   for (const char* scenario : {"lift_tall", "lift_medium", "lift_slow"}) {
