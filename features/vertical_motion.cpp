@@ -541,9 +541,13 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     if (dir != 0) candidate_seen_us_ = t_us;
     // A candidate back behind where it started from was the speed's noise.
     const bool went_back = candidate_dir_ * (baro_lp_.y - candidate_h_m_) < 0.0f;
-    if (dir == 0 && candidate_dir_ != 0 && !went_back &&
-        seconds_between(t_us, candidate_seen_us_) < settings_.level_hold_s) {
-      return;  // a slow step or a landing inside a move keeps its onset (as the move's end needs the hold)
+    // A slow step or a landing inside a move keeps its onset (as the move's
+    // end needs the hold), for the hold plus what a slow barometer's longer
+    // speed smoothing adds to a dip (at 1 Hz 3 s: a landing's dip outlasted
+    // 4 s, and the level then followed the climb until the next onset).
+    const float keep_s = settings_.level_hold_s + speed_tau_s_ - settings_.speed_tau_s;
+    if (dir == 0 && candidate_dir_ != 0 && !went_back && seconds_between(t_us, candidate_seen_us_) < keep_s) {
+      return;
     }
     if (dir == 0) {
       // The level's own altitude, smoothed: where a climb or descent starts
