@@ -360,6 +360,11 @@ float VerticalMotion::baro_span_s(float duration_s) const {
   return std::fmax(duration_s, settings_.min_baro_periods * baro_period_s_);
 }
 
+int VerticalMotion::slot_index(int32_t slot) {
+  const int32_t i = slot % kHistorySlots;
+  return static_cast<int>(i < 0 ? i + kHistorySlots : i);
+}
+
 void VerticalMotion::record_reading(int64_t t_us, float altitude_m) {
   if (!(slot_s_ > 0.0f)) return;
   const float since_s = seconds_between(t_us, start_us_);
@@ -368,12 +373,12 @@ void VerticalMotion::record_reading(int64_t t_us, float altitude_m) {
     // Slots skipped (or all of them, after a hole) start empty.
     const int32_t first = history_head_ < 0 || slot - history_head_ > kHistorySlots ? slot - kHistorySlots + 1
                                                                                     : history_head_ + 1;
-    for (int32_t k = first; k <= slot; ++k) history_[((k % kHistorySlots) + kHistorySlots) % kHistorySlots] = {};
+    for (int32_t k = first; k <= slot; ++k) history_[slot_index(k)] = {};
     history_head_ = slot;
   } else if (slot <= history_head_ - kHistorySlots) {
     return;  // older than the history (time stamps out of order)
   }
-  ReadingSlot& r = history_[((slot % kHistorySlots) + kHistorySlots) % kHistorySlots];
+  ReadingSlot& r = history_[slot_index(slot)];
   r.sum_m += altitude_m - start_h0_m_;
   r.sum_t_s += since_s - static_cast<float>(slot) * slot_s_;
   if (r.n < UINT16_MAX) ++r.n;
@@ -390,7 +395,7 @@ bool VerticalMotion::window_mean(int64_t t_us, int64_t* mean_t_us, float* mean_m
   float sum_m = 0.0f, sum_t_s = 0.0f;
   uint32_t n = 0;
   for (int32_t k = first; k <= last; ++k) {
-    const ReadingSlot& r = history_[((k % kHistorySlots) + kHistorySlots) % kHistorySlots];
+    const ReadingSlot& r = history_[slot_index(k)];
     sum_m += r.sum_m;
     sum_t_s += r.sum_t_s + static_cast<float>(r.n) * static_cast<float>(k) * slot_s_;
     n += r.n;
@@ -591,7 +596,8 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   }
 
   const int dir = state_ == VerticalState::kAscending ? 1 : -1;
-  motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
+  const float motion_mps2 = std::sqrt(motion_sq_mps4_);
+  motion_sum_ += motion_mps2 * dt_s;
   motion_time_s_ += dt_s;
   // Floors: one event per floor height changed since the onset, on the
   // smoothed readings (the filter overshoots a lift's stop by up to a metre,
@@ -622,7 +628,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   // 1 Hz a climb of 0.21 m/s with its landings goes on by 2.25 m in the
   // 10.7 s the stop waits for 1.6 m, with 0.53 m of noise on that
   // difference: the readings' stop ended climbs a flight early.)
-  const bool body_still = std::sqrt(motion_sq_mps4_) < settings_.stairs_min_motion_mps2;
+  const bool body_still = motion_mps2 < settings_.stairs_min_motion_mps2;
   if (dir * (baro_lp_.y - stop_ref_m_) > stop_hysteresis_m_) {
     stop_ref_m_ = baro_lp_.y;
     stop_ref_us_ = t_us;

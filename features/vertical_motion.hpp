@@ -193,6 +193,8 @@ class VerticalMotion final : public Detector {
   /// FLOOR events, reported at report_m and t_us (emitted at t_emit_us),
   /// for every floor_height_m that altitude_m is past floor_ref_m_.
   void count_floors(int dir, float altitude_m, float report_m, int64_t t_us, int64_t t_emit_us, EventSink& sink);
+  /// The history_ entry of a slot number (a ring).
+  static int slot_index(int32_t slot);
   /// An accepted barometric altitude into the readings' history.
   void record_reading(int64_t t_us, float altitude_m);
   /// Mean time and altitude of the readings over floor_window_s centred on
