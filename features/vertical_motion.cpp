@@ -35,6 +35,7 @@ float seconds_between(int64_t later_us, int64_t earlier_us) {
 }  // namespace
 
 VerticalMotion::VerticalMotion(const VerticalMotionSettings& settings) : settings_(settings) {
+  slot_s_ = settings_.floor_window_s / static_cast<float>(kSlotsPerWindow);
   const float sigma_m = pressure_altitude_m(kNoiseReferencePressure_hpa) -
                         pressure_altitude_m(kNoiseReferencePressure_hpa + settings_.baro_noise_hpa);
   baro_var_m2_ = sigma_m * sigma_m;
@@ -66,6 +67,7 @@ void VerticalMotion::reset() {
   floors_ = 0;
   baro_lp_us_ = 0;
   baro_lp_.reset();
+  history_head_ = -1;
   baro_period_s_ = 0.0f;
   baro_lp_n_ = 0;
   stop_ref_m_ = stop_baro_sum_m_ = 0.0f;
@@ -220,6 +222,7 @@ void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSi
   const float lp_dt_s = baro_lp_n_ > 0 ? seconds_between(sample.t_us, baro_lp_us_) : 0.0f;
   if (baro_lp_n_ < kReadingsCountMax) ++baro_lp_n_;
   baro_lp_.update(altitude_m, lp_dt_s / (settings_.level_altitude_tau_s + lp_dt_s));
+  record_reading(sample.t_us, altitude_m);
   baro_lp_us_ = sample.t_us;
   if (holding_) {
     hold_baro_sum_m_ += altitude_m;
@@ -261,7 +264,9 @@ VerticalVia VerticalMotion::classify() const {
   // the speed left a little earlier): a late onset must not make a climb fast.
   const float mean_rate_mps = std::fabs(h_m_ - onset_h_m_) / elapsed_s;
   const float mean_motion = motion_time_s_ > 0.0f ? motion_sum_ / motion_time_s_ : 0.0f;
-  if (mean_rate_mps > settings_.stairs_max_speed_mps) return VerticalVia::kElevator;
+  // Faster than people climb by more than the readings' noise over that
+  // time (at 1 Hz a few seconds of a brisk flight read as a lift's rate).
+  if (mean_rate_mps > settings_.stairs_max_speed_mps + stop_noise_m_ / elapsed_s) return VerticalVia::kElevator;
   return mean_motion >= settings_.stairs_min_motion_mps2 ? VerticalVia::kStairs : VerticalVia::kElevator;
 }
 
@@ -303,14 +308,21 @@ void VerticalMotion::update_period_terms() {
   stop_hysteresis_m_ = stop_hysteresis_m();
   // A move is confirmed by a change beyond the noise of the difference it
   // is judged on (the smoothed readings against the level), as its stop.
-  confirm_change_m_ = std::fmax(settings_.confirm_change_m, stop_noise_m());
+  stop_noise_m_ = stop_noise_m();
+  confirm_change_m_ = std::fmax(settings_.confirm_change_m, stop_noise_m_);
   stop_span_s_ = stop_span_s();
   confirm_hold_s_ = baro_span_s(settings_.confirm_hold_s);
   level_hold_s_ = baro_span_s(settings_.level_hold_s);
+  // A hold of the speed ends a move only once a move at the moving speed
+  // would have taken the readings past their noise: a slow barometer's
+  // speed is its readings' noise over a few periods (at 1 Hz it dips below
+  // the level speed on a landing and ended climbs a flight early).
+  speed_hold_s_ = std::fmax(level_hold_s_, stop_noise_m_ / settings_.move_speed_mps);
   // The speed is smoothed over at least a few barometer periods: between
   // slow readings it is the acceleration's guess alone. Re-tuned at the
   // next sample.
   speed_tau_s_ = baro_span_s(settings_.speed_tau_s);
+  window_slots_ = static_cast<int32_t>(std::lround(baro_span_s(settings_.floor_window_s) / slot_s_));
   speed_dt_s_ = 0.0f;
 }
 
@@ -348,17 +360,68 @@ float VerticalMotion::baro_span_s(float duration_s) const {
   return std::fmax(duration_s, settings_.min_baro_periods * baro_period_s_);
 }
 
-void VerticalMotion::count_floors(int dir, float altitude_m, float report_m, int64_t t_us, EventSink& sink) {
+int VerticalMotion::slot_index(int32_t slot) {
+  const int32_t i = slot % kHistorySlots;
+  return static_cast<int>(i < 0 ? i + kHistorySlots : i);
+}
+
+void VerticalMotion::record_reading(int64_t t_us, float altitude_m) {
+  if (!(slot_s_ > 0.0f)) return;
+  const float since_s = seconds_between(t_us, start_us_);
+  const auto slot = static_cast<int32_t>(since_s / slot_s_);
+  if (history_head_ < 0 || slot > history_head_) {
+    // Slots skipped (or all of them, after a hole) start empty.
+    const int32_t first = history_head_ < 0 || slot - history_head_ > kHistorySlots ? slot - kHistorySlots + 1
+                                                                                    : history_head_ + 1;
+    for (int32_t k = first; k <= slot; ++k) history_[slot_index(k)] = {};
+    history_head_ = slot;
+  } else if (slot <= history_head_ - kHistorySlots) {
+    return;  // older than the history (time stamps out of order)
+  }
+  ReadingSlot& r = history_[slot_index(slot)];
+  r.sum_m += altitude_m - start_h0_m_;
+  r.sum_t_s += since_s - static_cast<float>(slot) * slot_s_;
+  if (r.n < UINT16_MAX) ++r.n;
+}
+
+bool VerticalMotion::window_mean(int64_t t_us, int64_t* mean_t_us, float* mean_m) const {
+  if (history_head_ < 0 || !(slot_s_ > 0.0f)) return false;
+  // The slots nearest a window centred on t_us, within the history.
+  const auto centre = static_cast<int32_t>(std::lround(seconds_between(t_us, start_us_) / slot_s_));
+  const int32_t half = window_slots_ / 2 > 0 ? window_slots_ / 2 : 1;
+  int32_t first = centre - half, last = centre + half - 1;
+  if (first <= history_head_ - kHistorySlots) first = history_head_ - kHistorySlots + 1;
+  if (last > history_head_) last = history_head_;
+  float sum_m = 0.0f, sum_t_s = 0.0f;
+  uint32_t n = 0;
+  for (int32_t k = first; k <= last; ++k) {
+    const ReadingSlot& r = history_[slot_index(k)];
+    sum_m += r.sum_m;
+    sum_t_s += r.sum_t_s + static_cast<float>(r.n) * static_cast<float>(k) * slot_s_;
+    n += r.n;
+  }
+  if (n == 0) return false;
+  *mean_m = start_h0_m_ + sum_m / static_cast<float>(n);
+  *mean_t_us = start_us_ + static_cast<int64_t>(sum_t_s / static_cast<float>(n) / kSecondsPerMicro);
+  return true;
+}
+
+bool VerticalMotion::floor_reached(int dir, float altitude_m) const {
   // A change within floor_tolerance_floors of a whole floor is one: the
   // readings' noise must not decide a ride that stops at a floor's height.
   const float reach_m = settings_.floor_height_m * (1.0f - settings_.floor_tolerance_floors);
-  while (static_cast<float>(dir) * (altitude_m - floor_ref_m_) >= reach_m) {
+  return static_cast<float>(dir) * (altitude_m - floor_ref_m_) >= reach_m;
+}
+
+void VerticalMotion::count_floors(int dir, float altitude_m, float report_m, int64_t t_us, int64_t t_emit_us,
+                                  EventSink& sink) {
+  while (floor_reached(dir, altitude_m)) {
     floor_ref_m_ += static_cast<float>(dir) * settings_.floor_height_m;
     floors_ += dir;
     Event e;
     e.cls = EventClass::kFloor;
     e.t_us = t_us;
-    e.t_emit_us = t_us;
+    e.t_emit_us = t_emit_us;
     e.floor = FloorPayload{static_cast<int8_t>(dir), via_, report_m};
     sink.emit(e);
   }
@@ -368,7 +431,7 @@ void VerticalMotion::end_move(int64_t t_us, int64_t since_us, float end_h_m, Eve
   const int dir = state_ == VerticalState::kAscending ? 1 : -1;
   // The floor the readings over the stop reached (the smoothed one lags).
   // (at the stop's altitude: the filter's may still be coasting past it)
-  count_floors(dir, end_h_m, end_h_m, t_us, sink);
+  count_floors(dir, end_h_m, end_h_m, t_us, t_us, sink);
   last_move_dir_ = static_cast<int8_t>(dir);
   last_move_end_us_ = t_us;
   state_ = VerticalState::kLevel;
@@ -436,7 +499,18 @@ void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
   }
   // Already slower than level_speed_mps: the move ended; a clip cut while
   // the ride is still going ends moving.
-  if (holding_) end_move_at_hold(t_us, sink);
+  if (holding_) {
+    end_move_at_hold(t_us, sink);
+    return;
+  }
+  // One whose readings have not gone on for a hold before the end has
+  // stopped, only not for long enough to be told: its floors are counted as
+  // at a stop, on the mean of those readings. (A ride still going on is
+  // left where it got to: the readings lag it.)
+  if (stop_baro_count_ > 0 && seconds_between(t_us, stop_ref_us_) >= level_hold_s_) {
+    const float reached_m = stop_baro_sum_m_ / static_cast<float>(stop_baro_count_);
+    count_floors(state_ == VerticalState::kAscending ? 1 : -1, reached_m, reached_m, t_us, t_us, sink);
+  }
 }
 
 void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
@@ -472,9 +546,13 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     if (dir != 0) candidate_seen_us_ = t_us;
     // A candidate back behind where it started from was the speed's noise.
     const bool went_back = candidate_dir_ * (baro_lp_.y - candidate_h_m_) < 0.0f;
-    if (dir == 0 && candidate_dir_ != 0 && !went_back &&
-        seconds_between(t_us, candidate_seen_us_) < settings_.level_hold_s) {
-      return;  // a slow step or a landing inside a move keeps its onset (as the move's end needs the hold)
+    // A slow step or a landing inside a move keeps its onset (as the move's
+    // end needs the hold), for the hold plus what a slow barometer's longer
+    // speed smoothing adds to a dip (at 1 Hz 3 s: a landing's dip outlasted
+    // 4 s, and the level then followed the climb until the next onset).
+    const float keep_s = settings_.level_hold_s + speed_tau_s_ - settings_.speed_tau_s;
+    if (dir == 0 && candidate_dir_ != 0 && !went_back && seconds_between(t_us, candidate_seen_us_) < keep_s) {
+      return;
     }
     if (dir == 0) {
       // The level's own altitude, smoothed: where a climb or descent starts
@@ -518,23 +596,45 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
   }
 
   const int dir = state_ == VerticalState::kAscending ? 1 : -1;
-  motion_sum_ += std::sqrt(motion_sq_mps4_) * dt_s;
+  const float motion_mps2 = std::sqrt(motion_sq_mps4_);
+  motion_sum_ += motion_mps2 * dt_s;
   motion_time_s_ += dt_s;
   // Floors: one event per floor height changed since the onset, on the
   // smoothed readings (the filter overshoots a lift's stop by up to a metre,
-  // past a floor's line).
-  // Reported at the filter's altitude: the smoothed readings lag a ride.
-  count_floors(dir, baro_lp_.y, h_m_, t_us, sink);
+  // past a floor's line), where they last went on by the stop's hysteresis:
+  // on the way a floor is counted only as the readings go on past it; one a
+  // ride stops short of is counted at the stop, on the stop's mean. (Counted
+  // on every smoothed reading, their noise alone took them past a line a
+  // metre beyond a 1 Hz ride's stop while it waited there: lift_medium's
+  // 13.6 m gave a 5th floor in 12 of 54 runs.)
+  // Reported where and when the readings themselves put the device as it
+  // passed the line: the mean of those around the time the smoothed ones
+  // were there (level_altitude_tau_s earlier: a first-order low-pass follows
+  // a steady ride that late, whatever its speed). The filter's altitude,
+  // reported before, coasts past a lift's stop and lags its start without a
+  // gyroscope (up to 1.5 m at 25 Hz).
+  if (floor_reached(dir, stop_ref_m_)) {
+    const auto lag_us = static_cast<int64_t>(settings_.level_altitude_tau_s / kSecondsPerMicro);
+    int64_t floor_t_us = t_us;
+    float floor_m = h_m_;
+    window_mean(stop_ref_us_ - lag_us, &floor_t_us, &floor_m);
+    count_floors(dir, stop_ref_m_, floor_m, floor_t_us, t_us, sink);
+  }
   // A lift stopped: the readings have not gone on by a fraction of a floor
   // for the hold, while the filter's speed may still be coasting on past the
   // stop (in a smooth ride it trusts the acceleration). Stairs pause on the
-  // landings, and there the filter follows the readings.
+  // landings, and there the filter follows the readings: a walking body
+  // (as much motion as stairs need) is ended by the speed's hold alone. (At
+  // 1 Hz a climb of 0.21 m/s with its landings goes on by 2.25 m in the
+  // 10.7 s the stop waits for 1.6 m, with 0.53 m of noise on that
+  // difference: the readings' stop ended climbs a flight early.)
+  const bool body_still = motion_mps2 < settings_.stairs_min_motion_mps2;
   if (dir * (baro_lp_.y - stop_ref_m_) > stop_hysteresis_m_) {
     stop_ref_m_ = baro_lp_.y;
     stop_ref_us_ = t_us;
     stop_baro_sum_m_ = 0.0f;
     stop_baro_count_ = 0;
-  } else if (seconds_between(t_us, stop_ref_us_) >= stop_span_s_ && stop_baro_count_ > 0) {
+  } else if (body_still && seconds_between(t_us, stop_ref_us_) >= stop_span_s_ && stop_baro_count_ > 0) {
     end_move(t_us, stop_ref_us_, stop_baro_sum_m_ / static_cast<float>(stop_baro_count_), sink);
     return;
   }
@@ -557,7 +657,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
       hold_baro_sum_m_ = 0.0f;
       hold_baro_count_ = 0;
     }
-    if (seconds_between(t_us, hold_start_us_) >= level_hold_s_) end_move_at_hold(t_us, sink);
+    if (seconds_between(t_us, hold_start_us_) >= speed_hold_s_) end_move_at_hold(t_us, sink);
     return;
   }
   holding_ = false;

@@ -216,11 +216,14 @@ TEST(VerticalSim, OneHertzBarometerScenarios) {
   // A barometer read once a second (0.85 m of noise per reading; a reading
   // per 0.3-2.5 m of a ride): every scenario, with and without a gyroscope,
   // every seed, 108 runs. A regression floor, not every run: with seeds 1-9
-  // 6 fail (stairs_up 1 floor of 2 twice, ended a flight early; lift_medium
-  // 5 floors of its 4.5 twice; stairs_up_fast by lift once; lift_slow's
-  // start altitude 1.9 m high from its first readings' noise; README, "Not
-  // there yet (vertical)"); before the fixes of this floor 9 did.
-  constexpr int kMaxFailedRuns = 6;
+  // 3 fail (stairs_up 1 floor of 2 with a gyroscope, seed 7, its level
+  // placed up the first flight; stairs_up_fast 0 floors of 1, seed 9, its
+  // stop's mean 0.6 m low; lift_slow's start altitude 1.9 m high from its
+  // first readings' noise; README, "Not there yet (vertical)"). Before this
+  // round 6 did (lift_medium 5 floors of its 4.5 twice, counted on the
+  // readings waiting at the stop; stairs_up ended a flight early by the
+  // readings' stop; stairs_up_fast by lift); before the round before, 9.
+  constexpr int kMaxFailedRuns = 3;
   int failed = 0;
   std::string report;
   for (const Case& c : kCases) {
@@ -443,6 +446,42 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<VerticalClip::ParamType>& info) {
       return std::string(std::get<0>(info.param).name) + (std::get<1>(info.param) ? "_gyro" : "_accel_only");
     });
+
+TEST(VerticalSim, FloorsCarryTheAltitudeOfTheirTime) {
+  // Every FLOOR of the lift scenarios, with and without a gyroscope, every
+  // seed, at 25 and 50 Hz: its altitude_m is where the device was at its t
+  // (less the weather trend's apparent descent by then, which no detector
+  // can tell from a move). The filter's altitude, which they carried before,
+  // coasts past a stop and lags a start without a gyroscope: up to 1.55 m
+  // off at 25 Hz, 34 of 270 floors beyond 0.5 m (15 at 50 Hz). The readings
+  // around the time the device passed the floor: 2 of 270 beyond 0.5 m
+  // (0.54 m, the last floor of lift_tall seed 1 as it brakes; README, "Not
+  // there yet (vertical)"), none at 50 Hz.
+  constexpr double kFloorAltitudeTolerance_m = 0.6;
+  const float trend_m_per_hpa = pressure_altitude_m(1000.0f) - pressure_altitude_m(1001.0f);
+  for (const char* scenario : {"lift_tall", "lift_medium", "lift_slow"}) {
+    for (bool gyro : {false, true}) {
+      for (double rate_hz : {kDefaultBaroRate_hz, 50.0}) {
+        for (uint64_t seed : kSeeds) {
+          sim::SimSettings s;
+          s.seed = seed;
+          s.baro_rate_hz = rate_hz;
+          const Clip c = run_clip(scenario, s, gyro);
+          int floors = 0;
+          for (const Event& e : c.events) {
+            if (e.cls != EventClass::kFloor) continue;
+            ++floors;
+            const double t_s = e.t_us * 1e-6;
+            const double trend_m = trend_m_per_hpa * kWeatherTrend_hpa_per_h * t_s / 3600.0;
+            EXPECT_NEAR(e.floor.altitude_m + trend_m, truth_at(c, t_s), kFloorAltitudeTolerance_m)
+                << scenario << " gyro " << gyro << " rate " << rate_hz << " seed " << seed << " t " << t_s;
+          }
+          EXPECT_GT(floors, 0) << scenario << " seed " << seed;
+        }
+      }
+    }
+  }
+}
 
 TEST(VerticalClip, StairsCutMidFlightClimbAndEndRight) {
   // stairs_up climbs 8.3-40.8 s in 4 flights with landings: a clip from the
