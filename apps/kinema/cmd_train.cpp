@@ -184,6 +184,23 @@ int train_activity(Args& args) {
     }
     params.dropped_features.push_back(index);
   }
+  // The window the features compute: --window rounded to whole hops, and at
+  // most kMaxBlocks hops and kMaxWindowTicks ticks. A longer one is cut there;
+  // say so, rather than train and report on a window other than the one asked.
+  ActivityFeatures probe(fs);
+  ActivityFeatureConfig config;
+  config.version = kActivityFeatureVersion;
+  config.feature_count = ActivityFeatures::kFeatureCount;
+  config.rate_hz = probe.settings().rate_hz;
+  config.hop_s = probe.hop_ticks() * probe.tick_period_s();
+  config.window_s = probe.window_ticks() * probe.tick_period_s();
+  if (config.window_s < fs.window_s - 0.5f * config.hop_s) {
+    std::fprintf(stderr,
+                 "kinema train activity: --window %g s is longer than the features hold (%d hops, %d ticks at "
+                 "%g Hz): trained on %.2f s windows\n",
+                 static_cast<double>(fs.window_s), ActivityFeatures::kMaxBlocks, ActivityFeatures::kMaxWindowTicks,
+                 static_cast<double>(config.rate_hz), static_cast<double>(config.window_s));
+  }
   const auto t0 = std::chrono::steady_clock::now();
 
   // 1. Windows of every file, from the core's features.
@@ -245,13 +262,6 @@ int train_activity(Args& args) {
     total_windows += files[i].windows.rows();
   }
   raw.clear();
-  ActivityFeatures probe(fs);
-  ActivityFeatureConfig config;
-  config.version = kActivityFeatureVersion;
-  config.feature_count = ActivityFeatures::kFeatureCount;
-  config.rate_hz = probe.settings().rate_hz;
-  config.hop_s = probe.hop_ticks() * probe.tick_period_s();
-  config.window_s = probe.window_ticks() * probe.tick_period_s();
   std::printf("# %zu files, %zu subjects, %zu labelled windows (%.2f s every %.2f s at %g Hz), %zu classes, "
               "%d folds by subject; settle %.2f s\n",
               files.size(), subjects.size(), total_windows, config.window_s, config.hop_s, config.rate_hz,

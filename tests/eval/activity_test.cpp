@@ -216,5 +216,36 @@ TEST(ActivityTrain, DroppedFeaturesAreNeverReadAndListed) {
   EXPECT_NE(std::system(unknown.c_str()), 0) << unknown;
 }
 
+// A `--window` longer than the features hold (kMaxBlocks hops, kMaxWindowTicks
+// ticks) is not trained on silently: the trainer says which window it used,
+// and the model file records that one. 3 s at a 0.1 s hop is 30 hops: cut to
+// 16, 1.6 s.
+TEST(ActivityTrain, SaysWhenTheWindowAskedForIsLongerThanTheFeaturesHold) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const std::string out = testing::TempDir() + "/train_long_window.kam";
+  const std::string err = testing::TempDir() + "/train_long_window.txt";
+  const std::string cmd = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
+                          "/spsw' --device phone --max-files 8 --folds 2 --window 3 --hop 0.1 --settle 0.25 "
+                          "--types rtrees --trees 5 --confirm 1 --out '" + out + "' >/dev/null 2>'" + err + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::string message;
+  if (std::FILE* f = std::fopen(err.c_str(), "r")) {
+    char buf[512];
+    size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) message.append(buf, n);
+    std::fclose(f);
+  }
+  EXPECT_NE(message.find("--window 3 s is longer than the features hold (16 hops, 128 ticks at 50 Hz): "
+                         "trained on 1.60 s windows"),
+            std::string::npos)
+      << message;
+  std::string error;
+  auto model = training::load_activity_model(out, error);
+  ASSERT_TRUE(model) << error;
+  EXPECT_NEAR(model->features.window_s, 1.6f, 1e-4f);
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+}
+
 }  // namespace
 }  // namespace kinema::eval
