@@ -57,7 +57,7 @@ GestureDetector::GestureDetector(const GestureDetectorSettings& settings) : sett
 void GestureDetector::reset() {
   for (Lowpass1& lp : lp_) lp.reset();
   background_.reset();
-  background_sq_ = background_still_sq_ = background_before_sq_ = 0.0f;
+  background_still_sq_ = background_before_sq_ = 0.0f;
   lp_dt_s_ = 0.0f;
   stream_s_ = 0.0f;
   for (AxisTrack& a : axes_) a = AxisTrack{};
@@ -308,11 +308,11 @@ void GestureDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   }
   if (!active_ && loud) start_episode(frame.sample->t_us);
   if (!active_) {
-    background_sq_ = background_.update(magnitude_sq);
+    const float background_sq = background_.update(magnitude_sq);
     // The move begins where the hand leaves the dead band, which may be a few
     // tenths of a second before the trigger (a smooth start): the background
     // is what came before that, not the move's own onset.
-    if (magnitude_sq <= deadband_sq) background_still_sq_ = background_sq_;
+    if (magnitude_sq <= deadband_sq) background_still_sq_ = background_sq;
   }
   for (int i = 0; i < 3; ++i) track_lobe(axes_[i], lin[i], dt_s);
   if (!active_) {

@@ -216,8 +216,7 @@ class GestureDetector final : public Detector {
   float scale_ = 1.0f;  ///< 1 / sensitivity
   Lowpass1 lp_[3];      ///< slow part of each axis; the signal is x - lp
   Lowpass1 background_; ///< mean square |a_lin| between episodes
-  float background_sq_ = 0.0f;         ///< mean square |a_lin| between episodes, now, m^2/s^4
-  float background_still_sq_ = 0.0f;   ///< background_sq_ at the last sample inside the dead band, m^2/s^4
+  float background_still_sq_ = 0.0f;   ///< background_ at the last sample inside the dead band, m^2/s^4
   float background_before_sq_ = 0.0f;  ///< background_still_sq_ as the episode began, m^2/s^4
   float lp_dt_s_ = 0.0f;
   float stream_s_ = 0.0f;  ///< time since the stream (re)started, counted up to the high-pass's time constant
