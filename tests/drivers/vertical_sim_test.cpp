@@ -219,7 +219,7 @@ TEST(VerticalSim, OneHertzBarometerScenarios) {
   // 3 fail (stairs_up 1 floor of 2 with a gyroscope, seed 7, its level
   // placed up the first flight; stairs_up_fast 0 floors of 1, seed 9, its
   // stop's mean 0.6 m low; lift_slow's start altitude 1.9 m high from its
-  // first readings' noise; README, "Not there yet (vertical)"). Before this
+  // first readings' noise; docs/notes/vertical.md, "Out of sample"). Before this
   // round 6 did (lift_medium 5 floors of its 4.5 twice, counted on the
   // readings waiting at the stop; stairs_up ended a flight early by the
   // readings' stop; stairs_up_fast by lift); before the round before, 9.
@@ -455,8 +455,8 @@ TEST(VerticalSim, FloorsCarryTheAltitudeOfTheirTime) {
   // coasts past a stop and lags a start without a gyroscope: up to 1.55 m
   // off at 25 Hz, 34 of 270 floors beyond 0.5 m (15 at 50 Hz). The readings
   // around the time the device passed the floor: 2 of 270 beyond 0.5 m
-  // (0.54 m, the last floor of lift_tall seed 1 as it brakes; README, "Not
-  // there yet (vertical)"), none at 50 Hz.
+  // (0.54 m, the last floor of lift_tall seed 1 as it brakes;
+  // docs/notes/vertical.md, "Out of sample"), none at 50 Hz.
   constexpr double kFloorAltitudeTolerance_m = 0.6;
   const float trend_m_per_hpa = pressure_altitude_m(1000.0f) - pressure_altitude_m(1001.0f);
   for (const char* scenario : {"lift_tall", "lift_medium", "lift_slow"}) {
