@@ -9,6 +9,7 @@
 #include "apps/kinema/cli_args.hpp"
 #include "apps/kinema/device_input.hpp"
 #include "apps/kinema/commands.hpp"
+#include "apps/kinema/detector_options.hpp"
 #include "apps/kinema/event_json.hpp"
 #include "apps/kinema/json_writer.hpp"
 #include "apps/kinema/replay.hpp"
@@ -18,7 +19,7 @@ namespace kinema::cli {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: kinema events [--6d] [--only CLASSES] [FILE|-]\n"
+    "usage: kinema events [--6d] [--only CLASSES] [--model FILE] [detector settings] [FILE|-]\n"
     "       kinema events [--6d] [--only CLASSES] --device SPEC [--baro SPEC] [--drdy CHIP:LINE]\n"
     "                     [--duration S]\n"
     "\n"
@@ -72,6 +73,7 @@ int cmd_events(int argc, char** argv) {
   Args args(argc, argv);
   if (args.help()) {
     std::fputs(kHelp, stdout);
+    std::fputs(kDetectorOptionsHelp, stdout);
     std::fputs(kDeviceOptionsHelp, stdout);
     return kExitOk;
   }
@@ -87,6 +89,12 @@ int cmd_events(int argc, char** argv) {
       std::fprintf(stderr, "kinema events: unknown event class '%s'\n", bad.c_str());
       return kExitUsage;
     }
+  }
+  MotionEngineSettings engine_settings;
+  std::string option_error;
+  if (!take_detector_options(args, engine_settings, option_error)) {
+    std::fprintf(stderr, "kinema events: %s\n%s", option_error.c_str(), kHelp);
+    return kExitUsage;
   }
   DeviceArgs device;
   std::string device_error;
@@ -126,7 +134,6 @@ int cmd_events(int argc, char** argv) {
   if (!open_cli_input(device, path, "kinema events", reader, dev, input_code)) return input_code;
   PipelineSettings settings = dev ? settings_for(*dev, {}) : settings_for(reader, {});
   settings.attitude.use_magnetometer = !six_axis;
-  MotionEngineSettings engine_settings;
   engine_settings.pipeline = settings;
 #if KINEMA_WITH_ACTIVITY
   std::unique_ptr<training::HostActivityModel> model_file;

@@ -13,6 +13,7 @@
 
 #include "apps/kinema/cli_args.hpp"
 #include "apps/kinema/commands.hpp"
+#include "apps/kinema/detector_options.hpp"
 #include "apps/kinema/device_input.hpp"
 #include "apps/kinema/json_writer.hpp"
 #include "apps/kinema/replay.hpp"
@@ -38,26 +39,18 @@ constexpr const char* kHelp =
     "instead of the text (and no per-step lines).\n"
     "\n"
     "  --plot FILE.png  a picture: step signal, detected and true steps, cadence\n"
-    "  --height-m H     user height for the stride model, m (default 1.70)\n"
     "\n"
     "With --device the samples come from a sensor on this machine (live, so\n"
     "--speed and --fast do not apply), until --duration or Ctrl-C; the summary\n"
     "is written either way. Device faults go to stderr; the device is retried\n"
     "with back-off.\n";
 
-constexpr double kMinHeightM = 0.5, kMaxHeightM = 2.5;
 /// The in-place display is redrawn at most this often (wall clock), s.
 constexpr double kDisplayPeriodS = 0.1;
 /// Cadence samples for the plot, s of recording time.
 constexpr double kCadenceSampleS = 0.1;
 /// The replay sleeps only when it is this far ahead of the clock, s.
 constexpr double kMinSleepS = 0.005;
-
-bool parse_positive(const std::string& text, double& out) {
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return !text.empty() && end != nullptr && *end == '\0' && out > 0.0;
-}
 
 std::string clock_text(double s) {
   char tmp[32];
@@ -119,19 +112,21 @@ int cmd_pedometer(int argc, char** argv) {
   Args args(argc, argv);
   if (args.help()) {
     std::fputs(kHelp, stdout);
+    std::fputs(kDetectorOptionsHelp, stdout);
     std::fputs(kDeviceOptionsHelp, stdout);
     return kExitOk;
   }
   const bool fast = args.flag("fast");
   const bool json = args.flag("json");
-  std::string speed_text, plot_path, height_text;
-  double speed = 1.0, height_m = 0.0;
+  std::string speed_text, plot_path;
+  double speed = 1.0;
   const bool has_speed = args.value("speed", speed_text);
   args.value("plot", plot_path);
-  const bool has_height = args.value("height-m", height_text);
+  MotionEngineSettings settings;
   DeviceArgs device;
   std::string usage_error;
-  take_device_args(args, device, usage_error);
+  take_detector_options(args, settings, usage_error);
+  if (usage_error.empty()) take_device_args(args, device, usage_error);
   const std::vector<std::string> files = args.positional();
   if (usage_error.empty()) usage_error = args.error();
   if (usage_error.empty() && files.size() > 1) usage_error = "give at most one FILE";
@@ -142,10 +137,6 @@ int cmd_pedometer(int argc, char** argv) {
   if (usage_error.empty() && has_speed && (fast || !parse_positive(speed_text, speed))) {
     usage_error = fast ? "--speed and --fast exclude each other" : "--speed needs a positive number";
   }
-  if (usage_error.empty() && has_height &&
-      (!parse_positive(height_text, height_m) || height_m < kMinHeightM || height_m > kMaxHeightM)) {
-    usage_error = "--height-m needs a height in metres, 0.5 to 2.5";
-  }
   if (!usage_error.empty()) {
     std::fprintf(stderr, "kinema pedometer: %s\n%s", usage_error.c_str(), kHelp);
     return kExitUsage;
@@ -155,8 +146,6 @@ int cmd_pedometer(int argc, char** argv) {
   std::unique_ptr<source::SampleSource> dev;
   int input_code = kExitOk;
   if (!open_cli_input(device, path, "kinema pedometer", reader, dev, input_code)) return input_code;
-  MotionEngineSettings settings;
-  if (has_height) settings.steps.user_height_m = static_cast<float>(height_m);
 
   const bool tty = !json && isatty(STDOUT_FILENO);
   const bool plain = !json && !tty;

@@ -311,6 +311,47 @@ TEST_F(CliTest, EventsOnlyFiltersClasses) {
   EXPECT_NE(bogus.err.find("BOGUS"), std::string::npos) << bogus.err;
 }
 
+TEST_F(CliTest, EventsDetectorSettingsTakeEffect) {
+  // --activity-every: a still device keeps one activity; with the option it
+  // is re-emitted every 5 s, same label, in time order.
+  const fs::path still = simulate("still", "still.csv");
+  const std::vector<std::string> once = check_event_stream(run("events --only ACTIVITY " + quoted(still)).out);
+  ASSERT_EQ(count(classes(once), "ACTIVITY"), 1u);
+  const std::vector<std::string> every =
+      check_event_stream(run("events --only ACTIVITY --activity-every 5 " + quoted(still)).out);
+  std::vector<std::string> activities;
+  for (const std::string& line : every) {
+    if (field(line, "class") == "ACTIVITY") activities.push_back(line);
+  }
+  const double duration_s = std::stod(field(every.back(), "t"));
+  EXPECT_GE(activities.size(), static_cast<size_t>(duration_s / 5.0)) << duration_s << " s";
+  for (size_t i = 1; i < activities.size(); ++i) {
+    EXPECT_EQ(field(activities[i], "label"), field(activities[0], "label")) << activities[i];
+    EXPECT_GT(std::stod(field(activities[i], "t")), std::stod(field(activities[i - 1], "t")));
+  }
+  // --gesture-sensitivity: the simulated shake (+-15 m/s^2) is one shake, and
+  // none when the thresholds are four times higher.
+  const fs::path shake = simulate("shake", "shake.csv");
+  EXPECT_EQ(count(classes(check_event_stream(run("events --only GESTURE " + quoted(shake)).out)), "GESTURE"), 1u);
+  EXPECT_EQ(count(classes(check_event_stream(
+                run("events --only GESTURE --gesture-sensitivity 0.25 " + quoted(shake)).out)), "GESTURE"),
+            0u);
+  // --floor-height: two 3.4 m floors of stairs are 2 floors of 3 m, none of 10 m.
+  const fs::path stairs = simulate("stairs_up", "stairs.csv");
+  EXPECT_EQ(field(check_event_stream(run("events --only FLOOR " + quoted(stairs)).out).back(), "floors"), "2");
+  EXPECT_EQ(field(check_event_stream(run("events --only FLOOR --floor-height 10 " + quoted(stairs)).out).back(),
+                  "floors"),
+            "0");
+  // Out of range or not a number: a usage error that names the option.
+  for (const std::string bad : {"--activity-every 0", "--gesture-sensitivity 9", "--floor-height x",
+                                "--height-m 3", "--height-m -1"}) {
+    const RunResult r = run("events " + bad + " " + quoted(still));
+    EXPECT_EQ(r.exit_code, kExitUsage) << bad;
+    const std::string option = bad.substr(0, bad.find(' '));
+    EXPECT_NE(r.err.find(option), std::string::npos) << bad << ": " << r.err;
+  }
+}
+
 TEST_F(CliTest, EventsSameFromFileStdinAndGzip) {
   // The simulator is deterministic: the same scenario gives the same samples
   // whether written plain or gzipped, so the event streams must match exactly.
