@@ -44,8 +44,10 @@ void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
     features_.configure(fs);
     if (settings_.confirm_windows <= 0) settings_.confirm_windows = m->confirm_windows;
     filter_ = settings_.use_transitions && m->transitions != nullptr;
+    class_weights_ = settings_.class_weights != nullptr ? settings_.class_weights : m->class_weights;
   } else {
     filter_ = false;
+    class_weights_ = nullptr;
   }
   evidence_exponent_ = settings_.evidence_exponent > 0.0f ? settings_.evidence_exponent
                        : model_ != nullptr && model_->evidence_exponent > 0.0f ? model_->evidence_exponent
@@ -104,7 +106,12 @@ void ActivityClassifier::on_imu(const ImuFrame& frame, EventSink& sink) {
     restart_decision();
     stream_start_us_ = features_.stream_start_us();
   }
-  if (completed) classify(features_.window(), frame.sample->t_us, sink);
+  if (completed) {
+    const ActivityWindow& w = features_.window();
+    float probs[kMaxActivityClasses];
+    activity_model_predict(*model_, w.features, probs);
+    decide(probs, w.t_centre_us, frame.sample->t_us, features_.stream_start_us(), sink);
+  }
 }
 
 void ActivityClassifier::on_baro(const BaroSample& sample, float altitude_m, EventSink& /*sink*/) {
@@ -124,11 +131,30 @@ void ActivityClassifier::emit(int64_t t_us, int64_t t_emit_us, int label, float 
   last_event_t_us_ = t_us;
 }
 
-void ActivityClassifier::classify(const ActivityWindow& w, int64_t t_emit_us, EventSink& sink) {
+void ActivityClassifier::decide(const float* model_probs, int64_t t_centre_us, int64_t t_emit_us,
+                                int64_t stream_start_us, EventSink& sink) {
+  if (model_ == nullptr) return;
+  if (stream_start_us != stream_start_us_) {
+    // A replay's new stream (on_imu has already restarted for its own).
+    restart_decision();
+    stream_start_us_ = stream_start_us;
+  }
   const int k = model_->class_count;
   ++windows_;
   float* slot = history_[history_head_];
-  activity_model_predict(*model_, w.features, slot);
+  if (class_weights_ == nullptr) {
+    for (int c = 0; c < k; ++c) slot[c] = model_probs[c];
+  } else {
+    float sum = 0.0f;
+    for (int c = 0; c < k; ++c) {
+      slot[c] = model_probs[c] * class_weights_[c];
+      sum += slot[c];
+    }
+    if (sum > 0.0f) {
+      const float inv = 1.0f / sum;
+      for (int c = 0; c < k; ++c) slot[c] *= inv;
+    }
+  }
   history_head_ = (history_head_ + 1) % settings_.smoothing_windows;
   if (history_fill_ < settings_.smoothing_windows) ++history_fill_;
   for (int c = 0; c < k; ++c) {
@@ -146,13 +172,13 @@ void ActivityClassifier::classify(const ActivityWindow& w, int64_t t_emit_us, Ev
   // Where this window's activity is judged to start if it wins (see header):
   // between the previous window's centre and this one's, where its
   // probability overtook the others'.
-  const int64_t previous_centre_us = w.t_centre_us - hop_us_ - smoothing_delay_us_;
+  const int64_t previous_centre_us = t_centre_us - hop_us_ - smoothing_delay_us_;
   const auto boundary = [&](const float* previous, const float* now, int c) {
-    if (windows_ == 1) return w.t_centre_us - hop_us_ / 2 - smoothing_delay_us_;
+    if (windows_ == 1) return t_centre_us - hop_us_ / 2 - smoothing_delay_us_;
     return previous_centre_us + static_cast<int64_t>(crossing_fraction(previous, now, k, c) * static_cast<float>(hop_us_));
   };
   if (best != window_best_) {
-    window_run_start_us_ = current_ == kNone ? features_.stream_start_us() : boundary(previous_smoothed_, smoothed_, best);
+    window_run_start_us_ = current_ == kNone ? stream_start_us : boundary(previous_smoothed_, smoothed_, best);
     window_best_ = best;
   }
   const float* decided = probabilities();
@@ -166,7 +192,7 @@ void ActivityClassifier::classify(const ActivityWindow& w, int64_t t_emit_us, Ev
   }
   const float* decided_before = filter_ ? previous_belief_ : previous_smoothed_;
   // Periodic reports: dated no later than any change still to come can be.
-  const int64_t report_us = w.t_centre_us - hop_us_ / 2 - smoothing_delay_us_;
+  const int64_t report_us = t_centre_us - hop_us_ / 2 - smoothing_delay_us_;
   if (best == current_) {
     candidate_ = kNone;
     run_ = 0;
@@ -181,7 +207,7 @@ void ActivityClassifier::classify(const ActivityWindow& w, int64_t t_emit_us, Ev
     candidate_ = best;
     run_ = 0;
     run_confidence_sum_ = 0.0f;
-    run_start_us_ = current_ == kNone ? features_.stream_start_us() : boundary(decided_before, decided, best);
+    run_start_us_ = current_ == kNone ? stream_start_us : boundary(decided_before, decided, best);
     // The filter lags the windows: their own run of this class began earlier,
     // though not before the last event (events stay in time order).
     if (best == window_best_ && window_run_start_us_ < run_start_us_) run_start_us_ = window_run_start_us_;

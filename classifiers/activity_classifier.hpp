@@ -62,6 +62,10 @@ struct ActivityClassifierSettings {
   /// 25 trees resolves 0.04, and one window's zero vote must not veto a class
   /// for good. Default 0.01.
   float evidence_floor = 0.01f;
+  /// class_count multiplicative weights on each window's class probabilities
+  /// (then renormalised), in place of the model's ActivityModel::class_weights;
+  /// nullptr = the model's (none when it has none). Not owned. Default nullptr.
+  const float* class_weights = nullptr;
 };
 
 class ActivityClassifier final : public Detector {
@@ -102,8 +106,16 @@ class ActivityClassifier final : public Detector {
   /// interpolated; 1/2 when the margins give none. k: classes.
   static float crossing_fraction(const float* previous, const float* now, int k, int c);
 
+  /// The decision on one classified window, given the model's probabilities
+  /// for it (class_count values), its centre, the sample that completed it and
+  /// the features' stream start (a new one restarts the decision): what
+  /// on_imu does after the features and the model. Lets a host replay the
+  /// decision on stored window probabilities (the trainer's search for class
+  /// weights) without recomputing the features.
+  void decide(const float* model_probs, int64_t t_centre_us, int64_t t_emit_us, int64_t stream_start_us,
+              EventSink& sink);
+
  private:
-  void classify(const ActivityWindow& w, int64_t t_emit_us, EventSink& sink);
   void filter_step();
   static float margin(const float* p, int k, int c);
   void restart_decision();
@@ -111,6 +123,7 @@ class ActivityClassifier final : public Detector {
 
   ActivityClassifierSettings settings_;
   const ActivityModel* model_ = nullptr;
+  const float* class_weights_ = nullptr;  ///< the settings' or the model's; nullptr = none
   ActivityFeatures features_;
   int64_t hop_us_ = 0;
   int64_t smoothing_delay_us_ = 0;

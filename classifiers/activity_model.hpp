@@ -93,6 +93,14 @@ struct ActivityModel {
   /// samples, so each is less than one independent piece of evidence; 0 = not
   /// given (1).
   float evidence_exponent = 0.0f;
+
+  /// class_count multiplicative weights on each window's class probabilities
+  /// (renormalised) before anything is decided on them — the argmax, the
+  /// margin crossing that dates a change, the filter —, chosen by the trainer
+  /// to maximise row-by-row macro F1 on out-of-fold predictions: the trees'
+  /// argmax maximises accuracy, which favours the long, common classes, while
+  /// macro F1 weighs every class alike. nullptr = none (all 1).
+  const float* class_weights = nullptr;
 };
 
 /// Size of the model's arrays in bytes (what it costs in flash).
@@ -107,6 +115,7 @@ inline uint32_t activity_model_bytes(const ActivityModel& m) {
   bytes += m.node_count * static_cast<uint32_t>(sizeof(ActivityTreeNode));
   if (m.tree_class != nullptr) bytes += m.tree_count * static_cast<uint32_t>(sizeof(uint16_t));
   if (m.transitions != nullptr) bytes += (m.class_count + 1u) * m.class_count * static_cast<uint32_t>(sizeof(float));
+  if (m.class_weights != nullptr) bytes += m.class_count * static_cast<uint32_t>(sizeof(float));
   if (m.kind == ActivityModelKind::kMlp && m.layer_sizes != nullptr) {
     bytes += (m.layer_count + 1u) * static_cast<uint32_t>(sizeof(uint16_t));
     bytes += m.weight_count * static_cast<uint32_t>(sizeof(float));
@@ -125,6 +134,12 @@ inline bool activity_model_valid(const ActivityModel& m, uint16_t feature_count)
     if (m.labels[i] == nullptr) return false;
   }
   if ((m.transitions == nullptr) != (m.class_prior == nullptr)) return false;
+  if (m.class_weights != nullptr) {
+    // Positive and finite: they scale probabilities that are then renormalised.
+    for (uint16_t i = 0; i < m.class_count; ++i) {
+      if (!(m.class_weights[i] > 0.0f && std::isfinite(m.class_weights[i]))) return false;
+    }
+  }
   if (m.transitions != nullptr) {
     // Probabilities: each row and the prior sum to 1; every prior share is
     // positive (it divides).

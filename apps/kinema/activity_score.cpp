@@ -44,6 +44,8 @@ class WindowTap final : public Detector {
     if (!features_.on_imu(frame)) return;
     RecordedWindow w;
     w.t_centre_us = features_.window().t_centre_us;
+    w.t_emit_us = frame.sample->t_us;
+    w.stream_start_us = features_.stream_start_us();
     std::copy(features_.window().features, features_.window().features + ActivityFeatures::kFeatureCount,
               w.features);
     out_.push_back(w);
@@ -165,6 +167,28 @@ bool record_windows(const std::string& path, const ActivityFeatureSettings& sett
     w.label = at == row_t_us.begin() ? std::string() : row_label[static_cast<size_t>(at - row_t_us.begin()) - 1];
   }
   return true;
+}
+
+std::vector<ActivityMark> replay_decisions(const ActivityClassifierSettings& settings,
+                                           const std::vector<RecordedWindow>& windows, const float* probs) {
+  struct Sink final : EventSink {
+    const ActivityClassifier* classifier = nullptr;
+    std::vector<ActivityMark> events;
+    void emit(const Event& e) override {
+      if (e.cls != EventClass::kActivity) return;
+      const char* label = classifier->label(e.activity.label);
+      events.push_back(ActivityMark{e.t_us, e.t_emit_us, label != nullptr ? label : ""});
+    }
+  } sink;
+  auto classifier = std::make_unique<ActivityClassifier>(settings);
+  sink.classifier = classifier.get();
+  if (!classifier->enabled()) return {};
+  const size_t k = classifier->model()->class_count;
+  for (size_t i = 0; i < windows.size(); ++i) {
+    const RecordedWindow& w = windows[i];
+    classifier->decide(probs + i * k, w.t_centre_us, w.t_emit_us, w.stream_start_us, sink);
+  }
+  return std::move(sink.events);
 }
 
 int ActivityScore::class_index(const std::string& label) const {

@@ -42,11 +42,21 @@ bool run_activity(const std::string& path, const ActivityClassifierSettings& set
 /// row in force at the window's centre (for training).
 struct RecordedWindow {
   int64_t t_centre_us = 0;
+  int64_t t_emit_us = 0;        ///< the sample that completed the window
+  int64_t stream_start_us = 0;  ///< the features' stream start then
   std::string label;
   float features[ActivityFeatures::kFeatureCount];
 };
 bool record_windows(const std::string& path, const ActivityFeatureSettings& settings,
                     std::vector<RecordedWindow>& windows, std::string& error);
+
+/// The ACTIVITY events an ActivityClassifier with `settings` gives on a
+/// recording whose classified windows are `windows` (recorded with the
+/// model's feature settings and window stride) and whose model
+/// probabilities are `probs` (class_count per window, in order): what
+/// run_activity gives, without recomputing the features.
+std::vector<ActivityMark> replay_decisions(const ActivityClassifierSettings& settings,
+                                           const std::vector<RecordedWindow>& windows, const float* probs);
 
 /// Pooled row-by-row score over files.
 class ActivityScore {

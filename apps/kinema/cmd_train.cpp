@@ -10,7 +10,9 @@
 // activity` scores. The type with the best row-by-row macro F1 (accuracy on
 // ties) is trained on everything and written.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -30,7 +32,7 @@ constexpr const char* kHelp =
     "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
     "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--stride N]\n"
-    "         [--evidence LIST] [--drop-features NAMES] [--max-files N]\n"
+    "         [--evidence LIST] [--class-weights] [--drop-features NAMES] [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
     "`label`), reports subject-wise K-fold cross-validation (`# subject:`) for\n"
@@ -59,6 +61,12 @@ constexpr const char* kHelp =
     "                    learned from the training labels, E the exponent on each\n"
     "                    window's evidence; `off` decides on the windows alone. The\n"
     "                    model gets the best (type, decoding) pair\n"
+    "  --class-weights   also score each (type, decoding) with per-class weights on\n"
+    "                    the window probabilities chosen to maximise row-by-row\n"
+    "                    macro F1, nested: fold k's weights are chosen on the other\n"
+    "                    folds' out-of-fold rows only, and that is the figure\n"
+    "                    reported and compared; the model gets the weights chosen\n"
+    "                    on every fold's out-of-fold rows\n"
     "  --drop-features NAMES  features (names as in the core, e.g.\n"
     "                    sway.yaw_rate_log_std) the model leaves out: trained on the\n"
     "                    others, it never reads them (features of another\n"
@@ -104,9 +112,67 @@ std::string decoding_name(float evidence) {
   return buf;
 }
 
+// The search for class weights (--class-weights): coordinate ascent on each
+// class's log weight over a grid, a few passes. A weight of e^1.5 = 4.5 (or
+// its inverse) already turns a 0.18 vote share into an even 0.5 against
+// 0.82; steps of 0.1 (10 %) are finer than the row-by-row F1 resolves.
+constexpr float kWeightLogRange = 1.5f;
+constexpr float kWeightLogStep = 0.1f;
+constexpr int kWeightPasses = 3;
+
+/// Per-class multiplicative weights that maximise `f1` (of the weights),
+/// starting from none (all 1); a change is kept only if it raises f1.
+std::vector<float> choose_class_weights(size_t class_count, const std::function<double(const std::vector<float>&)>& f1) {
+  std::vector<int> steps(class_count, 0);  // log weight / kWeightLogStep
+  const int max_step = static_cast<int>(std::lround(kWeightLogRange / kWeightLogStep));
+  const auto weights_of = [&](const std::vector<int>& st) {
+    std::vector<float> w;
+    for (int v : st) w.push_back(std::exp(static_cast<float>(v) * kWeightLogStep));
+    return w;
+  };
+  double best = f1(weights_of(steps));
+  for (int pass = 0; pass < kWeightPasses; ++pass) {
+    bool improved = false;
+    for (size_t c = 0; c < class_count; ++c) {
+      for (int v = -max_step; v <= max_step; ++v) {
+        if (v == steps[c]) continue;
+        std::vector<int> trial = steps;
+        trial[c] = v;
+        const double f = f1(weights_of(trial));
+        if (f > best) {
+          best = f;
+          steps = trial;
+          improved = true;
+        }
+      }
+    }
+    if (!improved) break;
+  }
+  return weights_of(steps);
+}
+
+std::string weights_text(const std::vector<float>& w) {
+  std::string out;
+  char buf[32];
+  for (float v : w) {
+    std::snprintf(buf, sizeof buf, " %.3f", static_cast<double>(v));
+    out += buf;
+  }
+  return out;
+}
+
+std::string labels_text(const std::vector<std::string>& labels) {
+  std::string out;
+  for (const std::string& l : labels) out += (out.empty() ? "" : " ") + l;
+  return out;
+}
+
 struct CvResult {
   training::ModelType type;
   float evidence = 0.0f;  ///< the decoding (decoding_name)
+  bool weighted = false;  ///< scored with nested class weights
+  std::vector<float> class_weights;  ///< weighted: chosen on every fold's out-of-fold rows
+  double in_sample_f1 = 0.0;         ///< weighted: macro F1 with those weights (optimistic)
   double window_accuracy = 0.0;
   bool rows_scored = false;
   double accuracy = 0.0, macro_f1 = 0.0, latency_s = 0.0;
@@ -118,6 +184,7 @@ int train_activity(Args& args) {
   std::string out_path, device, classes_arg, types_arg = "rtrees,boost,mlp,svm", evidence_arg = "off", value;
   std::string drop_arg;
   args.value("drop-features", drop_arg);
+  const bool class_weights = args.flag("class-weights");
   args.value("evidence", evidence_arg);
   args.value("out", out_path);
   args.value("device", device);
@@ -287,18 +354,36 @@ int train_activity(Args& args) {
     }
     return training::estimate_temporal_model(seqs, static_cast<int>(labels.size()), decision.window_stride_hops);
   };
+  // The windows the classifier evaluates (every stride-th hop) with what its
+  // decision needs: each fold's model is scored row by row by replaying the
+  // decision (ActivityClassifier::decide) on its probabilities for them — the
+  // events run_activity gives, without computing the features again for every
+  // fold, decoding and class-weight candidate.
+  ActivityFeatureSettings run_fs = fs;
+  run_fs.window_stride_hops = decision.window_stride_hops;
+  std::vector<std::vector<eval::RecordedWindow>> classified(files.size());
+  for (size_t i = 0; i < files.size(); ++i) {
+    std::string error;
+    if (!eval::record_windows(files[i].path, run_fs, classified[i], error)) {
+      std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+  }
+  const size_t class_count = labels.size();
   std::vector<CvResult> results;
   for (training::ModelType type : types) {
-    std::vector<eval::ActivityScore> scores(decodings.size(), eval::ActivityScore(labels));
-    std::vector<CvResult> rs(decodings.size());
     uint64_t win_correct = 0, win_total = 0;
     uint32_t model_bytes = 0;
     bool rows_scored = false;
     const auto t_type = std::chrono::steady_clock::now();
+    // Every file's out-of-fold model probabilities for its classified windows,
+    // and each fold's core model (the decision replays need its settings).
+    std::vector<std::vector<float>> oof(files.size());
+    std::vector<std::unique_ptr<training::HostActivityModel>> fold_models(static_cast<size_t>(folds));
     for (int fold = 0; fold < folds; ++fold) {
       const training::TrainingSet train = gather(fold, false);
       if (train.rows() == 0) continue;
-      auto model = training::train_model(type, train, static_cast<int>(labels.size()), params);
+      auto model = training::train_model(type, train, static_cast<int>(class_count), params);
       for (const FileData& f : files) {
         if (f.fold != fold) continue;
         for (size_t i = 0; i < f.windows.rows(); ++i) {
@@ -308,55 +393,105 @@ int train_activity(Args& args) {
       }
       if (!model->exportable()) continue;
       auto core = model->export_model(labels, config);
-      const training::TemporalModel temporal = temporal_of(fold);
-      for (size_t d = 0; d < decodings.size(); ++d) {
-        const bool filter = decodings[d] > 0.0f;
-        core->class_prior = filter ? temporal.class_prior : std::vector<float>{};
-        core->transitions = filter ? temporal.transitions : std::vector<float>{};
-        core->evidence_exponent = decodings[d];
-        ActivityClassifierSettings cs = decision;
-        cs.model = &core->view();
-        model_bytes = activity_model_bytes(*cs.model);
-        for (const FileData& f : files) {
-          if (f.fold != fold) continue;
-          std::vector<eval::ActivityMark> events;
-          std::string error;
-          if (!eval::run_activity(f.path, cs, events, error)) {
-            std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
-            return kExitBadInput;
-          }
-          scores[d].add_file(f.truth, std::move(events), settle_s);
+      const ActivityModel& view = core->view();
+      model_bytes = activity_model_bytes(view);
+      for (size_t i = 0; i < files.size(); ++i) {
+        if (files[i].fold != fold) continue;
+        oof[i].resize(classified[i].size() * class_count);
+        for (size_t w = 0; w < classified[i].size(); ++w) {
+          activity_model_predict(view, classified[i][w].features, oof[i].data() + w * class_count);
         }
       }
+      fold_models[static_cast<size_t>(fold)] = std::move(core);
       rows_scored = true;
     }
     const double train_s = seconds_since(t_type);
-    for (size_t d = 0; d < decodings.size(); ++d) {
-      CvResult& r = rs[d];
-      r.type = type;
-      r.evidence = decodings[d];
-      r.train_s = train_s;
-      r.model_bytes = model_bytes;
-      r.rows_scored = rows_scored;
-      r.window_accuracy = win_total ? static_cast<double>(win_correct) / win_total : 0.0;
-      if (r.rows_scored) {
-        r.accuracy = scores[d].accuracy();
-        r.macro_f1 = scores[d].macro_f1();
-        r.latency_s = scores[d].median_latency_s();
-        std::printf(
-            "# cv %-6s %s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | %.0f s\n",
-            training::model_type_name(type), decoding_name(r.evidence).c_str(), r.window_accuracy, r.accuracy,
-            r.macro_f1, r.latency_s, r.model_bytes, r.train_s);
-        std::printf("%s", eval::format_activity_report(scores[d]).c_str());
-      } else if (d == 0) {
-        std::printf("# cv %-6s windows %.4f | not exportable to the core | %.0f s\n", training::model_type_name(type),
-                    r.window_accuracy, r.train_s);
-      }
+    CvResult base;
+    base.type = type;
+    base.train_s = train_s;
+    base.model_bytes = model_bytes;
+    base.rows_scored = rows_scored;
+    base.window_accuracy = win_total ? static_cast<double>(win_correct) / win_total : 0.0;
+    if (!rows_scored) {
+      std::printf("# cv %-6s windows %.4f | not exportable to the core | %.0f s\n", training::model_type_name(type),
+                  base.window_accuracy, base.train_s);
       std::fflush(stdout);
-      if (r.rows_scored || d == 0) results.push_back(r);
+      results.push_back(base);
+      continue;
+    }
+    for (float evidence : decodings) {
+      // The decoding's temporal model, per fold from its training folds' labels.
+      std::vector<const ActivityModel*> fold_views(static_cast<size_t>(folds), nullptr);
+      for (int fold = 0; fold < folds; ++fold) {
+        training::HostActivityModel* m = fold_models[static_cast<size_t>(fold)].get();
+        if (m == nullptr) continue;
+        const training::TemporalModel temporal = temporal_of(fold);
+        m->class_prior = evidence > 0.0f ? temporal.class_prior : std::vector<float>{};
+        m->transitions = evidence > 0.0f ? temporal.transitions : std::vector<float>{};
+        m->evidence_exponent = evidence;
+        fold_views[static_cast<size_t>(fold)] = &m->view();
+      }
+      // Row-by-row score of the files `take` accepts, their out-of-fold
+      // probabilities weighted by `weights` (empty: none).
+      const auto score = [&](const std::function<bool(const FileData&)>& take, const std::vector<float>& weights,
+                             eval::ActivityScore& out) {
+        for (size_t i = 0; i < files.size(); ++i) {
+          const ActivityModel* m = fold_views[static_cast<size_t>(files[i].fold)];
+          if (m == nullptr || !take(files[i])) continue;
+          ActivityClassifierSettings cs = decision;
+          cs.model = m;
+          cs.class_weights = weights.empty() ? nullptr : weights.data();
+          out.add_file(files[i].truth, eval::replay_decisions(cs, classified[i], oof[i].data()), settle_s);
+        }
+      };
+      const auto report = [&](CvResult r, const eval::ActivityScore& s, const std::string& how) {
+        r.evidence = evidence;
+        r.accuracy = s.accuracy();
+        r.macro_f1 = s.macro_f1();
+        r.latency_s = s.median_latency_s();
+        std::printf(
+            "# cv %-6s %s%s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | %.0f s\n",
+            training::model_type_name(type), decoding_name(evidence).c_str(), how.c_str(), r.window_accuracy,
+            r.accuracy, r.macro_f1, r.latency_s, r.model_bytes, seconds_since(t_type));
+        std::printf("%s", eval::format_activity_report(s).c_str());
+        std::fflush(stdout);
+        results.push_back(std::move(r));
+      };
+      eval::ActivityScore plain(labels);
+      score([](const FileData&) { return true; }, {}, plain);
+      report(base, plain, "");
+      if (!class_weights) continue;
+      // Nested: fold k's weights are chosen on the other folds' out-of-fold
+      // rows only, then fold k is scored with them.
+      const auto f1_with = [&](const std::function<bool(const FileData&)>& take) {
+        return [&, take](const std::vector<float>& w) {
+          eval::ActivityScore s(labels);
+          score(take, w, s);
+          return s.macro_f1();
+        };
+      };
+      eval::ActivityScore nested(labels);
+      std::string per_fold;
+      for (int fold = 0; fold < folds; ++fold) {
+        if (fold_views[static_cast<size_t>(fold)] == nullptr) continue;
+        const std::vector<float> w =
+            choose_class_weights(class_count, f1_with([fold](const FileData& f) { return f.fold != fold; }));
+        score([fold](const FileData& f) { return f.fold == fold; }, w, nested);
+        per_fold += "\n#   fold " + std::to_string(fold) + ":" + weights_text(w);
+      }
+      CvResult weighted = base;
+      weighted.weighted = true;
+      weighted.class_weights = choose_class_weights(class_count, f1_with([](const FileData&) { return true; }));
+      eval::ActivityScore in_sample(labels);
+      score([](const FileData&) { return true; }, weighted.class_weights, in_sample);
+      weighted.in_sample_f1 = in_sample.macro_f1();
+      std::printf("# class weights (%s) chosen on the other folds' rows:%s\n# on every fold's rows:%s (in-sample "
+                  "macro F1 %.4f, optimistic)\n",
+                  labels_text(labels).c_str(), per_fold.c_str(), weights_text(weighted.class_weights).c_str(),
+                  weighted.in_sample_f1);
+      report(std::move(weighted), nested, ", class weights (nested)");
     }
   }
-
   // 3. The best exportable type, trained on everything.
   const CvResult* best = nullptr;
   for (const CvResult& r : results) {
@@ -382,6 +517,7 @@ int train_activity(Args& args) {
     core->transitions = std::move(temporal.transitions);
     core->evidence_exponent = best->evidence;
   }
+  core->class_weights = best->class_weights;
   char line[256];
   std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", pos[0].c_str(),
                 device.empty() ? "" : ", device ", device.c_str(), files.size(), subjects.size(), all.rows());
@@ -390,17 +526,25 @@ int train_activity(Args& args) {
   for (const CvResult& r : results) {
     if (r.rows_scored) {
       std::snprintf(line, sizeof line,
-                    "# cv %s, %s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; windows %.4f",
-                    training::model_type_name(r.type), decoding_name(r.evidence).c_str(), folds, settle_s, r.accuracy, r.macro_f1, r.window_accuracy);
+                    "# cv %s, %s%s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; windows %.4f",
+                    training::model_type_name(r.type), decoding_name(r.evidence).c_str(),
+                    r.weighted ? ", class weights (nested)" : "", folds, settle_s, r.accuracy, r.macro_f1,
+                    r.window_accuracy);
     } else {
       std::snprintf(line, sizeof line, "# cv %s (%d folds by subject): windows %.4f; not exportable",
                     training::model_type_name(r.type), folds, r.window_accuracy);
     }
     core->comments.push_back(line);
   }
-  std::snprintf(line, sizeof line, "# chosen: %s, %s (best row-by-row CV macro F1)",
-                training::model_type_name(best->type), decoding_name(best->evidence).c_str());
+  std::snprintf(line, sizeof line, "# chosen: %s, %s%s (best row-by-row CV macro F1)",
+                training::model_type_name(best->type), decoding_name(best->evidence).c_str(),
+                best->weighted ? ", class weights" : "");
   core->comments.push_back(line);
+  if (best->weighted) {
+    std::snprintf(line, sizeof line, "# class weights chosen on every fold's out-of-fold rows (in-sample macro F1 %.4f)",
+                  best->in_sample_f1);
+    core->comments.push_back(line);
+  }
   std::string error;
   if (!training::save_activity_model(*core, out_path, error)) {
     std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());

@@ -74,6 +74,7 @@ const ActivityModel& HostActivityModel::view() {
   view_.class_prior = class_prior.empty() ? nullptr : class_prior.data();
   view_.transitions = transitions.empty() ? nullptr : transitions.data();
   view_.evidence_exponent = evidence_exponent;
+  view_.class_weights = class_weights.empty() ? nullptr : class_weights.data();
   return view_;
 }
 
@@ -150,6 +151,10 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
       }
     } else if (key == "evidence") {
       if (!(in >> m->evidence_exponent) || !(m->evidence_exponent > 0.0f)) return fail("bad evidence exponent");
+    } else if (key == "class_weights") {
+      if (m->labels.empty() || !read_n(in, m->labels.size(), m->class_weights)) {
+        return fail("bad class_weights (after labels)");
+      }
     } else if (key == "trees") {
       size_t trees = 0;
       if (!(in >> trees >> pending_nodes) || trees == 0 || pending_nodes == 0) return fail("bad trees line");
@@ -216,6 +221,7 @@ bool save_activity_model(HostActivityModel& m, const std::string& path, std::str
     floats("transitions", m.transitions);
   }
   if (m.evidence_exponent > 0.0f) out << "evidence " << fmt(m.evidence_exponent) << '\n';
+  if (!m.class_weights.empty()) floats("class_weights", m.class_weights);
   if (m.kind == ActivityModelKind::kMlp) {
     out << "mlp " << (m.layer_sizes.size() - 1);
     for (uint16_t s : m.layer_sizes) out << ' ' << s;
@@ -269,12 +275,19 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
   const auto num = [&](auto x) { o << x; };
   const auto flt = [&](float x) { o << cfloat(x); };
   std::string trees = "nullptr", offsets = "nullptr", classes = "nullptr", sizes = "nullptr", weights = "nullptr",
-              in_scale = "nullptr", out_scale = "nullptr", prior = "nullptr", transitions = "nullptr";
+              in_scale = "nullptr", out_scale = "nullptr", prior = "nullptr", transitions = "nullptr",
+              class_weights;
   if (!m.transitions.empty()) {
     array("float", "kClassPrior", m.class_prior, flt);
     array("float", "kTransitions", m.transitions, flt);
     prior = "kClassPrior";
     transitions = "kTransitions";
+  }
+  if (!m.class_weights.empty()) {
+    // Only a model with weights names them: the source of one without stays
+    // as it was before the field existed.
+    array("float", "kClassWeights", m.class_weights, flt);
+    class_weights = "    kClassWeights,\n";
   }
   if (m.kind == ActivityModelKind::kMlp) {
     array("uint16_t", "kLayerSizes", m.layer_sizes, num);
@@ -308,7 +321,7 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
     << in_scale << ", " << out_scale << ", " << cfloat(v.activation_alpha) << ", " << cfloat(v.activation_beta) << ",\n"
     << "    " << static_cast<int>(v.confirm_windows) << ", " << static_cast<int>(v.window_stride_hops) << ",\n"
     << "    " << transitions << ", " << prior << ", " << cfloat(v.evidence_exponent) << ",\n"
-    << "};\n\n}  // namespace " << ns << '\n';
+    << class_weights << "};\n\n}  // namespace " << ns << '\n';
   return o.str();
 }
 

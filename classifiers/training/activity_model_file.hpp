@@ -15,6 +15,8 @@
 //   transitions A...         (optional) label x label transition probabilities
 //                            per classified window, row-major
 //   evidence E               (optional) the filter's evidence exponent
+//   class_weights W...       (optional) one weight per label on the window
+//                            probabilities (ActivityModel::class_weights)
 //   trees T NODES            (forest, boost) then `offsets O...`, for boost
 //                            `classes C...`, then NODES lines `node F R V`
 //   mlp L SIZE...            (mlp) then `activation ALPHA BETA`,
@@ -51,6 +53,7 @@ class HostActivityModel {
   std::vector<float> class_prior;  ///< ActivityModel::class_prior (empty: none)
   std::vector<float> transitions;  ///< ActivityModel::transitions (empty: none)
   float evidence_exponent = 0.0f;  ///< ActivityModel::evidence_exponent
+  std::vector<float> class_weights;  ///< ActivityModel::class_weights (empty: none)
   std::vector<std::string> comments;  ///< '#' lines: provenance, CV figures
 
   /// The core view of the arrays above; valid while this object lives and

@@ -98,6 +98,26 @@ void expect_same_predictions(ModelType type) {
   // confirm_windows, window_stride_hops, then the temporal model: the last fields
   EXPECT_NE(src.find("    3, 2,\n    kTransitions, kClassPrior, 0.5f,\n};"), std::string::npos);
   EXPECT_NE(src.find("kTransitions[] = {\n    0.699999988f, 0.100000001f,"), std::string::npos);
+  EXPECT_EQ(src.find("kClassWeights"), std::string::npos);  // a model without them: the source as before
+
+  // Class weights travel with the model (file and source), after the
+  // temporal model, and weigh the probabilities the classifier decides on.
+  loaded->class_weights = {2.0f, 1.0f, 0.5f, 1.25f};
+  ASSERT_TRUE(save_activity_model(*loaded, path, error)) << error;
+  auto weighted = load_activity_model(path, error);
+  ASSERT_TRUE(weighted) << error;
+  EXPECT_EQ(weighted->class_weights, loaded->class_weights);
+  ASSERT_NE(weighted->view().class_weights, nullptr);
+  // The model's own probabilities are OpenCV's still: the weights act in the
+  // classifier's decision, not in the trees.
+  for (size_t i = 0; i < test.rows(); ++i) {
+    ASSERT_EQ(activity_model_predict(weighted->view(), test.row(i), p2), model->predict(test.row(i)));
+  }
+  EXPECT_EQ(activity_model_bytes(weighted->view()), activity_model_bytes(m) + kClasses * sizeof(float) +
+                                                        (kClasses + 1) * kClasses * sizeof(float));
+  const std::string weighted_src = activity_model_source(*weighted, "test_ns", "x.kam");
+  EXPECT_NE(weighted_src.find("kTransitions, kClassPrior, 0.5f,\n    kClassWeights,\n};"), std::string::npos);
+  EXPECT_NE(weighted_src.find("kClassWeights[] = {\n    2.0f, 1.0f, 0.5f, 1.25f,\n};"), std::string::npos);
   std::remove(path.c_str());
 }
 
@@ -161,6 +181,11 @@ TEST(ActivityModelFile, RejectsBrokenFiles) {
   std::string error;
   EXPECT_FALSE(load_activity_model(path, error));
   EXPECT_NE(error.find("broken.kam"), std::string::npos);
+  f = std::fopen(path.c_str(), "w");  // one class weight for two labels
+  std::fputs("kinema-activity-model 1\nkind forest\nlabels 2 a b\nclass_weights 1.5\n", f);
+  std::fclose(f);
+  EXPECT_FALSE(load_activity_model(path, error));
+  EXPECT_NE(error.find("broken.kam:4: bad class_weights"), std::string::npos) << error;
   EXPECT_FALSE(load_activity_model(path + ".missing", error));
   std::remove(path.c_str());
 }

@@ -37,10 +37,9 @@ struct Collect final : EventSink {
   void emit(const Event& e) override { events.push_back(e); }
 };
 
-/// still for [0, change_s), then a 2 Hz, 3 m/s^2 bounce; 100 Hz.
-std::vector<Event> run(const ActivityClassifierSettings& s, double change_s, double end_s) {
-  ActivityClassifier c(s);
-  Collect sink;
+/// Calls f(frame) for: still for [0, change_s), then a 2 Hz, 3 m/s^2 bounce; 100 Hz.
+template <typename F>
+void for_each_frame(double change_s, double end_s, F f) {
   ImuSample sample;
   ImuFrame frame;
   frame.sample = &sample;
@@ -52,8 +51,14 @@ std::vector<Event> run(const ActivityClassifierSettings& s, double change_s, dou
     sample.t_us = static_cast<int64_t>(std::llround(t * 1e6)) + 1000000;  // starts at 1 s
     sample.accel_mps2 = Vec3{0, 0, 9.81f + lin};
     frame.linear_accel_world_mps2 = Vec3{0, 0, lin};
-    c.on_imu(frame, sink);
+    f(frame);
   }
+}
+
+std::vector<Event> run(const ActivityClassifierSettings& s, double change_s, double end_s) {
+  ActivityClassifier c(s);
+  Collect sink;
+  for_each_frame(change_s, end_s, [&](const ImuFrame& frame) { c.on_imu(frame, sink); });
   return sink.events;
 }
 
@@ -230,6 +235,85 @@ TEST(ActivityClassifier, TheFilterIgnoresAnUnlikelyBlip) {
   EXPECT_EQ(run(s, 5.0, 5.3).size(), 1u);
   s.use_transitions = false;
   EXPECT_EQ(run(s, 5.0, 5.3).size(), 2u);
+}
+
+// Class weights scale each window's probabilities before the decision. A
+// forest of the stump twice and a tree that always says still gives the
+// bounce 2/3 moving; weighting still by 3 (1 against 2/3) keeps it still
+// throughout, and the settings' weights replace the model's.
+TEST(ActivityClassifier, ClassWeightsTipTheDecision) {
+  const ActivityTreeNode nodes[] = {{kStdFeature, 2, 0.5f}, {ActivityTreeNode::kLeaf, 0, 0.0f},
+                                    {ActivityTreeNode::kLeaf, 0, 1.0f}, {kStdFeature, 2, 0.5f},
+                                    {ActivityTreeNode::kLeaf, 0, 0.0f}, {ActivityTreeNode::kLeaf, 0, 1.0f},
+                                    {ActivityTreeNode::kLeaf, 0, 0.0f}};
+  const uint32_t offsets[] = {0, 3, 6};
+  ActivityModel m = stump_model();
+  m.tree_count = 3;
+  m.tree_offsets = offsets;
+  m.nodes = nodes;
+  m.node_count = 7;
+  m.confirm_windows = 1;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  std::vector<Event> ev = run(s, 5.0, 8.0);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[1].activity.label, 1);
+  EXPECT_NEAR(ev[1].activity.confidence, 2.0f / 3.0f, 1e-6f);
+  const float still_weighted[] = {3.0f, 1.0f};
+  m.class_weights = still_weighted;
+  ev = run(s, 5.0, 8.0);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].activity.label, 0);
+  const float even[] = {1.0f, 1.0f};
+  s.class_weights = even;
+  EXPECT_EQ(run(s, 5.0, 8.0).size(), 2u);
+  const float moving_weighted[] = {1.0f, 3.0f};  // the renormalised probability is the confidence
+  s.class_weights = moving_weighted;
+  ev = run(s, 5.0, 8.0);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_NEAR(ev[1].activity.confidence, 6.0f / 7.0f, 1e-6f);
+  const float zero[] = {1.0f, 0.0f};  // a weight must be positive: it scales a probability
+  m.class_weights = zero;
+  EXPECT_FALSE(activity_model_valid(m, ActivityFeatures::kFeatureCount));
+}
+
+// decide() on the model's probabilities of the same windows replays what
+// on_imu decides (the trainer scores its folds that way): the same events,
+// here with a change, a filter and periodic reports.
+TEST(ActivityClassifier, DecideOnStoredProbabilitiesReplaysOnImu) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 1;
+  m.window_stride_hops = 2;
+  const Sticky sticky(1e-3f);
+  m.transitions = sticky.transitions;
+  m.class_prior = sticky.prior;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  s.report_interval_s = 0.5f;
+  const std::vector<Event> live = run(s, 5.0, 10.0);
+  // The same stream through the features alone, then decide().
+  ActivityFeatureSettings fs;
+  fs.rate_hz = m.features.rate_hz;
+  fs.window_s = m.features.window_s;
+  fs.hop_s = m.features.hop_s;
+  fs.window_stride_hops = m.window_stride_hops;
+  ActivityFeatures features(fs);
+  ActivityClassifier replay(s);
+  Collect sink;
+  for_each_frame(5.0, 10.0, [&](const ImuFrame& frame) {
+    if (!features.on_imu(frame)) return;
+    float probs[kMaxActivityClasses];
+    activity_model_predict(m, features.window().features, probs);
+    replay.decide(probs, features.window().t_centre_us, frame.sample->t_us, features.stream_start_us(), sink);
+  });
+  ASSERT_GE(live.size(), 3u);
+  ASSERT_EQ(sink.events.size(), live.size());
+  for (size_t i = 0; i < live.size(); ++i) {
+    EXPECT_EQ(sink.events[i].t_us, live[i].t_us) << i;
+    EXPECT_EQ(sink.events[i].t_emit_us, live[i].t_emit_us) << i;
+    EXPECT_EQ(sink.events[i].activity.label, live[i].activity.label) << i;
+    EXPECT_EQ(sink.events[i].activity.confidence, live[i].activity.confidence) << i;
+  }
 }
 
 TEST(ActivityClassifier, ATransitionModelThatIsNoProbabilityIsRefused) {

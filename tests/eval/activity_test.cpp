@@ -27,11 +27,12 @@ namespace {
 // wrong, 0.9999 / 0.9999 before the step-shape features), latency 1.14 s
 // (1.24 s without the sway features; the forward filter waits for evidence;
 // it was 0.94 s with confirm 2 alone);
-// spsw phone 0.9730 / F1 0.9636, latency 0.50 s; watch 0.9710 / F1 0.9618, 0.49 s.
+// spsw phone 0.9730 / F1 0.9636, latency 0.50 s; watch 0.9718 / F1 0.9628,
+// 0.49 s (0.9710 / 0.9618 before its class weights).
 constexpr double kHaptMinAccuracy = 0.9995;
 constexpr double kHaptMinMacroF1 = 0.9995;
 constexpr double kSpswPhoneMinMacroF1 = 0.962;
-constexpr double kSpswWatchMinMacroF1 = 0.960;
+constexpr double kSpswWatchMinMacroF1 = 0.962;
 constexpr double kSpswMinAccuracy = 0.970;
 constexpr double kMaxMedianLatency_s = 1.3;
 constexpr double kSpswMaxMedianLatency_s = 0.6;
@@ -181,6 +182,39 @@ TEST(ActivityTrain, WritesTheTransitionsItLearntWithAFilterDecoding) {
   ActivityClassifierSettings cs;
   cs.model = &model->view();
   EXPECT_TRUE(ActivityClassifier(cs).filtering());
+  std::remove(out.c_str());
+}
+
+// `--class-weights`: the CV also scores per-class weights chosen nested (each
+// fold's on the other folds' rows), and a model chosen with them carries the
+// weights chosen on every fold's rows (a quick run as above; with 8 files,
+// 2 folds and 5 trees the weighted figure may or may not win, so the model
+// file is checked against what its comments say was chosen).
+TEST(ActivityTrain, ClassWeightsAreChosenNestedAndTravelWithTheModel) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const std::string out = testing::TempDir() + "/train_weights.kam";
+  const std::string cmd = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
+                          "/spsw' --device phone --max-files 8 --folds 2 --window 0.8 --hop 0.1 --settle 0.25 "
+                          "--types rtrees --trees 5 --confirm 1 --stride 2 --class-weights --out '" + out +
+                          "' >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::string error;
+  auto model = training::load_activity_model(out, error);
+  ASSERT_TRUE(model) << error;
+  bool scored_nested = false, chosen_weighted = false, chosen_plain = false;
+  for (const std::string& c : model->comments) {
+    scored_nested |= c.rfind("# cv rtrees, windows, class weights (nested) (2 folds by subject", 0) == 0;
+    chosen_weighted |= c == "# chosen: rtrees, windows, class weights (best row-by-row CV macro F1)";
+    chosen_plain |= c == "# chosen: rtrees, windows (best row-by-row CV macro F1)";
+  }
+  EXPECT_TRUE(scored_nested);
+  ASSERT_NE(chosen_weighted, chosen_plain);
+  if (chosen_plain) {
+    EXPECT_TRUE(model->class_weights.empty());
+  } else {
+    ASSERT_EQ(model->class_weights.size(), model->labels.size());
+    for (float w : model->class_weights) EXPECT_GT(w, 0.0f);
+  }
   std::remove(out.c_str());
 }
 
