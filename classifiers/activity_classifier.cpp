@@ -5,6 +5,7 @@
 namespace kinema {
 namespace {
 constexpr float kUsPerS = 1e6f;
+constexpr int kMaxHoldWindows = 255;  ///< the longest ActivityModel::min_windows
 }  // namespace
 
 // How far class c's probability is above the best other class's.
@@ -45,9 +46,11 @@ void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
     if (settings_.confirm_windows <= 0) settings_.confirm_windows = m->confirm_windows;
     filter_ = settings_.use_transitions && m->transitions != nullptr;
     class_weights_ = settings_.class_weights != nullptr ? settings_.class_weights : m->class_weights;
+    min_windows_ = settings_.min_windows != nullptr ? settings_.min_windows : m->min_windows;
   } else {
     filter_ = false;
     class_weights_ = nullptr;
+    min_windows_ = nullptr;
   }
   evidence_exponent_ = settings_.evidence_exponent > 0.0f ? settings_.evidence_exponent
                        : model_ != nullptr && model_->evidence_exponent > 0.0f ? model_->evidence_exponent
@@ -78,6 +81,7 @@ void ActivityClassifier::restart_decision() {
   window_run_start_us_ = 0;
   last_event_t_us_ = INT64_MIN;
   current_ = kNone;
+  windows_in_force_ = 0;
   current_confidence_ = 0.0f;
   candidate_ = kNone;
   run_ = 0;
@@ -108,9 +112,8 @@ void ActivityClassifier::on_imu(const ImuFrame& frame, EventSink& sink) {
   }
   if (completed) {
     const ActivityWindow& w = features_.window();
-    float probs[kMaxActivityClasses];
-    activity_model_predict(*model_, w.features, probs);
-    decide(probs, w.t_centre_us, frame.sample->t_us, features_.stream_start_us(), sink);
+    activity_model_predict(*model_, w.features, history_[history_head_]);
+    decide_slot(w.t_centre_us, frame.sample->t_us, sink);
   }
 }
 
@@ -139,15 +142,20 @@ void ActivityClassifier::decide(const float* model_probs, int64_t t_centre_us, i
     restart_decision();
     stream_start_us_ = stream_start_us;
   }
+  for (int c = 0; c < model_->class_count; ++c) history_[history_head_][c] = model_probs[c];
+  decide_slot(t_centre_us, t_emit_us, sink);
+}
+
+// The decision on the model's probabilities in history_[history_head_].
+void ActivityClassifier::decide_slot(int64_t t_centre_us, int64_t t_emit_us, EventSink& sink) {
   const int k = model_->class_count;
   ++windows_;
+  if (windows_in_force_ < kMaxHoldWindows) ++windows_in_force_;  // saturates: holds are uint8_t
   float* slot = history_[history_head_];
-  if (class_weights_ == nullptr) {
-    for (int c = 0; c < k; ++c) slot[c] = model_probs[c];
-  } else {
+  if (class_weights_ != nullptr) {
     float sum = 0.0f;
     for (int c = 0; c < k; ++c) {
-      slot[c] = model_probs[c] * class_weights_[c];
+      slot[c] *= class_weights_[c];
       sum += slot[c];
     }
     if (sum > 0.0f) {
@@ -178,7 +186,7 @@ void ActivityClassifier::decide(const float* model_probs, int64_t t_centre_us, i
     return previous_centre_us + static_cast<int64_t>(crossing_fraction(previous, now, k, c) * static_cast<float>(hop_us_));
   };
   if (best != window_best_) {
-    window_run_start_us_ = current_ == kNone ? stream_start_us : boundary(previous_smoothed_, smoothed_, best);
+    window_run_start_us_ = current_ == kNone ? stream_start_us_ : boundary(previous_smoothed_, smoothed_, best);
     window_best_ = best;
   }
   const float* decided = probabilities();
@@ -207,7 +215,7 @@ void ActivityClassifier::decide(const float* model_probs, int64_t t_centre_us, i
     candidate_ = best;
     run_ = 0;
     run_confidence_sum_ = 0.0f;
-    run_start_us_ = current_ == kNone ? stream_start_us : boundary(decided_before, decided, best);
+    run_start_us_ = current_ == kNone ? stream_start_us_ : boundary(decided_before, decided, best);
     // The filter lags the windows: their own run of this class began earlier,
     // though not before the last event (events stay in time order).
     if (best == window_best_ && window_run_start_us_ < run_start_us_) run_start_us_ = window_run_start_us_;
@@ -215,8 +223,10 @@ void ActivityClassifier::decide(const float* model_probs, int64_t t_centre_us, i
   }
   ++run_;
   run_confidence_sum_ += decided[best];
-  if (run_ >= settings_.confirm_windows) {
+  const bool held = min_windows_ != nullptr && current_ != kNone && windows_in_force_ < min_windows_[current_];
+  if (run_ >= settings_.confirm_windows && !held) {
     current_ = best;
+    windows_in_force_ = 0;
     current_confidence_ = run_confidence_sum_ / static_cast<float>(run_);
     candidate_ = kNone;
     run_ = 0;

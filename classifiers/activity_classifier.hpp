@@ -66,6 +66,10 @@ struct ActivityClassifierSettings {
   /// (then renormalised), in place of the model's ActivityModel::class_weights;
   /// nullptr = the model's (none when it has none). Not owned. Default nullptr.
   const float* class_weights = nullptr;
+  /// class_count minimum durations in classified windows, in place of the
+  /// model's ActivityModel::min_windows; nullptr = the model's (none when it
+  /// has none). Not owned. Default nullptr.
+  const uint8_t* min_windows = nullptr;
 };
 
 class ActivityClassifier final : public Detector {
@@ -116,6 +120,7 @@ class ActivityClassifier final : public Detector {
               EventSink& sink);
 
  private:
+  void decide_slot(int64_t t_centre_us, int64_t t_emit_us, EventSink& sink);
   void filter_step();
   static float margin(const float* p, int k, int c);
   void restart_decision();
@@ -124,6 +129,7 @@ class ActivityClassifier final : public Detector {
   ActivityClassifierSettings settings_;
   const ActivityModel* model_ = nullptr;
   const float* class_weights_ = nullptr;  ///< the settings' or the model's; nullptr = none
+  const uint8_t* min_windows_ = nullptr;  ///< the settings' or the model's; nullptr = none
   ActivityFeatures features_;
   int64_t hop_us_ = 0;
   int64_t smoothing_delay_us_ = 0;
@@ -142,6 +148,7 @@ class ActivityClassifier final : public Detector {
   int64_t last_event_t_us_ = INT64_MIN;  ///< t of the last event emitted (events stay in time order)
 
   int current_ = kNone;
+  int windows_in_force_ = 0;  ///< windows decided since current_ was reported
   float current_confidence_ = 0.0f;
   int candidate_ = kNone;
   int run_ = 0;

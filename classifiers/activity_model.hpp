@@ -101,6 +101,13 @@ struct ActivityModel {
   /// argmax maximises accuracy, which favours the long, common classes, while
   /// macro F1 weighs every class alike. nullptr = none (all 1).
   const float* class_weights = nullptr;
+  /// class_count minimum durations, in classified windows: once a change to
+  /// class c is reported, no other class is reported before c has been in
+  /// force for min_windows[c] windows (a class that wins meanwhile is reported
+  /// when the hold ends, dated where it began), chosen by the trainer on
+  /// out-of-fold predictions; a hold against the flicker at a boundary that
+  /// costs latency, not dating. nullptr = none.
+  const uint8_t* min_windows = nullptr;
 };
 
 /// Size of the model's arrays in bytes (what it costs in flash).
@@ -116,6 +123,7 @@ inline uint32_t activity_model_bytes(const ActivityModel& m) {
   if (m.tree_class != nullptr) bytes += m.tree_count * static_cast<uint32_t>(sizeof(uint16_t));
   if (m.transitions != nullptr) bytes += (m.class_count + 1u) * m.class_count * static_cast<uint32_t>(sizeof(float));
   if (m.class_weights != nullptr) bytes += m.class_count * static_cast<uint32_t>(sizeof(float));
+  if (m.min_windows != nullptr) bytes += m.class_count;
   if (m.kind == ActivityModelKind::kMlp && m.layer_sizes != nullptr) {
     bytes += (m.layer_count + 1u) * static_cast<uint32_t>(sizeof(uint16_t));
     bytes += m.weight_count * static_cast<uint32_t>(sizeof(float));

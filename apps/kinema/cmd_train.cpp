@@ -32,7 +32,8 @@ constexpr const char* kHelp =
     "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
     "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--stride N]\n"
-    "         [--evidence LIST] [--class-weights] [--drop-features NAMES] [--max-files N]\n"
+    "         [--evidence LIST] [--class-weights] [--min-windows]\n"
+    "         [--drop-features NAMES] [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
     "`label`), reports subject-wise K-fold cross-validation (`# subject:`) for\n"
@@ -67,6 +68,9 @@ constexpr const char* kHelp =
     "                    folds' out-of-fold rows only, and that is the figure\n"
     "                    reported and compared; the model gets the weights chosen\n"
     "                    on every fold's out-of-fold rows\n"
+    "  --min-windows     the same for a minimum duration per class, in classified\n"
+    "                    windows (0-10): once a class is reported no other is before\n"
+    "                    it has been in force that long (reported late, dated as before)\n"
     "  --drop-features NAMES  features (names as in the core, e.g.\n"
     "                    sway.yaw_rate_log_std) the model leaves out: trained on the\n"
     "                    others, it never reads them (features of another\n"
@@ -112,33 +116,75 @@ std::string decoding_name(float evidence) {
   return buf;
 }
 
-// The search for class weights (--class-weights): coordinate ascent on each
-// class's log weight over a grid, a few passes. A weight of e^1.5 = 4.5 (or
-// its inverse) already turns a 0.18 vote share into an even 0.5 against
-// 0.82; steps of 0.1 (10 %) are finer than the row-by-row F1 resolves.
-constexpr float kWeightLogRange = 1.5f;
-constexpr float kWeightLogStep = 0.1f;
-constexpr int kWeightPasses = 3;
+// Decision settings chosen on out-of-fold rows (--class-weights,
+// --min-windows), each class's by coordinate ascent over integer steps.
+struct Tuning {
+  std::vector<float> class_weights;  ///< empty: none
+  std::vector<uint8_t> min_windows;  ///< empty: none
+};
+using Steps = std::vector<int>;
 
-/// Per-class multiplicative weights that maximise `f1` (of the weights),
-/// starting from none (all 1); a change is kept only if it raises f1.
-std::vector<float> choose_class_weights(size_t class_count, const std::function<double(const std::vector<float>&)>& f1) {
-  std::vector<int> steps(class_count, 0);  // log weight / kWeightLogStep
-  const int max_step = static_cast<int>(std::lround(kWeightLogRange / kWeightLogStep));
-  const auto weights_of = [&](const std::vector<int>& st) {
-    std::vector<float> w;
-    for (int v : st) w.push_back(std::exp(static_cast<float>(v) * kWeightLogStep));
-    return w;
-  };
-  double best = f1(weights_of(steps));
-  for (int pass = 0; pass < kWeightPasses; ++pass) {
+// Class weights: log steps of 0.1 (10 %, finer than the row-by-row F1
+// resolves) up to e^1.5 = 4.5 either way, which already turns a 0.18 vote
+// share into an even 0.5 against 0.82.
+constexpr float kWeightLogStep = 0.1f;
+constexpr int kWeightMaxStep = 15;
+// Holds: up to 10 classified windows (2 s at spsw's 0.2 s: longer than most
+// of its segments).
+constexpr int kMaxHoldWindows = 10;
+constexpr int kTuningPasses = 3;
+
+struct TuningSearch {
+  const char* name;
+  int lo, hi;  ///< each class's step range; 0 = the decision without it
+  Tuning (*of)(const Steps&);
+  std::string (*text)(const Tuning&);
+};
+
+Tuning weights_of(const Steps& st) {
+  Tuning t;
+  for (int v : st) t.class_weights.push_back(std::exp(static_cast<float>(v) * kWeightLogStep));
+  return t;
+}
+
+Tuning holds_of(const Steps& st) {
+  Tuning t;
+  for (int v : st) t.min_windows.push_back(static_cast<uint8_t>(v));
+  return t;
+}
+
+std::string weights_text(const Tuning& t) {
+  std::string out;
+  char buf[32];
+  for (float v : t.class_weights) {
+    std::snprintf(buf, sizeof buf, " %.3f", static_cast<double>(v));
+    out += buf;
+  }
+  return out;
+}
+
+std::string holds_text(const Tuning& t) {
+  std::string out;
+  for (uint8_t h : t.min_windows) out += " " + std::to_string(h);
+  return out;
+}
+
+constexpr TuningSearch kWeightSearch{"class weights", -kWeightMaxStep, kWeightMaxStep, weights_of, weights_text};
+constexpr TuningSearch kHoldSearch{"min windows", 0, kMaxHoldWindows, holds_of, holds_text};
+
+/// The steps (one per class, from 0) that maximise `f1`; a change is kept
+/// only if it raises f1.
+Tuning choose_tuning(const TuningSearch& search, size_t class_count, const std::function<double(const Tuning&)>& f1) {
+  Steps steps(class_count, 0);
+  double best = f1(search.of(steps));
+  for (int pass = 0; pass < kTuningPasses; ++pass) {
     bool improved = false;
     for (size_t c = 0; c < class_count; ++c) {
-      for (int v = -max_step; v <= max_step; ++v) {
+      for (int v = search.lo; v <= search.hi; ++v) {
         if (v == steps[c]) continue;
-        std::vector<int> trial = steps;
+        Steps trial = steps;
         trial[c] = v;
-        const double f = f1(weights_of(trial));
+        const double f = f1(search.of(trial));
         if (f > best) {
           best = f;
           steps = trial;
@@ -148,17 +194,7 @@ std::vector<float> choose_class_weights(size_t class_count, const std::function<
     }
     if (!improved) break;
   }
-  return weights_of(steps);
-}
-
-std::string weights_text(const std::vector<float>& w) {
-  std::string out;
-  char buf[32];
-  for (float v : w) {
-    std::snprintf(buf, sizeof buf, " %.3f", static_cast<double>(v));
-    out += buf;
-  }
-  return out;
+  return search.of(steps);
 }
 
 std::string labels_text(const std::vector<std::string>& labels) {
@@ -170,9 +206,9 @@ std::string labels_text(const std::vector<std::string>& labels) {
 struct CvResult {
   training::ModelType type;
   float evidence = 0.0f;  ///< the decoding (decoding_name)
-  bool weighted = false;  ///< scored with nested class weights
-  std::vector<float> class_weights;  ///< weighted: chosen on every fold's out-of-fold rows
-  double in_sample_f1 = 0.0;         ///< weighted: macro F1 with those weights (optimistic)
+  const char* tuned = nullptr;  ///< scored with this TuningSearch's choice, nested; nullptr = none
+  Tuning tuning;               ///< tuned: chosen on every fold's out-of-fold rows
+  double in_sample_f1 = 0.0;   ///< tuned: macro F1 with that choice (optimistic)
   double window_accuracy = 0.0;
   bool rows_scored = false;
   double accuracy = 0.0, macro_f1 = 0.0, latency_s = 0.0;
@@ -185,6 +221,7 @@ int train_activity(Args& args) {
   std::string drop_arg;
   args.value("drop-features", drop_arg);
   const bool class_weights = args.flag("class-weights");
+  const bool min_windows = args.flag("min-windows");
   args.value("evidence", evidence_arg);
   args.value("out", out_path);
   args.value("device", device);
@@ -433,63 +470,70 @@ int train_activity(Args& args) {
       }
       // Row-by-row score of the files `take` accepts, their out-of-fold
       // probabilities weighted by `weights` (empty: none).
-      const auto score = [&](const std::function<bool(const FileData&)>& take, const std::vector<float>& weights,
-                             eval::ActivityScore& out) {
+      using Take = std::function<bool(const FileData&)>;
+      const auto score = [&](const Take& take, const Tuning& tuning, eval::ActivityScore& out) {
         for (size_t i = 0; i < files.size(); ++i) {
           const ActivityModel* m = fold_views[static_cast<size_t>(files[i].fold)];
           if (m == nullptr || !take(files[i])) continue;
           ActivityClassifierSettings cs = decision;
           cs.model = m;
-          cs.class_weights = weights.empty() ? nullptr : weights.data();
+          cs.class_weights = tuning.class_weights.empty() ? nullptr : tuning.class_weights.data();
+          cs.min_windows = tuning.min_windows.empty() ? nullptr : tuning.min_windows.data();
           out.add_file(files[i].truth, eval::replay_decisions(cs, classified[i], oof[i].data()), settle_s);
         }
       };
-      const auto report = [&](CvResult r, const eval::ActivityScore& s, const std::string& how) {
+      const auto report = [&](CvResult r, const eval::ActivityScore& s) {
         r.evidence = evidence;
         r.accuracy = s.accuracy();
         r.macro_f1 = s.macro_f1();
         r.latency_s = s.median_latency_s();
         std::printf(
-            "# cv %-6s %s%s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | %.0f s\n",
-            training::model_type_name(type), decoding_name(evidence).c_str(), how.c_str(), r.window_accuracy,
-            r.accuracy, r.macro_f1, r.latency_s, r.model_bytes, seconds_since(t_type));
+            "# cv %-6s %s%s%s%s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | "
+            "%.0f s\n",
+            training::model_type_name(type), decoding_name(evidence).c_str(), r.tuned ? ", " : "",
+            r.tuned ? r.tuned : "", r.tuned ? " (nested)" : "", r.window_accuracy, r.accuracy, r.macro_f1,
+            r.latency_s, r.model_bytes, seconds_since(t_type));
         std::printf("%s", eval::format_activity_report(s).c_str());
         std::fflush(stdout);
         results.push_back(std::move(r));
       };
+      const Take every = [](const FileData&) { return true; };
       eval::ActivityScore plain(labels);
-      score([](const FileData&) { return true; }, {}, plain);
-      report(base, plain, "");
-      if (!class_weights) continue;
-      // Nested: fold k's weights are chosen on the other folds' out-of-fold
-      // rows only, then fold k is scored with them.
-      const auto f1_with = [&](const std::function<bool(const FileData&)>& take) {
-        return [&, take](const std::vector<float>& w) {
-          eval::ActivityScore s(labels);
-          score(take, w, s);
-          return s.macro_f1();
+      score(every, {}, plain);
+      report(base, plain);
+      std::vector<const TuningSearch*> searches;
+      if (class_weights) searches.push_back(&kWeightSearch);
+      if (min_windows) searches.push_back(&kHoldSearch);
+      for (const TuningSearch* search : searches) {
+        const auto f1_on = [&](const Take& take) {
+          return [&, take](const Tuning& t) {
+            eval::ActivityScore s(labels);
+            score(take, t, s);
+            return s.macro_f1();
+          };
         };
-      };
-      eval::ActivityScore nested(labels);
-      std::string per_fold;
-      for (int fold = 0; fold < folds; ++fold) {
-        if (fold_views[static_cast<size_t>(fold)] == nullptr) continue;
-        const std::vector<float> w =
-            choose_class_weights(class_count, f1_with([fold](const FileData& f) { return f.fold != fold; }));
-        score([fold](const FileData& f) { return f.fold == fold; }, w, nested);
-        per_fold += "\n#   fold " + std::to_string(fold) + ":" + weights_text(w);
+        // Nested: fold k's choice is made on the other folds' out-of-fold
+        // rows only, then fold k is scored with it.
+        eval::ActivityScore nested(labels);
+        std::string per_fold;
+        for (int fold = 0; fold < folds; ++fold) {
+          if (fold_views[static_cast<size_t>(fold)] == nullptr) continue;
+          const Tuning t = choose_tuning(*search, class_count, f1_on([fold](const FileData& f) { return f.fold != fold; }));
+          score([fold](const FileData& f) { return f.fold == fold; }, t, nested);
+          per_fold += "\n#   fold " + std::to_string(fold) + ":" + search->text(t);
+        }
+        CvResult tuned = base;
+        tuned.tuned = search->name;
+        tuned.tuning = choose_tuning(*search, class_count, f1_on(every));
+        eval::ActivityScore in_sample(labels);
+        score(every, tuned.tuning, in_sample);
+        tuned.in_sample_f1 = in_sample.macro_f1();
+        std::printf("# %s (%s) chosen on the other folds' rows:%s\n# on every fold's rows:%s (in-sample macro F1 "
+                    "%.4f, optimistic)\n",
+                    search->name, labels_text(labels).c_str(), per_fold.c_str(), search->text(tuned.tuning).c_str(),
+                    tuned.in_sample_f1);
+        report(std::move(tuned), nested);
       }
-      CvResult weighted = base;
-      weighted.weighted = true;
-      weighted.class_weights = choose_class_weights(class_count, f1_with([](const FileData&) { return true; }));
-      eval::ActivityScore in_sample(labels);
-      score([](const FileData&) { return true; }, weighted.class_weights, in_sample);
-      weighted.in_sample_f1 = in_sample.macro_f1();
-      std::printf("# class weights (%s) chosen on the other folds' rows:%s\n# on every fold's rows:%s (in-sample "
-                  "macro F1 %.4f, optimistic)\n",
-                  labels_text(labels).c_str(), per_fold.c_str(), weights_text(weighted.class_weights).c_str(),
-                  weighted.in_sample_f1);
-      report(std::move(weighted), nested, ", class weights (nested)");
     }
   }
   // 3. The best exportable type, trained on everything.
@@ -517,7 +561,8 @@ int train_activity(Args& args) {
     core->transitions = std::move(temporal.transitions);
     core->evidence_exponent = best->evidence;
   }
-  core->class_weights = best->class_weights;
+  core->class_weights = best->tuning.class_weights;
+  core->min_windows = best->tuning.min_windows;
   char line[256];
   std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", pos[0].c_str(),
                 device.empty() ? "" : ", device ", device.c_str(), files.size(), subjects.size(), all.rows());
@@ -526,9 +571,10 @@ int train_activity(Args& args) {
   for (const CvResult& r : results) {
     if (r.rows_scored) {
       std::snprintf(line, sizeof line,
-                    "# cv %s, %s%s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; windows %.4f",
-                    training::model_type_name(r.type), decoding_name(r.evidence).c_str(),
-                    r.weighted ? ", class weights (nested)" : "", folds, settle_s, r.accuracy, r.macro_f1,
+                    "# cv %s, %s%s%s%s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; "
+                    "windows %.4f",
+                    training::model_type_name(r.type), decoding_name(r.evidence).c_str(), r.tuned ? ", " : "",
+                    r.tuned ? r.tuned : "", r.tuned ? " (nested)" : "", folds, settle_s, r.accuracy, r.macro_f1,
                     r.window_accuracy);
     } else {
       std::snprintf(line, sizeof line, "# cv %s (%d folds by subject): windows %.4f; not exportable",
@@ -536,13 +582,13 @@ int train_activity(Args& args) {
     }
     core->comments.push_back(line);
   }
-  std::snprintf(line, sizeof line, "# chosen: %s, %s%s (best row-by-row CV macro F1)",
+  std::snprintf(line, sizeof line, "# chosen: %s, %s%s%s (best row-by-row CV macro F1)",
                 training::model_type_name(best->type), decoding_name(best->evidence).c_str(),
-                best->weighted ? ", class weights" : "");
+                best->tuned ? ", " : "", best->tuned ? best->tuned : "");
   core->comments.push_back(line);
-  if (best->weighted) {
-    std::snprintf(line, sizeof line, "# class weights chosen on every fold's out-of-fold rows (in-sample macro F1 %.4f)",
-                  best->in_sample_f1);
+  if (best->tuned) {
+    std::snprintf(line, sizeof line, "# %s chosen on every fold's out-of-fold rows (in-sample macro F1 %.4f)",
+                  best->tuned, best->in_sample_f1);
     core->comments.push_back(line);
   }
   std::string error;

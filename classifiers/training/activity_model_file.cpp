@@ -75,6 +75,7 @@ const ActivityModel& HostActivityModel::view() {
   view_.transitions = transitions.empty() ? nullptr : transitions.data();
   view_.evidence_exponent = evidence_exponent;
   view_.class_weights = class_weights.empty() ? nullptr : class_weights.data();
+  view_.min_windows = min_windows.empty() ? nullptr : min_windows.data();
   return view_;
 }
 
@@ -155,6 +156,13 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
       if (m->labels.empty() || !read_n(in, m->labels.size(), m->class_weights)) {
         return fail("bad class_weights (after labels)");
       }
+    } else if (key == "min_windows") {
+      std::vector<int> holds;
+      if (m->labels.empty() || !read_n(in, m->labels.size(), holds)) return fail("bad min_windows (after labels)");
+      for (int h : holds) {
+        if (h < 0 || h > UINT8_MAX) return fail("bad min_windows (0..255 windows)");
+        m->min_windows.push_back(static_cast<uint8_t>(h));
+      }
     } else if (key == "trees") {
       size_t trees = 0;
       if (!(in >> trees >> pending_nodes) || trees == 0 || pending_nodes == 0) return fail("bad trees line");
@@ -222,6 +230,11 @@ bool save_activity_model(HostActivityModel& m, const std::string& path, std::str
   }
   if (m.evidence_exponent > 0.0f) out << "evidence " << fmt(m.evidence_exponent) << '\n';
   if (!m.class_weights.empty()) floats("class_weights", m.class_weights);
+  if (!m.min_windows.empty()) {
+    out << "min_windows";
+    for (uint8_t h : m.min_windows) out << ' ' << static_cast<int>(h);
+    out << '\n';
+  }
   if (m.kind == ActivityModelKind::kMlp) {
     out << "mlp " << (m.layer_sizes.size() - 1);
     for (uint16_t s : m.layer_sizes) out << ' ' << s;
@@ -276,7 +289,7 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
   const auto flt = [&](float x) { o << cfloat(x); };
   std::string trees = "nullptr", offsets = "nullptr", classes = "nullptr", sizes = "nullptr", weights = "nullptr",
               in_scale = "nullptr", out_scale = "nullptr", prior = "nullptr", transitions = "nullptr",
-              class_weights;
+              optional_fields;  // the fields after the temporal model, when the model has them
   if (!m.transitions.empty()) {
     array("float", "kClassPrior", m.class_prior, flt);
     array("float", "kTransitions", m.transitions, flt);
@@ -284,10 +297,16 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
     transitions = "kTransitions";
   }
   if (!m.class_weights.empty()) {
-    // Only a model with weights names them: the source of one without stays
-    // as it was before the field existed.
+    // Only a model with weights (or holds) names them: the source of one
+    // without stays as it was before the fields existed.
     array("float", "kClassWeights", m.class_weights, flt);
-    class_weights = "    kClassWeights,\n";
+    optional_fields = "    kClassWeights,\n";
+  }
+  if (!m.min_windows.empty()) {
+    o << "inline constexpr uint8_t kMinWindows[] = {";
+    for (size_t i = 0; i < m.min_windows.size(); ++i) o << (i ? ", " : "") << static_cast<int>(m.min_windows[i]);
+    o << "};\n";
+    optional_fields = (optional_fields.empty() ? std::string("    nullptr,\n") : optional_fields) + "    kMinWindows,\n";
   }
   if (m.kind == ActivityModelKind::kMlp) {
     array("uint16_t", "kLayerSizes", m.layer_sizes, num);
@@ -321,7 +340,7 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
     << in_scale << ", " << out_scale << ", " << cfloat(v.activation_alpha) << ", " << cfloat(v.activation_beta) << ",\n"
     << "    " << static_cast<int>(v.confirm_windows) << ", " << static_cast<int>(v.window_stride_hops) << ",\n"
     << "    " << transitions << ", " << prior << ", " << cfloat(v.evidence_exponent) << ",\n"
-    << class_weights << "};\n\n}  // namespace " << ns << '\n';
+    << optional_fields << "};\n\n}  // namespace " << ns << '\n';
   return o.str();
 }
 

@@ -17,6 +17,8 @@
 //   evidence E               (optional) the filter's evidence exponent
 //   class_weights W...       (optional) one weight per label on the window
 //                            probabilities (ActivityModel::class_weights)
+//   min_windows N...         (optional) one hold per label, classified windows
+//                            (ActivityModel::min_windows)
 //   trees T NODES            (forest, boost) then `offsets O...`, for boost
 //                            `classes C...`, then NODES lines `node F R V`
 //   mlp L SIZE...            (mlp) then `activation ALPHA BETA`,
@@ -54,6 +56,7 @@ class HostActivityModel {
   std::vector<float> transitions;  ///< ActivityModel::transitions (empty: none)
   float evidence_exponent = 0.0f;  ///< ActivityModel::evidence_exponent
   std::vector<float> class_weights;  ///< ActivityModel::class_weights (empty: none)
+  std::vector<uint8_t> min_windows;  ///< ActivityModel::min_windows (empty: none)
   std::vector<std::string> comments;  ///< '#' lines: provenance, CV figures
 
   /// The core view of the arrays above; valid while this object lives and

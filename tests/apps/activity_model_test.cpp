@@ -118,6 +118,19 @@ void expect_same_predictions(ModelType type) {
   const std::string weighted_src = activity_model_source(*weighted, "test_ns", "x.kam");
   EXPECT_NE(weighted_src.find("kTransitions, kClassPrior, 0.5f,\n    kClassWeights,\n};"), std::string::npos);
   EXPECT_NE(weighted_src.find("kClassWeights[] = {\n    2.0f, 1.0f, 0.5f, 1.25f,\n};"), std::string::npos);
+  // Minimum durations likewise, after the weights (nullptr when there are none).
+  weighted->min_windows = {0, 3, 10, 255};
+  ASSERT_TRUE(save_activity_model(*weighted, path, error)) << error;
+  auto held = load_activity_model(path, error);
+  ASSERT_TRUE(held) << error;
+  EXPECT_EQ(held->min_windows, weighted->min_windows);
+  EXPECT_EQ(activity_model_bytes(held->view()), activity_model_bytes(loaded->view()) + kClasses);
+  EXPECT_NE(activity_model_source(*held, "test_ns", "x.kam").find("    kClassWeights,\n    kMinWindows,\n};"),
+            std::string::npos);
+  held->class_weights.clear();
+  const std::string held_src = activity_model_source(*held, "test_ns", "x.kam");
+  EXPECT_NE(held_src.find("    nullptr,\n    kMinWindows,\n};"), std::string::npos);
+  EXPECT_NE(held_src.find("inline constexpr uint8_t kMinWindows[] = {0, 3, 10, 255};"), std::string::npos);
   std::remove(path.c_str());
 }
 
@@ -186,6 +199,11 @@ TEST(ActivityModelFile, RejectsBrokenFiles) {
   std::fclose(f);
   EXPECT_FALSE(load_activity_model(path, error));
   EXPECT_NE(error.find("broken.kam:4: bad class_weights"), std::string::npos) << error;
+  f = std::fopen(path.c_str(), "w");  // a hold past what a byte holds
+  std::fputs("kinema-activity-model 1\nkind forest\nlabels 2 a b\nmin_windows 3 256\n", f);
+  std::fclose(f);
+  EXPECT_FALSE(load_activity_model(path, error));
+  EXPECT_NE(error.find("broken.kam:4: bad min_windows"), std::string::npos) << error;
   EXPECT_FALSE(load_activity_model(path + ".missing", error));
   std::remove(path.c_str());
 }

@@ -37,9 +37,10 @@ struct Collect final : EventSink {
   void emit(const Event& e) override { events.push_back(e); }
 };
 
-/// Calls f(frame) for: still for [0, change_s), then a 2 Hz, 3 m/s^2 bounce; 100 Hz.
+/// Calls f(frame) for: still for [0, change_s), then a 2 Hz, 3 m/s^2 bounce
+/// until bounce_end_s, then still again; 100 Hz.
 template <typename F>
-void for_each_frame(double change_s, double end_s, F f) {
+void for_each_frame(double change_s, double end_s, F f, double bounce_end_s = 1e9) {
   ImuSample sample;
   ImuFrame frame;
   frame.sample = &sample;
@@ -47,7 +48,8 @@ void for_each_frame(double change_s, double end_s, F f) {
   frame.gravity_device_mps2 = Vec3{0, 0, 9.81f};
   for (int i = 0; i < static_cast<int>(end_s * 100); ++i) {
     const double t = i / 100.0;
-    const float lin = t < change_s ? 0.0f : static_cast<float>(3.0 * std::sin(2 * kPi * 2.0 * t));
+    const bool bouncing = t >= change_s && t < bounce_end_s;
+    const float lin = bouncing ? static_cast<float>(3.0 * std::sin(2 * kPi * 2.0 * t)) : 0.0f;
     sample.t_us = static_cast<int64_t>(std::llround(t * 1e6)) + 1000000;  // starts at 1 s
     sample.accel_mps2 = Vec3{0, 0, 9.81f + lin};
     frame.linear_accel_world_mps2 = Vec3{0, 0, lin};
@@ -55,10 +57,11 @@ void for_each_frame(double change_s, double end_s, F f) {
   }
 }
 
-std::vector<Event> run(const ActivityClassifierSettings& s, double change_s, double end_s) {
+std::vector<Event> run(const ActivityClassifierSettings& s, double change_s, double end_s,
+                       double bounce_end_s = 1e9) {
   ActivityClassifier c(s);
   Collect sink;
-  for_each_frame(change_s, end_s, [&](const ImuFrame& frame) { c.on_imu(frame, sink); });
+  for_each_frame(change_s, end_s, [&](const ImuFrame& frame) { c.on_imu(frame, sink); }, bounce_end_s);
   return sink.events;
 }
 
@@ -275,6 +278,32 @@ TEST(ActivityClassifier, ClassWeightsTipTheDecision) {
   const float zero[] = {1.0f, 0.0f};  // a weight must be positive: it scales a probability
   m.class_weights = zero;
   EXPECT_FALSE(activity_model_valid(m, ActivityFeatures::kFeatureCount));
+}
+
+// A minimum duration holds the reported class: a change that wins within
+// it is reported when it ends, dated where it began; a blip within it is
+// never reported.
+TEST(ActivityClassifier, AMinimumDurationHoldsTheClassButNotTheDating) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 1;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  const std::vector<Event> free_run = run(s, 1.5, 8.0);
+  ASSERT_EQ(free_run.size(), 2u);
+  const uint8_t still_held[] = {40, 0};  // 4 s of 0.1 s windows after still is reported
+  m.min_windows = still_held;
+  const std::vector<Event> held = run(s, 1.5, 8.0);
+  ASSERT_EQ(held.size(), 2u);
+  EXPECT_EQ(held[1].activity.label, 1);
+  EXPECT_EQ(held[1].t_us, free_run[1].t_us);
+  EXPECT_EQ(held[1].t_emit_us, held[0].t_emit_us + 40 * 100000);
+  EXPECT_GT(held[1].t_emit_us, free_run[1].t_emit_us + 1000000);
+  // A 1 s bounce: reported free, not within the hold; the settings' holds
+  // replace the model's.
+  EXPECT_EQ(run(s, 1.5, 8.0, 2.5).size(), 1u);
+  const uint8_t none[] = {0, 0};
+  s.min_windows = none;
+  EXPECT_EQ(run(s, 1.5, 8.0, 2.5).size(), 3u);
 }
 
 // decide() on the model's probabilities of the same windows replays what
