@@ -1,15 +1,18 @@
 // kinema — activity classifier: ActivityFeatures windows through an
 // ActivityModel, with hysteresis, as ACTIVITY events.
 //
-// Each window's class probabilities are averaged over the last
-// `smoothing_windows` windows; when the model carries a transition matrix
+// Each window's class probabilities are scaled by the model's class weights
+// when it has them (renormalised: the trainer chooses them for macro F1) and
+// averaged over the last `smoothing_windows` windows; when the model carries a transition matrix
 // (learned from the training labels: how long each activity lasts and which
 // follows which), they then drive a forward filter (the HMM forward
 // recursion, one K x K step per classified window, with the probabilities
 // divided by the class prior as scaled likelihoods: Bourlard & Morgan,
 // "Connectionist Speech Recognition", 1994), whose belief is what is decided
 // on; a class other than the reported one must then win `confirm_windows`
-// windows in a row before it is reported (against flicker). The event's `t`
+// windows in a row before it is reported (against flicker), and, when the
+// model gives minimum durations, not before the reported class has been in
+// force for its min_windows. The event's `t`
 // is when the new activity is judged to have started: between the centres
 // of the last window of the old activity and the first the new one won (a
 // hop times the window stride apart), where the new class's margin over the
@@ -114,8 +117,8 @@ class ActivityClassifier final : public Detector {
   /// for it (class_count values), its centre, the sample that completed it and
   /// the features' stream start (a new one restarts the decision): what
   /// on_imu does after the features and the model. Lets a host replay the
-  /// decision on stored window probabilities (the trainer's search for class
-  /// weights) without recomputing the features.
+  /// decision on stored window probabilities (the trainer's cross-validation
+  /// and its search for class weights) without recomputing the features.
   void decide(const float* model_probs, int64_t t_centre_us, int64_t t_emit_us, int64_t stream_start_us,
               EventSink& sink);
 

@@ -7,8 +7,12 @@
 // each model type is trained on K-1 folds and scored on the held-out one both
 // per window (OpenCV's prediction) and, for the exportable types, row by row
 // through the core classifier with its hysteresis, exactly as `kinema eval
-// activity` scores. The type with the best row-by-row macro F1 (accuracy on
-// ties) is trained on everything and written.
+// activity` scores (the classifier's decision replayed on the core model's
+// probabilities for the windows it classifies: the events a full run gives).
+// Optionally the decision's class weights or minimum durations are chosen
+// nested (fold k's on the other folds' out-of-fold rows). The (type,
+// decoding) with the best row-by-row macro F1 (accuracy on ties) is trained
+// on everything and written.
 #include <chrono>
 #include <cmath>
 #include <cstdio>

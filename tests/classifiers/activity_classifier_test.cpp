@@ -174,6 +174,16 @@ struct Sticky {
   explicit Sticky(float p_change) : transitions{1.0f - p_change, p_change, p_change, 1.0f - p_change} {}
 };
 
+/// The stump with confirm 1, filtered through `sticky`'s transitions (which
+/// must outlive the model).
+ActivityModel filtered_stump(const Sticky& sticky) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 1;
+  m.transitions = sticky.transitions;
+  m.class_prior = sticky.prior;
+  return m;
+}
+
 // The forward filter takes a change only once the windows' evidence outweighs
 // the transitions' odds against it: with a stump's 0/1 votes floored at 0.01,
 // each window is worth a factor of 100, so odds of 1e-6 need three windows
@@ -207,11 +217,8 @@ TEST(ActivityClassifier, TheFilterWaitsForTheEvidenceTheTransitionsAskFor) {
 // A change the filter takes late is dated back to the windows' own run of
 // it, but never before an event already emitted (a periodic report).
 TEST(ActivityClassifier, FilteredChangesAndReportsKeepTimeOrder) {
-  ActivityModel m = stump_model();
-  m.confirm_windows = 1;
   const Sticky sticky(1e-6f);
-  m.transitions = sticky.transitions;
-  m.class_prior = sticky.prior;
+  const ActivityModel m = filtered_stump(sticky);
   ActivityClassifierSettings s;
   s.model = &m;
   s.report_interval_s = 0.1f;  // a report every window
@@ -227,11 +234,8 @@ TEST(ActivityClassifier, FilteredChangesAndReportsKeepTimeOrder) {
 
 // A bounce shorter than the evidence the transitions ask for is no change.
 TEST(ActivityClassifier, TheFilterIgnoresAnUnlikelyBlip) {
-  ActivityModel m = stump_model();
-  m.confirm_windows = 1;
   const Sticky sticky(1e-30f);  // 15 windows of evidence
-  m.transitions = sticky.transitions;
-  m.class_prior = sticky.prior;
+  const ActivityModel m = filtered_stump(sticky);
   ActivityClassifierSettings s;
   s.model = &m;
   s.evidence_exponent = 1.0f;
@@ -286,36 +290,33 @@ TEST(ActivityClassifier, ClassWeightsTipTheDecision) {
 TEST(ActivityClassifier, AMinimumDurationHoldsTheClassButNotTheDating) {
   ActivityModel m = stump_model();
   m.confirm_windows = 1;
-  ActivityClassifierSettings s;
-  s.model = &m;
-  const std::vector<Event> free_run = run(s, 1.5, 8.0);
-  ASSERT_EQ(free_run.size(), 2u);
   const uint8_t still_held[] = {40, 0};  // 4 s of 0.1 s windows after still is reported
   m.min_windows = still_held;
-  const std::vector<Event> held = run(s, 1.5, 8.0);
+  const uint8_t none[] = {0, 0};
+  ActivityClassifierSettings unheld;  // the settings' holds replace the model's
+  unheld.model = &m;
+  unheld.min_windows = none;
+  ActivityClassifierSettings held_settings;
+  held_settings.model = &m;
+  const std::vector<Event> free_run = run(unheld, 1.5, 8.0), held = run(held_settings, 1.5, 8.0);
+  ASSERT_EQ(free_run.size(), 2u);
   ASSERT_EQ(held.size(), 2u);
   EXPECT_EQ(held[1].activity.label, 1);
   EXPECT_EQ(held[1].t_us, free_run[1].t_us);
   EXPECT_EQ(held[1].t_emit_us, held[0].t_emit_us + 40 * 100000);
   EXPECT_GT(held[1].t_emit_us, free_run[1].t_emit_us + 1000000);
-  // A 1 s bounce: reported free, not within the hold; the settings' holds
-  // replace the model's.
-  EXPECT_EQ(run(s, 1.5, 8.0, 2.5).size(), 1u);
-  const uint8_t none[] = {0, 0};
-  s.min_windows = none;
-  EXPECT_EQ(run(s, 1.5, 8.0, 2.5).size(), 3u);
+  // A 1 s bounce: reported without the hold, not within it.
+  EXPECT_EQ(run(unheld, 1.5, 8.0, 2.5).size(), 3u);
+  EXPECT_EQ(run(held_settings, 1.5, 8.0, 2.5).size(), 1u);
 }
 
 // decide() on the model's probabilities of the same windows replays what
 // on_imu decides (the trainer scores its folds that way): the same events,
 // here with a change, a filter and periodic reports.
 TEST(ActivityClassifier, DecideOnStoredProbabilitiesReplaysOnImu) {
-  ActivityModel m = stump_model();
-  m.confirm_windows = 1;
-  m.window_stride_hops = 2;
   const Sticky sticky(1e-3f);
-  m.transitions = sticky.transitions;
-  m.class_prior = sticky.prior;
+  ActivityModel m = filtered_stump(sticky);
+  m.window_stride_hops = 2;
   ActivityClassifierSettings s;
   s.model = &m;
   s.report_interval_s = 0.5f;

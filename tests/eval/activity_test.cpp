@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -145,6 +146,23 @@ TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
   EXPECT_GE(share, kDefaultModelMinPocketWalkingShare);
 }
 
+/// A quick `kinema train activity` run on 8 spsw phone files (2 folds, a
+/// forest of 5, the spsw models' windows, stride and confirm count) with
+/// `options`, written to `out`; the model read back, or nullptr (a failure
+/// already reported).
+std::unique_ptr<training::HostActivityModel> train_quick_spsw_phone_model(const std::string& options,
+                                                                          const std::string& out) {
+  const std::string cmd = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
+                          "/spsw' --device phone --max-files 8 --folds 2 --window 0.8 --hop 0.1 --settle 0.25 "
+                          "--types rtrees --trees 5 --confirm 1 --stride 2 " + options + " --out '" + out +
+                          "' >/dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::string error;
+  auto model = training::load_activity_model(out, error);
+  EXPECT_TRUE(model) << error;
+  return model;
+}
+
 // `kinema train` learns the temporal model from the training labels and
 // writes it with a filter decoding: the prior and transitions of the spsw
 // classes, which follow the recordings' order (seated is left for
@@ -153,14 +171,8 @@ TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
 TEST(ActivityTrain, WritesTheTransitionsItLearntWithAFilterDecoding) {
   if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
   const std::string out = testing::TempDir() + "/train_filter.kam";
-  const std::string cmd = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
-                          "/spsw' --device phone --max-files 8 --folds 2 --window 0.8 --hop 0.1 --settle 0.25 "
-                          "--types rtrees --trees 5 --confirm 1 --stride 2 --evidence 2 --out '" + out +
-                          "' >/dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  std::string error;
-  auto model = training::load_activity_model(out, error);
-  ASSERT_TRUE(model) << error;
+  auto model = train_quick_spsw_phone_model("--evidence 2", out);
+  ASSERT_TRUE(model);
   const size_t k = model->labels.size();
   ASSERT_EQ(model->class_prior.size(), k);
   ASSERT_EQ(model->transitions.size(), k * k);
@@ -193,14 +205,8 @@ TEST(ActivityTrain, WritesTheTransitionsItLearntWithAFilterDecoding) {
 TEST(ActivityTrain, ClassWeightsAreChosenNestedAndTravelWithTheModel) {
   if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
   const std::string out = testing::TempDir() + "/train_weights.kam";
-  const std::string cmd = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
-                          "/spsw' --device phone --max-files 8 --folds 2 --window 0.8 --hop 0.1 --settle 0.25 "
-                          "--types rtrees --trees 5 --confirm 1 --stride 2 --class-weights --out '" + out +
-                          "' >/dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  std::string error;
-  auto model = training::load_activity_model(out, error);
-  ASSERT_TRUE(model) << error;
+  auto model = train_quick_spsw_phone_model("--class-weights", out);
+  ASSERT_TRUE(model);
   bool scored_nested = false, chosen_weighted = false, chosen_plain = false;
   for (const std::string& c : model->comments) {
     scored_nested |= c.rfind("# cv rtrees, windows, class weights (nested) (2 folds by subject", 0) == 0;
