@@ -37,6 +37,7 @@ constexpr const char* kHelp =
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
     "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--stride N]\n"
     "         [--evidence LIST] [--class-weights] [--min-windows]\n"
+    "         [--fully-nested]\n"
     "         [--drop-features NAMES] [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
@@ -75,6 +76,8 @@ constexpr const char* kHelp =
     "  --min-windows     the same for a minimum duration per class, in classified\n"
     "                    windows (0-10): once a class is reported no other is before\n"
     "                    it has been in force that long (reported late, dated as before)\n"
+    "  --fully-nested    with those: fold k's choice is made on out-of-fold rows of\n"
+    "                    models trained without fold k too (K-1 more models per fold)\n"
     "  --drop-features NAMES  features (names as in the core, e.g.\n"
     "                    sway.yaw_rate_log_std) the model leaves out: trained on the\n"
     "                    others, it never reads them (features of another\n"
@@ -226,6 +229,8 @@ int train_activity(Args& args) {
   args.value("drop-features", drop_arg);
   const bool class_weights = args.flag("class-weights");
   const bool min_windows = args.flag("min-windows");
+  const bool fully_nested = args.flag("fully-nested");
+  const char* const nesting = fully_nested ? " (fully nested)" : " (nested)";
   args.value("evidence", evidence_arg);
   args.value("out", out_path);
   args.value("device", device);
@@ -265,6 +270,8 @@ int train_activity(Args& args) {
     else bad = true;
   }
   bad |= decodings.empty();
+  // Fully nested: fold k's inner models leave out k and the fold they predict.
+  bad |= fully_nested && (folds < 3 || !(class_weights || min_windows));
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1 || out_path.empty() || bad || folds < 2 ||
       params.rtrees_trees < 1) {
@@ -378,11 +385,12 @@ int train_activity(Args& args) {
   std::fflush(stdout);
 
   // 2. Cross-validation per type.
-  const auto gather = [&](int fold, bool held_out) {
+  // The training windows of every fold but `skip` and `also_skip` (-1: none).
+  const auto gather = [&](int skip, int also_skip) {
     training::TrainingSet set;
     set.feature_count = ActivityFeatures::kFeatureCount;
     for (const FileData& f : files) {
-      if ((f.fold == fold) != held_out) continue;
+      if (f.fold == skip || f.fold == also_skip) continue;
       set.x.insert(set.x.end(), f.windows.x.begin(), f.windows.x.end());
       set.y.insert(set.y.end(), f.windows.y.begin(), f.windows.y.end());
     }
@@ -421,8 +429,21 @@ int train_activity(Args& args) {
     // and each fold's core model (the decision replays need its settings).
     std::vector<std::vector<float>> oof(files.size());
     std::vector<std::unique_ptr<training::HostActivityModel>> fold_models(static_cast<size_t>(folds));
+    // The classified windows' probabilities of fold `fold`'s files under `view`.
+    const auto predict_fold = [&](const ActivityModel& view, int fold, std::vector<std::vector<float>>& out) {
+      for (size_t i = 0; i < files.size(); ++i) {
+        if (files[i].fold != fold) continue;
+        out[i].resize(classified[i].size() * class_count);
+        for (size_t w = 0; w < classified[i].size(); ++w) {
+          activity_model_predict(view, classified[i][w].features, out[i].data() + w * class_count);
+        }
+      }
+    };
+    // --fully-nested: inner[k][i], file i's probabilities from a model trained
+    // on neither its fold nor fold k (what fold k's choice is made on).
+    std::vector<std::vector<std::vector<float>>> inner;
     for (int fold = 0; fold < folds; ++fold) {
-      const training::TrainingSet train = gather(fold, false);
+      const training::TrainingSet train = gather(fold, -1);
       if (train.rows() == 0) continue;
       auto model = training::train_model(type, train, static_cast<int>(class_count), params);
       for (const FileData& f : files) {
@@ -436,15 +457,22 @@ int train_activity(Args& args) {
       auto core = model->export_model(labels, config);
       const ActivityModel& view = core->view();
       model_bytes = activity_model_bytes(view);
-      for (size_t i = 0; i < files.size(); ++i) {
-        if (files[i].fold != fold) continue;
-        oof[i].resize(classified[i].size() * class_count);
-        for (size_t w = 0; w < classified[i].size(); ++w) {
-          activity_model_predict(view, classified[i][w].features, oof[i].data() + w * class_count);
-        }
-      }
+      predict_fold(view, fold, oof);
       fold_models[static_cast<size_t>(fold)] = std::move(core);
       rows_scored = true;
+    }
+    if (rows_scored && fully_nested) {
+      inner.assign(static_cast<size_t>(folds), std::vector<std::vector<float>>(files.size()));
+      for (int k = 0; k < folds; ++k) {
+        for (int j = 0; j < folds; ++j) {
+          if (j == k) continue;
+          const training::TrainingSet train = gather(k, j);
+          if (train.rows() == 0) continue;
+          auto core = training::train_model(type, train, static_cast<int>(class_count), params)
+                          ->export_model(labels, config);
+          predict_fold(core->view(), j, inner[static_cast<size_t>(k)]);
+        }
+      }
     }
     const double train_s = seconds_since(t_type);
     CvResult base;
@@ -475,15 +503,19 @@ int train_activity(Args& args) {
       // Row-by-row score of the files `take` accepts, their out-of-fold
       // probabilities weighted by `weights` (empty: none).
       using Take = std::function<bool(const FileData&)>;
-      const auto score = [&](const Take& take, const Tuning& tuning, eval::ActivityScore& out) {
+      // Row-by-row score of the files `take` accepts, with `probs` (out-of-fold
+      // by default) and `tuning` (empty: none).
+      const auto score = [&](const Take& take, const Tuning& tuning, eval::ActivityScore& out,
+                             const std::vector<std::vector<float>>* probs = nullptr) {
+        const std::vector<std::vector<float>>& p = probs != nullptr ? *probs : oof;
         for (size_t i = 0; i < files.size(); ++i) {
           const ActivityModel* m = fold_views[static_cast<size_t>(files[i].fold)];
-          if (m == nullptr || !take(files[i])) continue;
+          if (m == nullptr || !take(files[i]) || p[i].size() != classified[i].size() * class_count) continue;
           ActivityClassifierSettings cs = decision;
           cs.model = m;
           cs.class_weights = tuning.class_weights.empty() ? nullptr : tuning.class_weights.data();
           cs.min_windows = tuning.min_windows.empty() ? nullptr : tuning.min_windows.data();
-          out.add_file(files[i].truth, eval::replay_decisions(cs, classified[i], oof[i].data()), settle_s);
+          out.add_file(files[i].truth, eval::replay_decisions(cs, classified[i], p[i].data()), settle_s);
         }
       };
       const auto report = [&](CvResult r, const eval::ActivityScore& s) {
@@ -495,7 +527,7 @@ int train_activity(Args& args) {
             "# cv %-6s %s%s%s%s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | "
             "%.0f s\n",
             training::model_type_name(type), decoding_name(evidence).c_str(), r.tuned ? ", " : "",
-            r.tuned ? r.tuned : "", r.tuned ? " (nested)" : "", r.window_accuracy, r.accuracy, r.macro_f1,
+            r.tuned ? r.tuned : "", r.tuned ? nesting : "", r.window_accuracy, r.accuracy, r.macro_f1,
             r.latency_s, r.model_bytes, seconds_since(t_type));
         std::printf("%s", eval::format_activity_report(s).c_str());
         std::fflush(stdout);
@@ -509,26 +541,30 @@ int train_activity(Args& args) {
       if (class_weights) searches.push_back(&kWeightSearch);
       if (min_windows) searches.push_back(&kHoldSearch);
       for (const TuningSearch* search : searches) {
-        const auto f1_on = [&](const Take& take) {
-          return [&, take](const Tuning& t) {
+        const auto f1_on = [&](const Take& take, const std::vector<std::vector<float>>* probs) {
+          return [&, take, probs](const Tuning& t) {
             eval::ActivityScore s(labels);
-            score(take, t, s);
+            score(take, t, s, probs);
             return s.macro_f1();
           };
         };
         // Nested: fold k's choice is made on the other folds' out-of-fold
-        // rows only, then fold k is scored with it.
+        // rows only (fully nested: from models that never saw fold k), then
+        // fold k is scored with it.
         eval::ActivityScore nested(labels);
         std::string per_fold;
         for (int fold = 0; fold < folds; ++fold) {
           if (fold_views[static_cast<size_t>(fold)] == nullptr) continue;
-          const Tuning t = choose_tuning(*search, class_count, f1_on([fold](const FileData& f) { return f.fold != fold; }));
+          const Tuning t = choose_tuning(
+              *search, class_count,
+              f1_on([fold](const FileData& f) { return f.fold != fold; },
+                    fully_nested ? &inner[static_cast<size_t>(fold)] : nullptr));
           score([fold](const FileData& f) { return f.fold == fold; }, t, nested);
           per_fold += "\n#   fold " + std::to_string(fold) + ":" + search->text(t);
         }
         CvResult tuned = base;
         tuned.tuned = search->name;
-        tuned.tuning = choose_tuning(*search, class_count, f1_on(every));
+        tuned.tuning = choose_tuning(*search, class_count, f1_on(every, nullptr));
         eval::ActivityScore in_sample(labels);
         score(every, tuned.tuning, in_sample);
         tuned.in_sample_f1 = in_sample.macro_f1();
@@ -553,7 +589,7 @@ int train_activity(Args& args) {
     std::fprintf(stderr, "kinema train activity: no exportable model type among --types\n");
     return kExitUsage;
   }
-  training::TrainingSet all = gather(-1, false);
+  training::TrainingSet all = gather(-1, -1);
   auto final_model = training::train_model(best->type, all, static_cast<int>(labels.size()), params);
   auto core = final_model->export_model(labels, config);
   // The hysteresis the CV scored with travels with the model.
@@ -578,7 +614,7 @@ int train_activity(Args& args) {
                     "# cv %s, %s%s%s%s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; "
                     "windows %.4f",
                     training::model_type_name(r.type), decoding_name(r.evidence).c_str(), r.tuned ? ", " : "",
-                    r.tuned ? r.tuned : "", r.tuned ? " (nested)" : "", folds, settle_s, r.accuracy, r.macro_f1,
+                    r.tuned ? r.tuned : "", r.tuned ? nesting : "", folds, settle_s, r.accuracy, r.macro_f1,
                     r.window_accuracy);
     } else {
       std::snprintf(line, sizeof line, "# cv %s (%d folds by subject): windows %.4f; not exportable",
