@@ -1,15 +1,18 @@
 // kinema — activity classifier: ActivityFeatures windows through an
 // ActivityModel, with hysteresis, as ACTIVITY events.
 //
-// Each window's class probabilities are averaged over the last
-// `smoothing_windows` windows; when the model carries a transition matrix
+// Each window's class probabilities are scaled by the model's class weights
+// when it has them (renormalised: the trainer chooses them for macro F1) and
+// averaged over the last `smoothing_windows` windows; when the model carries a transition matrix
 // (learned from the training labels: how long each activity lasts and which
 // follows which), they then drive a forward filter (the HMM forward
 // recursion, one K x K step per classified window, with the probabilities
 // divided by the class prior as scaled likelihoods: Bourlard & Morgan,
 // "Connectionist Speech Recognition", 1994), whose belief is what is decided
 // on; a class other than the reported one must then win `confirm_windows`
-// windows in a row before it is reported (against flicker). The event's `t`
+// windows in a row before it is reported (against flicker), and, when the
+// model gives minimum durations, not before the reported class has been in
+// force for its min_windows. The event's `t`
 // is when the new activity is judged to have started: between the centres
 // of the last window of the old activity and the first the new one won (a
 // hop times the window stride apart), where the new class's margin over the
@@ -62,6 +65,14 @@ struct ActivityClassifierSettings {
   /// 25 trees resolves 0.04, and one window's zero vote must not veto a class
   /// for good. Default 0.01.
   float evidence_floor = 0.01f;
+  /// class_count multiplicative weights on each window's class probabilities
+  /// (then renormalised), in place of the model's ActivityModel::class_weights;
+  /// nullptr = the model's (none when it has none). Not owned. Default nullptr.
+  const float* class_weights = nullptr;
+  /// class_count minimum durations in classified windows, in place of the
+  /// model's ActivityModel::min_windows; nullptr = the model's (none when it
+  /// has none). Not owned. Default nullptr.
+  const uint8_t* min_windows = nullptr;
 };
 
 class ActivityClassifier final : public Detector {
@@ -102,8 +113,17 @@ class ActivityClassifier final : public Detector {
   /// interpolated; 1/2 when the margins give none. k: classes.
   static float crossing_fraction(const float* previous, const float* now, int k, int c);
 
+  /// The decision on one classified window, given the model's probabilities
+  /// for it (class_count values), its centre, the sample that completed it and
+  /// the features' stream start (a new one restarts the decision): what
+  /// on_imu does after the features and the model. Lets a host replay the
+  /// decision on stored window probabilities (the trainer's cross-validation
+  /// and its search for class weights) without recomputing the features.
+  void decide(const float* model_probs, int64_t t_centre_us, int64_t t_emit_us, int64_t stream_start_us,
+              EventSink& sink);
+
  private:
-  void classify(const ActivityWindow& w, int64_t t_emit_us, EventSink& sink);
+  void decide_slot(int64_t t_centre_us, int64_t t_emit_us, EventSink& sink);
   void filter_step();
   static float margin(const float* p, int k, int c);
   void restart_decision();
@@ -111,6 +131,8 @@ class ActivityClassifier final : public Detector {
 
   ActivityClassifierSettings settings_;
   const ActivityModel* model_ = nullptr;
+  const float* class_weights_ = nullptr;  ///< the settings' or the model's; nullptr = none
+  const uint8_t* min_windows_ = nullptr;  ///< the settings' or the model's; nullptr = none
   ActivityFeatures features_;
   int64_t hop_us_ = 0;
   int64_t smoothing_delay_us_ = 0;
@@ -129,6 +151,7 @@ class ActivityClassifier final : public Detector {
   int64_t last_event_t_us_ = INT64_MIN;  ///< t of the last event emitted (events stay in time order)
 
   int current_ = kNone;
+  int windows_in_force_ = 0;  ///< windows decided since current_ was reported
   float current_confidence_ = 0.0f;
   int candidate_ = kNone;
   int run_ = 0;

@@ -7,10 +7,16 @@
 // each model type is trained on K-1 folds and scored on the held-out one both
 // per window (OpenCV's prediction) and, for the exportable types, row by row
 // through the core classifier with its hysteresis, exactly as `kinema eval
-// activity` scores. The type with the best row-by-row macro F1 (accuracy on
-// ties) is trained on everything and written.
+// activity` scores (the classifier's decision replayed on the core model's
+// probabilities for the windows it classifies: the events a full run gives).
+// Optionally the decision's class weights or minimum durations are chosen
+// nested (fold k's on the other folds' out-of-fold rows). The (type,
+// decoding) with the best row-by-row macro F1 (accuracy on ties) is trained
+// on everything and written.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -30,7 +36,9 @@ constexpr const char* kHelp =
     "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
     "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--stride N]\n"
-    "         [--evidence LIST] [--drop-features NAMES] [--max-files N]\n"
+    "         [--evidence LIST] [--class-weights] [--min-windows]\n"
+    "         [--fully-nested]\n"
+    "         [--drop-features NAMES] [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
     "`label`), reports subject-wise K-fold cross-validation (`# subject:`) for\n"
@@ -59,6 +67,17 @@ constexpr const char* kHelp =
     "                    learned from the training labels, E the exponent on each\n"
     "                    window's evidence; `off` decides on the windows alone. The\n"
     "                    model gets the best (type, decoding) pair\n"
+    "  --class-weights   also score each (type, decoding) with per-class weights on\n"
+    "                    the window probabilities chosen to maximise row-by-row\n"
+    "                    macro F1, nested: fold k's weights are chosen on the other\n"
+    "                    folds' out-of-fold rows only, and that is the figure\n"
+    "                    reported and compared; the model gets the weights chosen\n"
+    "                    on every fold's out-of-fold rows\n"
+    "  --min-windows     the same for a minimum duration per class, in classified\n"
+    "                    windows (0-10): once a class is reported no other is before\n"
+    "                    it has been in force that long (reported late, dated as before)\n"
+    "  --fully-nested    with those: fold k's choice is made on out-of-fold rows of\n"
+    "                    models trained without fold k too (K-1 more models per fold)\n"
     "  --drop-features NAMES  features (names as in the core, e.g.\n"
     "                    sway.yaw_rate_log_std) the model leaves out: trained on the\n"
     "                    others, it never reads them (features of another\n"
@@ -104,9 +123,99 @@ std::string decoding_name(float evidence) {
   return buf;
 }
 
+// Decision settings chosen on out-of-fold rows (--class-weights,
+// --min-windows), each class's by coordinate ascent over integer steps.
+struct Tuning {
+  std::vector<float> class_weights;  ///< empty: none
+  std::vector<uint8_t> min_windows;  ///< empty: none
+};
+using Steps = std::vector<int>;
+
+// Class weights: log steps of 0.1 (10 %, finer than the row-by-row F1
+// resolves) up to e^1.5 = 4.5 either way, which already turns a 0.18 vote
+// share into an even 0.5 against 0.82.
+constexpr float kWeightLogStep = 0.1f;
+constexpr int kWeightMaxStep = 15;
+// Holds: up to 10 classified windows (2 s at spsw's 0.2 s: longer than most
+// of its segments).
+constexpr int kMaxHoldWindows = 10;
+constexpr int kTuningPasses = 3;
+
+struct TuningSearch {
+  const char* name;
+  int lo, hi;  ///< each class's step range; 0 = the decision without it
+  Tuning (*of)(const Steps&);
+  std::string (*text)(const Tuning&);
+};
+
+Tuning weights_of(const Steps& st) {
+  Tuning t;
+  for (int v : st) t.class_weights.push_back(std::exp(static_cast<float>(v) * kWeightLogStep));
+  return t;
+}
+
+Tuning holds_of(const Steps& st) {
+  Tuning t;
+  for (int v : st) t.min_windows.push_back(static_cast<uint8_t>(v));
+  return t;
+}
+
+std::string weights_text(const Tuning& t) {
+  std::string out;
+  char buf[32];
+  for (float v : t.class_weights) {
+    std::snprintf(buf, sizeof buf, " %.3f", static_cast<double>(v));
+    out += buf;
+  }
+  return out;
+}
+
+std::string holds_text(const Tuning& t) {
+  std::string out;
+  for (uint8_t h : t.min_windows) out += " " + std::to_string(h);
+  return out;
+}
+
+constexpr TuningSearch kWeightSearch{"class weights", -kWeightMaxStep, kWeightMaxStep, weights_of, weights_text};
+constexpr TuningSearch kHoldSearch{"min windows", 0, kMaxHoldWindows, holds_of, holds_text};
+
+/// The steps (one per class, from 0) that maximise `f1`; a change is kept
+/// only if it raises f1.
+Tuning choose_tuning(const TuningSearch& search, size_t class_count, const std::function<double(const Tuning&)>& f1) {
+  Steps steps(class_count, 0);
+  double best = f1(search.of(steps));
+  for (int pass = 0; pass < kTuningPasses; ++pass) {
+    bool improved = false;
+    for (size_t c = 0; c < class_count; ++c) {
+      for (int v = search.lo; v <= search.hi; ++v) {
+        if (v == steps[c]) continue;
+        Steps trial = steps;
+        trial[c] = v;
+        const double f = f1(search.of(trial));
+        if (f > best) {
+          best = f;
+          steps = trial;
+          improved = true;
+        }
+      }
+    }
+    if (!improved) break;
+  }
+  return search.of(steps);
+}
+
+std::string labels_text(const std::vector<std::string>& labels) {
+  std::string out;
+  for (const std::string& l : labels) out += (out.empty() ? "" : " ") + l;
+  return out;
+}
+
 struct CvResult {
   training::ModelType type;
   float evidence = 0.0f;  ///< the decoding (decoding_name)
+  const char* tuned = nullptr;  ///< scored with this TuningSearch's choice, nested; nullptr = none
+  Tuning tuning;               ///< tuned: chosen on every fold's out-of-fold rows
+  double in_sample_f1 = 0.0;   ///< tuned: macro F1 with that choice (optimistic)
   double window_accuracy = 0.0;
   bool rows_scored = false;
   double accuracy = 0.0, macro_f1 = 0.0, latency_s = 0.0;
@@ -118,6 +227,10 @@ int train_activity(Args& args) {
   std::string out_path, device, classes_arg, types_arg = "rtrees,boost,mlp,svm", evidence_arg = "off", value;
   std::string drop_arg;
   args.value("drop-features", drop_arg);
+  const bool class_weights = args.flag("class-weights");
+  const bool min_windows = args.flag("min-windows");
+  const bool fully_nested = args.flag("fully-nested");
+  const char* const nesting = fully_nested ? " (fully nested)" : " (nested)";
   args.value("evidence", evidence_arg);
   args.value("out", out_path);
   args.value("device", device);
@@ -157,6 +270,8 @@ int train_activity(Args& args) {
     else bad = true;
   }
   bad |= decodings.empty();
+  // Fully nested: fold k's inner models leave out k and the fold they predict.
+  bad |= fully_nested && (folds < 3 || !(class_weights || min_windows));
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1 || out_path.empty() || bad || folds < 2 ||
       params.rtrees_trees < 1) {
@@ -270,11 +385,12 @@ int train_activity(Args& args) {
   std::fflush(stdout);
 
   // 2. Cross-validation per type.
-  const auto gather = [&](int fold, bool held_out) {
+  // The training windows of every fold but `skip` and `also_skip` (-1: none).
+  const auto gather = [&](int skip, int also_skip) {
     training::TrainingSet set;
     set.feature_count = ActivityFeatures::kFeatureCount;
     for (const FileData& f : files) {
-      if ((f.fold == fold) != held_out) continue;
+      if (f.fold == skip || f.fold == also_skip) continue;
       set.x.insert(set.x.end(), f.windows.x.begin(), f.windows.x.end());
       set.y.insert(set.y.end(), f.windows.y.begin(), f.windows.y.end());
     }
@@ -287,18 +403,49 @@ int train_activity(Args& args) {
     }
     return training::estimate_temporal_model(seqs, static_cast<int>(labels.size()), decision.window_stride_hops);
   };
+  // The windows the classifier evaluates (every stride-th hop) with what its
+  // decision needs: each fold's model is scored row by row by replaying the
+  // decision (ActivityClassifier::decide) on its probabilities for them — the
+  // events run_activity gives, without computing the features again for every
+  // fold, decoding and class-weight candidate.
+  ActivityFeatureSettings run_fs = fs;
+  run_fs.window_stride_hops = decision.window_stride_hops;
+  std::vector<std::vector<eval::RecordedWindow>> classified(files.size());
+  for (size_t i = 0; i < files.size(); ++i) {
+    std::string error;
+    if (!eval::record_windows(files[i].path, run_fs, classified[i], error)) {
+      std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+  }
+  const size_t class_count = labels.size();
   std::vector<CvResult> results;
   for (training::ModelType type : types) {
-    std::vector<eval::ActivityScore> scores(decodings.size(), eval::ActivityScore(labels));
-    std::vector<CvResult> rs(decodings.size());
     uint64_t win_correct = 0, win_total = 0;
     uint32_t model_bytes = 0;
     bool rows_scored = false;
     const auto t_type = std::chrono::steady_clock::now();
+    // Every file's out-of-fold model probabilities for its classified windows,
+    // and each fold's core model (the decision replays need its settings).
+    std::vector<std::vector<float>> oof(files.size());
+    std::vector<std::unique_ptr<training::HostActivityModel>> fold_models(static_cast<size_t>(folds));
+    // The classified windows' probabilities of fold `fold`'s files under `view`.
+    const auto predict_fold = [&](const ActivityModel& view, int fold, std::vector<std::vector<float>>& out) {
+      for (size_t i = 0; i < files.size(); ++i) {
+        if (files[i].fold != fold) continue;
+        out[i].resize(classified[i].size() * class_count);
+        for (size_t w = 0; w < classified[i].size(); ++w) {
+          activity_model_predict(view, classified[i][w].features, out[i].data() + w * class_count);
+        }
+      }
+    };
+    // --fully-nested: inner[k][i], file i's probabilities from a model trained
+    // on neither its fold nor fold k (what fold k's choice is made on).
+    std::vector<std::vector<std::vector<float>>> inner;
     for (int fold = 0; fold < folds; ++fold) {
-      const training::TrainingSet train = gather(fold, false);
+      const training::TrainingSet train = gather(fold, -1);
       if (train.rows() == 0) continue;
-      auto model = training::train_model(type, train, static_cast<int>(labels.size()), params);
+      auto model = training::train_model(type, train, static_cast<int>(class_count), params);
       for (const FileData& f : files) {
         if (f.fold != fold) continue;
         for (size_t i = 0; i < f.windows.rows(); ++i) {
@@ -308,55 +455,127 @@ int train_activity(Args& args) {
       }
       if (!model->exportable()) continue;
       auto core = model->export_model(labels, config);
-      const training::TemporalModel temporal = temporal_of(fold);
-      for (size_t d = 0; d < decodings.size(); ++d) {
-        const bool filter = decodings[d] > 0.0f;
-        core->class_prior = filter ? temporal.class_prior : std::vector<float>{};
-        core->transitions = filter ? temporal.transitions : std::vector<float>{};
-        core->evidence_exponent = decodings[d];
-        ActivityClassifierSettings cs = decision;
-        cs.model = &core->view();
-        model_bytes = activity_model_bytes(*cs.model);
-        for (const FileData& f : files) {
-          if (f.fold != fold) continue;
-          std::vector<eval::ActivityMark> events;
-          std::string error;
-          if (!eval::run_activity(f.path, cs, events, error)) {
-            std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
-            return kExitBadInput;
-          }
-          scores[d].add_file(f.truth, std::move(events), settle_s);
-        }
-      }
+      const ActivityModel& view = core->view();
+      model_bytes = activity_model_bytes(view);
+      predict_fold(view, fold, oof);
+      fold_models[static_cast<size_t>(fold)] = std::move(core);
       rows_scored = true;
     }
-    const double train_s = seconds_since(t_type);
-    for (size_t d = 0; d < decodings.size(); ++d) {
-      CvResult& r = rs[d];
-      r.type = type;
-      r.evidence = decodings[d];
-      r.train_s = train_s;
-      r.model_bytes = model_bytes;
-      r.rows_scored = rows_scored;
-      r.window_accuracy = win_total ? static_cast<double>(win_correct) / win_total : 0.0;
-      if (r.rows_scored) {
-        r.accuracy = scores[d].accuracy();
-        r.macro_f1 = scores[d].macro_f1();
-        r.latency_s = scores[d].median_latency_s();
-        std::printf(
-            "# cv %-6s %s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | %.0f s\n",
-            training::model_type_name(type), decoding_name(r.evidence).c_str(), r.window_accuracy, r.accuracy,
-            r.macro_f1, r.latency_s, r.model_bytes, r.train_s);
-        std::printf("%s", eval::format_activity_report(scores[d]).c_str());
-      } else if (d == 0) {
-        std::printf("# cv %-6s windows %.4f | not exportable to the core | %.0f s\n", training::model_type_name(type),
-                    r.window_accuracy, r.train_s);
+    if (rows_scored && fully_nested) {
+      inner.assign(static_cast<size_t>(folds), std::vector<std::vector<float>>(files.size()));
+      for (int k = 0; k < folds; ++k) {
+        for (int j = 0; j < folds; ++j) {
+          if (j == k) continue;
+          const training::TrainingSet train = gather(k, j);
+          if (train.rows() == 0) continue;
+          auto core = training::train_model(type, train, static_cast<int>(class_count), params)
+                          ->export_model(labels, config);
+          predict_fold(core->view(), j, inner[static_cast<size_t>(k)]);
+        }
       }
+    }
+    const double train_s = seconds_since(t_type);
+    CvResult base;
+    base.type = type;
+    base.train_s = train_s;
+    base.model_bytes = model_bytes;
+    base.rows_scored = rows_scored;
+    base.window_accuracy = win_total ? static_cast<double>(win_correct) / win_total : 0.0;
+    if (!rows_scored) {
+      std::printf("# cv %-6s windows %.4f | not exportable to the core | %.0f s\n", training::model_type_name(type),
+                  base.window_accuracy, base.train_s);
       std::fflush(stdout);
-      if (r.rows_scored || d == 0) results.push_back(r);
+      results.push_back(base);
+      continue;
+    }
+    for (float evidence : decodings) {
+      // The decoding's temporal model, per fold from its training folds' labels.
+      std::vector<const ActivityModel*> fold_views(static_cast<size_t>(folds), nullptr);
+      for (int fold = 0; fold < folds; ++fold) {
+        training::HostActivityModel* m = fold_models[static_cast<size_t>(fold)].get();
+        if (m == nullptr) continue;
+        const training::TemporalModel temporal = temporal_of(fold);
+        m->class_prior = evidence > 0.0f ? temporal.class_prior : std::vector<float>{};
+        m->transitions = evidence > 0.0f ? temporal.transitions : std::vector<float>{};
+        m->evidence_exponent = evidence;
+        fold_views[static_cast<size_t>(fold)] = &m->view();
+      }
+      // Row-by-row score of the files `take` accepts, their out-of-fold
+      // probabilities weighted by `weights` (empty: none).
+      using Take = std::function<bool(const FileData&)>;
+      // Row-by-row score of the files `take` accepts, with `probs` (out-of-fold
+      // by default) and `tuning` (empty: none).
+      const auto score = [&](const Take& take, const Tuning& tuning, eval::ActivityScore& out,
+                             const std::vector<std::vector<float>>* probs = nullptr) {
+        const std::vector<std::vector<float>>& p = probs != nullptr ? *probs : oof;
+        for (size_t i = 0; i < files.size(); ++i) {
+          const ActivityModel* m = fold_views[static_cast<size_t>(files[i].fold)];
+          if (m == nullptr || !take(files[i]) || p[i].size() != classified[i].size() * class_count) continue;
+          ActivityClassifierSettings cs = decision;
+          cs.model = m;
+          cs.class_weights = tuning.class_weights.empty() ? nullptr : tuning.class_weights.data();
+          cs.min_windows = tuning.min_windows.empty() ? nullptr : tuning.min_windows.data();
+          out.add_file(files[i].truth, eval::replay_decisions(cs, classified[i], p[i].data()), settle_s);
+        }
+      };
+      const auto report = [&](CvResult r, const eval::ActivityScore& s) {
+        r.evidence = evidence;
+        r.accuracy = s.accuracy();
+        r.macro_f1 = s.macro_f1();
+        r.latency_s = s.median_latency_s();
+        std::printf(
+            "# cv %-6s %s%s%s%s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | "
+            "%.0f s\n",
+            training::model_type_name(type), decoding_name(evidence).c_str(), r.tuned ? ", " : "",
+            r.tuned ? r.tuned : "", r.tuned ? nesting : "", r.window_accuracy, r.accuracy, r.macro_f1,
+            r.latency_s, r.model_bytes, seconds_since(t_type));
+        std::printf("%s", eval::format_activity_report(s).c_str());
+        std::fflush(stdout);
+        results.push_back(std::move(r));
+      };
+      const Take every = [](const FileData&) { return true; };
+      eval::ActivityScore plain(labels);
+      score(every, {}, plain);
+      report(base, plain);
+      std::vector<const TuningSearch*> searches;
+      if (class_weights) searches.push_back(&kWeightSearch);
+      if (min_windows) searches.push_back(&kHoldSearch);
+      for (const TuningSearch* search : searches) {
+        const auto f1_on = [&](const Take& take, const std::vector<std::vector<float>>* probs) {
+          return [&, take, probs](const Tuning& t) {
+            eval::ActivityScore s(labels);
+            score(take, t, s, probs);
+            return s.macro_f1();
+          };
+        };
+        // Nested: fold k's choice is made on the other folds' out-of-fold
+        // rows only (fully nested: from models that never saw fold k), then
+        // fold k is scored with it.
+        eval::ActivityScore nested(labels);
+        std::string per_fold;
+        for (int fold = 0; fold < folds; ++fold) {
+          if (fold_views[static_cast<size_t>(fold)] == nullptr) continue;
+          const Tuning t = choose_tuning(
+              *search, class_count,
+              f1_on([fold](const FileData& f) { return f.fold != fold; },
+                    fully_nested ? &inner[static_cast<size_t>(fold)] : nullptr));
+          score([fold](const FileData& f) { return f.fold == fold; }, t, nested);
+          per_fold += "\n#   fold " + std::to_string(fold) + ":" + search->text(t);
+        }
+        CvResult tuned = base;
+        tuned.tuned = search->name;
+        tuned.tuning = choose_tuning(*search, class_count, f1_on(every, nullptr));
+        eval::ActivityScore in_sample(labels);
+        score(every, tuned.tuning, in_sample);
+        tuned.in_sample_f1 = in_sample.macro_f1();
+        std::printf("# %s (%s) chosen on the other folds' rows:%s\n# on every fold's rows:%s (in-sample macro F1 "
+                    "%.4f, optimistic)\n",
+                    search->name, labels_text(labels).c_str(), per_fold.c_str(), search->text(tuned.tuning).c_str(),
+                    tuned.in_sample_f1);
+        report(std::move(tuned), nested);
+      }
     }
   }
-
   // 3. The best exportable type, trained on everything.
   const CvResult* best = nullptr;
   for (const CvResult& r : results) {
@@ -370,7 +589,7 @@ int train_activity(Args& args) {
     std::fprintf(stderr, "kinema train activity: no exportable model type among --types\n");
     return kExitUsage;
   }
-  training::TrainingSet all = gather(-1, false);
+  training::TrainingSet all = gather(-1, -1);
   auto final_model = training::train_model(best->type, all, static_cast<int>(labels.size()), params);
   auto core = final_model->export_model(labels, config);
   // The hysteresis the CV scored with travels with the model.
@@ -382,6 +601,8 @@ int train_activity(Args& args) {
     core->transitions = std::move(temporal.transitions);
     core->evidence_exponent = best->evidence;
   }
+  core->class_weights = best->tuning.class_weights;
+  core->min_windows = best->tuning.min_windows;
   char line[256];
   std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", pos[0].c_str(),
                 device.empty() ? "" : ", device ", device.c_str(), files.size(), subjects.size(), all.rows());
@@ -390,17 +611,26 @@ int train_activity(Args& args) {
   for (const CvResult& r : results) {
     if (r.rows_scored) {
       std::snprintf(line, sizeof line,
-                    "# cv %s, %s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; windows %.4f",
-                    training::model_type_name(r.type), decoding_name(r.evidence).c_str(), folds, settle_s, r.accuracy, r.macro_f1, r.window_accuracy);
+                    "# cv %s, %s%s%s%s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; "
+                    "windows %.4f",
+                    training::model_type_name(r.type), decoding_name(r.evidence).c_str(), r.tuned ? ", " : "",
+                    r.tuned ? r.tuned : "", r.tuned ? nesting : "", folds, settle_s, r.accuracy, r.macro_f1,
+                    r.window_accuracy);
     } else {
       std::snprintf(line, sizeof line, "# cv %s (%d folds by subject): windows %.4f; not exportable",
                     training::model_type_name(r.type), folds, r.window_accuracy);
     }
     core->comments.push_back(line);
   }
-  std::snprintf(line, sizeof line, "# chosen: %s, %s (best row-by-row CV macro F1)",
-                training::model_type_name(best->type), decoding_name(best->evidence).c_str());
+  std::snprintf(line, sizeof line, "# chosen: %s, %s%s%s (best row-by-row CV macro F1)",
+                training::model_type_name(best->type), decoding_name(best->evidence).c_str(),
+                best->tuned ? ", " : "", best->tuned ? best->tuned : "");
   core->comments.push_back(line);
+  if (best->tuned) {
+    std::snprintf(line, sizeof line, "# %s chosen on every fold's out-of-fold rows (in-sample macro F1 %.4f)",
+                  best->tuned, best->in_sample_f1);
+    core->comments.push_back(line);
+  }
   std::string error;
   if (!training::save_activity_model(*core, out_path, error)) {
     std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());

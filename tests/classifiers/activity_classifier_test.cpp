@@ -37,10 +37,10 @@ struct Collect final : EventSink {
   void emit(const Event& e) override { events.push_back(e); }
 };
 
-/// still for [0, change_s), then a 2 Hz, 3 m/s^2 bounce; 100 Hz.
-std::vector<Event> run(const ActivityClassifierSettings& s, double change_s, double end_s) {
-  ActivityClassifier c(s);
-  Collect sink;
+/// Calls f(frame) for: still for [0, change_s), then a 2 Hz, 3 m/s^2 bounce
+/// until bounce_end_s, then still again; 100 Hz.
+template <typename F>
+void for_each_frame(double change_s, double end_s, F f, double bounce_end_s = 1e9) {
   ImuSample sample;
   ImuFrame frame;
   frame.sample = &sample;
@@ -48,12 +48,20 @@ std::vector<Event> run(const ActivityClassifierSettings& s, double change_s, dou
   frame.gravity_device_mps2 = Vec3{0, 0, 9.81f};
   for (int i = 0; i < static_cast<int>(end_s * 100); ++i) {
     const double t = i / 100.0;
-    const float lin = t < change_s ? 0.0f : static_cast<float>(3.0 * std::sin(2 * kPi * 2.0 * t));
+    const bool bouncing = t >= change_s && t < bounce_end_s;
+    const float lin = bouncing ? static_cast<float>(3.0 * std::sin(2 * kPi * 2.0 * t)) : 0.0f;
     sample.t_us = static_cast<int64_t>(std::llround(t * 1e6)) + 1000000;  // starts at 1 s
     sample.accel_mps2 = Vec3{0, 0, 9.81f + lin};
     frame.linear_accel_world_mps2 = Vec3{0, 0, lin};
-    c.on_imu(frame, sink);
+    f(frame);
   }
+}
+
+std::vector<Event> run(const ActivityClassifierSettings& s, double change_s, double end_s,
+                       double bounce_end_s = 1e9) {
+  ActivityClassifier c(s);
+  Collect sink;
+  for_each_frame(change_s, end_s, [&](const ImuFrame& frame) { c.on_imu(frame, sink); }, bounce_end_s);
   return sink.events;
 }
 
@@ -166,6 +174,16 @@ struct Sticky {
   explicit Sticky(float p_change) : transitions{1.0f - p_change, p_change, p_change, 1.0f - p_change} {}
 };
 
+/// The stump with confirm 1, filtered through `sticky`'s transitions (which
+/// must outlive the model).
+ActivityModel filtered_stump(const Sticky& sticky) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 1;
+  m.transitions = sticky.transitions;
+  m.class_prior = sticky.prior;
+  return m;
+}
+
 // The forward filter takes a change only once the windows' evidence outweighs
 // the transitions' odds against it: with a stump's 0/1 votes floored at 0.01,
 // each window is worth a factor of 100, so odds of 1e-6 need three windows
@@ -199,11 +217,8 @@ TEST(ActivityClassifier, TheFilterWaitsForTheEvidenceTheTransitionsAskFor) {
 // A change the filter takes late is dated back to the windows' own run of
 // it, but never before an event already emitted (a periodic report).
 TEST(ActivityClassifier, FilteredChangesAndReportsKeepTimeOrder) {
-  ActivityModel m = stump_model();
-  m.confirm_windows = 1;
   const Sticky sticky(1e-6f);
-  m.transitions = sticky.transitions;
-  m.class_prior = sticky.prior;
+  const ActivityModel m = filtered_stump(sticky);
   ActivityClassifierSettings s;
   s.model = &m;
   s.report_interval_s = 0.1f;  // a report every window
@@ -219,17 +234,116 @@ TEST(ActivityClassifier, FilteredChangesAndReportsKeepTimeOrder) {
 
 // A bounce shorter than the evidence the transitions ask for is no change.
 TEST(ActivityClassifier, TheFilterIgnoresAnUnlikelyBlip) {
-  ActivityModel m = stump_model();
-  m.confirm_windows = 1;
   const Sticky sticky(1e-30f);  // 15 windows of evidence
-  m.transitions = sticky.transitions;
-  m.class_prior = sticky.prior;
+  const ActivityModel m = filtered_stump(sticky);
   ActivityClassifierSettings s;
   s.model = &m;
   s.evidence_exponent = 1.0f;
   EXPECT_EQ(run(s, 5.0, 5.3).size(), 1u);
   s.use_transitions = false;
   EXPECT_EQ(run(s, 5.0, 5.3).size(), 2u);
+}
+
+// Class weights scale each window's probabilities before the decision. A
+// forest of the stump twice and a tree that always says still gives the
+// bounce 2/3 moving; weighting still by 3 (1 against 2/3) keeps it still
+// throughout, and the settings' weights replace the model's.
+TEST(ActivityClassifier, ClassWeightsTipTheDecision) {
+  const ActivityTreeNode nodes[] = {{kStdFeature, 2, 0.5f}, {ActivityTreeNode::kLeaf, 0, 0.0f},
+                                    {ActivityTreeNode::kLeaf, 0, 1.0f}, {kStdFeature, 2, 0.5f},
+                                    {ActivityTreeNode::kLeaf, 0, 0.0f}, {ActivityTreeNode::kLeaf, 0, 1.0f},
+                                    {ActivityTreeNode::kLeaf, 0, 0.0f}};
+  const uint32_t offsets[] = {0, 3, 6};
+  ActivityModel m = stump_model();
+  m.tree_count = 3;
+  m.tree_offsets = offsets;
+  m.nodes = nodes;
+  m.node_count = 7;
+  m.confirm_windows = 1;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  std::vector<Event> ev = run(s, 5.0, 8.0);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[1].activity.label, 1);
+  EXPECT_NEAR(ev[1].activity.confidence, 2.0f / 3.0f, 1e-6f);
+  const float still_weighted[] = {3.0f, 1.0f};
+  m.class_weights = still_weighted;
+  ev = run(s, 5.0, 8.0);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].activity.label, 0);
+  const float even[] = {1.0f, 1.0f};
+  s.class_weights = even;
+  EXPECT_EQ(run(s, 5.0, 8.0).size(), 2u);
+  const float moving_weighted[] = {1.0f, 3.0f};  // the renormalised probability is the confidence
+  s.class_weights = moving_weighted;
+  ev = run(s, 5.0, 8.0);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_NEAR(ev[1].activity.confidence, 6.0f / 7.0f, 1e-6f);
+  const float zero[] = {1.0f, 0.0f};  // a weight must be positive: it scales a probability
+  m.class_weights = zero;
+  EXPECT_FALSE(activity_model_valid(m, ActivityFeatures::kFeatureCount));
+}
+
+// A minimum duration holds the reported class: a change that wins within
+// it is reported when it ends, dated where it began; a blip within it is
+// never reported.
+TEST(ActivityClassifier, AMinimumDurationHoldsTheClassButNotTheDating) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 1;
+  const uint8_t still_held[] = {40, 0};  // 4 s of 0.1 s windows after still is reported
+  m.min_windows = still_held;
+  const uint8_t none[] = {0, 0};
+  ActivityClassifierSettings unheld;  // the settings' holds replace the model's
+  unheld.model = &m;
+  unheld.min_windows = none;
+  ActivityClassifierSettings held_settings;
+  held_settings.model = &m;
+  const std::vector<Event> free_run = run(unheld, 1.5, 8.0), held = run(held_settings, 1.5, 8.0);
+  ASSERT_EQ(free_run.size(), 2u);
+  ASSERT_EQ(held.size(), 2u);
+  EXPECT_EQ(held[1].activity.label, 1);
+  EXPECT_EQ(held[1].t_us, free_run[1].t_us);
+  EXPECT_EQ(held[1].t_emit_us, held[0].t_emit_us + 40 * 100000);
+  EXPECT_GT(held[1].t_emit_us, free_run[1].t_emit_us + 1000000);
+  // A 1 s bounce: reported without the hold, not within it.
+  EXPECT_EQ(run(unheld, 1.5, 8.0, 2.5).size(), 3u);
+  EXPECT_EQ(run(held_settings, 1.5, 8.0, 2.5).size(), 1u);
+}
+
+// decide() on the model's probabilities of the same windows replays what
+// on_imu decides (the trainer scores its folds that way): the same events,
+// here with a change, a filter and periodic reports.
+TEST(ActivityClassifier, DecideOnStoredProbabilitiesReplaysOnImu) {
+  const Sticky sticky(1e-3f);
+  ActivityModel m = filtered_stump(sticky);
+  m.window_stride_hops = 2;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  s.report_interval_s = 0.5f;
+  const std::vector<Event> live = run(s, 5.0, 10.0);
+  // The same stream through the features alone, then decide().
+  ActivityFeatureSettings fs;
+  fs.rate_hz = m.features.rate_hz;
+  fs.window_s = m.features.window_s;
+  fs.hop_s = m.features.hop_s;
+  fs.window_stride_hops = m.window_stride_hops;
+  ActivityFeatures features(fs);
+  ActivityClassifier replay(s);
+  Collect sink;
+  for_each_frame(5.0, 10.0, [&](const ImuFrame& frame) {
+    if (!features.on_imu(frame)) return;
+    float probs[kMaxActivityClasses];
+    activity_model_predict(m, features.window().features, probs);
+    replay.decide(probs, features.window().t_centre_us, frame.sample->t_us, features.stream_start_us(), sink);
+  });
+  ASSERT_GE(live.size(), 3u);
+  ASSERT_EQ(sink.events.size(), live.size());
+  for (size_t i = 0; i < live.size(); ++i) {
+    EXPECT_EQ(sink.events[i].t_us, live[i].t_us) << i;
+    EXPECT_EQ(sink.events[i].t_emit_us, live[i].t_emit_us) << i;
+    EXPECT_EQ(sink.events[i].activity.label, live[i].activity.label) << i;
+    EXPECT_EQ(sink.events[i].activity.confidence, live[i].activity.confidence) << i;
+  }
 }
 
 TEST(ActivityClassifier, ATransitionModelThatIsNoProbabilityIsRefused) {

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -64,8 +65,9 @@ bool have(const std::string& data) {
 }
 
 // The budget: the classifier's whole state (features, decision)
-// under 8 KiB, each shipped model under 256 KiB. Measured: 7 248 B; 29 215 /
-// 219 060 / 243 428 B (hapt-waist / spsw-phone / spsw-watch).
+// under 8 KiB, each shipped model under 256 KiB. Measured: 7 264 B; 29 231 /
+// 219 076 / 243 444 B (hapt-waist / spsw-phone / spsw-watch; 7 248 B and 16 B
+// less each before the class weights' and holds' pointers).
 TEST(ActivityEval, StateAndShippedModelsFitTheBudget) {
   EXPECT_LT(sizeof(ActivityClassifier), 8u * 1024u);
   for (const char* name : {"hapt-waist", "spsw-phone", "spsw-watch"}) {
@@ -144,6 +146,23 @@ TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
   EXPECT_GE(share, kDefaultModelMinPocketWalkingShare);
 }
 
+/// A quick `kinema train activity` run on 8 spsw phone files (`folds` folds,
+/// a forest of 5, the spsw models' windows, stride and confirm count) with
+/// `options`, written to `out`; the model read back, or nullptr (a failure
+/// already reported).
+std::unique_ptr<training::HostActivityModel> train_quick_spsw_phone_model(const std::string& options,
+                                                                          const std::string& out, int folds = 2) {
+  const std::string cmd = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
+                          "/spsw' --device phone --max-files 8 --folds " + std::to_string(folds) +
+                          " --window 0.8 --hop 0.1 --settle 0.25 --types rtrees --trees 5 --confirm 1 --stride 2 " +
+                          options + " --out '" + out + "' >/dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::string error;
+  auto model = training::load_activity_model(out, error);
+  EXPECT_TRUE(model) << error;
+  return model;
+}
+
 // `kinema train` learns the temporal model from the training labels and
 // writes it with a filter decoding: the prior and transitions of the spsw
 // classes, which follow the recordings' order (seated is left for
@@ -152,14 +171,8 @@ TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
 TEST(ActivityTrain, WritesTheTransitionsItLearntWithAFilterDecoding) {
   if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
   const std::string out = testing::TempDir() + "/train_filter.kam";
-  const std::string cmd = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
-                          "/spsw' --device phone --max-files 8 --folds 2 --window 0.8 --hop 0.1 --settle 0.25 "
-                          "--types rtrees --trees 5 --confirm 1 --stride 2 --evidence 2 --out '" + out +
-                          "' >/dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  std::string error;
-  auto model = training::load_activity_model(out, error);
-  ASSERT_TRUE(model) << error;
+  auto model = train_quick_spsw_phone_model("--evidence 2", out);
+  ASSERT_TRUE(model);
   const size_t k = model->labels.size();
   ASSERT_EQ(model->class_prior.size(), k);
   ASSERT_EQ(model->transitions.size(), k * k);
@@ -181,6 +194,38 @@ TEST(ActivityTrain, WritesTheTransitionsItLearntWithAFilterDecoding) {
   ActivityClassifierSettings cs;
   cs.model = &model->view();
   EXPECT_TRUE(ActivityClassifier(cs).filtering());
+  std::remove(out.c_str());
+}
+
+// `--class-weights`: the CV also scores per-class weights chosen nested (each
+// fold's on the other folds' rows), and a model chosen with them carries the
+// weights chosen on every fold's rows (a quick run as above; with 8 files,
+// 2 folds and 5 trees the weighted figure may or may not win, so the model
+// file is checked against what its comments say was chosen).
+TEST(ActivityTrain, ClassWeightsAreChosenNestedAndTravelWithTheModel) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const std::string out = testing::TempDir() + "/train_weights.kam";
+  // Fully nested needs a third fold (fold k's inner models train on neither
+  // k nor the fold they predict): refused with two.
+  const std::string two_folds = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
+                                "/spsw' --folds 2 --class-weights --fully-nested --out '" + out + "' >/dev/null 2>&1";
+  EXPECT_NE(std::system(two_folds.c_str()), 0) << two_folds;
+  auto model = train_quick_spsw_phone_model("--class-weights --fully-nested", out, 3);
+  ASSERT_TRUE(model);
+  bool scored_nested = false, chosen_weighted = false, chosen_plain = false;
+  for (const std::string& c : model->comments) {
+    scored_nested |= c.rfind("# cv rtrees, windows, class weights (fully nested) (3 folds by subject", 0) == 0;
+    chosen_weighted |= c == "# chosen: rtrees, windows, class weights (best row-by-row CV macro F1)";
+    chosen_plain |= c == "# chosen: rtrees, windows (best row-by-row CV macro F1)";
+  }
+  EXPECT_TRUE(scored_nested);
+  ASSERT_NE(chosen_weighted, chosen_plain);
+  if (chosen_plain) {
+    EXPECT_TRUE(model->class_weights.empty());
+  } else {
+    ASSERT_EQ(model->class_weights.size(), model->labels.size());
+    for (float w : model->class_weights) EXPECT_GT(w, 0.0f);
+  }
   std::remove(out.c_str());
 }
 
