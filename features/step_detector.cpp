@@ -29,6 +29,11 @@ constexpr int kEarlyRun = 3;
 constexpr float kRingLsbPerMps2 = 1000.0f;
 constexpr float kRingFullScaleMps2 = 32.0f;
 
+/// The swing ring holds the rotation rate at 1 mrad/s per LSB, saturating at
+/// +-32 rad/s (beyond any limb's swing; the pipeline refuses rates over 70).
+constexpr float kSwingLsbPerRps = 1000.0f;
+constexpr float kSwingFullScale = 32000.0f;
+
 /// Time differences go through 32 bits: every one this detector compares is
 /// a few seconds, and on a Cortex-M4F int32 <-> float is one instruction while
 /// int64 <-> float are libgcc routines (2 KiB of flash with the soft double
@@ -62,7 +67,78 @@ void height_range(const C* c, int n, float& lo, float& hi) {
   }
 }
 
+/// Normalised autocorrelation of a ring of D-component samples: the latest
+/// `window` against the `window` that ends `lag` samples earlier, per-component
+/// means removed, dot products summed. at(back, d): component d of the sample
+/// `back` places back (1: the latest). `flat` when either window is constant.
+template <int D, typename At>
+float ring_correlation(const At& at, int lag, int window, float flat) {
+  float mean_a[D] = {}, mean_b[D] = {};
+  for (int i = 1; i <= window; ++i) {
+    for (int d = 0; d < D; ++d) {
+      mean_a[d] += at(i, d);
+      mean_b[d] += at(i + lag, d);
+    }
+  }
+  for (int d = 0; d < D; ++d) {
+    mean_a[d] /= static_cast<float>(window);
+    mean_b[d] /= static_cast<float>(window);
+  }
+  float ab = 0.0f, aa = 0.0f, bb = 0.0f;
+  for (int i = 1; i <= window; ++i) {
+    for (int d = 0; d < D; ++d) {
+      const float a = at(i, d) - mean_a[d], b = at(i + lag, d) - mean_b[d];
+      ab += a * b;
+      aa += a * a;
+      bb += b * b;
+    }
+  }
+  const float denom = std::sqrt(aa * bb);
+  return denom > 0.0f ? ab / denom : flat;
+}
+
+int16_t to_lsb(float x, float full_scale) { return static_cast<int16_t>(round_to_int(clampf(x, -full_scale, full_scale))); }
+
 }  // namespace
+
+#if KINEMA_WITH_ATTITUDE
+void StepSwingRing::reset() {
+  head_ = count_ = n_ = 0;
+  sum_ = Vec3{0.0f, 0.0f, 0.0f};
+}
+
+void StepSwingRing::add(const Vec3& w, const Vec3& g) {
+  const float gg = g.x * g.x + g.y * g.y + g.z * g.z;
+  const float k = gg > 0.0f ? (w.x * g.x + w.y * g.y + w.z * g.z) / gg : 0.0f;
+  sum_.x += w.x - k * g.x;
+  sum_.y += w.y - k * g.y;
+  sum_.z += w.z - k * g.z;
+  ++n_;
+}
+
+void StepSwingRing::close_period() {
+  const float scale = n_ > 0 ? kSwingLsbPerRps / static_cast<float>(n_) : 0.0f;
+  Sample& q = ring_[head_];
+  q.x = to_lsb(sum_.x * scale, kSwingFullScale);
+  q.y = to_lsb(sum_.y * scale, kSwingFullScale);
+  q.z = to_lsb(sum_.z * scale, kSwingFullScale);
+  head_ = (head_ + 1) % kSize;
+  if (count_ < kSize) ++count_;
+  sum_ = Vec3{0.0f, 0.0f, 0.0f};
+  n_ = 0;
+}
+
+float StepSwingRing::correlation(float lag_s, float window_s) const {
+  const int lag = round_to_int(lag_s * static_cast<float>(kRateHz));
+  const int window = round_to_int(window_s * static_cast<float>(kRateHz));
+  if (lag < 1 || window < 2 || lag + window > count_) return 0.0f;
+  const auto at = [this](int back, int d) {
+    const Sample& q = ring_[(head_ - back + kSize) % kSize];
+    return static_cast<float>(d == 0 ? q.x : (d == 1 ? q.y : q.z));
+  };
+  return ring_correlation<3>(at, lag, window, 0.0f);
+}
+#endif
 
 StepDetector::StepDetector(const StepDetectorSettings& settings) : settings_(settings) { reset(); }
 
@@ -87,6 +163,10 @@ void StepDetector::reset() {
   ring_head_ = ring_count_ = 0;
   decim_acc_ = decim_elapsed_s_ = 0.0f;
   decim_n_ = 0;
+#if KINEMA_WITH_ATTITUDE
+  swing_.reset();
+  swing_ticks_ = 0;
+#endif
 }
 
 void StepDetector::set_user_height_m(float height_m) {
@@ -134,6 +214,10 @@ void StepDetector::on_gap(int64_t t_us) {
   ring_count_ = 0;
   decim_acc_ = decim_elapsed_s_ = 0.0f;
   decim_n_ = 0;
+#if KINEMA_WITH_ATTITUDE
+  swing_.reset();
+  swing_ticks_ = 0;
+#endif
 }
 
 void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
@@ -161,6 +245,9 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
     horizontal_energy_ += energy_k_ * (lin.x * lin.x + lin.y * lin.y - horizontal_energy_);
     const Vec3& w = frame.sample->gyro_rps;
     rotation_energy_ += energy_k_ * (w.x * w.x + w.y * w.y + w.z * w.z - rotation_energy_);
+#if KINEMA_WITH_ATTITUDE
+    swing_.add(w, frame.gravity_device_mps2);
+#endif
   } else {
     const Vec3& a = frame.sample->accel_mps2;
     const float mag = lowpass_.update(Vec3{std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z), 0.0f, 0.0f}).x;
@@ -190,13 +277,19 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   constexpr float kDecimPeriodS = 1.0f / static_cast<float>(kDecimatedRateHz);
   if (decim_elapsed_s_ >= kDecimPeriodS) {
     const float mean = decim_acc_ / static_cast<float>(decim_n_);
-    ring_[ring_head_] = static_cast<int16_t>(
-        round_to_int(clampf(mean, -kRingFullScaleMps2, kRingFullScaleMps2) * kRingLsbPerMps2));
+    ring_[ring_head_] = to_lsb(mean * kRingLsbPerMps2, kRingFullScaleMps2 * kRingLsbPerMps2);
     ring_head_ = (ring_head_ + 1) % kRingSize;
     if (ring_count_ < kRingSize) ++ring_count_;
     decim_acc_ = 0.0f;
     decim_n_ = 0;
     decim_elapsed_s_ -= kDecimPeriodS;
+#if KINEMA_WITH_ATTITUDE
+    constexpr int kSwingTicks = kDecimatedRateHz / StepSwingRing::kRateHz;
+    if (vertical && ++swing_ticks_ >= kSwingTicks) {
+      swing_.close_period();
+      swing_ticks_ = 0;
+    }
+#endif
   }
 
   // A walk that has gone quiet ends (the display's cadence drops to 0).
@@ -313,6 +406,7 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
     }
     if (!resumes) {
       n = early_start_length();
+      if (n == 0) n = swing_start_length();
       if (n == 0) return;
     }
   }
@@ -403,6 +497,31 @@ int StepDetector::early_start_length() const {
   return n;
 }
 
+int StepDetector::swing_start_length() const {
+#if KINEMA_WITH_ATTITUDE
+  const StepDetectorSettings& s = settings_;
+  if (!uses_vertical_ || run_len_ < kEarlyRun || s.swing_min_stride_correlation > 1.0f) return 0;
+  const Candidate* e = run_ + run_len_ - kEarlyRun;
+  const float i1_s = seconds(e[1].t_us - e[0].t_us), i2_s = seconds(e[2].t_us - e[1].t_us);
+  const float stride_s = i1_s + i2_s;
+  if (minf(i1_s, i2_s) < maxf(s.min_step_interval_s, s.min_step_share_of_stride * stride_s) ||
+      maxf(i1_s, i2_s) > s.max_step_interval_s) {
+    return 0;
+  }
+  float hmin, hmax;
+  height_range(e, kEarlyRun, hmin, hmax);
+  if (hmax > s.max_height_ratio * hmin || !carried_like_walking() ||
+      lag_correlation(0.25f * stride_s, 0.5f * stride_s) > s.max_half_step_correlation ||
+      swing_.correlation(stride_s, stride_s) < s.swing_min_stride_correlation ||
+      swing_.correlation(0.5f * stride_s, stride_s) > s.swing_max_step_correlation) {
+    return 0;
+  }
+  return kEarlyRun;
+#else
+  return 0;
+#endif
+}
+
 bool StepDetector::vertical_ok() const {
   const StepDetectorSettings& s = settings_;
   if (vertical_energy_ >= s.min_vertical_to_horizontal * horizontal_energy_) return true;
@@ -424,26 +543,8 @@ float StepDetector::lag_correlation(float lag_s, float window_s) const {
   const int lag = round_to_int(lag_s * static_cast<float>(kDecimatedRateHz));
   const int window = round_to_int(window_s * static_cast<float>(kDecimatedRateHz));
   if (lag < 1 || window < 1 || lag + window > ring_count_) return -1.0f;
-  // The latest window against the window lag earlier, means removed.
-  float mean_a = 0.0f, mean_b = 0.0f;
-  const auto at = [this](int back) {  // back = 1: latest sample
-    return static_cast<float>(ring_[(ring_head_ - back + kRingSize) % kRingSize]);
-  };
-  for (int i = 1; i <= window; ++i) {
-    mean_a += at(i);
-    mean_b += at(i + lag);
-  }
-  mean_a /= static_cast<float>(window);
-  mean_b /= static_cast<float>(window);
-  float ab = 0.0f, aa = 0.0f, bb = 0.0f;
-  for (int i = 1; i <= window; ++i) {
-    const float a = at(i) - mean_a, b = at(i + lag) - mean_b;
-    ab += a * b;
-    aa += a * a;
-    bb += b * b;
-  }
-  const float denom = std::sqrt(aa * bb);
-  return denom > 0.0f ? ab / denom : -1.0f;
+  const auto at = [this](int back, int) { return static_cast<float>(ring_[(ring_head_ - back + kRingSize) % kRingSize]); };
+  return ring_correlation<1>(at, lag, window, -1.0f);
 }
 
 void StepDetector::count_step(const Candidate& c, int64_t now_us, EventSink& sink, bool emit) {

@@ -23,6 +23,9 @@
 //     (same foot to same foot; the two steps of a stride may peak unevenly);
 //     one a whole stride after the last step also counts the missed step in
 //     between. Short holes in the samples do not end a walk.
+//     With a gyroscope, three candidates also confirm when the device's
+//     rotation about the horizontal swings with their stride (a thigh or an
+//     arm carrying it swings once per stride, two steps per swing).
 //  4. Emission: a STEP event for each counted step whose emission is within
 //     `max_emit_delay_s` of its time (the event contract); older buffered
 //     steps are counted (the next event's `count` and the state include them)
@@ -39,6 +42,7 @@
 #pragma once
 #include <cstdint>
 
+#include "engine/config.hpp"
 #include "engine/detector.hpp"
 #include "engine/lowpass.hpp"
 
@@ -123,6 +127,32 @@ struct StepDetectorSettings {
   ///   two feet's steps look alike. Default 0.8; > 1 disables the early start.
   ///   (The half-step check, max_half_step_correlation, applies too.)
   float early_min_step_correlation = 0.8f;
+  /// Swing start (gyroscope, fused attitude): a run of three candidates (one
+  /// stride, the two step intervals may be uneven) also confirms a walk when
+  /// the device's rotation rate about the horizontal (the gyroscope minus its
+  /// component along the fused gravity, device frame) swings with that
+  /// stride: a device in a pocket rides the thigh, a watch the forearm, and
+  /// both swing forward and back once per stride, half the step frequency,
+  /// in step with the heel strikes. Over the latest stride, the normalised
+  /// autocorrelation of that rate (all three axes, dot products)
+  /// - at a lag of one stride (the candidates' two intervals) at least
+  ///   swing_min_stride_correlation: the rotation repeats with the stride.
+  ///   Default 0.6; > 1 disables the swing start. Measured (README section on
+  ///   steps, steps10 round): the BROAD hand motions reach at most 0.45 where
+  ///   the other tests pass and the one below holds;
+  /// - at a lag of one step (half the stride) at most
+  ///   swing_max_step_correlation: the limb is at the other end of its swing
+  ///   one step later. A device rocked or turned in the hand at the rate of
+  ///   its candidates (one lobe per turn) repeats there instead. Default -0.3
+  ///   (a sinusoidal swing gives -1).
+  /// The full gate's other tests apply: step intervals in
+  /// min/max_step_interval_s, each at least min_step_share_of_stride of the
+  /// stride, heights within max_height_ratio, the half-step check of the
+  /// signal over the stride, and the fused vertical and tilt checks. It serves
+  /// short walks (a Timed-Up-and-Go leg is 4-5 steps between the stand-up and
+  /// a turn), where missed and extra lobes rarely leave 5 regular candidates.
+  float swing_min_stride_correlation = 0.6f;
+  float swing_max_step_correlation = -0.3f;
   /// Largest relative deviation of a stride (two steps) from the run's
   /// median stride. Default 0.15.
   float interval_tolerance = 0.15f;
@@ -222,6 +252,39 @@ struct StepDetectorSettings {
   float max_step_length_per_height = 0.9f;
 };
 
+#if KINEMA_WITH_ATTITUDE
+/// The device's rotation rate about the horizontal (a limb's swing), decimated
+/// for StepDetector's swing start. Left out of builds without an attitude
+/// filter (KINEMA_WITH_ATTITUDE=0: their frames are never fused), so that a
+/// pedometer-only image keeps its RAM.
+class StepSwingRing {
+ public:
+  /// 10 Hz (a thigh swings at ~1 Hz) for 4.8 s: a window and a lag of one
+  /// stride each, for the slowest stride (2 x max_step_interval_s).
+  static constexpr int kRateHz = 10;
+  static constexpr int kSize = 48;
+  void reset();
+  /// Adds one sample: the gyroscope's part perpendicular to gravity.
+  void add(const Vec3& gyro_rps, const Vec3& gravity_device_mps2);
+  /// Closes a decimation period of 1 / kRateHz s: stores the mean of what was added.
+  void close_period();
+  /// Normalised autocorrelation (dot products, per-axis means removed): the
+  /// latest window_s against the window_s that ends lag_s earlier; 0 when the
+  /// ring holds too little or nothing turns.
+  float correlation(float lag_s, float window_s) const;
+
+ private:
+  struct Sample {
+    int16_t x, y, z;  ///< mrad/s, device frame
+  };
+  Sample ring_[kSize] = {};
+  int head_ = 0;
+  int count_ = 0;
+  int n_ = 0;  ///< samples added in this period
+  Vec3 sum_;   ///< their sum, rad/s
+};
+#endif
+
 /// The counter a firmware caller reads without parsing events.
 struct StepCounterState {
   uint32_t total = 0;         ///< steps counted since start (or reset)
@@ -271,6 +334,9 @@ class StepDetector final : public Detector {
   /// The fused-attitude checks of the gate: vertical dominance (vertical
   /// signal only) and bounded tilt (true without a fused attitude).
   bool carried_like_walking() const;
+  /// The swing start's test on the run's last three candidates: 0 when it
+  /// fails (always without a gyroscope), else the candidates it counts.
+  int swing_start_length() const;
   /// Normalised autocorrelation of the decimated signal: its latest window_s
   /// against the window_s that ends lag_s earlier (-1 when the ring holds
   /// less than lag_s + window_s).
@@ -329,6 +395,10 @@ class StepDetector final : public Detector {
   float decim_acc_ = 0.0f;
   int decim_n_ = 0;
   float decim_elapsed_s_ = 0.0f;
+#if KINEMA_WITH_ATTITUDE
+  StepSwingRing swing_;
+  int swing_ticks_ = 0;  ///< kDecimatedRateHz periods since the swing ring's last one
+#endif
 };
 
 }  // namespace kinema

@@ -156,6 +156,73 @@ TEST(StepDetector, FusedLimbSwingStillCountsButHandMotionDoesNot) {
   EXPECT_EQ(run_swinging(5.0f, 6.0f), 0u);
 }
 
+/// Two legs of a Timed-Up-and-Go walk, fused: 4 uneven steps (a pocket's
+/// 0.36 / 0.76 s, so no early start, and too few for the full gate's 5), a
+/// 1.5 s turn (180 deg about the vertical, no heel strike), 4 more steps;
+/// sharp heel-strike pulses without the bounce between them.
+/// The device rotates about its x axis (horizontal: gravity along z) at
+/// rotation_hz with amplitude rotation_rps from one step before the first
+/// strike to one step after the last (the leg swings forward before its
+/// first strike). Returns the steps counted.
+uint32_t run_short_walk_with_turn(float rotation_hz, float rotation_rps) {
+  Gait a, b;
+  a.steps = b.steps = 4;
+  a.uneven_s = b.uneven_s = 0.2f;
+  a.bounce_mps2 = b.bounce_mps2 = 0.0f;  // sharp heel strikes only, as a pocket sees them
+  a.pulse_width_s = b.pulse_width_s = 0.04f;
+  const float turn_start_s = a.strike_s(a.steps - 1), turn_s = 1.5f;
+  b.t_first_s = turn_start_s + turn_s;
+  const float step_s = 1.0f / a.step_hz;
+  const float from_s = a.t_first_s - step_s, to_s = b.strike_s(b.steps - 1) + step_s;
+  StepDetector det;
+  Collect sink;
+  constexpr float kRateHz = 100.0f;
+  ImuSample s;
+  s.has_gyro = true;
+  ImuFrame f;
+  f.sample = &s;
+  f.dt_s = 1.0f / kRateHz;
+  f.fused = true;
+  const Vec3 up{0.0f, 0.0f, 1.0f};
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.0f, 0.05f);  // m/s^2, as run()
+  for (int i = 0; i < static_cast<int>(12.0f * kRateHz); ++i) {
+    const float t = static_cast<float>(i) / kRateHz;
+    s.t_us = static_cast<int64_t>(i) * 10000;
+    const float swing = t >= from_s && t <= to_s ? rotation_rps * std::cos(2.0f * kPi * rotation_hz * t) : 0.0f;
+    const float yaw = t > turn_start_s && t < b.t_first_s ? kPi / turn_s : 0.0f;
+    s.gyro_rps = Vec3{swing, 0.0f, yaw};
+    const float v = a.extra(t) + b.extra(t) + noise(rng);
+    f.gravity_device_mps2 = up * kG;
+    s.accel_mps2 = up * (kG + v);
+    f.linear_accel_world_mps2 = Vec3{0.0f, 0.0f, v};
+    det.on_imu(f, sink);
+  }
+  return det.state().total;
+}
+
+TEST(StepDetector, FusedShortWalkWithATurnConfirmsOnTheLimbSwing) {
+  const float step_hz = Gait{}.step_hz;
+  // A thigh swinging once per stride (3 rad/s, half the step frequency):
+  // each leg confirms on its third or fourth step (the swing start), the
+  // walk after the turn resumes.
+  const uint32_t swung = run_short_walk_with_turn(0.5f * step_hz, 3.0f);
+  EXPECT_GE(swung, 6u);
+  EXPECT_LE(swung, 8u);
+  // Without the swing the same lobes are too few and too uneven for a walk.
+  EXPECT_EQ(run_short_walk_with_turn(0.5f * step_hz, 0.0f), 0u);
+}
+
+TEST(StepDetector, FusedRotationAtTheLobeRateIsNoSwing) {
+  // The same lobes with the device rocked in the hand once per lobe (a turn
+  // of the wrist makes each lobe): the rotation repeats at one step instead
+  // of reversing, so it is no limb's swing.
+  const float step_hz = Gait{}.step_hz;
+  EXPECT_EQ(run_short_walk_with_turn(step_hz, 3.0f), 0u);
+  // Nor is a rotation at a rate of its own (1.3 times the stride's).
+  EXPECT_EQ(run_short_walk_with_turn(0.65f * step_hz, 3.0f), 0u);
+}
+
 TEST(StepDetector, CountsAGaitAtEveryRateWithinTheDelayContract) {
   for (float rate : {12.5f, 50.0f, 100.0f, 200.0f, 500.0f}) {
     StepDetector det;
@@ -451,8 +518,15 @@ TEST(StepDetector, GapEndsTheWalkAndResetClearsTheCount) {
 
 TEST(StepDetector, StateFitsTheFirmwareBudget) {
   // Issue 10: state under 2 KiB; at most 900 B so that a pedometer-only
-  // firmware build fits in 2 KiB of RAM.
+  // firmware build fits in 2 KiB of RAM. That build has no attitude filter
+  // (KINEMA_WITH_ATTITUDE=0) and so no swing ring; the firmware test measures
+  // its RAM.
+  EXPECT_LE(sizeof(StepDetector), 2048u);
+#if KINEMA_WITH_ATTITUDE
+  EXPECT_LE(sizeof(StepDetector) - sizeof(StepSwingRing), 900u);
+#else
   EXPECT_LE(sizeof(StepDetector), 900u);
+#endif
 }
 
 }  // namespace
