@@ -107,21 +107,22 @@ void StepSwingRing::reset() {
   sum_ = Vec3{0.0f, 0.0f, 0.0f};
 }
 
-void StepSwingRing::add(const Vec3& w, const Vec3& g) {
-  const float gg = g.x * g.x + g.y * g.y + g.z * g.z;
-  const float k = gg > 0.0f ? (w.x * g.x + w.y * g.y + w.z * g.z) / gg : 0.0f;
-  sum_.x += w.x - k * g.x;
-  sum_.y += w.y - k * g.y;
-  sum_.z += w.z - k * g.z;
+void StepSwingRing::add(const Vec3& w) {
+  sum_.x += w.x;
+  sum_.y += w.y;
+  sum_.z += w.z;
   ++n_;
 }
 
-void StepSwingRing::close_period() {
-  const float scale = n_ > 0 ? kSwingLsbPerRps / static_cast<float>(n_) : 0.0f;
+void StepSwingRing::close_period(const Vec3& g) {
+  if (n_ == 0) return;
+  const Vec3 w = sum_ * (1.0f / static_cast<float>(n_));
+  const float gg = g.x * g.x + g.y * g.y + g.z * g.z;
+  const float k = gg > 0.0f ? (w.x * g.x + w.y * g.y + w.z * g.z) / gg : 0.0f;
   Sample& q = ring_[head_];
-  q.x = to_lsb(sum_.x * scale, kSwingFullScale);
-  q.y = to_lsb(sum_.y * scale, kSwingFullScale);
-  q.z = to_lsb(sum_.z * scale, kSwingFullScale);
+  q.x = to_lsb((w.x - k * g.x) * kSwingLsbPerRps, kSwingFullScale);
+  q.y = to_lsb((w.y - k * g.y) * kSwingLsbPerRps, kSwingFullScale);
+  q.z = to_lsb((w.z - k * g.z) * kSwingLsbPerRps, kSwingFullScale);
   head_ = (head_ + 1) % kSize;
   if (count_ < kSize) ++count_;
   sum_ = Vec3{0.0f, 0.0f, 0.0f};
@@ -246,7 +247,7 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
     const Vec3& w = frame.sample->gyro_rps;
     rotation_energy_ += energy_k_ * (w.x * w.x + w.y * w.y + w.z * w.z - rotation_energy_);
 #if KINEMA_WITH_ATTITUDE
-    swing_.add(w, frame.gravity_device_mps2);
+    swing_.add(w);
 #endif
   } else {
     const Vec3& a = frame.sample->accel_mps2;
@@ -286,7 +287,7 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
 #if KINEMA_WITH_ATTITUDE
     constexpr int kSwingTicks = kDecimatedRateHz / StepSwingRing::kRateHz;
     if (vertical && ++swing_ticks_ >= kSwingTicks) {
-      swing_.close_period();
+      swing_.close_period(frame.gravity_device_mps2);
       swing_ticks_ = 0;
     }
 #endif

@@ -264,10 +264,13 @@ class StepSwingRing {
   static constexpr int kRateHz = 10;
   static constexpr int kSize = 48;
   void reset();
-  /// Adds one sample: the gyroscope's part perpendicular to gravity.
-  void add(const Vec3& gyro_rps, const Vec3& gravity_device_mps2);
-  /// Closes a decimation period of 1 / kRateHz s: stores the mean of what was added.
-  void close_period();
+  /// Adds one gyroscope sample, rad/s.
+  void add(const Vec3& gyro_rps);
+  /// Closes a decimation period of 1 / kRateHz s: stores the mean rotation
+  /// rate of the period minus its component along the current gravity (the
+  /// device turns a few degrees in 0.1 s; projecting the mean once costs a
+  /// division per period instead of per sample).
+  void close_period(const Vec3& gravity_device_mps2);
   /// Normalised autocorrelation (dot products, per-axis means removed): the
   /// latest window_s against the window_s that ends lag_s earlier; 0 when the
   /// ring holds too little or nothing turns.
