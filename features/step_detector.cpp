@@ -517,7 +517,19 @@ int StepDetector::swing_start_length() const {
       swing_.correlation(0.5f * stride_s, stride_s) > s.swing_max_step_correlation) {
     return 0;
   }
-  return kEarlyRun;
+  // The run's earlier candidates that keep the stride (each closes one with
+  // the candidate two later) and the heights were the walk's first steps.
+  int n = kEarlyRun;
+  for (; n < run_len_; ++n) {
+    const Candidate* f = run_ + run_len_ - n - 1;
+    const float i_s = seconds(f[1].t_us - f[0].t_us);
+    if (i_s < s.min_step_interval_s || i_s > s.max_step_interval_s ||
+        std::fabs(seconds(f[2].t_us - f[0].t_us) - stride_s) > s.interval_tolerance * stride_s ||
+        f[0].height * s.max_height_ratio < hmax || f[0].height > s.max_height_ratio * hmin) {
+      break;
+    }
+  }
+  return n;
 #else
   return 0;
 #endif

@@ -151,6 +151,9 @@ struct StepDetectorSettings {
   /// signal over the stride, and the fused vertical and tilt checks. It serves
   /// short walks (a Timed-Up-and-Go leg is 4-5 steps between the stand-up and
   /// a turn), where missed and extra lobes rarely leave 5 regular candidates.
+  /// The run's earlier candidates that keep the stride (each within
+  /// interval_tolerance of it to the candidate two later) and the heights
+  /// (max_height_ratio) are counted with the three, without events (too old).
   float swing_min_stride_correlation = 0.6f;
   float swing_max_step_correlation = -0.3f;
   /// Largest relative deviation of a stride (two steps) from the run's

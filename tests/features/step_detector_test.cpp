@@ -161,20 +161,21 @@ TEST(StepDetector, FusedLimbSwingStillCountsButHandMotionDoesNot) {
 /// 1.5 s turn (180 deg about the vertical, no heel strike), 4 more steps;
 /// sharp heel-strike pulses without the bounce between them.
 /// The device rotates about its x axis (horizontal: gravity along z) at
-/// rotation_hz with amplitude rotation_rps from one step before the first
-/// strike to one step after the last (the leg swings forward before its
-/// first strike). Returns the steps counted.
-uint32_t run_short_walk_with_turn(float rotation_hz, float rotation_rps) {
+/// rotation_hz with amplitude rotation_rps from lead_steps steps before the
+/// first strike (default 1: the leg swings forward before its first strike)
+/// to one step after the last. Returns the steps counted.
+uint32_t run_short_walk_with_turn(float rotation_hz, float rotation_rps, int steps_per_leg = 4,
+                                  float lead_steps = 1.0f, const StepDetectorSettings& settings = {}) {
   Gait a, b;
-  a.steps = b.steps = 4;
+  a.steps = b.steps = steps_per_leg;
   a.uneven_s = b.uneven_s = 0.2f;
   a.bounce_mps2 = b.bounce_mps2 = 0.0f;  // sharp heel strikes only, as a pocket sees them
   a.pulse_width_s = b.pulse_width_s = 0.04f;
   const float turn_start_s = a.strike_s(a.steps - 1), turn_s = 1.5f;
   b.t_first_s = turn_start_s + turn_s;
   const float step_s = 1.0f / a.step_hz;
-  const float from_s = a.t_first_s - step_s, to_s = b.strike_s(b.steps - 1) + step_s;
-  StepDetector det;
+  const float from_s = a.t_first_s - lead_steps * step_s, to_s = b.strike_s(b.steps - 1) + step_s;
+  StepDetector det(settings);
   Collect sink;
   constexpr float kRateHz = 100.0f;
   ImuSample s;
@@ -186,7 +187,7 @@ uint32_t run_short_walk_with_turn(float rotation_hz, float rotation_rps) {
   const Vec3 up{0.0f, 0.0f, 1.0f};
   std::mt19937 rng(7);
   std::normal_distribution<float> noise(0.0f, 0.05f);  // m/s^2, as run()
-  for (int i = 0; i < static_cast<int>(12.0f * kRateHz); ++i) {
+  for (int i = 0; static_cast<float>(i) < (to_s + 2.0f) * kRateHz; ++i) {
     const float t = static_cast<float>(i) / kRateHz;
     s.t_us = static_cast<int64_t>(i) * 10000;
     const float swing = t >= from_s && t <= to_s ? rotation_rps * std::cos(2.0f * kPi * rotation_hz * t) : 0.0f;
@@ -211,6 +212,17 @@ TEST(StepDetector, FusedShortWalkWithATurnConfirmsOnTheLimbSwing) {
   EXPECT_LE(swung, 8u);
   // Without the swing the same lobes are too few and too uneven for a walk.
   EXPECT_EQ(run_short_walk_with_turn(0.5f * step_hz, 0.0f), 0u);
+}
+
+TEST(StepDetector, FusedSwingStartAlsoCountsTheRunsEarlierSteps) {
+  // Legs of 6 steps, the full gate set to 7 candidates so that it takes
+  // neither, and the swing starting only at the first strike: the rotation
+  // ring holds two strides of swing first at the fifth candidate. The swing
+  // start then also counts the leg's first two steps, which keep the stride
+  // (10 in all if it counted only its three); the leg after the turn resumes.
+  StepDetectorSettings s;
+  s.min_regular_steps = 6;
+  EXPECT_EQ(run_short_walk_with_turn(0.5f * Gait{}.step_hz, 3.0f, 6, 0.0f, s), 12u);
 }
 
 TEST(StepDetector, FusedRotationAtTheLobeRateIsNoSwing) {
