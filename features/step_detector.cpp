@@ -97,7 +97,10 @@ float ring_correlation(const At& at, int lag, int window, float flat) {
   return denom > 0.0f ? ab / denom : flat;
 }
 
-int16_t to_lsb(float x, float full_scale) { return static_cast<int16_t>(round_to_int(clampf(x, -full_scale, full_scale))); }
+/// x rounded to int16 LSBs, saturating at +-full_scale.
+int16_t to_lsb(float x, float full_scale) {
+  return static_cast<int16_t>(round_to_int(clampf(x, -full_scale, full_scale)));
+}
 
 }  // namespace
 
@@ -556,7 +559,9 @@ float StepDetector::lag_correlation(float lag_s, float window_s) const {
   const int lag = round_to_int(lag_s * static_cast<float>(kDecimatedRateHz));
   const int window = round_to_int(window_s * static_cast<float>(kDecimatedRateHz));
   if (lag < 1 || window < 1 || lag + window > ring_count_) return -1.0f;
-  const auto at = [this](int back, int) { return static_cast<float>(ring_[(ring_head_ - back + kRingSize) % kRingSize]); };
+  const auto at = [this](int back, int) {
+    return static_cast<float>(ring_[(ring_head_ - back + kRingSize) % kRingSize]);
+  };
   return ring_correlation<1>(at, lag, window, -1.0f);
 }
 
