@@ -32,6 +32,8 @@ constexpr float kSwayClipStd = 2.5f;
 /// third moment is noise over nothing), (m/s^2)^2 and (m/s^3)^2 alike;
 /// walking is 1-10 m/s^2 and 10-100 m/s^3 in std.
 constexpr float kSkewMinVariance = 1e-4f;
+/// Rounding slack of rise_still_s in hops (0.96 s at 0.32 s hops is 3, not 4).
+constexpr float kRiseHopsSlack = 1e-3f;
 /// A gravity estimate shorter than this has no direction (start-up), m/s^2.
 constexpr float kMinGravity_mps2 = 1e-3f;
 
@@ -143,6 +145,7 @@ struct FeatureNames {
     join(text[i++], "lin_vertical", "skew");
     join(text[i++], "lin_vertical", "positive_share");
     join(text[i++], "vertical_jerk", "skew");
+    join(text[i++], "posture", "last_rise_m");
   }
   static void join(char* out, const char* a, const char* b) {
     int n = 0;
@@ -249,6 +252,12 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   baro_speed_mps_ = 0.0f;
   gait_up_valid_ = false;
   gait_up_ = Vec3{};
+  {
+    const float hop_s = static_cast<float>(block_ticks_) / rate_hz;
+    rise_still_hops_ = static_cast<int>(std::ceil(settings_.rise_still_s / hop_s - kRiseHopsSlack));
+    if (rise_still_hops_ < 1) rise_still_hops_ = 1;
+  }
+  rise_held_m_ = 0.0f;
   reset();
 }
 
@@ -264,6 +273,11 @@ void ActivityFeatures::reset() {
   sway_var_rps2_ = 0.0f;
   have_prev_tick_ = false;
   prev_tick_vertical_mps2_ = 0.0f;
+  // The held rise is kept across a hole (like the posture reference); the
+  // integral needs a new still anchor.
+  rise_anchored_ = false;
+  rise_still_run_ = 0;
+  rise_candidate_valid_ = false;
   ring_head_ = 0;
   for (auto& ring : spectral_ring_) {
     for (float& v : ring) v = 0.0f;
@@ -367,6 +381,11 @@ void ActivityFeatures::push_tick(const float* ch) {
   const float j = have_prev_tick_ ? (v - prev_tick_vertical_mps2_) * settings_.rate_hz : 0.0f;
   prev_tick_vertical_mps2_ = v;
   have_prev_tick_ = true;
+  if (rise_anchored_) {
+    // Rectangle rule, speed first: the drift removal in update_rise assumes it.
+    rise_speed_mps_ += (ch[kAccelNorm] - rise_gravity_mps2_) * tick_period_s_;
+    rise_height_m_ += rise_speed_mps_ * tick_period_s_;
+  }
   const float v2 = v * v, j2 = j * j;
   const float shape[kShapeSums] = {v, v2, v2 * v, j, j2, j2 * j, v > 0.0f ? 1.0f : 0.0f};
   if (n == 1) {
@@ -396,6 +415,7 @@ void ActivityFeatures::push_tick(const float* ch) {
   ring_head_ = ring_head_ + 1 == kRingTicks ? 0 : ring_head_ + 1;
   if (n == block_ticks_) {
     update_sway(b);
+    update_rise(b);
     block_fill_ = 0;
     block_head_ = (block_head_ + 1) % kMaxBlocks;
     if (blocks_done_ < kMaxBlocks) ++blocks_done_;
@@ -418,6 +438,48 @@ void ActivityFeatures::update_sway(const Block& b) {
   }
   sway_mean_rps_ += w * d;
   sway_var_rps2_ = (1.0f - w) * (sway_var_rps2_ + w * d * d);
+}
+
+void ActivityFeatures::update_rise(const Block& b) {
+  const float hop_s = static_cast<float>(block_ticks_) * tick_period_s_;
+  if (rise_anchored_) rise_span_s_ += hop_s;
+  const float gravity = b.mean[kAccelNorm];
+  const bool still = b.m2[kAccelNorm] * inv_block_ticks_ <
+                     settings_.rise_still_std_mps2 * settings_.rise_still_std_mps2;
+  if (!still) {
+    rise_still_run_ = 0;
+    rise_candidate_valid_ = false;
+    // Longer than any transition: a walk (or a long fidget), which ends upright.
+    if (rise_anchored_ && rise_span_s_ > settings_.rise_max_motion_s) {
+      rise_held_m_ = settings_.rise_prior_m;
+      rise_anchored_ = false;
+    }
+    return;
+  }
+  if (++rise_still_run_ == 1 && rise_anchored_) {
+    // The motion ends at this hop. With v(t) the integrated speed over the
+    // span T and v(T) its end value, removing the drift v(T) t / T (zero
+    // speed at both still ends) takes v(T) T / 2 off the height; the
+    // gravity read at the two ends, g0 and g1, differs slightly (the
+    // accelerometer's bias and scale per axis, another posture), and taking
+    // it as the ramp g0 + (g1 - g0) t / T instead of g0 adds
+    // (g1 - g0) T^2 / 12 once the drift is removed.
+    const float span = rise_span_s_;
+    rise_candidate_m_ = rise_height_m_ - 0.5f * rise_speed_mps_ * span +
+                        (gravity - rise_gravity_mps2_) * span * span * (1.0f / 12.0f);
+    const float motion_s = span - hop_s;
+    rise_candidate_valid_ = motion_s >= settings_.rise_min_motion_s && motion_s <= settings_.rise_max_motion_s;
+  }
+  if (rise_still_run_ >= rise_still_hops_) {
+    if (rise_candidate_valid_) rise_held_m_ = rise_candidate_m_;
+    rise_candidate_valid_ = false;
+    // (Re-)anchor on the newest still hop.
+    rise_anchored_ = true;
+    rise_gravity_mps2_ = gravity;
+    rise_speed_mps_ = 0.0f;
+    rise_height_m_ = 0.0f;
+    rise_span_s_ = 0.0f;
+  }
 }
 
 void ActivityFeatures::compute_window() {
@@ -517,6 +579,8 @@ void ActivityFeatures::compute_window() {
   out[0] = skewness(shape[kV1], shape[kV2], shape[kV3], inv_total);
   out[1] = shape[kVPositive] * inv_total;
   out[2] = skewness(shape[kJ1], shape[kJ2], shape[kJ3], inv_total);
+  out += kShapeFeatures;
+  out[0] = rise_held_m_;
   const int64_t window_span_us = static_cast<int64_t>(window_ticks() - 1) * tick_period_us_;
   window_.t_end_us = last_tick_us_;
   window_.t_start_us = last_tick_us_ - window_span_us;

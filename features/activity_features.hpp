@@ -35,7 +35,23 @@
 //     a long dip below), climbing pushes up for longer. Measured on HAPT's
 //     waist phone (21 subjects, 2.56 s windows of the walking segments):
 //     walking vs downstairs d' -1.5 (positive share, 21 / 21 subjects),
-//     +2.1 (jerk skewness, 21 / 21), upstairs vs downstairs -1.3 and +1.4.
+//     +2.1 (jerk skewness, 21 / 21), upstairs vs downstairs -1.3 and +1.4;
+//   * rise: how the body got into its posture. Standing up raises the waist
+//     by a few tenths of a metre, sitting down lowers it as much, a walk
+//     ends upright. Between two still periods around a short motion (a
+//     posture transition), the acceleration magnitude less the still
+//     periods' gravity, integrated twice with the velocity's drift removed
+//     linearly (zero velocity at both still ends: a zero-velocity update,
+//     Foxlin, IEEE CG&A 25(6) 2005), gives the height change; it is held
+//     until the next transition, and a motion longer than a transition (a
+//     walk) holds the upright prior instead. The magnitude needs no
+//     attitude: the fused up direction lags the fast turn of a transition
+//     and leaks gravity into the world-frame linear acceleration. Measured
+//     on HAPT's waist phone over the labelled transitions (21 subjects):
+//     sit_to_stand +0.30 m (sd 0.11), stand_to_sit -0.15 m (sd 0.30),
+//     d' 2.0, the sign right for 81 of 86; held over the sitting and
+//     standing rows, d' 1.5 (models/README.md, "Height change of the last
+//     posture transition").
 //
 // Time-domain statistics are kept per hop-long block with Welford's update
 // (Welford 1962; blocks merged as in Chan, Golub & LeVeque 1979), so that the
@@ -55,7 +71,7 @@ namespace kinema {
 
 /// Feature layout version: bump when the meaning or order of features changes
 /// (a model file records the version it was trained with).
-constexpr uint16_t kActivityFeatureVersion = 4;
+constexpr uint16_t kActivityFeatureVersion = 5;
 
 struct ActivityFeatureSettings {
   /// Internal (resampled) rate, Hz. Default 50 (HAPT's rate; half of spsw's).
@@ -87,6 +103,26 @@ struct ActivityFeatureSettings {
   /// postural sway needs several of its 1-10 s periods to be told from a
   /// still seat; HAPT's sitting and standing segments last 15-20 s.
   float sway_tau_s = 15.0f;
+  /// Rise (see the header): a hop counts as still when the acceleration
+  /// magnitude's standard deviation within it is below this, m/s^2.
+  /// Default 0.2 (HAPT's waist phone: sitting and standing 0.02-0.13 for
+  /// 80 % of the hops, transitions 0.1-1.2, walking 0.9-3.2).
+  float rise_still_std_mps2 = 0.2f;
+  /// A still period must last this long (rounded up to whole hops) to end
+  /// a motion and anchor the next, s. Default 0.9 (three 0.32 s hops): a
+  /// transition pauses for a hop or two halfway, a posture is held longer.
+  float rise_still_s = 0.9f;
+  /// Shortest motion between two still periods that counts as a posture
+  /// transition, s (not counting the first still hop). Default 1.0:
+  /// rising from a chair or sitting down takes 1.5-4 s, a shift on the seat less.
+  float rise_min_motion_s = 1.0f;
+  /// Longest one, s. Default 8 (HAPT's labelled transitions last at most
+  /// 7 s); a longer motion is a walk, which ends upright: rise_prior_m.
+  float rise_max_motion_s = 8.0f;
+  /// The rise held after a motion longer than rise_max_motion_s, m.
+  /// Default 0.4: a walk ends standing, as if risen from a seat (standing
+  /// up raises the waist by about 0.4-0.5 m). Before any transition: 0.
+  float rise_prior_m = 0.4f;
   /// An IMU interval longer than this restarts the windows (as on_gap), s.
   /// Default 0.5: interpolating across a longer hole would invent motion.
   float max_interval_s = 0.5f;
@@ -153,9 +189,13 @@ class ActivityFeatures {
   /// acceleration, the share of ticks with it above zero, skewness of the
   /// vertical jerk.
   static constexpr int kShapeFeatures = 3;
+  /// Rise feature (see the header): the height change of the last posture
+  /// transition, m (rise_prior_m after a walk, 0 before any).
+  static constexpr int kRiseFeatures = 1;
   static constexpr float kNoReference = -1.0f;  ///< posture feature before any walking
   static constexpr int kFeatureCount = kChannelCount * kStatsPerChannel + kSpectralChannels * kSpectralPerChannel +
-                                       kPostureFeatures + kGaitFeatures + kSwayFeatures + kShapeFeatures;
+                                       kPostureFeatures + kGaitFeatures + kSwayFeatures + kShapeFeatures +
+                                       kRiseFeatures;
 
   static constexpr int kFftSize = 64;          ///< points of the FFT (power of two)
   static constexpr int kMaxWindowTicks = 128;  ///< longest window, ticks
@@ -210,6 +250,8 @@ class ActivityFeatures {
   void compute_window();
   /// Folds a completed block into the running sway levels.
   void update_sway(const Block& b);
+  /// Folds a completed block into the rise tracker (see the header).
+  void update_rise(const Block& b);
   /// Writes the spectral features; returns the total (Hann-normalised) power
   /// of each spectral channel in `power_out`.
   void compute_spectrum(float* out, float* power_out);
@@ -258,6 +300,20 @@ class ActivityFeatures {
   MeanStartLowpass1 sway_level_;
   float sway_mean_rps_ = 0.0f;
   float sway_var_rps2_ = 0.0f;
+
+  // Rise: double integral of |accel| - gravity since the last still period
+  // (anchored), the span it covers, and the candidate height change of the
+  // motion that the current still run ends (valid once the run is long enough).
+  bool rise_anchored_ = false;
+  float rise_gravity_mps2_ = 0.0f;  ///< |accel| of the anchoring still hop
+  float rise_speed_mps_ = 0.0f;     ///< integral of |accel| - gravity
+  float rise_height_m_ = 0.0f;      ///< integral of rise_speed_mps_
+  float rise_span_s_ = 0.0f;        ///< time integrated since the anchor
+  int rise_still_run_ = 0;          ///< consecutive still hops
+  bool rise_candidate_valid_ = false;
+  float rise_candidate_m_ = 0.0f;
+  float rise_held_m_ = 0.0f;        ///< the feature
+  int rise_still_hops_ = 1;         ///< rise_still_s in hops
 
   // Barometer vertical speed.
   bool baro_seen_ = false;

@@ -24,13 +24,14 @@ namespace kinema::eval {
 namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
-// Measured: HAPT 1.0000 / 1.0000 (training subjects; 16 of 472 111 rows
-// wrong, 0.9999 / 0.9999 before the step-shape features), latency 1.14 s
-// (1.24 s without the sway features; the forward filter waits for evidence;
-// it was 0.94 s with confirm 2 alone);
+// Measured: HAPT 0.9995 / 0.9996 (training subjects; 225 of 472 111 rows
+// wrong with the rise feature, 16 before it, 0.9999 / 0.9999 before the
+// step-shape features), latency 1.12 s (1.14 s before the rise, 1.24 s
+// without the sway features; the forward filter waits for evidence; it was
+// 0.94 s with confirm 2 alone);
 // spsw phone 0.9730 / F1 0.9636, latency 0.50 s; watch 0.9710 / F1 0.9618, 0.49 s.
-constexpr double kHaptMinAccuracy = 0.9995;
-constexpr double kHaptMinMacroF1 = 0.9995;
+constexpr double kHaptMinAccuracy = 0.999;
+constexpr double kHaptMinMacroF1 = 0.999;
 constexpr double kSpswPhoneMinMacroF1 = 0.962;
 constexpr double kSpswWatchMinMacroF1 = 0.960;
 constexpr double kSpswMinAccuracy = 0.970;
@@ -65,9 +66,10 @@ bool have(const std::string& data) {
 }
 
 // The budget: the classifier's whole state (features, decision)
-// under 8 KiB, each shipped model under 256 KiB. Measured: 7 264 B; 29 231 /
-// 219 076 / 243 444 B (hapt-waist / spsw-phone / spsw-watch; 7 248 B and 16 B
-// less each before the class weights' and holds' pointers).
+// under 8 KiB, each shipped model under 256 KiB. Measured (sizeof on the host,
+// -O3): 7 344 B, 7 280 B before the rise feature; 26 239 / 219 076 / 243 444 B
+// (hapt-waist / spsw-phone / spsw-watch; hapt-waist 29 231 B before the
+// rise feature).
 TEST(ActivityEval, StateAndShippedModelsFitTheBudget) {
   EXPECT_LT(sizeof(ActivityClassifier), 8u * 1024u);
   for (const char* name : {"hapt-waist", "spsw-phone", "spsw-watch"}) {

@@ -376,6 +376,82 @@ TEST(ActivityFeatures, APostureTransitionRestartsTheSwayLevels) {
   EXPECT_GT(upright[45].level, still + 1.0);           // without the turn: still the past
 }
 
+/// A scripted stream at 50 Hz for the rise feature: each phase is still,
+/// a posture transition (the waist moved by rise_m along a minimum-jerk
+/// path, Flash & Hogan 1985, while the device tilts by tilt_rad), or a walk
+/// (a 1.8 Hz, 2 m/s^2 vertical bounce). The specific force is gravity plus
+/// the vertical acceleration, turned with the device: only its magnitude
+/// carries the rise. Returns posture.last_rise_m at the end of each phase.
+struct RisePhase {
+  enum Kind { kStill, kTransition, kWalk } kind;
+  double duration_s;
+  double rise_m = 0.0;
+  double tilt_rad = 0.0;
+};
+std::vector<float> rise_after(const std::vector<RisePhase>& phases) {
+  constexpr double kRate = 50.0, kG = 9.81;
+  ActivityFeatures f;
+  const int rise = index_of("posture.last_rise_m");
+  Synth syn;
+  std::vector<float> out;
+  float last = -100.0f;
+  double t0 = 0.0, tilt = 0.0;
+  int i = 0;
+  for (const RisePhase& p : phases) {
+    const int n = static_cast<int>(p.duration_s * kRate);
+    for (int k = 0; k < n; ++k, ++i) {
+      const double s = k / (p.duration_s * kRate);  // 0..1 through the phase
+      double a_up = 0.0, angle = tilt;
+      if (p.kind == RisePhase::kTransition) {
+        // z = d (10 s^3 - 15 s^4 + 6 s^5): z'' = d (60 s - 180 s^2 + 120 s^3) / T^2.
+        a_up = p.rise_m * (60 * s - 180 * s * s + 120 * s * s * s) / (p.duration_s * p.duration_s);
+        angle = tilt + p.tilt_rad * s;
+      } else if (p.kind == RisePhase::kWalk) {
+        a_up = 2.0 * std::sin(2 * kPi * 1.8 * k / kRate);
+      }
+      syn.at(t0 + k / kRate, 1.8, 0.0);
+      const double fz = kG + a_up;
+      syn.sample.accel_mps2 = Vec3{0.0f, static_cast<float>(fz * std::sin(angle)), static_cast<float>(fz * std::cos(angle))};
+      syn.frame.gravity_device_mps2 = Vec3{0.0f, static_cast<float>(kG * std::sin(angle)), static_cast<float>(kG * std::cos(angle))};
+      syn.frame.linear_accel_world_mps2 = Vec3{0.0f, 0.0f, static_cast<float>(a_up)};
+      syn.frame.dt_s = static_cast<float>(1.0 / kRate);
+      if (f.on_imu(syn.frame)) last = f.window().features[rise];
+    }
+    t0 += n / kRate;
+    if (p.kind == RisePhase::kTransition) tilt += p.tilt_rad;
+    out.push_back(last);
+  }
+  return out;
+}
+
+// Sitting down lowers the waist: the height change of the transition, from
+// the acceleration magnitude integrated twice between the still periods
+// around it, is held through the seated period whatever the device's tilt;
+// standing up gives it back; a walk holds the upright prior instead.
+TEST(ActivityFeatures, RiseHoldsTheLastTransitionsHeightChangeUntilAWalk) {
+  const ActivityFeatureSettings defaults;
+  const std::vector<float> r = rise_after({
+      {RisePhase::kStill, 6.0},                          // 0: standing, no transition yet
+      {RisePhase::kTransition, 1.2, -0.45, 0.35},        // sitting down (tilting 20 deg)
+      {RisePhase::kStill, 4.0},                          // 2: seated
+      {RisePhase::kStill, 20.0},                         // 3: still seated
+      {RisePhase::kTransition, 0.6, -0.15, 0.05},        // a shift on the seat: too short
+      {RisePhase::kStill, 4.0},                          // 5
+      {RisePhase::kTransition, 1.5, 0.45, -0.35},        // standing up
+      {RisePhase::kStill, 4.0},                          // 7: standing
+      {RisePhase::kWalk, 12.0},                          // 8: walking
+      {RisePhase::kStill, 4.0},                          // 9: standing after the walk
+  });
+  ASSERT_EQ(r.size(), 10u);
+  EXPECT_EQ(r[0], 0.0f);
+  EXPECT_NEAR(r[2], -0.45, 0.03);
+  EXPECT_EQ(r[3], r[2]);  // held, not decaying
+  EXPECT_EQ(r[5], r[2]);
+  EXPECT_NEAR(r[7], 0.45, 0.03);
+  EXPECT_EQ(r[8], defaults.rise_prior_m);  // the walk is longer than any transition
+  EXPECT_EQ(r[9], defaults.rise_prior_m);
+}
+
 TEST(ActivityFeatures, LongHoleRestartsTheWindows) {
   ActivityFeatures f;
   Synth syn;
