@@ -186,6 +186,7 @@ void StepDetector::configure_filters(float dt_s) {
   energy_k_ = 1.0f - std::exp(-dt_s / settings_.energy_tau_s);
   tilt_k_ = 1.0f - std::exp(-dt_s / settings_.tilt_tau_s);
   min_tilt_resultant_ = fast::cos_half_turn(settings_.max_tilt_spread_deg * kRadPerDeg);
+  accel_min_tilt_resultant_ = fast::cos_half_turn(settings_.accel_max_tilt_spread_deg * kRadPerDeg);
   // Group delay of a 2nd-order Butterworth at low frequency: sqrt(2) / omega_c,
   // which is exactly the tau above; the peak is this late behind the step.
   group_delay_s_ = tau_s;
@@ -240,6 +241,7 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   bool vertical = settings_.signal == StepSignal::kVertical;
   if (settings_.signal == StepSignal::kAuto) vertical = frame.fused;
   float x;
+  float a_norm = 0.0f;
   if (vertical) {
     // All three world axes go through the filter: the horizontal ones feed the
     // vertical-dominance check of the walking gate.
@@ -254,12 +256,16 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
 #endif
   } else {
     const Vec3& a = frame.sample->accel_mps2;
-    const float mag = lowpass_.update(Vec3{std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z), 0.0f, 0.0f}).x;
+    a_norm = std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
+    const float mag = lowpass_.update(Vec3{a_norm, 0.0f, 0.0f}).x;
     x = mag - baseline_.update(mag);
   }
-  if (frame.fused) {
-    const Vec3& g = frame.gravity_device_mps2;
-    const float g_norm = std::sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
+  {
+    // Fused: the filter's gravity. Accelerometer alone: the accelerometer's
+    // own direction, gravity to within the linear accelerations, which a
+    // carried device's walk averages out over tilt_tau_s.
+    const Vec3& g = frame.fused ? frame.gravity_device_mps2 : frame.sample->accel_mps2;
+    const float g_norm = frame.fused || vertical ? std::sqrt(g.x * g.x + g.y * g.y + g.z * g.z) : a_norm;
     const Vec3& m = gravity_dir_mean_;
     if (g_norm > 0.0f && m.x == 0.0f && m.y == 0.0f && m.z == 0.0f) {
       gravity_dir_mean_ = Vec3{g.x / g_norm, g.y / g_norm, g.z / g_norm};
@@ -304,6 +310,8 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   }
 
   // A device that starts tumbling is no longer carried by a walker.
+  // (Fused only: the accelerometer's direction also swings with a limb's
+  // linear accelerations, and ending walks on it costs the swinging arm.)
   if (state_.walking && fused_ && !tilt_ok()) end_walk(false);
 
   // 2. Lobes -> candidates.
@@ -469,7 +477,7 @@ bool StepDetector::carried_like_walking() const {
   // Walking moves the body up and down at every step; a hand waving a device
   // about moves it as much or more sideways.
   if (uses_vertical_ && !vertical_ok()) return false;
-  return !fused_ || tilt_ok();
+  return tilt_ok();
 }
 
 int StepDetector::early_start_length() const {
@@ -550,9 +558,11 @@ bool StepDetector::vertical_ok() const {
 }
 
 bool StepDetector::tilt_ok() const {
-  if (settings_.max_tilt_spread_deg >= kTiltCheckOffDeg) return true;
+  const float spread_deg = fused_ ? settings_.max_tilt_spread_deg : settings_.accel_max_tilt_spread_deg;
+  if (spread_deg >= kTiltCheckOffDeg) return true;
+  const float r = fused_ ? min_tilt_resultant_ : accel_min_tilt_resultant_;
   const Vec3& m = gravity_dir_mean_;
-  return m.x * m.x + m.y * m.y + m.z * m.z >= min_tilt_resultant_ * min_tilt_resultant_;
+  return m.x * m.x + m.y * m.y + m.z * m.z >= r * r;
 }
 
 float StepDetector::lag_correlation(float lag_s, float window_s) const {

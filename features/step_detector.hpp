@@ -23,6 +23,9 @@
 //     (same foot to same foot; the two steps of a stride may peak unevenly);
 //     one a whole stride after the last step also counts the missed step in
 //     between. Short holes in the samples do not end a walk.
+//     A run confirms only while the device's tilt stays bounded (the fused
+//     gravity, or without a gyroscope the accelerometer's own direction,
+//     averaged over 2 s): a carried device swings about a fixed tilt.
 //     With a gyroscope, three candidates also confirm when the device's
 //     rotation about the horizontal swings with their stride (a thigh or an
 //     arm carrying it swings once per stride, two steps per swing).
@@ -217,6 +220,19 @@ struct StepDetectorSettings {
   /// Measured on HAPT waist / spsw pocket and wrist walking vs the BROAD hand
   /// motions (README section on steps). Default 30; >= 90 disables.
   float max_tilt_spread_deg = 30.0f;
+  /// Without a gyroscope (accelerometer alone): the same tilt check on the
+  /// accelerometer's own direction (its unit vector averaged over
+  /// tilt_tau_s), deg, for a run to confirm walking. That direction is
+  /// gravity's to within the linear accelerations: a carried device swings
+  /// about a fixed tilt, a device turned over in the hand sweeps it. A
+  /// walker's linear accelerations (heel strikes, a back pocket's jolts) and a
+  /// limb's swing widen the spread, and so does a stand-up just before a walk
+  /// (a thigh pocket turns ~90 deg): Oxford back-pocket walks lose steps below
+  /// 35 deg, spsw wrist and pocket walks below 45 deg (README section on steps,
+  /// steps11 round). So the bound is wider than the fused one, and it only
+  /// gates the start of a walk (ending walks on it costs the swinging arm).
+  /// Default 45; >= 90 disables.
+  float accel_max_tilt_spread_deg = 45.0f;
   /// Averaging time of the gravity direction for the tilt spread, s. Default 2.
   float tilt_tau_s = 2.0f;
   /// While walking, a candidate closer than this fraction of the expected
@@ -337,8 +353,9 @@ class StepDetector final : public Detector {
   /// fails, else the candidates it counts (the three and the run's earlier
   /// ones at their step interval).
   int early_start_length() const;
-  /// The fused-attitude checks of the gate: vertical dominance (vertical
-  /// signal only) and bounded tilt (true without a fused attitude).
+  /// The attitude checks of the gate: vertical dominance (vertical signal
+  /// only) and bounded tilt (of the fused gravity, or without a gyroscope of
+  /// the accelerometer's direction).
   bool carried_like_walking() const;
   /// The swing start's test on the run's last three candidates: 0 when it
   /// fails (always without a gyroscope), else the candidates it counts.
@@ -373,6 +390,7 @@ class StepDetector final : public Detector {
   Vec3 gravity_dir_mean_;           ///< EMA of the unit gravity direction, device frame
   float tilt_k_ = 0.0f;             ///< per-sample gain of that EMA
   float min_tilt_resultant_ = 0.0f; ///< cos(max_tilt_spread_deg)
+  float accel_min_tilt_resultant_ = 0.0f; ///< cos(accel_max_tilt_spread_deg)
   bool tilt_ok() const;
 
   // Lobe tracking.

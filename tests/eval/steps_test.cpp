@@ -1,12 +1,13 @@
 // Step counting on the Oxford recordings (../shared/data/oxford-steps), with
 // a gyroscope on the spsw pocket and wrist walks (no true counts: steps per
 // minute of walking), and false steps where nobody walks (BROAD, Wiimote
-// gestures), scored as
+// gestures; BROAD also with the accelerometer alone), scored as
 // `kinema eval steps` scores them, against regression floors. Skips when the
 // data is absent.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,6 +37,12 @@ constexpr double kMaxDelayS = 0.5;
 /// and 27 before the 50 steps/min cadence floor, 453 before the tilt check].
 /// A small margin: a false walk is confirmed with 5 steps at once.
 constexpr int64_t kMaxBroadFalseSteps = 5;
+/// BROAD with its gyroscope and magnetometer columns dropped (accelerometer
+/// alone, as a pedometer-only product records it): most steps counted over
+/// the 17 trials (goal 0) [414 in 7 trials: the fast rotations, the
+/// translations, which keep the tilt, and the magnet trials; 853 in 13 before
+/// the accelerometer's tilt check]. A margin of one false walk's 5 steps.
+constexpr int64_t kMaxBroadAccelOnlyFalseSteps = 419;
 /// Wiimote gestures: most files with any step, fraction (goal <= 5 %) [0 of
 /// 378; 1 before the half-step check]. At most 1 file.
 constexpr double kMaxWiimoteFilesWithSteps = 0.005;
@@ -138,6 +145,43 @@ TEST(BroadSteps, FalseStepsCeiling) {
   const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
   EXPECT_EQ(s.files_without_truth, s.files);
   EXPECT_LE(s.false_steps, kMaxBroadFalseSteps);
+}
+
+/// The recording at `path` as an accelerometer-only log, in memory: `t` and
+/// ax, ay, az as read (float values printed exactly), every other column
+/// dropped. Empty when the file cannot be read.
+std::string accelerometer_only(const std::string& path) {
+  kinema::log::LabelledLogReader reader;
+  if (!reader.open(path)) {
+    ADD_FAILURE() << path << ": " << reader.error();
+    return {};
+  }
+  std::string out = "t,ax,ay,az\n";
+  kinema::log::LogRow row;
+  char cells[96];
+  while (reader.next(row)) {
+    if (!row.has_accel) continue;
+    std::snprintf(cells, sizeof cells, ",%.9g,%.9g,%.9g\n", row.accel_mps2.x, row.accel_mps2.y, row.accel_mps2.z);
+    out.append(row.t_text.data(), row.t_text.size()).append(cells);
+  }
+  return out;
+}
+
+TEST(BroadSteps, FalseStepsCeilingWithTheAccelerometerAlone) {
+  const std::string dir = KINEMA_DATA_DIR "/broad";
+  std::vector<kinema::eval::StepScore> scores;
+  for (const std::string& f : kinema::eval::list_recordings(dir)) {
+    kinema::log::LabelledLogReader reader;
+    ASSERT_TRUE(reader.open_memory(accelerometer_only(f), f)) << reader.error();
+    ASSERT_FALSE(reader.has_gyro());
+    kinema::eval::StepRun run = kinema::eval::run_steps(reader, kinema::MotionEngineSettings{});
+    EXPECT_TRUE(run.ok) << f << ": " << run.error;
+    scores.push_back(kinema::eval::score_steps(std::move(run)));
+  }
+  if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
+  const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
+  EXPECT_EQ(s.files, 17);
+  EXPECT_LE(s.false_steps, kMaxBroadAccelOnlyFalseSteps);
 }
 
 TEST(WiimoteSteps, FewFilesWithAnyStep) {

@@ -55,14 +55,16 @@ struct Gait {
 };
 
 /// Feeds an accelerometer-only stream (no gyroscope: frame.fused = false),
-/// the device tilted, with the extra acceleration along gravity.
-template <typename F>
-std::vector<Event> run(StepDetector& det, float rate_hz, float duration_s, F extra_mps2, float noise = 0.05f) {
+/// the device tilted and turned about its x axis by angle_rad(t), with the
+/// extra acceleration along gravity.
+template <typename F, typename A>
+std::vector<Event> run_turning(StepDetector& det, float rate_hz, float duration_s, F extra_mps2, A angle_rad,
+                               float noise = 0.05f) {
   Collect sink;
   std::mt19937 rng(7);
   std::normal_distribution<float> n(0.0f, noise);
   const float dt = 1.0f / rate_hz;
-  const Vec3 up = Vec3{0.3f, 0.5f, 0.81f} * (1.0f / std::sqrt(0.09f + 0.25f + 0.6561f));
+  const Vec3 up0 = Vec3{0.3f, 0.5f, 0.81f} * (1.0f / std::sqrt(0.09f + 0.25f + 0.6561f));
   ImuSample s;
   s.has_gyro = false;
   ImuFrame f;
@@ -72,6 +74,8 @@ std::vector<Event> run(StepDetector& det, float rate_hz, float duration_s, F ext
   for (int i = 0; static_cast<float>(i) * dt < duration_s; ++i) {
     const float t = static_cast<float>(i) * dt;
     s.t_us = static_cast<int64_t>(std::llround(static_cast<double>(i) * 1e6 / rate_hz));
+    const float c = std::cos(angle_rad(t)), sn = std::sin(angle_rad(t));
+    const Vec3 up{up0.x, c * up0.y - sn * up0.z, sn * up0.y + c * up0.z};
     const float a = kG + extra_mps2(t);
     s.accel_mps2 = up * a + Vec3{n(rng), n(rng), n(rng)};
     f.gravity_device_mps2 = up * kG;
@@ -79,6 +83,12 @@ std::vector<Event> run(StepDetector& det, float rate_hz, float duration_s, F ext
     det.on_imu(f, sink);
   }
   return sink.events;
+}
+
+/// The same with the device held at one tilt.
+template <typename F>
+std::vector<Event> run(StepDetector& det, float rate_hz, float duration_s, F extra_mps2, float noise = 0.05f) {
+  return run_turning(det, rate_hz, duration_s, extra_mps2, [](float) { return 0.0f; }, noise);
 }
 
 /// The gait at 100 Hz for duration_s, accelerometer only.
@@ -120,6 +130,41 @@ uint32_t run_fused(float rate_hz, float duration_s, F vertical_mps2, float tumbl
     det.on_imu(f, sink);
   }
   return det.state().total;
+}
+
+/// The gait's pulses in |a|, accelerometer only, the device turned about its
+/// x axis by angle_rad(t); returns the steps counted.
+template <typename A>
+uint32_t run_gait_turning(A angle_rad, const StepDetectorSettings& settings = {}) {
+  Gait g;
+  StepDetector det(settings);
+  run_turning(det, 100.0f, 40.0f, [&](float t) { return g.extra(t); }, angle_rad);
+  return det.state().total;
+}
+
+TEST(StepDetector, AccelOnlyDeviceTurnedOverInTheHandCountsNothing) {
+  // Turned over at a steady rhythm (a full turn every 4 s) while the hand's
+  // motion makes regular, gait-like pulses in |a|: a constant-rate turn does
+  // not change |a|, so the step signal alone looks like a walk.
+  const auto turned_over = [](float t) { return 2.0f * kPi * 0.25f * t; };
+  EXPECT_EQ(run_gait_turning(turned_over), 0u);
+  // The accelerometer's direction sweeping is what holds it back.
+  StepDetectorSettings off;
+  off.accel_max_tilt_spread_deg = 90.0f;
+  EXPECT_NEAR(static_cast<int>(run_gait_turning(turned_over, off)), Gait{}.steps, 2);
+}
+
+TEST(StepDetector, AccelOnlyWalkSwingingAboutAFixedTiltStillCounts) {
+  // A pocket on the thigh (+-25 deg) and a swinging arm (+-45 deg) swing once
+  // per stride about a fixed tilt.
+  const Gait g;
+  for (const float amplitude_deg : {25.0f, 45.0f}) {
+    SCOPED_TRACE(amplitude_deg);
+    const auto swing = [&](float t) {
+      return amplitude_deg * kPi / 180.0f * std::sin(2.0f * kPi * 0.5f * g.step_hz * t);
+    };
+    EXPECT_NEAR(static_cast<int>(run_gait_turning(swing)), g.steps, 2);
+  }
 }
 
 TEST(StepDetector, FusedGaitCountsOnlyWhileTheTiltStaysBounded) {
