@@ -522,7 +522,7 @@ std::vector<float> random_times(uint32_t seed, float gap_lo_s, float gap_hi_s, f
 // earlier candidate off its cadence (plus a stride autocorrelation of 0.6)
 // brings this seed to 4 and the 20 seeds to median 21.5, but the spsw walks,
 // which start right after standing up, drop from 47.1 / 37.6 to 27.6 / 26.9
-// steps/min (README section on steps). Enabled when fixed.
+// steps/min (docs/notes/steps.md, "What is still short"). Enabled when fixed.
 TEST(StepDetector, DISABLED_NothingFromIrregularJolts) {
   // Random jolts of walking size at random intervals (a bumpy ride).
   StepDetector det;
@@ -535,7 +535,7 @@ TEST(StepDetector, DISABLED_NothingFromIrregularJolts) {
 // Oxford walks' irregular stretches (same-foot interval spread 0.12 at their
 // 95th percentile): once a walk is confirmed, a tap always lands near the next
 // expected step. Ending walks on a running spread of 0.12-0.15 still counts
-// 67-75 here and costs the Oxford F1 0.004-0.012 (README section on steps).
+// 67-75 here and costs the Oxford F1 0.004-0.012 (docs/notes/steps.md, "What is still short").
 // Enabled when fixed.
 TEST(StepDetector, DISABLED_NothingFromIrregularTapping) {
   // A finger tapping the device at an irregular 2-4 Hz (gaps 0.25-0.5 s) for
