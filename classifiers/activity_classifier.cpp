@@ -1,11 +1,12 @@
 #include "classifiers/activity_classifier.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 namespace kinema {
 namespace {
 constexpr float kUsPerS = 1e6f;
-constexpr int kMaxHoldWindows = 255;  ///< the longest ActivityModel::min_windows
+constexpr int kMaxHoldWindows = UINT8_MAX;  ///< the longest ActivityModel::min_windows (uint8_t)
 }  // namespace
 
 // How far class c's probability is above the best other class's.

@@ -3,16 +3,16 @@
 //
 // Each window's class probabilities are scaled by the model's class weights
 // when it has them (renormalised: the trainer chooses them for macro F1) and
-// averaged over the last `smoothing_windows` windows; when the model carries a transition matrix
-// (learned from the training labels: how long each activity lasts and which
-// follows which), they then drive a forward filter (the HMM forward
-// recursion, one K x K step per classified window, with the probabilities
-// divided by the class prior as scaled likelihoods: Bourlard & Morgan,
-// "Connectionist Speech Recognition", 1994), whose belief is what is decided
-// on; a class other than the reported one must then win `confirm_windows`
-// windows in a row before it is reported (against flicker), and, when the
-// model gives minimum durations, not before the reported class has been in
-// force for its min_windows. The event's `t`
+// averaged over the last `smoothing_windows` windows; when the model carries
+// a transition matrix (learned from the training labels: how long each
+// activity lasts and which follows which), they then drive a forward filter
+// (the HMM forward recursion, one K x K step per classified window, with the
+// probabilities divided by the class prior as scaled likelihoods: Bourlard &
+// Morgan, "Connectionist Speech Recognition", 1994), whose belief is what is
+// decided on; a class other than the reported one must then win
+// `confirm_windows` windows in a row before it is reported (against
+// flicker), and, when the model gives minimum durations, not before the
+// reported class has been in force for its min_windows. The event's `t`
 // is when the new activity is judged to have started: between the centres
 // of the last window of the old activity and the first the new one won (a
 // hop times the window stride apart), where the new class's margin over the

@@ -443,7 +443,7 @@ void ActivityFeatures::update_sway(const Block& b) {
 void ActivityFeatures::update_rise(const Block& b) {
   const float hop_s = static_cast<float>(block_ticks_) * tick_period_s_;
   if (rise_anchored_) rise_span_s_ += hop_s;
-  const float gravity = b.mean[kAccelNorm];
+  const float gravity_mps2 = b.mean[kAccelNorm];
   const bool still = b.m2[kAccelNorm] * inv_block_ticks_ <
                      settings_.rise_still_std_mps2 * settings_.rise_still_std_mps2;
   if (!still) {
@@ -464,10 +464,10 @@ void ActivityFeatures::update_rise(const Block& b) {
     // accelerometer's bias and scale per axis, another posture), and taking
     // it as the ramp g0 + (g1 - g0) t / T instead of g0 adds
     // (g1 - g0) T^2 / 12 once the drift is removed.
-    const float span = rise_span_s_;
-    rise_candidate_m_ = rise_height_m_ - 0.5f * rise_speed_mps_ * span +
-                        (gravity - rise_gravity_mps2_) * span * span * (1.0f / 12.0f);
-    const float motion_s = span - hop_s;
+    const float span_s = rise_span_s_;
+    rise_candidate_m_ = rise_height_m_ - 0.5f * rise_speed_mps_ * span_s +
+                        (gravity_mps2 - rise_gravity_mps2_) * span_s * span_s * (1.0f / 12.0f);
+    const float motion_s = span_s - hop_s;
     rise_candidate_valid_ = motion_s >= settings_.rise_min_motion_s && motion_s <= settings_.rise_max_motion_s;
   }
   if (rise_still_run_ >= rise_still_hops_) {
@@ -475,7 +475,7 @@ void ActivityFeatures::update_rise(const Block& b) {
     rise_candidate_valid_ = false;
     // (Re-)anchor on the newest still hop.
     rise_anchored_ = true;
-    rise_gravity_mps2_ = gravity;
+    rise_gravity_mps2_ = gravity_mps2;
     rise_speed_mps_ = 0.0f;
     rise_height_m_ = 0.0f;
     rise_span_s_ = 0.0f;

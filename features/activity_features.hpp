@@ -310,8 +310,8 @@ class ActivityFeatures {
   float rise_height_m_ = 0.0f;      ///< integral of rise_speed_mps_
   float rise_span_s_ = 0.0f;        ///< time integrated since the anchor
   int rise_still_run_ = 0;          ///< consecutive still hops
-  bool rise_candidate_valid_ = false;
-  float rise_candidate_m_ = 0.0f;
+  bool rise_candidate_valid_ = false;  ///< rise_candidate_m_ is a transition's
+  float rise_candidate_m_ = 0.0f;     ///< height change of the motion the still run ends
   float rise_held_m_ = 0.0f;        ///< the feature
   int rise_still_hops_ = 1;         ///< rise_still_s in hops
 

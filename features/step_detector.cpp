@@ -32,7 +32,7 @@ constexpr float kRingFullScaleMps2 = 32.0f;
 /// The swing ring holds the rotation rate at 1 mrad/s per LSB, saturating at
 /// +-32 rad/s (beyond any limb's swing; the pipeline refuses rates over 70).
 constexpr float kSwingLsbPerRps = 1000.0f;
-constexpr float kSwingFullScale = 32000.0f;
+constexpr float kSwingFullScaleRps = 32.0f;
 
 /// Time differences go through 32 bits: every one this detector compares is
 /// a few seconds, and on a Cortex-M4F int32 <-> float is one instruction while
@@ -97,9 +97,9 @@ float ring_correlation(const At& at, int lag, int window, float flat) {
   return denom > 0.0f ? ab / denom : flat;
 }
 
-/// x rounded to int16 LSBs, saturating at +-full_scale.
-int16_t to_lsb(float x, float full_scale) {
-  return static_cast<int16_t>(round_to_int(clampf(x, -full_scale, full_scale)));
+/// x (in LSBs) rounded to int16, saturating at +-full_scale_lsb.
+int16_t to_lsb(float x, float full_scale_lsb) {
+  return static_cast<int16_t>(round_to_int(clampf(x, -full_scale_lsb, full_scale_lsb)));
 }
 
 }  // namespace
@@ -123,9 +123,9 @@ void StepSwingRing::close_period(const Vec3& g) {
   const float gg = g.x * g.x + g.y * g.y + g.z * g.z;
   const float k = gg > 0.0f ? (w.x * g.x + w.y * g.y + w.z * g.z) / gg : 0.0f;
   Sample& q = ring_[head_];
-  q.x = to_lsb((w.x - k * g.x) * kSwingLsbPerRps, kSwingFullScale);
-  q.y = to_lsb((w.y - k * g.y) * kSwingLsbPerRps, kSwingFullScale);
-  q.z = to_lsb((w.z - k * g.z) * kSwingLsbPerRps, kSwingFullScale);
+  q.x = to_lsb((w.x - k * g.x) * kSwingLsbPerRps, kSwingFullScaleRps * kSwingLsbPerRps);
+  q.y = to_lsb((w.y - k * g.y) * kSwingLsbPerRps, kSwingFullScaleRps * kSwingLsbPerRps);
+  q.z = to_lsb((w.z - k * g.z) * kSwingLsbPerRps, kSwingFullScaleRps * kSwingLsbPerRps);
   head_ = (head_ + 1) % kSize;
   if (count_ < kSize) ++count_;
   sum_ = Vec3{0.0f, 0.0f, 0.0f};

@@ -14,7 +14,6 @@
 // decoding) with the best row-by-row macro F1 (accuracy on ties) is trained
 // on everything and written.
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -26,6 +25,7 @@
 #include "apps/kinema/attitude_score.hpp"
 #include "apps/kinema/cli_args.hpp"
 #include "apps/kinema/commands.hpp"
+#include "apps/kinema/decision_tuning.hpp"
 #include "classifiers/training/activity_trainer.hpp"
 #include "drivers/log/labelled_log.hpp"
 
@@ -121,87 +121,6 @@ std::string decoding_name(float evidence) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "filter %g", static_cast<double>(evidence));
   return buf;
-}
-
-// Decision settings chosen on out-of-fold rows (--class-weights,
-// --min-windows), each class's by coordinate ascent over integer steps.
-struct Tuning {
-  std::vector<float> class_weights;  ///< empty: none
-  std::vector<uint8_t> min_windows;  ///< empty: none
-};
-using Steps = std::vector<int>;
-
-// Class weights: log steps of 0.1 (10 %, finer than the row-by-row F1
-// resolves) up to e^1.5 = 4.5 either way, which already turns a 0.18 vote
-// share into an even 0.5 against 0.82.
-constexpr float kWeightLogStep = 0.1f;
-constexpr int kWeightMaxStep = 15;
-// Holds: up to 10 classified windows (2 s at spsw's 0.2 s: longer than most
-// of its segments).
-constexpr int kMaxHoldWindows = 10;
-constexpr int kTuningPasses = 3;
-
-struct TuningSearch {
-  const char* name;
-  int lo, hi;  ///< each class's step range; 0 = the decision without it
-  Tuning (*of)(const Steps&);
-  std::string (*text)(const Tuning&);
-};
-
-Tuning weights_of(const Steps& st) {
-  Tuning t;
-  for (int v : st) t.class_weights.push_back(std::exp(static_cast<float>(v) * kWeightLogStep));
-  return t;
-}
-
-Tuning holds_of(const Steps& st) {
-  Tuning t;
-  for (int v : st) t.min_windows.push_back(static_cast<uint8_t>(v));
-  return t;
-}
-
-std::string weights_text(const Tuning& t) {
-  std::string out;
-  char buf[32];
-  for (float v : t.class_weights) {
-    std::snprintf(buf, sizeof buf, " %.3f", static_cast<double>(v));
-    out += buf;
-  }
-  return out;
-}
-
-std::string holds_text(const Tuning& t) {
-  std::string out;
-  for (uint8_t h : t.min_windows) out += " " + std::to_string(h);
-  return out;
-}
-
-constexpr TuningSearch kWeightSearch{"class weights", -kWeightMaxStep, kWeightMaxStep, weights_of, weights_text};
-constexpr TuningSearch kHoldSearch{"min windows", 0, kMaxHoldWindows, holds_of, holds_text};
-
-/// The steps (one per class, from 0) that maximise `f1`; a change is kept
-/// only if it raises f1.
-Tuning choose_tuning(const TuningSearch& search, size_t class_count, const std::function<double(const Tuning&)>& f1) {
-  Steps steps(class_count, 0);
-  double best = f1(search.of(steps));
-  for (int pass = 0; pass < kTuningPasses; ++pass) {
-    bool improved = false;
-    for (size_t c = 0; c < class_count; ++c) {
-      for (int v = search.lo; v <= search.hi; ++v) {
-        if (v == steps[c]) continue;
-        Steps trial = steps;
-        trial[c] = v;
-        const double f = f1(search.of(trial));
-        if (f > best) {
-          best = f;
-          steps = trial;
-          improved = true;
-        }
-      }
-    }
-    if (!improved) break;
-  }
-  return search.of(steps);
 }
 
 std::string labels_text(const std::vector<std::string>& labels) {
@@ -500,8 +419,6 @@ int train_activity(Args& args) {
         m->evidence_exponent = evidence;
         fold_views[static_cast<size_t>(fold)] = &m->view();
       }
-      // Row-by-row score of the files `take` accepts, their out-of-fold
-      // probabilities weighted by `weights` (empty: none).
       using Take = std::function<bool(const FileData&)>;
       // Row-by-row score of the files `take` accepts, with `probs` (out-of-fold
       // by default) and `tuning` (empty: none).
