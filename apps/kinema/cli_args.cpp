@@ -1,6 +1,7 @@
 #include "apps/kinema/cli_args.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "apps/kinema/commands.hpp"
 
@@ -69,6 +70,12 @@ int run_kind_command(int argc, char** argv, const char* help,
     return kExitOk;
   }
   return run(kind, args);
+}
+
+bool parse_positive(const std::string& text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return !text.empty() && end != nullptr && *end == '\0' && out > 0.0;
 }
 
 }  // namespace kinema::cli

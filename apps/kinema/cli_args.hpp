@@ -27,6 +27,9 @@ class Args {
   std::string error_;
 };
 
+/// A strictly positive decimal number, the whole of `text` (an option's value).
+bool parse_positive(const std::string& text, double& out);
+
 /// Commands of the form `kinema CMD KIND [ARGS]` (eval, train): `--help`
 /// before or after KIND prints `help`; otherwise `run(kind, args)` gets the
 /// arguments after KIND and returns the exit code (it reports unknown kinds).

@@ -1,7 +1,6 @@
 #include "apps/kinema/detector_options.hpp"
 
 #include <cstdio>
-#include <cstdlib>
 
 namespace kinema::cli {
 namespace {
@@ -48,12 +47,6 @@ const char* const kDetectorOptionsHelp =
     "  --gesture-sensitivity X   scale the gesture thresholds by 1/X (0.25-4; default 1)\n"
     "  --floor-height M          height of one FLOOR, m (2-10; default 3)\n"
     "\n";
-
-bool parse_positive(const std::string& text, double& out) {
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return !text.empty() && end != nullptr && *end == '\0' && out > 0.0;
-}
 
 bool take_detector_options(Args& args, MotionEngineSettings& settings, std::string& error) {
   bool ok = true;

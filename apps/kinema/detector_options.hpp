@@ -19,7 +19,4 @@ extern const char* const kDetectorOptionsHelp;
 /// `settings`. False, with `error` set, when a value is not a number in range.
 bool take_detector_options(Args& args, MotionEngineSettings& settings, std::string& error);
 
-/// A strictly positive decimal number, the whole of `text`.
-bool parse_positive(const std::string& text, double& out);
-
 }  // namespace kinema::cli
