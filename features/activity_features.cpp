@@ -218,8 +218,8 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   if (blocks_per_window_ > kMaxBlocks) blocks_per_window_ = kMaxBlocks;
   while (blocks_per_window_ > 1 && blocks_per_window_ * block_ticks_ > kMaxWindowTicks) --blocks_per_window_;
   if (settings_.window_stride_hops < 1) settings_.window_stride_hops = 1;
+  const float hop_s = static_cast<float>(block_ticks_) / rate_hz;
   {
-    const float hop_s = static_cast<float>(block_ticks_) / rate_hz;
     const float tau_s = settings_.sway_tau_s > 0.0f ? settings_.sway_tau_s : 0.0f;
     sway_level_.k = hop_s / (tau_s + hop_s);
   }
@@ -252,11 +252,8 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   baro_speed_mps_ = 0.0f;
   gait_up_valid_ = false;
   gait_up_ = Vec3{};
-  {
-    const float hop_s = static_cast<float>(block_ticks_) / rate_hz;
-    rise_still_hops_ = static_cast<int>(std::ceil(settings_.rise_still_s / hop_s - kRiseHopsSlack));
-    if (rise_still_hops_ < 1) rise_still_hops_ = 1;
-  }
+  rise_still_hops_ = static_cast<int>(std::ceil(settings_.rise_still_s / hop_s - kRiseHopsSlack));
+  if (rise_still_hops_ < 1) rise_still_hops_ = 1;
   rise_held_m_ = 0.0f;
   reset();
 }

@@ -157,8 +157,8 @@ struct StepDetectorSettings {
   /// The run's earlier candidates that keep the stride (each within
   /// interval_tolerance of it to the candidate two later) and the heights
   /// (max_height_ratio) are counted with the three, without events (too old).
-  float swing_min_stride_correlation = 0.6f;
-  float swing_max_step_correlation = -0.3f;
+  float swing_min_stride_correlation = 0.6f;  ///< at a lag of one stride, unitless; default 0.6 (above)
+  float swing_max_step_correlation = -0.3f;   ///< at a lag of one step, unitless; default -0.3 (above)
   /// Largest relative deviation of a stride (two steps) from the run's
   /// median stride. Default 0.15.
   float interval_tolerance = 0.15f;
