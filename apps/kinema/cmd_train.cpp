@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -142,170 +143,130 @@ struct CvResult {
   uint32_t model_bytes = 0;  ///< of the last fold's model
 };
 
-int train_activity(Args& args) {
-  std::string out_path, device, classes_arg, types_arg = "rtrees,boost,mlp,svm", evidence_arg = "off", value;
-  std::string drop_arg;
-  args.value("drop-features", drop_arg);
-  const bool class_weights = args.flag("class-weights");
-  const bool min_windows = args.flag("min-windows");
-  const bool fully_nested = args.flag("fully-nested");
-  const char* const nesting = fully_nested ? " (fully nested)" : " (nested)";
-  args.value("evidence", evidence_arg);
-  args.value("out", out_path);
-  args.value("device", device);
-  args.value("classes", classes_arg);
-  args.value("types", types_arg);
+/// What the command line asks for, checked.
+struct TrainOptions {
+  std::string dir;       ///< DIR: the labelled logs
+  std::string out_path;  ///< --out
+  std::string device;    ///< --device; empty: every file
+  std::string classes_arg;  ///< --classes as given; empty: every label seen
+  std::string drop_arg;     ///< --drop-features as given (the model file's comment)
+  std::vector<training::ModelType> types;  ///< --types, cross-validated in this order
+  std::vector<float> decodings;            ///< --evidence: exponents, 0 = off
+  std::vector<std::string> dropped;        ///< --drop-features, split
+  bool class_weights = false, min_windows = false, fully_nested = false;
+  const char* nesting = " (nested)";  ///< how the tuned figures are labelled
   int folds = 5;
-  size_t max_files = 0;
+  size_t max_files = 0;  ///< 0: every file
   double settle_s = 2.0;
   ActivityFeatureSettings fs;
   training::TrainParams params;
-  if (args.value("folds", value)) folds = std::atoi(value.c_str());
-  if (args.value("max-files", value)) max_files = static_cast<size_t>(std::atol(value.c_str()));
-  if (args.value("settle", value)) settle_s = std::atof(value.c_str());
-  if (args.value("trees", value)) params.rtrees_trees = std::atoi(value.c_str());
-  if (args.value("weak", value)) params.boost_weak_count = std::atoi(value.c_str());
-  if (args.value("depth", value)) params.boost_max_depth = std::atoi(value.c_str());
-  ActivityClassifierSettings decision;  // hysteresis used in the row-by-row CV
+  ActivityClassifierSettings decision;  ///< hysteresis used in the row-by-row CV
+  ActivityFeatureConfig config;         ///< the window the features compute
+};
+
+/// Reads and checks the options into `o`; kExitOk, or the exit code after
+/// printing why not.
+int parse_options(Args& args, TrainOptions& o) {
+  std::string types_arg = "rtrees,boost,mlp,svm", evidence_arg = "off", value;
+  args.value("drop-features", o.drop_arg);
+  o.class_weights = args.flag("class-weights");
+  o.min_windows = args.flag("min-windows");
+  o.fully_nested = args.flag("fully-nested");
+  o.nesting = o.fully_nested ? " (fully nested)" : " (nested)";
+  args.value("evidence", evidence_arg);
+  args.value("out", o.out_path);
+  args.value("device", o.device);
+  args.value("classes", o.classes_arg);
+  args.value("types", types_arg);
+  if (args.value("folds", value)) o.folds = std::atoi(value.c_str());
+  if (args.value("max-files", value)) o.max_files = static_cast<size_t>(std::atol(value.c_str()));
+  if (args.value("settle", value)) o.settle_s = std::atof(value.c_str());
+  if (args.value("trees", value)) o.params.rtrees_trees = std::atoi(value.c_str());
+  if (args.value("weak", value)) o.params.boost_weak_count = std::atoi(value.c_str());
+  if (args.value("depth", value)) o.params.boost_max_depth = std::atoi(value.c_str());
   // The CV scores with the classifier's default unless --confirm is given;
   // either way the model records the value it was scored with.
-  decision.confirm_windows = ActivityClassifier::kDefaultConfirmWindows;
-  if (args.value("confirm", value)) decision.confirm_windows = std::atoi(value.c_str());
-  if (args.value("smooth", value)) decision.smoothing_windows = std::atoi(value.c_str());
-  decision.window_stride_hops = 1;
-  if (args.value("stride", value)) decision.window_stride_hops = std::atoi(value.c_str());
+  o.decision.confirm_windows = ActivityClassifier::kDefaultConfirmWindows;
+  if (args.value("confirm", value)) o.decision.confirm_windows = std::atoi(value.c_str());
+  if (args.value("smooth", value)) o.decision.smoothing_windows = std::atoi(value.c_str());
+  o.decision.window_stride_hops = 1;
+  if (args.value("stride", value)) o.decision.window_stride_hops = std::atoi(value.c_str());
   bool bad = false;
-  if (args.value("window", value)) bad |= !parse_float(value, fs.window_s);
-  if (args.value("hop", value)) bad |= !parse_float(value, fs.hop_s);
-  if (args.value("rate", value)) bad |= !parse_float(value, fs.rate_hz);
-  bad |= params.boost_weak_count < 1 || params.boost_max_depth < 1;
-  bad |= decision.confirm_windows < 1 || decision.confirm_windows > 255;
-  bad |= decision.window_stride_hops < 1 || decision.window_stride_hops > 255;
-  std::vector<float> decodings;
+  if (args.value("window", value)) bad |= !parse_float(value, o.fs.window_s);
+  if (args.value("hop", value)) bad |= !parse_float(value, o.fs.hop_s);
+  if (args.value("rate", value)) bad |= !parse_float(value, o.fs.rate_hz);
+  bad |= o.params.boost_weak_count < 1 || o.params.boost_max_depth < 1;
+  bad |= o.decision.confirm_windows < 1 || o.decision.confirm_windows > 255;
+  bad |= o.decision.window_stride_hops < 1 || o.decision.window_stride_hops > 255;
   for (const std::string& e : split_list(evidence_arg)) {
     float v = 0.0f;
-    if (e == "off") decodings.push_back(0.0f);
-    else if (parse_float(e, v)) decodings.push_back(v);
+    if (e == "off") o.decodings.push_back(0.0f);
+    else if (parse_float(e, v)) o.decodings.push_back(v);
     else bad = true;
   }
-  bad |= decodings.empty();
+  bad |= o.decodings.empty();
   // Fully nested: fold k's inner models leave out k and the fold they predict.
-  bad |= fully_nested && (folds < 3 || !(class_weights || min_windows));
+  bad |= o.fully_nested && (o.folds < 3 || !(o.class_weights || o.min_windows));
   const std::vector<std::string> pos = args.positional();
-  if (!args.error().empty() || pos.size() != 1 || out_path.empty() || bad || folds < 2 ||
-      params.rtrees_trees < 1) {
+  if (!args.error().empty() || pos.size() != 1 || o.out_path.empty() || bad || o.folds < 2 ||
+      o.params.rtrees_trees < 1) {
     std::fprintf(stderr, "kinema train activity: %s\n%s",
                  !args.error().empty() ? args.error().c_str()
-                 : bad || folds < 2   ? "bad option value"
+                 : bad || o.folds < 2 ? "bad option value"
                                       : "give DIR and --out FILE",
                  kHelp);
     return kExitUsage;
   }
-  std::vector<training::ModelType> types;
+  o.dir = pos[0];
   for (const std::string& t : split_list(types_arg)) {
     training::ModelType mt;
     if (!training::parse_model_type(t, mt)) {
       std::fprintf(stderr, "kinema train activity: unknown model type '%s'\n", t.c_str());
       return kExitUsage;
     }
-    types.push_back(mt);
+    o.types.push_back(mt);
   }
-  const std::vector<std::string> dropped = split_list(drop_arg);
-  for (const std::string& name : dropped) {
+  o.dropped = split_list(o.drop_arg);
+  for (const std::string& name : o.dropped) {
     const int index = ActivityFeatures::feature_index(name.c_str());
     if (index < 0) {
       std::fprintf(stderr, "kinema train activity: --drop-features: no feature named '%s'\n", name.c_str());
       return kExitUsage;
     }
-    params.dropped_features.push_back(index);
+    o.params.dropped_features.push_back(index);
   }
   // The window the features compute: --window rounded to whole hops, and at
   // most kMaxBlocks hops and kMaxWindowTicks ticks. A longer one is cut there;
   // say so, rather than train and report on a window other than the one asked.
-  ActivityFeatures probe(fs);
-  ActivityFeatureConfig config;
-  config.version = kActivityFeatureVersion;
-  config.feature_count = ActivityFeatures::kFeatureCount;
-  config.rate_hz = probe.settings().rate_hz;
-  config.hop_s = probe.hop_ticks() * probe.tick_period_s();
-  config.window_s = probe.window_ticks() * probe.tick_period_s();
-  if (config.window_s < fs.window_s - 0.5f * config.hop_s) {
+  ActivityFeatures probe(o.fs);
+  o.config.version = kActivityFeatureVersion;
+  o.config.feature_count = ActivityFeatures::kFeatureCount;
+  o.config.rate_hz = probe.settings().rate_hz;
+  o.config.hop_s = probe.hop_ticks() * probe.tick_period_s();
+  o.config.window_s = probe.window_ticks() * probe.tick_period_s();
+  if (o.config.window_s < o.fs.window_s - 0.5f * o.config.hop_s) {
     std::fprintf(stderr,
                  "kinema train activity: --window %g s is longer than the features hold (%d hops, %d ticks at "
                  "%g Hz): trained on %.2f s windows\n",
-                 static_cast<double>(fs.window_s), ActivityFeatures::kMaxBlocks, ActivityFeatures::kMaxWindowTicks,
-                 static_cast<double>(config.rate_hz), static_cast<double>(config.window_s));
+                 static_cast<double>(o.fs.window_s), ActivityFeatures::kMaxBlocks, ActivityFeatures::kMaxWindowTicks,
+                 static_cast<double>(o.config.rate_hz), static_cast<double>(o.config.window_s));
   }
-  const auto t0 = std::chrono::steady_clock::now();
+  return kExitOk;
+}
 
-  // 1. Windows of every file, from the core's features.
-  std::vector<std::string> paths = eval::list_recordings(pos[0]);
+/// The recordings, their labelled windows and their folds.
+struct TrainingData {
   std::vector<FileData> files;
-  std::vector<std::vector<eval::RecordedWindow>> raw;
-  std::set<std::string> seen_labels;
-  for (const std::string& p : paths) {
-    if (max_files > 0 && files.size() >= max_files) break;
-    FileData fd;
-    fd.path = p;
-    std::string error;
-    if (!eval::read_truth_rows(p, fd.truth, error)) {
-      std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
-      return kExitBadInput;
-    }
-    if (!device.empty() && fd.truth.device != device) continue;
-    fd.subject = fd.truth.subject.empty() ? p : fd.truth.subject;
-    std::vector<eval::RecordedWindow> w;
-    if (!eval::record_windows(p, fs, w, error)) {
-      std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
-      return kExitBadInput;
-    }
-    for (const auto& x : w) {
-      if (!x.label.empty()) seen_labels.insert(x.label);
-    }
-    raw.push_back(std::move(w));
-    files.push_back(std::move(fd));
-  }
-  if (files.empty()) {
-    std::fprintf(stderr, "kinema train activity: no recordings%s in %s\n",
-                 device.empty() ? "" : (" of device " + device).c_str(), pos[0].c_str());
-    return kExitBadInput;
-  }
-  std::vector<std::string> labels =
-      classes_arg.empty() ? std::vector<std::string>(seen_labels.begin(), seen_labels.end()) : split_list(classes_arg);
-  if (labels.size() < 2 || labels.size() > static_cast<size_t>(kMaxActivityClasses)) {
-    std::fprintf(stderr, "kinema train activity: need 2..%d classes, have %zu\n", kMaxActivityClasses, labels.size());
-    return kExitBadInput;
-  }
-  std::map<std::string, int> label_index;
-  for (size_t i = 0; i < labels.size(); ++i) label_index[labels[i]] = static_cast<int>(i);
-  std::set<std::string> subjects;
-  for (const FileData& f : files) subjects.insert(f.subject);
-  std::map<std::string, int> subject_fold;
-  int k = 0;
-  for (const std::string& s : subjects) subject_fold[s] = k++ % folds;
-  size_t total_windows = 0;
-  for (size_t i = 0; i < files.size(); ++i) {
-    files[i].fold = subject_fold[files[i].subject];
-    files[i].windows.feature_count = ActivityFeatures::kFeatureCount;
-    for (const auto& w : raw[i]) {
-      const auto it = label_index.find(w.label);
-      files[i].sequence.push_back(it == label_index.end() ? -1 : it->second);
-      if (it == label_index.end()) continue;
-      files[i].windows.x.insert(files[i].windows.x.end(), w.features, w.features + ActivityFeatures::kFeatureCount);
-      files[i].windows.y.push_back(it->second);
-    }
-    total_windows += files[i].windows.rows();
-  }
-  raw.clear();
-  std::printf("# %zu files, %zu subjects, %zu labelled windows (%.2f s every %.2f s at %g Hz), %zu classes, "
-              "%d folds by subject; settle %.2f s\n",
-              files.size(), subjects.size(), total_windows, config.window_s, config.hop_s, config.rate_hz,
-              labels.size(), folds, settle_s);
-  std::fflush(stdout);
+  std::vector<std::string> labels;  ///< the classes, in model order
+  size_t subject_count = 0;
+  /// Per file, the windows the classifier evaluates (every stride-th hop) with
+  /// what its decision needs.
+  std::vector<std::vector<eval::RecordedWindow>> classified;
 
-  // 2. Cross-validation per type.
-  // The training windows of every fold but `skip` and `also_skip` (-1: none).
-  const auto gather = [&](int skip, int also_skip) {
+  size_t class_count() const { return labels.size(); }
+
+  /// The training windows of every fold but `skip` and `also_skip` (-1: none).
+  training::TrainingSet gather(int skip, int also_skip) const {
     training::TrainingSet set;
     set.feature_count = ActivityFeatures::kFeatureCount;
     for (const FileData& f : files) {
@@ -314,186 +275,322 @@ int train_activity(Args& args) {
       set.y.insert(set.y.end(), f.windows.y.begin(), f.windows.y.end());
     }
     return set;
-  };
-  const auto temporal_of = [&](int fold) {
+  }
+
+  /// The temporal model learned from the labels of every fold but `fold`.
+  training::TemporalModel temporal_of(int fold, int stride_hops) const {
     std::vector<const std::vector<int>*> seqs;
     for (const FileData& f : files) {
       if (f.fold != fold) seqs.push_back(&f.sequence);
     }
-    return training::estimate_temporal_model(seqs, static_cast<int>(labels.size()), decision.window_stride_hops);
-  };
-  // The windows the classifier evaluates (every stride-th hop) with what its
-  // decision needs: each fold's model is scored row by row by replaying the
-  // decision (ActivityClassifier::decide) on its probabilities for them — the
-  // events run_activity gives, without computing the features again for every
-  // fold, decoding and class-weight candidate.
-  ActivityFeatureSettings run_fs = fs;
-  run_fs.window_stride_hops = decision.window_stride_hops;
-  std::vector<std::vector<eval::RecordedWindow>> classified(files.size());
-  for (size_t i = 0; i < files.size(); ++i) {
+    return training::estimate_temporal_model(seqs, static_cast<int>(labels.size()), stride_hops);
+  }
+};
+
+/// Step 1: the windows of every file, from the core's features, labelled and
+/// dealt into folds by subject; prints the data summary. kExitOk or the exit
+/// code after printing why not.
+int load_windows(const TrainOptions& o, TrainingData& d) {
+  std::vector<std::string> paths = eval::list_recordings(o.dir);
+  std::vector<std::vector<eval::RecordedWindow>> raw;
+  std::set<std::string> seen_labels;
+  for (const std::string& p : paths) {
+    if (o.max_files > 0 && d.files.size() >= o.max_files) break;
+    FileData fd;
+    fd.path = p;
     std::string error;
-    if (!eval::record_windows(files[i].path, run_fs, classified[i], error)) {
+    if (!eval::read_truth_rows(p, fd.truth, error)) {
+      std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+    if (!o.device.empty() && fd.truth.device != o.device) continue;
+    fd.subject = fd.truth.subject.empty() ? p : fd.truth.subject;
+    std::vector<eval::RecordedWindow> w;
+    if (!eval::record_windows(p, o.fs, w, error)) {
+      std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
+      return kExitBadInput;
+    }
+    for (const auto& x : w) {
+      if (!x.label.empty()) seen_labels.insert(x.label);
+    }
+    raw.push_back(std::move(w));
+    d.files.push_back(std::move(fd));
+  }
+  if (d.files.empty()) {
+    std::fprintf(stderr, "kinema train activity: no recordings%s in %s\n",
+                 o.device.empty() ? "" : (" of device " + o.device).c_str(), o.dir.c_str());
+    return kExitBadInput;
+  }
+  d.labels = o.classes_arg.empty() ? std::vector<std::string>(seen_labels.begin(), seen_labels.end())
+                                   : split_list(o.classes_arg);
+  if (d.labels.size() < 2 || d.labels.size() > static_cast<size_t>(kMaxActivityClasses)) {
+    std::fprintf(stderr, "kinema train activity: need 2..%d classes, have %zu\n", kMaxActivityClasses,
+                 d.labels.size());
+    return kExitBadInput;
+  }
+  std::map<std::string, int> label_index;
+  for (size_t i = 0; i < d.labels.size(); ++i) label_index[d.labels[i]] = static_cast<int>(i);
+  std::set<std::string> subjects;
+  for (const FileData& f : d.files) subjects.insert(f.subject);
+  d.subject_count = subjects.size();
+  std::map<std::string, int> subject_fold;
+  int k = 0;
+  for (const std::string& s : subjects) subject_fold[s] = k++ % o.folds;
+  size_t total_windows = 0;
+  for (size_t i = 0; i < d.files.size(); ++i) {
+    FileData& f = d.files[i];
+    f.fold = subject_fold[f.subject];
+    f.windows.feature_count = ActivityFeatures::kFeatureCount;
+    for (const auto& w : raw[i]) {
+      const auto it = label_index.find(w.label);
+      f.sequence.push_back(it == label_index.end() ? -1 : it->second);
+      if (it == label_index.end()) continue;
+      f.windows.x.insert(f.windows.x.end(), w.features, w.features + ActivityFeatures::kFeatureCount);
+      f.windows.y.push_back(it->second);
+    }
+    total_windows += f.windows.rows();
+  }
+  std::printf("# %zu files, %zu subjects, %zu labelled windows (%.2f s every %.2f s at %g Hz), %zu classes, "
+              "%d folds by subject; settle %.2f s\n",
+              d.files.size(), d.subject_count, total_windows, o.config.window_s, o.config.hop_s, o.config.rate_hz,
+              d.labels.size(), o.folds, o.settle_s);
+  std::fflush(stdout);
+  return kExitOk;
+}
+
+/// Step 1b: the windows the classifier evaluates, so that each fold's model is
+/// scored row by row by replaying the decision (ActivityClassifier::decide)
+/// on its probabilities for them — the events run_activity gives, without
+/// computing the features again for every fold, decoding and tuning candidate.
+int load_classified_windows(const TrainOptions& o, TrainingData& d) {
+  ActivityFeatureSettings run_fs = o.fs;
+  run_fs.window_stride_hops = o.decision.window_stride_hops;
+  d.classified.assign(d.files.size(), {});
+  for (size_t i = 0; i < d.files.size(); ++i) {
+    std::string error;
+    if (!eval::record_windows(d.files[i].path, run_fs, d.classified[i], error)) {
       std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
       return kExitBadInput;
     }
   }
-  const size_t class_count = labels.size();
-  std::vector<CvResult> results;
-  for (training::ModelType type : types) {
-    uint64_t win_correct = 0, win_total = 0;
-    uint32_t model_bytes = 0;
-    bool rows_scored = false;
-    const auto t_type = std::chrono::steady_clock::now();
-    // Every file's out-of-fold model probabilities for its classified windows,
-    // and each fold's core model (the decision replays need its settings).
-    std::vector<std::vector<float>> oof(files.size());
-    std::vector<std::unique_ptr<training::HostActivityModel>> fold_models(static_cast<size_t>(folds));
-    // The classified windows' probabilities of fold `fold`'s files under `view`.
-    const auto predict_fold = [&](const ActivityModel& view, int fold, std::vector<std::vector<float>>& out) {
-      for (size_t i = 0; i < files.size(); ++i) {
-        if (files[i].fold != fold) continue;
-        out[i].resize(classified[i].size() * class_count);
-        for (size_t w = 0; w < classified[i].size(); ++w) {
-          activity_model_predict(view, classified[i][w].features, out[i].data() + w * class_count);
-        }
-      }
-    };
-    // --fully-nested: inner[k][i], file i's probabilities from a model trained
-    // on neither its fold nor fold k (what fold k's choice is made on).
-    std::vector<std::vector<std::vector<float>>> inner;
-    for (int fold = 0; fold < folds; ++fold) {
-      const training::TrainingSet train = gather(fold, -1);
-      if (train.rows() == 0) continue;
-      auto model = training::train_model(type, train, static_cast<int>(class_count), params);
-      for (const FileData& f : files) {
-        if (f.fold != fold) continue;
-        for (size_t i = 0; i < f.windows.rows(); ++i) {
-          win_correct += model->predict(f.windows.row(i)) == f.windows.y[i];
-          ++win_total;
-        }
-      }
-      if (!model->exportable()) continue;
-      auto core = model->export_model(labels, config);
-      const ActivityModel& view = core->view();
-      model_bytes = activity_model_bytes(view);
-      predict_fold(view, fold, oof);
-      fold_models[static_cast<size_t>(fold)] = std::move(core);
-      rows_scored = true;
+  return kExitOk;
+}
+
+using Probabilities = std::vector<std::vector<float>>;  ///< per file, per classified window, per class
+
+/// One model type's fold models and out-of-fold probabilities.
+struct TypeFolds {
+  CvResult base;  ///< type, window accuracy, model size, training time
+  std::chrono::steady_clock::time_point t_start;
+  /// Every file's out-of-fold model probabilities for its classified windows.
+  Probabilities oof;
+  /// Each fold's core model (the decision replays need its settings); null: none.
+  std::vector<std::unique_ptr<training::HostActivityModel>> fold_models;
+  /// --fully-nested: inner[k][i], file i's probabilities from a model trained
+  /// on neither its fold nor fold k (what fold k's choice is made on).
+  std::vector<Probabilities> inner;
+};
+
+/// The classified windows' probabilities of fold `fold`'s files under `view`.
+void predict_fold(const TrainingData& d, const ActivityModel& view, int fold, Probabilities& out) {
+  const size_t class_count = d.class_count();
+  for (size_t i = 0; i < d.files.size(); ++i) {
+    if (d.files[i].fold != fold) continue;
+    out[i].resize(d.classified[i].size() * class_count);
+    for (size_t w = 0; w < d.classified[i].size(); ++w) {
+      activity_model_predict(view, d.classified[i][w].features, out[i].data() + w * class_count);
     }
-    if (rows_scored && fully_nested) {
-      inner.assign(static_cast<size_t>(folds), std::vector<std::vector<float>>(files.size()));
-      for (int k = 0; k < folds; ++k) {
-        for (int j = 0; j < folds; ++j) {
-          if (j == k) continue;
-          const training::TrainingSet train = gather(k, j);
-          if (train.rows() == 0) continue;
-          auto core = training::train_model(type, train, static_cast<int>(class_count), params)
-                          ->export_model(labels, config);
-          predict_fold(core->view(), j, inner[static_cast<size_t>(k)]);
-        }
+  }
+}
+
+/// Step 2a: trains `type` on each fold's complement, scores it per window and,
+/// if exportable, predicts the held-out fold's classified windows.
+TypeFolds train_folds(const TrainOptions& o, const TrainingData& d, training::ModelType type) {
+  const size_t class_count = d.class_count();
+  const int folds = o.folds;
+  TypeFolds t;
+  uint64_t win_correct = 0, win_total = 0;
+  uint32_t model_bytes = 0;
+  bool rows_scored = false;
+  t.t_start = std::chrono::steady_clock::now();
+  t.oof.resize(d.files.size());
+  t.fold_models.resize(static_cast<size_t>(folds));
+  for (int fold = 0; fold < folds; ++fold) {
+    const training::TrainingSet train = d.gather(fold, -1);
+    if (train.rows() == 0) continue;
+    auto model = training::train_model(type, train, static_cast<int>(class_count), o.params);
+    for (const FileData& f : d.files) {
+      if (f.fold != fold) continue;
+      for (size_t i = 0; i < f.windows.rows(); ++i) {
+        win_correct += model->predict(f.windows.row(i)) == f.windows.y[i];
+        ++win_total;
       }
     }
-    const double train_s = seconds_since(t_type);
-    CvResult base;
-    base.type = type;
-    base.train_s = train_s;
-    base.model_bytes = model_bytes;
-    base.rows_scored = rows_scored;
-    base.window_accuracy = win_total ? static_cast<double>(win_correct) / win_total : 0.0;
-    if (!rows_scored) {
-      std::printf("# cv %-6s windows %.4f | not exportable to the core | %.0f s\n", training::model_type_name(type),
-                  base.window_accuracy, base.train_s);
-      std::fflush(stdout);
-      results.push_back(base);
-      continue;
-    }
-    for (float evidence : decodings) {
-      // The decoding's temporal model, per fold from its training folds' labels.
-      std::vector<const ActivityModel*> fold_views(static_cast<size_t>(folds), nullptr);
-      for (int fold = 0; fold < folds; ++fold) {
-        training::HostActivityModel* m = fold_models[static_cast<size_t>(fold)].get();
-        if (m == nullptr) continue;
-        const training::TemporalModel temporal = temporal_of(fold);
-        m->class_prior = evidence > 0.0f ? temporal.class_prior : std::vector<float>{};
-        m->transitions = evidence > 0.0f ? temporal.transitions : std::vector<float>{};
-        m->evidence_exponent = evidence;
-        fold_views[static_cast<size_t>(fold)] = &m->view();
-      }
-      using Take = std::function<bool(const FileData&)>;
-      // Row-by-row score of the files `take` accepts, with `probs` (out-of-fold
-      // by default) and `tuning` (empty: none).
-      const auto score = [&](const Take& take, const Tuning& tuning, eval::ActivityScore& out,
-                             const std::vector<std::vector<float>>* probs = nullptr) {
-        const std::vector<std::vector<float>>& p = probs != nullptr ? *probs : oof;
-        for (size_t i = 0; i < files.size(); ++i) {
-          const ActivityModel* m = fold_views[static_cast<size_t>(files[i].fold)];
-          if (m == nullptr || !take(files[i]) || p[i].size() != classified[i].size() * class_count) continue;
-          ActivityClassifierSettings cs = decision;
-          cs.model = m;
-          cs.class_weights = tuning.class_weights.empty() ? nullptr : tuning.class_weights.data();
-          cs.min_windows = tuning.min_windows.empty() ? nullptr : tuning.min_windows.data();
-          out.add_file(files[i].truth, eval::replay_decisions(cs, classified[i], p[i].data()), settle_s);
-        }
-      };
-      const auto report = [&](CvResult r, const eval::ActivityScore& s) {
-        r.evidence = evidence;
-        r.accuracy = s.accuracy();
-        r.macro_f1 = s.macro_f1();
-        r.latency_s = s.median_latency_s();
-        std::printf(
-            "# cv %-6s %s%s%s%s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | "
-            "%.0f s\n",
-            training::model_type_name(type), decoding_name(evidence).c_str(), r.tuned ? ", " : "",
-            r.tuned ? r.tuned : "", r.tuned ? nesting : "", r.window_accuracy, r.accuracy, r.macro_f1,
-            r.latency_s, r.model_bytes, seconds_since(t_type));
-        std::printf("%s", eval::format_activity_report(s).c_str());
-        std::fflush(stdout);
-        results.push_back(std::move(r));
-      };
-      const Take every = [](const FileData&) { return true; };
-      eval::ActivityScore plain(labels);
-      score(every, {}, plain);
-      report(base, plain);
-      std::vector<const TuningSearch*> searches;
-      if (class_weights) searches.push_back(&kWeightSearch);
-      if (min_windows) searches.push_back(&kHoldSearch);
-      for (const TuningSearch* search : searches) {
-        const auto f1_on = [&](const Take& take, const std::vector<std::vector<float>>* probs) {
-          return [&, take, probs](const Tuning& t) {
-            eval::ActivityScore s(labels);
-            score(take, t, s, probs);
-            return s.macro_f1();
-          };
-        };
-        // Nested: fold k's choice is made on the other folds' out-of-fold
-        // rows only (fully nested: from models that never saw fold k), then
-        // fold k is scored with it.
-        eval::ActivityScore nested(labels);
-        std::string per_fold;
-        for (int fold = 0; fold < folds; ++fold) {
-          if (fold_views[static_cast<size_t>(fold)] == nullptr) continue;
-          const Tuning t = choose_tuning(
-              *search, class_count,
-              f1_on([fold](const FileData& f) { return f.fold != fold; },
-                    fully_nested ? &inner[static_cast<size_t>(fold)] : nullptr));
-          score([fold](const FileData& f) { return f.fold == fold; }, t, nested);
-          per_fold += "\n#   fold " + std::to_string(fold) + ":" + search->text(t);
-        }
-        CvResult tuned = base;
-        tuned.tuned = search->name;
-        tuned.tuning = choose_tuning(*search, class_count, f1_on(every, nullptr));
-        eval::ActivityScore in_sample(labels);
-        score(every, tuned.tuning, in_sample);
-        tuned.in_sample_f1 = in_sample.macro_f1();
-        std::printf("# %s (%s) chosen on the other folds' rows:%s\n# on every fold's rows:%s (in-sample macro F1 "
-                    "%.4f, optimistic)\n",
-                    search->name, labels_text(labels).c_str(), per_fold.c_str(), search->text(tuned.tuning).c_str(),
-                    tuned.in_sample_f1);
-        report(std::move(tuned), nested);
+    if (!model->exportable()) continue;
+    auto core = model->export_model(d.labels, o.config);
+    const ActivityModel& view = core->view();
+    model_bytes = activity_model_bytes(view);
+    predict_fold(d, view, fold, t.oof);
+    t.fold_models[static_cast<size_t>(fold)] = std::move(core);
+    rows_scored = true;
+  }
+  if (rows_scored && o.fully_nested) {
+    t.inner.assign(static_cast<size_t>(folds), Probabilities(d.files.size()));
+    for (int k = 0; k < folds; ++k) {
+      for (int j = 0; j < folds; ++j) {
+        if (j == k) continue;
+        const training::TrainingSet train = d.gather(k, j);
+        if (train.rows() == 0) continue;
+        auto core = training::train_model(type, train, static_cast<int>(class_count), o.params)
+                        ->export_model(d.labels, o.config);
+        predict_fold(d, core->view(), j, t.inner[static_cast<size_t>(k)]);
       }
     }
   }
-  // 3. The best exportable type, trained on everything.
+  t.base.type = type;
+  t.base.train_s = seconds_since(t.t_start);
+  t.base.model_bytes = model_bytes;
+  t.base.rows_scored = rows_scored;
+  t.base.window_accuracy = win_total ? static_cast<double>(win_correct) / win_total : 0.0;
+  return t;
+}
+
+/// Step 2b: one (type, decoding) candidate scored row by row through the
+/// core classifier, plain and with each asked tuning search (nested).
+class DecodingCv {
+ public:
+  using Take = std::function<bool(const FileData&)>;
+
+  DecodingCv(const TrainOptions& o, const TrainingData& d, TypeFolds& t, float evidence,
+             std::vector<CvResult>& results)
+      : o_(o), d_(d), t_(t), evidence_(evidence), results_(results),
+        fold_views_(static_cast<size_t>(o.folds), nullptr) {
+    // The decoding's temporal model, per fold from its training folds' labels.
+    for (int fold = 0; fold < o.folds; ++fold) {
+      training::HostActivityModel* m = t.fold_models[static_cast<size_t>(fold)].get();
+      if (m == nullptr) continue;
+      const training::TemporalModel temporal = d.temporal_of(fold, o.decision.window_stride_hops);
+      m->class_prior = evidence > 0.0f ? temporal.class_prior : std::vector<float>{};
+      m->transitions = evidence > 0.0f ? temporal.transitions : std::vector<float>{};
+      m->evidence_exponent = evidence;
+      fold_views_[static_cast<size_t>(fold)] = &m->view();
+    }
+  }
+
+  /// Scores and reports the candidate without tuning, then with each search.
+  void run() {
+    const Take every = [](const FileData&) { return true; };
+    eval::ActivityScore plain(d_.labels);
+    score(every, {}, plain);
+    report(t_.base, plain);
+    std::vector<const TuningSearch*> searches;
+    if (o_.class_weights) searches.push_back(&kWeightSearch);
+    if (o_.min_windows) searches.push_back(&kHoldSearch);
+    for (const TuningSearch* search : searches) tune(*search);
+  }
+
+ private:
+  /// Row-by-row score of the files `take` accepts, with `probs` (out-of-fold
+  /// by default) and `tuning` (empty: none).
+  void score(const Take& take, const Tuning& tuning, eval::ActivityScore& out,
+             const Probabilities* probs = nullptr) const {
+    const Probabilities& p = probs != nullptr ? *probs : t_.oof;
+    const size_t class_count = d_.class_count();
+    for (size_t i = 0; i < d_.files.size(); ++i) {
+      const ActivityModel* m = fold_views_[static_cast<size_t>(d_.files[i].fold)];
+      if (m == nullptr || !take(d_.files[i]) || p[i].size() != d_.classified[i].size() * class_count) continue;
+      ActivityClassifierSettings cs = o_.decision;
+      cs.model = m;
+      cs.class_weights = tuning.class_weights.empty() ? nullptr : tuning.class_weights.data();
+      cs.min_windows = tuning.min_windows.empty() ? nullptr : tuning.min_windows.data();
+      out.add_file(d_.files[i].truth, eval::replay_decisions(cs, d_.classified[i], p[i].data()), o_.settle_s);
+    }
+  }
+
+  /// The macro F1 a tuning gives on the files `take` accepts.
+  std::function<double(const Tuning&)> f1_on(const Take& take, const Probabilities* probs) const {
+    return [this, take, probs](const Tuning& t) {
+      eval::ActivityScore s(d_.labels);
+      score(take, t, s, probs);
+      return s.macro_f1();
+    };
+  }
+
+  void report(CvResult r, const eval::ActivityScore& s) {
+    r.evidence = evidence_;
+    r.accuracy = s.accuracy();
+    r.macro_f1 = s.macro_f1();
+    r.latency_s = s.median_latency_s();
+    std::printf(
+        "# cv %-6s %s%s%s%s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | "
+        "%.0f s\n",
+        training::model_type_name(r.type), decoding_name(evidence_).c_str(), r.tuned ? ", " : "",
+        r.tuned ? r.tuned : "", r.tuned ? o_.nesting : "", r.window_accuracy, r.accuracy, r.macro_f1,
+        r.latency_s, r.model_bytes, seconds_since(t_.t_start));
+    std::printf("%s", eval::format_activity_report(s).c_str());
+    std::fflush(stdout);
+    results_.push_back(std::move(r));
+  }
+
+  /// Nested: fold k's choice is made on the other folds' out-of-fold rows
+  /// only (fully nested: from models that never saw fold k), then fold k is
+  /// scored with it. The model's own choice is made on every fold's rows.
+  void tune(const TuningSearch& search) {
+    const size_t class_count = d_.class_count();
+    eval::ActivityScore nested(d_.labels);
+    std::string per_fold;
+    for (int fold = 0; fold < o_.folds; ++fold) {
+      if (fold_views_[static_cast<size_t>(fold)] == nullptr) continue;
+      const Tuning t = choose_tuning(
+          search, class_count,
+          f1_on([fold](const FileData& f) { return f.fold != fold; },
+                o_.fully_nested ? &t_.inner[static_cast<size_t>(fold)] : nullptr));
+      score([fold](const FileData& f) { return f.fold == fold; }, t, nested);
+      per_fold += "\n#   fold " + std::to_string(fold) + ":" + search.text(t);
+    }
+    const Take every = [](const FileData&) { return true; };
+    CvResult tuned = t_.base;
+    tuned.tuned = search.name;
+    tuned.tuning = choose_tuning(search, class_count, f1_on(every, nullptr));
+    eval::ActivityScore in_sample(d_.labels);
+    score(every, tuned.tuning, in_sample);
+    tuned.in_sample_f1 = in_sample.macro_f1();
+    std::printf("# %s (%s) chosen on the other folds' rows:%s\n# on every fold's rows:%s (in-sample macro F1 "
+                "%.4f, optimistic)\n",
+                search.name, labels_text(d_.labels).c_str(), per_fold.c_str(), search.text(tuned.tuning).c_str(),
+                tuned.in_sample_f1);
+    report(std::move(tuned), nested);
+  }
+
+  const TrainOptions& o_;
+  const TrainingData& d_;
+  TypeFolds& t_;
+  const float evidence_;
+  std::vector<CvResult>& results_;
+  std::vector<const ActivityModel*> fold_views_;  ///< per fold, with this decoding; null: none
+};
+
+/// Step 2: every (type, decoding) candidate's cross-validated results, in the
+/// order they are printed.
+std::vector<CvResult> cross_validate(const TrainOptions& o, const TrainingData& d) {
+  std::vector<CvResult> results;
+  for (training::ModelType type : o.types) {
+    TypeFolds t = train_folds(o, d, type);
+    if (!t.base.rows_scored) {
+      std::printf("# cv %-6s windows %.4f | not exportable to the core | %.0f s\n", training::model_type_name(type),
+                  t.base.window_accuracy, t.base.train_s);
+      std::fflush(stdout);
+      results.push_back(t.base);
+      continue;
+    }
+    for (float evidence : o.decodings) DecodingCv(o, d, t, evidence, results).run();
+  }
+  return results;
+}
+
+/// Step 3: the best exportable candidate: highest row-by-row macro F1,
+/// accuracy on ties, the first on a full tie; null: none exportable.
+const CvResult* choose_best(const std::vector<CvResult>& results) {
   const CvResult* best = nullptr;
   for (const CvResult& r : results) {
     if (!r.rows_scored) continue;
@@ -502,61 +599,87 @@ int train_activity(Args& args) {
       best = &r;
     }
   }
-  if (best == nullptr) {
-    std::fprintf(stderr, "kinema train activity: no exportable model type among --types\n");
-    return kExitUsage;
-  }
-  training::TrainingSet all = gather(-1, -1);
-  auto final_model = training::train_model(best->type, all, static_cast<int>(labels.size()), params);
-  auto core = final_model->export_model(labels, config);
-  // The hysteresis the CV scored with travels with the model.
-  core->confirm_windows = static_cast<uint8_t>(decision.confirm_windows);
-  core->window_stride_hops = static_cast<uint8_t>(decision.window_stride_hops);
-  if (best->evidence > 0.0f) {
-    training::TemporalModel temporal = temporal_of(-1);
-    core->class_prior = std::move(temporal.class_prior);
-    core->transitions = std::move(temporal.transitions);
-    core->evidence_exponent = best->evidence;
-  }
-  core->class_weights = best->tuning.class_weights;
-  core->min_windows = best->tuning.min_windows;
+  return best;
+}
+
+/// The model file's comments: the data, every candidate's CV figures and the choice.
+void add_comments(const TrainOptions& o, const TrainingData& d, const std::vector<CvResult>& results,
+                  const CvResult& best, size_t window_count, training::HostActivityModel& core) {
   char line[256];
-  std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", pos[0].c_str(),
-                device.empty() ? "" : ", device ", device.c_str(), files.size(), subjects.size(), all.rows());
-  core->comments.push_back(line);
-  if (!dropped.empty()) core->comments.push_back("# dropped features (not used by the model): " + drop_arg);
+  std::snprintf(line, sizeof line, "# trained on: %s%s%s, %zu files, %zu subjects, %zu windows", o.dir.c_str(),
+                o.device.empty() ? "" : ", device ", o.device.c_str(), d.files.size(), d.subject_count,
+                window_count);
+  core.comments.push_back(line);
+  if (!o.dropped.empty()) core.comments.push_back("# dropped features (not used by the model): " + o.drop_arg);
   for (const CvResult& r : results) {
     if (r.rows_scored) {
       std::snprintf(line, sizeof line,
                     "# cv %s, %s%s%s%s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; "
                     "windows %.4f",
                     training::model_type_name(r.type), decoding_name(r.evidence).c_str(), r.tuned ? ", " : "",
-                    r.tuned ? r.tuned : "", r.tuned ? nesting : "", folds, settle_s, r.accuracy, r.macro_f1,
+                    r.tuned ? r.tuned : "", r.tuned ? o.nesting : "", o.folds, o.settle_s, r.accuracy, r.macro_f1,
                     r.window_accuracy);
     } else {
       std::snprintf(line, sizeof line, "# cv %s (%d folds by subject): windows %.4f; not exportable",
-                    training::model_type_name(r.type), folds, r.window_accuracy);
+                    training::model_type_name(r.type), o.folds, r.window_accuracy);
     }
-    core->comments.push_back(line);
+    core.comments.push_back(line);
   }
   std::snprintf(line, sizeof line, "# chosen: %s, %s%s%s (best row-by-row CV macro F1)",
-                training::model_type_name(best->type), decoding_name(best->evidence).c_str(),
-                best->tuned ? ", " : "", best->tuned ? best->tuned : "");
-  core->comments.push_back(line);
-  if (best->tuned) {
+                training::model_type_name(best.type), decoding_name(best.evidence).c_str(), best.tuned ? ", " : "",
+                best.tuned ? best.tuned : "");
+  core.comments.push_back(line);
+  if (best.tuned) {
     std::snprintf(line, sizeof line, "# %s chosen on every fold's out-of-fold rows (in-sample macro F1 %.4f)",
-                  best->tuned, best->in_sample_f1);
-    core->comments.push_back(line);
+                  best.tuned, best.in_sample_f1);
+    core.comments.push_back(line);
   }
+}
+
+/// Step 4: `best` trained on every window, with the decision it was scored
+/// with, written to --out. Exit code.
+int train_and_write(const TrainOptions& o, const TrainingData& d, const std::vector<CvResult>& results,
+                    const CvResult& best, std::chrono::steady_clock::time_point t0) {
+  training::TrainingSet all = d.gather(-1, -1);
+  auto final_model = training::train_model(best.type, all, static_cast<int>(d.labels.size()), o.params);
+  auto core = final_model->export_model(d.labels, o.config);
+  // The hysteresis the CV scored with travels with the model.
+  core->confirm_windows = static_cast<uint8_t>(o.decision.confirm_windows);
+  core->window_stride_hops = static_cast<uint8_t>(o.decision.window_stride_hops);
+  if (best.evidence > 0.0f) {
+    training::TemporalModel temporal = d.temporal_of(-1, o.decision.window_stride_hops);
+    core->class_prior = std::move(temporal.class_prior);
+    core->transitions = std::move(temporal.transitions);
+    core->evidence_exponent = best.evidence;
+  }
+  core->class_weights = best.tuning.class_weights;
+  core->min_windows = best.tuning.min_windows;
+  add_comments(o, d, results, best, all.rows(), *core);
   std::string error;
-  if (!training::save_activity_model(*core, out_path, error)) {
+  if (!training::save_activity_model(*core, o.out_path, error)) {
     std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
     return kExitBadInput;
   }
-  std::printf("# wrote %s: %s, %zu classes, %u bytes; %.0f s in all\n", out_path.c_str(),
-              training::model_type_name(best->type), labels.size(), activity_model_bytes(core->view()),
+  std::printf("# wrote %s: %s, %zu classes, %u bytes; %.0f s in all\n", o.out_path.c_str(),
+              training::model_type_name(best.type), d.labels.size(), activity_model_bytes(core->view()),
               seconds_since(t0));
   return kExitOk;
+}
+
+int train_activity(Args& args) {
+  TrainOptions o;
+  if (const int rc = parse_options(args, o); rc != kExitOk) return rc;
+  const auto t0 = std::chrono::steady_clock::now();
+  TrainingData d;
+  if (const int rc = load_windows(o, d); rc != kExitOk) return rc;
+  if (const int rc = load_classified_windows(o, d); rc != kExitOk) return rc;
+  const std::vector<CvResult> results = cross_validate(o, d);
+  const CvResult* best = choose_best(results);
+  if (best == nullptr) {
+    std::fprintf(stderr, "kinema train activity: no exportable model type among --types\n");
+    return kExitUsage;
+  }
+  return train_and_write(o, d, results, *best, t0);
 }
 
 }  // namespace
