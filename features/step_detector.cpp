@@ -111,21 +111,22 @@ void StepSwingRing::reset() {
 }
 
 void StepSwingRing::add(const Vec3& w) {
-  sum_.x += w.x;
-  sum_.y += w.y;
-  sum_.z += w.z;
+  sum_ += w;
   ++n_;
 }
 
 void StepSwingRing::close_period(const Vec3& g) {
   if (n_ == 0) return;
   const Vec3 w = sum_ * (1.0f / static_cast<float>(n_));
-  const float gg = g.x * g.x + g.y * g.y + g.z * g.z;
-  const float k = gg > 0.0f ? (w.x * g.x + w.y * g.y + w.z * g.z) / gg : 0.0f;
+  const float gg = g.norm_sq();
+  const float k = gg > 0.0f ? w.dot(g) / gg : 0.0f;
+  // The rate about the horizontal: w less its component along gravity.
+  const Vec3 h_lsb = (w - g * k) * kSwingLsbPerRps;
+  constexpr float kFullScaleLsb = kSwingFullScaleRps * kSwingLsbPerRps;
   Sample& q = ring_[head_];
-  q.x = to_lsb((w.x - k * g.x) * kSwingLsbPerRps, kSwingFullScaleRps * kSwingLsbPerRps);
-  q.y = to_lsb((w.y - k * g.y) * kSwingLsbPerRps, kSwingFullScaleRps * kSwingLsbPerRps);
-  q.z = to_lsb((w.z - k * g.z) * kSwingLsbPerRps, kSwingFullScaleRps * kSwingLsbPerRps);
+  q.x = to_lsb(h_lsb.x, kFullScaleLsb);
+  q.y = to_lsb(h_lsb.y, kFullScaleLsb);
+  q.z = to_lsb(h_lsb.z, kFullScaleLsb);
   head_ = (head_ + 1) % kSize;
   if (count_ < kSize) ++count_;
   sum_ = Vec3{0.0f, 0.0f, 0.0f};

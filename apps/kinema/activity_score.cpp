@@ -123,6 +123,18 @@ bool read_truth_rows(const std::string& path, TruthRows& out, std::string& error
   return true;
 }
 
+namespace {
+
+/// An ACTIVITY event as the scorer's mark, its label the classifier's string;
+/// other events are not marks.
+void add_activity_mark(const ActivityClassifier& classifier, const Event& e, std::vector<ActivityMark>& marks) {
+  if (e.cls != EventClass::kActivity) return;
+  const char* label = classifier.label(e.activity.label);
+  marks.push_back(ActivityMark{e.t_us, e.t_emit_us, label != nullptr ? label : ""});
+}
+
+}  // namespace
+
 bool run_activity(const std::string& path, const ActivityClassifierSettings& settings,
                   std::vector<ActivityMark>& events, std::string& error) {
   events.clear();
@@ -133,9 +145,7 @@ bool run_activity(const std::string& path, const ActivityClassifierSettings& set
   pipeline.add_detector(classifier.get());
   cli::ReplayHooks hooks;
   hooks.on_event = [&](const Event& e) {
-    if (e.cls != EventClass::kActivity) return;
-    const char* label = classifier->label(e.activity.label);
-    events.push_back(ActivityMark{e.t_us, e.t_emit_us, label != nullptr ? label : ""});
+    add_activity_mark(*classifier, e, events);
   };
   cli::replay(reader, pipeline, hooks);
   error = reader.error();
@@ -174,11 +184,7 @@ std::vector<ActivityMark> replay_decisions(const ActivityClassifierSettings& set
   struct Sink final : EventSink {
     const ActivityClassifier* classifier = nullptr;
     std::vector<ActivityMark> events;
-    void emit(const Event& e) override {
-      if (e.cls != EventClass::kActivity) return;
-      const char* label = classifier->label(e.activity.label);
-      events.push_back(ActivityMark{e.t_us, e.t_emit_us, label != nullptr ? label : ""});
-    }
+    void emit(const Event& e) override { add_activity_mark(*classifier, e, events); }
   } sink;
   auto classifier = std::make_unique<ActivityClassifier>(settings);
   sink.classifier = classifier.get();
