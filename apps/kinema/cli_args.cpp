@@ -1,5 +1,6 @@
 #include "apps/kinema/cli_args.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -65,11 +66,32 @@ int run_kind_command(int argc, char** argv, const char* help,
   }
   const std::string kind = argv[0];
   Args args(argc - 1, argv + 1);
-  if (args.help()) {
-    std::fputs(help, stdout);
-    return kExitOk;
-  }
   return run(kind, args);
+}
+
+int print_help(const char* help) {
+  std::fputs(help, stdout);
+  return kExitOk;
+}
+
+bool Args::number(const std::string& name, const Range& range, double& out) {
+  std::string text;
+  if (!value(name, text)) return true;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  const bool parsed = !text.empty() && end != nullptr && *end == '\0' && std::isfinite(v);
+  if (parsed && v >= range.min && v <= range.max && (!range.whole || v == std::floor(v))) {
+    out = v;
+    return true;
+  }
+  if (error_.empty()) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "--%s needs %s from %g to %g%s%s, not '%s'", name.c_str(),
+                  range.whole ? "a whole number" : "a number", range.min, range.max, *range.unit ? " " : "",
+                  range.unit, text.c_str());
+    error_ = msg;
+  }
+  return false;
 }
 
 bool parse_positive(const std::string& text, double& out) {

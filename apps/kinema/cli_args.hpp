@@ -18,6 +18,24 @@ class Args {
   /// The positional arguments left after the options were taken; sets error()
   /// when an unknown option remains. "-" counts as positional (stdin).
   std::vector<std::string> positional();
+  /// Takes `--name` as a number in [range.min, range.max] (a whole one when
+  /// range.whole) into `out`, which stays as it is when the option is absent.
+  /// False, with error() naming the option, its range and the text given, when
+  /// the value is not such a number.
+  struct Range {
+    double min;
+    double max;
+    const char* unit = "";  ///< for the message ("s", "m"); empty: none
+    bool whole = false;     ///< an integer (counts, folds)
+  };
+  bool number(const std::string& name, const Range& range, double& out);
+  template <typename T>
+  bool number(const std::string& name, const Range& range, T& out) {
+    double v = static_cast<double>(out);
+    if (!number(name, range, v)) return false;
+    out = static_cast<T>(v);
+    return true;
+  }
   const std::string& error() const { return error_; }
   bool help() { return flag("help") || flag("h"); }
 
@@ -30,10 +48,14 @@ class Args {
 /// A strictly positive decimal number, the whole of `text` (an option's value).
 bool parse_positive(const std::string& text, double& out);
 
-/// Commands of the form `kinema CMD KIND [ARGS]` (eval, train): `--help`
-/// before or after KIND prints `help`; otherwise `run(kind, args)` gets the
-/// arguments after KIND and returns the exit code (it reports unknown kinds).
+/// Commands of the form `kinema CMD KIND [ARGS]` (eval, train): no KIND, or
+/// `--help` in its place, prints `help` (the overview of the kinds); otherwise
+/// `run(kind, args)` gets the arguments after KIND and returns the exit code
+/// (it reports unknown kinds, and each kind answers its own `--help`).
 int run_kind_command(int argc, char** argv, const char* help,
                      const std::function<int(const std::string& kind, Args& args)>& run);
+
+/// `help` on stdout; kExitOk (a command's answer to --help).
+int print_help(const char* help);
 
 }  // namespace kinema::cli

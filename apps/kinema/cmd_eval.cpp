@@ -14,18 +14,25 @@ namespace kinema::cli {
 namespace {
 
 constexpr const char* kHelp =
+    "usage: kinema eval KIND [ARGS]   (kinema eval KIND --help describes each)\n"
+    "\n"
+    "Scores the engine on labelled recordings (default settings):\n"
+    "  attitude [--6d] [--json FILE] DIR      attitude error against true_q*\n"
+    "  steps [--json FILE] DIR                step counts, step F1, delays, false steps\n"
+    "  gestures [--walk DIR2] [--json FILE] DIR   shake and flick per gesture file\n"
+    "  vertical [--json FILE] DIR|FILE        stairs and lift segments, altitude change\n"
+    "  activity DIR --model FILE [--device NAME] [--settle S] [--json FILE]\n"
+    "                                         activity row by row\n";
+
+constexpr const char* kAttitudeHelp =
     "usage: kinema eval attitude [--6d] [--json FILE] DIR\n"
-    "       kinema eval gestures [--walk DIR2] [--json FILE] DIR\n"
-    "       kinema eval vertical [--json FILE] DIR|FILE\n"
-    "       kinema eval steps [--json FILE] DIR   (see kinema eval steps --help)\n"
-    "       kinema eval activity DIR --model FILE [--device NAME] [--settle S] [--json FILE]\n"
     "\n"
     "Runs the attitude filter over every recording with true_q* in DIR (from\n"
     "the first sample, no alignment, default settings) and prints per trial\n"
     "the RMS error in degrees over rows with true_moving = 1 (total, heading,\n"
     "inclination of e = q_est * conj(q_true)), then the mean over all trials\n"
-    "and over each '# group:'. --json FILE writes the same as JSON.\n"
-    "A progress bar goes to stderr when it is a terminal.\n";
+    "and over each '# group:'. --6d leaves the magnetometer out. --json FILE\n"
+    "writes the same as JSON. A progress bar goes to stderr when it is a terminal.\n";
 
 constexpr int kProgressWidth = 40;
 
@@ -47,13 +54,14 @@ std::string errors_json(const eval::AttitudeErrors& e, const std::string& group,
 }
 
 int eval_attitude(Args& args) {
+  if (args.help()) return print_help(kAttitudeHelp);
   const bool six_axis = args.flag("6d");
   std::string json_path;
   args.value("json", json_path);
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1) {
     std::fprintf(stderr, "kinema eval attitude: %s\n%s",
-                 args.error().empty() ? "give one DIR" : args.error().c_str(), kHelp);
+                 args.error().empty() ? "give one DIR" : args.error().c_str(), kAttitudeHelp);
     return kExitUsage;
   }
   const std::vector<std::string> files = eval::list_recordings(pos[0]);
@@ -130,7 +138,7 @@ int cmd_eval(int argc, char** argv) {
     // other evaluations: one line each, declared in apps/kinema/commands.hpp
     if (kind == "gestures") return eval_gestures(args);
     if (kind == "vertical") return eval_vertical(args);
-    if (kind == "steps") return eval_steps(argc - 1, argv + 1);
+    if (kind == "steps") return eval_steps(args);
     if (kind == "activity") return eval_activity(args);
     std::fprintf(stderr, "kinema eval: unknown evaluation '%s'\n%s", kind.c_str(), kHelp);
     return kExitUsage;

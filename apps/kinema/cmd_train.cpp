@@ -667,6 +667,7 @@ int train_and_write(const TrainOptions& o, const TrainingData& d, const std::vec
 }
 
 int train_activity(Args& args) {
+  if (args.help()) return print_help(kHelp);
   TrainOptions o;
   if (const int rc = parse_options(args, o); rc != kExitOk) return rc;
   const auto t0 = std::chrono::steady_clock::now();

@@ -15,10 +15,11 @@ int cmd_simulate(int argc, char** argv);
 int cmd_eval(int argc, char** argv);
 
 class Args;
-/// `kinema eval gestures` and `kinema eval vertical` (apps/kinema/eval_*.cpp).
+/// The kinds of `kinema eval` (apps/kinema/eval_*.cpp), each given the
+/// arguments after its name; each answers its own --help.
 int eval_gestures(Args& args);
 int eval_vertical(Args& args);
-int eval_steps(int argc, char** argv);
+int eval_steps(Args& args);
 int cmd_pedometer(int argc, char** argv);
 /// Activity classification (apps/kinema/cmd_train.cpp, eval_activity.cpp, cmd_export_model.cpp).
 int cmd_train(int argc, char** argv);

@@ -2,7 +2,6 @@
 // recording in DIR, scored row by row (apps/kinema/activity_score.hpp, the
 // rules of ../shared/tools/score_activity.py).
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -29,16 +28,18 @@ constexpr const char* kHelp =
 }  // namespace
 
 int eval_activity(Args& args) {
-  std::string model_path, device, json_path, value;
+  if (args.help()) return print_help(kHelp);
+  std::string model_path, device, json_path;
   args.value("model", model_path);
   args.value("device", device);
   args.value("json", json_path);
   double settle_s = 2.0;
-  if (args.value("settle", value)) settle_s = std::atof(value.c_str());
-  std::string confirm, smooth;
-  const bool has_confirm = args.value("confirm", confirm), has_smooth = args.value("smooth", smooth);
+  ActivityClassifierSettings cs;  // confirm 0: the model's own choice
+  args.number("settle", {0.0, 60.0, "s"}, settle_s);
+  args.number("confirm", {1, 255, "", true}, cs.confirm_windows);
+  args.number("smooth", {1, ActivityClassifier::kMaxSmoothingWindows, "", true}, cs.smoothing_windows);
   const std::vector<std::string> pos = args.positional();
-  if (!args.error().empty() || pos.size() != 1 || model_path.empty() || settle_s < 0.0) {
+  if (!args.error().empty() || pos.size() != 1 || model_path.empty()) {
     std::fprintf(stderr, "kinema eval activity: %s\n%s",
                  args.error().empty() ? "give DIR and --model FILE" : args.error().c_str(), kHelp);
     return kExitUsage;
@@ -49,10 +50,7 @@ int eval_activity(Args& args) {
     std::fprintf(stderr, "kinema eval activity: %s\n", error.c_str());
     return kExitBadInput;
   }
-  ActivityClassifierSettings cs;
   cs.model = &model->view();
-  if (has_confirm) cs.confirm_windows = std::atoi(confirm.c_str());
-  if (has_smooth) cs.smoothing_windows = std::atoi(smooth.c_str());
   eval::ActivityScore score(model->labels);
   size_t scored_files = 0;
   for (const std::string& path : eval::list_recordings(pos[0])) {

@@ -71,6 +71,7 @@ FileGestures gestures_of(const eval::EngineRun& run) {
 }  // namespace
 
 int eval_gestures(Args& args) {
+  if (args.help()) return print_help(kHelp);
   std::string json_path, walk_dir;
   args.value("json", json_path);
   const bool walk = args.value("walk", walk_dir);

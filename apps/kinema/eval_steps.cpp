@@ -66,12 +66,8 @@ std::string summary_json(const eval::StepSummary& s) {
 
 }  // namespace
 
-int eval_steps(int argc, char** argv) {
-  Args args(argc, argv);
-  if (args.help()) {
-    std::fputs(kHelp, stdout);
-    return kExitOk;
-  }
+int eval_steps(Args& args) {
+  if (args.help()) return print_help(kHelp);
   std::string json_path;
   args.value("json", json_path);
   const std::vector<std::string> pos = args.positional();
@@ -142,7 +138,7 @@ int eval_steps(int argc, char** argv) {
 }  // namespace kinema::cli
 #else
 namespace kinema::cli {
-int eval_steps(int /*argc*/, char** /*argv*/) {
+int eval_steps(Args& /*args*/) {
   std::fputs("kinema: built without the step detector (KINEMA_WITH_STEPS=0)\n", stderr);
   return kExitUsage;
 }

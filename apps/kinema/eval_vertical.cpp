@@ -69,6 +69,7 @@ struct AltitudeReport {
 }  // namespace
 
 int eval_vertical(Args& args) {
+  if (args.help()) return print_help(kHelp);
   std::string json_path;
   args.value("json", json_path);
   const std::vector<std::string> pos = args.positional();

@@ -217,6 +217,33 @@ TEST_F(CliTest, HelpExitsZeroWithUsage) {
   }
 }
 
+TEST_F(CliTest, EachEvaluationAnswersItsOwnHelp) {
+  // `kinema eval KIND --help` describes KIND, not the overview or another kind.
+  for (const std::string cmd : {"eval attitude", "eval steps", "eval gestures", "eval vertical",
+                                "eval activity", "train activity"}) {
+    const RunResult r = run(cmd + " --help");
+    EXPECT_EQ(r.exit_code, kExitOk) << cmd << ": " << r.err;
+    EXPECT_EQ(r.out.rfind("usage: kinema " + cmd + " ", 0), 0u) << cmd << ": " << r.out;
+  }
+}
+
+TEST_F(CliTest, ABadNumberIsAUsageErrorNamingTheOptionAndItsRange) {
+  const fs::path log = simulate("still", "still.csv");
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {"eval activity " + quoted(dir_) + " --model m.kam --settle abc", "--settle needs a number from 0 to 60 s, not 'abc'"},
+      {"eval activity " + quoted(dir_) + " --model m.kam --confirm 2.5", "--confirm needs a whole number from 1 to 255"},
+      {"eval activity " + quoted(dir_) + " --model m.kam --smooth 9", "--smooth needs a whole number from 1 to 8"},
+      {"events --floor-height 3x " + quoted(log), "--floor-height needs a number from 2 to 10 m, not '3x'"},
+  };
+  for (const auto& c : cases) {
+    const RunResult r = run(c.args);
+    EXPECT_EQ(r.exit_code, kExitUsage) << "kinema " << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << "kinema " << c.args << "\n" << r.err;
+  }
+}
+
 TEST_F(CliTest, BadUsageExitsTwo) {
   const fs::path log = simulate("still", "still.csv");
   for (const std::string& args : {std::string(""), std::string("frobnicate"),
