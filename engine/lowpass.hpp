@@ -1,8 +1,10 @@
-// kinema — second-order Butterworth low-pass filter for a Vec3 stream.
+// kinema — low-pass filters: a second-order section for a Vec3 stream, the
+// second-order Butterworth built on it, and first-order scalar ones.
 //
-// Cut-off from a time constant as in Laidig & Seel, "VQF: Highly accurate IMU
-// orientation estimation with bias estimation and magnetic disturbance
-// rejection", Information Fusion 91 (2023), eq. (10): f_c = sqrt(2) / (2 pi tau).
+// Butterworth2's cut-off comes from a time constant as in Laidig & Seel, "VQF:
+// Highly accurate IMU orientation estimation with bias estimation and magnetic
+// disturbance rejection", Information Fusion 91 (2023), eq. (10):
+// f_c = sqrt(2) / (2 pi tau).
 // For the first tau seconds the output is the running mean of the input, so
 // the filter starts at the signal's level instead of ringing up from zero.
 #pragma once
@@ -14,62 +16,88 @@
 
 namespace kinema {
 
+/// One second-order low-pass section for a Vec3 stream: the bilinear
+/// transform of H(s) = 1 / (s^2 + s / Q + 1) (cut-off pre-warped), run in
+/// direct form II transposed. 1 / Q = sqrt(2) is a second-order Butterworth;
+/// an order-2n Butterworth is n such sections, one per conjugate pole pair,
+/// with 1 / Q = 2 cos((2k - 1) pi / 4n), k = 1..n (its poles lie evenly on
+/// the unit circle of the s-plane's left half).
+struct BiquadLowpass {
+  float b0 = 1.0f, b1 = 0.0f, b2 = 0.0f, a1 = 0.0f, a2 = 0.0f;
+  Vec3 s1, s2;  ///< the direct form's state
+
+  /// Coefficients for cut-off fc_hz at sampling interval dt_s; the state is kept.
+  void design(float fc_hz, float inv_q, float dt_s) {
+    constexpr float kPi = fast::kPi;
+    // Below Nyquist the pre-warped argument stays under pi/2.
+    const float warp_rad = kPi * fc_hz * dt_s;
+    const float c = fast::tan_first_quadrant(warp_rad < 0.49f * kPi ? warp_rad : 0.49f * kPi);
+    const float d = c * c + inv_q * c + 1.0f;
+    b0 = c * c / d;
+    b1 = 2.0f * b0;
+    b2 = b0;
+    a1 = 2.0f * (c * c - 1.0f) / d;
+    a2 = (1.0f - inv_q * c + c * c) / d;
+  }
+  /// The state of a section that has seen the constant input x for ever
+  /// (unit DC gain: its output is x), so it starts at a level without ringing.
+  void settle(const Vec3& x) {
+    s1 = x * (1.0f - b0);
+    s2 = x * (b2 - a2);
+  }
+  void clear() { s1 = s2 = Vec3{}; }
+  Vec3 update(const Vec3& x) {
+    const Vec3 y = x * b0 + s1;
+    s1 = x * b1 - y * a1 + s2;
+    s2 = x * b2 - y * a2;
+    return y;
+  }
+};
+
 class Butterworth2 {
  public:
   /// tau_s <= 0 makes the filter a pass-through.
   void configure(float tau_s, float dt_s) {
     tau_s_ = tau_s;
-    if (tau_s <= 0.0f || dt_s <= 0.0f) { passthrough_ = true; return; }
+    if (tau_s <= 0.0f || dt_s <= 0.0f) {
+      passthrough_ = true;
+      return;
+    }
     passthrough_ = false;
-    constexpr float kPi = fast::kPi;
-    const float fc_hz = std::sqrt(2.0f) / (2.0f * kPi * tau_s);
-    // Bilinear transform with pre-warping of the analog prototype; below
-    // Nyquist the argument stays under pi/2.
-    const float warp_rad = kPi * fc_hz * dt_s;
-    const float c = fast::tan_first_quadrant(warp_rad < 0.49f * kPi ? warp_rad : 0.49f * kPi);
-    const float d = c * c + std::sqrt(2.0f) * c + 1.0f;
-    b0_ = c * c / d;
-    b1_ = 2.0f * b0_;
-    b2_ = b0_;
-    a1_ = 2.0f * (c * c - 1.0f) / d;
-    a2_ = (1.0f - std::sqrt(2.0f) * c + c * c) / d;
+    const float fc_hz = std::sqrt(2.0f) / (2.0f * fast::kPi * tau_s);
+    section_.design(fc_hz, std::sqrt(2.0f), dt_s);
     init_samples_needed_ = static_cast<int>(tau_s / dt_s) + 1;
     reset();
   }
+
   void reset() {
     init_count_ = 0;
     sum_ = Vec3{};
     y_ = Vec3{};
-    s1_ = s2_ = Vec3{};
+    section_.clear();
   }
+
   Vec3 update(const Vec3& x) {
     if (passthrough_) return y_ = x;
     if (init_count_ < init_samples_needed_) {
       sum_ += x;
       ++init_count_;
       y_ = sum_ * (1.0f / static_cast<float>(init_count_));
-      if (init_count_ == init_samples_needed_) {
-        // Steady state of the direct form II transposed for a constant input y_.
-        s1_ = y_ * (1.0f - b0_);
-        s2_ = y_ * (b2_ - a2_);
-      }
+      if (init_count_ == init_samples_needed_) section_.settle(y_);
       return y_;
     }
-    // Direct form II transposed.
-    const Vec3 y = x * b0_ + s1_;
-    s1_ = x * b1_ - y * a1_ + s2_;
-    s2_ = x * b2_ - y * a2_;
-    return y_ = y;
+    return y_ = section_.update(x);
   }
+
   const Vec3& value() const { return y_; }
   bool settled() const { return passthrough_ || init_count_ >= init_samples_needed_; }
 
  private:
   float tau_s_ = 0.0f;
   bool passthrough_ = true;
-  float b0_ = 1.0f, b1_ = 0.0f, b2_ = 0.0f, a1_ = 0.0f, a2_ = 0.0f;
+  BiquadLowpass section_;
   int init_samples_needed_ = 0, init_count_ = 0;
-  Vec3 sum_, y_, s1_, s2_;
+  Vec3 sum_, y_;
 };
 
 /// Gain of a first-order low-pass with time constant tau_s sampled every
