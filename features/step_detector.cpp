@@ -160,6 +160,7 @@ void StepDetector::reset() {
   lobe_max_ = valley_ = lobe_valley_ = peak_height_ = 0.0f;
   lobe_max_t_us_ = 0;
   run_len_ = 0;
+  lever_walk_ = false;
   last_sample_t_us_ = 0;
   resume_until_us_ = 0;
   resume_interval_s_ = 0.0f;
@@ -187,6 +188,7 @@ void StepDetector::configure_filters(float dt_s) {
   energy_k_ = 1.0f - std::exp(-dt_s / settings_.energy_tau_s);
   tilt_k_ = 1.0f - std::exp(-dt_s / settings_.tilt_tau_s);
   min_tilt_resultant_ = fast::cos_half_turn(settings_.max_tilt_spread_deg * kRadPerDeg);
+  swing_min_tilt_resultant_ = fast::cos_half_turn(settings_.swing_max_tilt_spread_deg * kRadPerDeg);
   accel_min_tilt_resultant_ = fast::cos_half_turn(settings_.accel_max_tilt_spread_deg * kRadPerDeg);
   // Group delay of a 2nd-order Butterworth at low frequency: sqrt(2) / omega_c,
   // which is exactly the tau above; the peak is this late behind the step.
@@ -202,6 +204,7 @@ void StepDetector::end_walk(bool may_resume) {
     resume_until_us_ = 0;
   }
   state_.walking = false;
+  lever_walk_ = false;
   prev_step_t_us_ = 0;
   missed_last_ = false;
   state_.cadence_spm = 0.0f;
@@ -313,7 +316,7 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   // A device that starts tumbling is no longer carried by a walker.
   // (Fused only: the accelerometer's direction also swings with a limb's
   // linear accelerations, and ending walks on it costs the swinging arm.)
-  if (state_.walking && fused_ && !tilt_ok()) end_walk(false);
+  if (state_.walking && fused_ && !walk_tilt_ok()) end_walk(false);
 
   // 2. Lobes -> candidates.
   peak_height_ *= peak_decay_k_;
@@ -410,6 +413,7 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
   // resume_regular_steps + 1 are and keep that walk's cadence.
   // Else, when the last three are alike and walking-sized (early start).
   int n = s.min_regular_steps + 1;
+  bool lever = false;
   if (!run_is_regular(n)) {
     n = s.resume_regular_steps + 1;
     bool resumes = c.t_us <= resume_until_us_ && run_is_regular(n);
@@ -419,7 +423,12 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
     }
     if (!resumes) {
       n = early_start_length();
-      if (n == 0) n = swing_start_length();
+#if KINEMA_WITH_ATTITUDE
+      if (n == 0) {
+        n = swing_start_length();
+        lever = n > 0 && !carried_like_walking();
+      }
+#endif
       if (n == 0) return;
     }
   }
@@ -427,6 +436,7 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
   const Candidate* steps = run_ + run_len_ - n;
   interval_s_ = seconds(steps[n - 1].t_us - steps[0].t_us) / static_cast<float>(n - 1);
   state_.walking = true;
+  lever_walk_ = lever;
   ++state_.walks;
   for (int i = 0; i < n; ++i) {
     count_step(steps[i], now_us, sink, seconds(now_us - steps[i].t_us) <= s.max_emit_delay_s);
@@ -523,7 +533,7 @@ int StepDetector::swing_start_length() const {
   }
   float hmin, hmax;
   height_range(e, kEarlyRun, hmin, hmax);
-  if (hmax > s.max_height_ratio * hmin || !carried_like_walking() ||
+  if (hmax > s.max_height_ratio * hmin || !(carried_like_walking() || on_a_long_lever()) ||
       lag_correlation(0.25f * stride_s, 0.5f * stride_s) > s.max_half_step_correlation ||
       swing_.correlation(stride_s, stride_s) < s.swing_min_stride_correlation ||
       swing_.correlation(0.5f * stride_s, stride_s) > s.swing_max_step_correlation) {
@@ -558,12 +568,32 @@ bool StepDetector::vertical_ok() const {
          horizontal_energy_ <= vertical_energy_ + c * c * rotation_energy_;
 }
 
+bool StepDetector::on_a_long_lever() const {
+  // The limb's tangential acceleration per rad/s of its swing is its radius
+  // times the swing's angular frequency; a device pivoting in the hand has a
+  // radius of a few cm (StepDetectorSettings).
+  const float k = settings_.swing_min_linear_per_rotation_mps;
+  return k > 0.0f && vertical_energy_ + horizontal_energy_ >= k * k * rotation_energy_ &&
+         tilt_resultant_at_least(swing_min_tilt_resultant_);
+}
+
+bool StepDetector::tilt_resultant_at_least(float r) const {
+  const Vec3& m = gravity_dir_mean_;
+  return m.x * m.x + m.y * m.y + m.z * m.z >= r * r;
+}
+
+bool StepDetector::walk_tilt_ok() const {
+#if KINEMA_WITH_ATTITUDE
+  // A walk the long lever opened holds to the swing's own bound.
+  if (lever_walk_) return tilt_resultant_at_least(swing_min_tilt_resultant_);
+#endif
+  return tilt_ok();
+}
+
 bool StepDetector::tilt_ok() const {
   const float spread_deg = fused_ ? settings_.max_tilt_spread_deg : settings_.accel_max_tilt_spread_deg;
   if (spread_deg >= kTiltCheckOffDeg) return true;
-  const float r = fused_ ? min_tilt_resultant_ : accel_min_tilt_resultant_;
-  const Vec3& m = gravity_dir_mean_;
-  return m.x * m.x + m.y * m.y + m.z * m.z >= r * r;
+  return tilt_resultant_at_least(fused_ ? min_tilt_resultant_ : accel_min_tilt_resultant_);
 }
 
 float StepDetector::lag_correlation(float lag_s, float window_s) const {

@@ -28,7 +28,9 @@
 //     averaged over 2 s): a carried device swings about a fixed tilt.
 //     With a gyroscope, three candidates also confirm when the device's
 //     rotation about the horizontal swings with their stride (a thigh or an
-//     arm carrying it swings once per stride, two steps per swing).
+//     arm carrying it swings once per stride, two steps per swing); on a
+//     long lever (a wrist: much linear acceleration per rad/s) that swing
+//     stands in for the vertical check and widens the tilt bound.
 //  4. Emission: a STEP event for each counted step whose emission is within
 //     `max_emit_delay_s` of its time (the event contract); older buffered
 //     steps are counted (the next event's `count` and the state include them)
@@ -159,6 +161,34 @@ struct StepDetectorSettings {
   /// (max_height_ratio) are counted with the three, without events (too old).
   float swing_min_stride_correlation = 0.6f;  ///< at a lag of one stride, unitless; default 0.6 (above)
   float swing_max_step_correlation = -0.3f;   ///< at a lag of one step, unitless; default -0.3 (above)
+  /// A run that passes the swing start's rotation tests but fails the fused
+  /// vertical or tilt check (a wrist: the arm's swing puts more in
+  /// horizontally than the body's bounce does vertically, and just after a
+  /// stand-up the 2 s tilt average still holds the seated arm) confirms
+  /// anyway when the device rides a long lever (docs/notes/steps.md, steps14
+  /// round; spsw watch walks 1,384 -> 1,738 steps, BROAD 0):
+  /// - rms(linear acceleration, vertical and horizontal, low-passed as the
+  ///   signal) >= swing_min_linear_per_rotation_mps x rms(|gyro|), both over
+  ///   energy_tau_s, m/s. A device at radius r from the pivot of a swing at
+  ///   angular frequency W sees a tangential acceleration of r x W per rad/s
+  ///   of its rotation rate, whichever way the limb points: a wrist 0.6 m
+  ///   from the shoulder at W ~ 5.5 rad/s gives ~3 m/s before the low-pass
+  ///   (measured at those runs: spsw watch 1.44-2.18 m/s, 5th-95th
+  ///   percentile; pocket 1.34-2.34). A device rocked or turned in the hand
+  ///   pivots a few cm from its centre: BROAD's hand motions reach at most
+  ///   1.11 m/s where their tilt spread is within 35 deg (trial 36 opens
+  ///   between 1.0 and 1.15). Default 1.3; <= 0 disables.
+  /// - the tilt spread (as max_tilt_spread_deg, over tilt_tau_s) at most
+  ///   swing_max_tilt_spread_deg, deg: an arm swings the wrist wider than a
+  ///   thigh swings a pocket, and the walk starts right after the stand-up,
+  ///   but a carried device keeps an orientation (watch runs: 30 deg at the
+  ///   median, 42 at the 95th percentile; BROAD's long-lever motion, a device
+  ///   swept by the arm near a magnet, trial 30, at 41.8 deg and more, and it
+  ///   opens at 45). Default 35; >= 90 disables.
+  /// A walk confirmed this way ends when its tilt passes
+  /// swing_max_tilt_spread_deg (others at max_tilt_spread_deg).
+  float swing_min_linear_per_rotation_mps = 1.3f;
+  float swing_max_tilt_spread_deg = 35.0f;
   /// Largest relative deviation of a stride (two steps) from the run's
   /// median stride. Default 0.15.
   float interval_tolerance = 0.15f;
@@ -390,8 +420,16 @@ class StepDetector final : public Detector {
   Vec3 gravity_dir_mean_;           ///< EMA of the unit gravity direction, device frame
   float tilt_k_ = 0.0f;             ///< per-sample gain of that EMA
   float min_tilt_resultant_ = 0.0f; ///< cos(max_tilt_spread_deg)
+  float swing_min_tilt_resultant_ = 0.0f; ///< cos(swing_max_tilt_spread_deg)
   float accel_min_tilt_resultant_ = 0.0f; ///< cos(accel_max_tilt_spread_deg)
   bool tilt_ok() const;
+  /// The tilt check of a walk in progress (fused): tilt_ok(), or for a walk
+  /// the long lever opened, the swing's own bound.
+  bool walk_tilt_ok() const;
+  /// |mean gravity direction| >= r (r: the cosine of a tilt spread).
+  bool tilt_resultant_at_least(float r) const;
+  /// The swing start's long-lever alternative to the vertical and tilt checks.
+  bool on_a_long_lever() const;
 
   // Lobe tracking.
   bool in_lobe_ = false;
@@ -409,6 +447,7 @@ class StepDetector final : public Detector {
   int64_t prev_step_t_us_ = 0;   ///< the step before the last (0: none in this walk)
   int64_t last_sample_t_us_ = 0;  ///< time of the last IMU sample (0: none)
   bool missed_last_ = false;     ///< the last step was counted for a missed lobe
+  bool lever_walk_ = false;      ///< this walk was confirmed on the long lever (swing start)
   int64_t resume_until_us_ = 0;  ///< a run may resume the last walk until then (0: none)
   float resume_interval_s_ = 0.0f;  ///< that walk's step interval
 

@@ -47,11 +47,12 @@ constexpr int64_t kMaxBroadAccelOnlyFalseSteps = 419;
 /// 378; 1 before the half-step check]. At most 1 file.
 constexpr double kMaxWiimoteFilesWithSteps = 0.005;
 /// spsw with the gyroscope (fused): STEP events in walking+turning rows per
-/// minute of those rows, phone in a pocket [57.5; 47.1 before the swing
-/// start; 43.5 before the early start; 3.4 before the limb-swing alternative
-/// of the vertical check] and watch [41.7; 37.6; 33.5; 6.1].
-constexpr double kMinSpswPhoneStepsPerMin = 56.0;
-constexpr double kMinSpswWatchStepsPerMin = 40.0;
+/// minute of those rows, phone in a pocket [60.3; 57.5 before the long-lever
+/// swing start; 47.1 before the swing start; 43.5 before the early start; 3.4
+/// before the limb-swing alternative of the vertical check] and watch [51.7;
+/// 41.7; 37.6; 33.5; 6.1].
+constexpr double kMinSpswPhoneStepsPerMin = 59.5;
+constexpr double kMinSpswWatchStepsPerMin = 51.0;
 /// Most STEP events in seated rows over one device's 155 files [phone 1, watch 1].
 constexpr int kMaxSpswSeatedSteps = 3;
 static_assert(kMinMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");

@@ -209,8 +209,16 @@ TEST(StepDetector, FusedLimbSwingStillCountsButHandMotionDoesNot) {
 /// rotation_hz with amplitude rotation_rps from lead_steps steps before the
 /// first strike (default 1: the leg swings forward before its first strike)
 /// to one step after the last. Returns the steps counted.
+/// A rigid device on a limb (ArmSwing) also moves horizontally with its
+/// tangential acceleration, and its gravity direction follows the rotation.
+struct ArmSwing {
+  float lever_m = 0.0f;        ///< distance from the swing's pivot (tangential acceleration = lever x d(rate)/dt)
+  float hand_mps2 = 0.0f;      ///< horizontal translation amplitude at rotation_hz, not from the rotation
+  bool tilt_follows = false;   ///< the gravity direction turns with the rotation (else held still)
+};
 uint32_t run_short_walk_with_turn(float rotation_hz, float rotation_rps, int steps_per_leg = 4,
-                                  float lead_steps = 1.0f, const StepDetectorSettings& settings = {}) {
+                                  float lead_steps = 1.0f, const StepDetectorSettings& settings = {},
+                                  const ArmSwing& arm = {}) {
   Gait a, b;
   a.steps = b.steps = steps_per_leg;
   a.uneven_s = b.uneven_s = 0.2f;
@@ -229,19 +237,23 @@ uint32_t run_short_walk_with_turn(float rotation_hz, float rotation_rps, int ste
   f.sample = &s;
   f.dt_s = 1.0f / kRateHz;
   f.fused = true;
-  const Vec3 up{0.0f, 0.0f, 1.0f};
   std::mt19937 rng(7);
   std::normal_distribution<float> noise(0.0f, 0.05f);  // m/s^2, as run()
   for (int i = 0; static_cast<float>(i) < (to_s + 2.0f) * kRateHz; ++i) {
     const float t = static_cast<float>(i) / kRateHz;
     s.t_us = static_cast<int64_t>(i) * 10000;
-    const float swing = t >= from_s && t <= to_s ? rotation_rps * std::cos(2.0f * kPi * rotation_hz * t) : 0.0f;
+    const bool swinging = t >= from_s && t <= to_s;
+    const float w = 2.0f * kPi * rotation_hz, phase = w * t;
+    const float swing = swinging ? rotation_rps * std::cos(phase) : 0.0f;
     const float yaw = t > turn_start_s && t < b.t_first_s ? kPi / turn_s : 0.0f;
     s.gyro_rps = Vec3{swing, 0.0f, yaw};
     const float v = a.extra(t) + b.extra(t) + noise(rng);
-    f.gravity_device_mps2 = up * kG;
-    s.accel_mps2 = up * (kG + v);
-    f.linear_accel_world_mps2 = Vec3{0.0f, 0.0f, v};
+    const float h = swinging ? (arm.lever_m * rotation_rps * w + arm.hand_mps2) * std::sin(phase) : 0.0f;
+    const float tilt_rad = swinging && arm.tilt_follows ? rotation_rps / w * std::sin(phase) : 0.0f;
+    const Vec3 g_dir{0.0f, std::sin(tilt_rad), std::cos(tilt_rad)};
+    f.gravity_device_mps2 = g_dir * kG;
+    s.accel_mps2 = g_dir * (kG + v);
+    f.linear_accel_world_mps2 = Vec3{h, 0.0f, v};
     det.on_imu(f, sink);
   }
   return det.state().total;
@@ -278,6 +290,56 @@ TEST(StepDetector, FusedRotationAtTheLobeRateIsNoSwing) {
   EXPECT_EQ(run_short_walk_with_turn(step_hz, 3.0f), 0u);
   // Nor is a rotation at a rate of its own (1.3 times the stride's).
   EXPECT_EQ(run_short_walk_with_turn(0.65f * step_hz, 3.0f), 0u);
+}
+
+/// The short walk with the device swinging once per stride on `arm`.
+uint32_t run_arm_walk(const ArmSwing& arm, float rotation_rps, int steps_per_leg = 4, float lead_steps = 1.0f,
+                      const StepDetectorSettings& settings = {}) {
+  return run_short_walk_with_turn(0.5f * Gait{}.step_hz, rotation_rps, steps_per_leg, lead_steps, settings, arm);
+}
+/// A watch: on the forearm, 0.6 m from the shoulder, tilting with its swing.
+constexpr ArmSwing kWrist{0.6f, 0.0f, true};
+
+TEST(StepDetector, FusedWristWalkConfirmsOnTheArmsLever) {
+  // The forearm swings once per stride (3 rad/s, +-30 deg), so the wrist's
+  // tangential acceleration (10 m/s^2) swamps the heel strikes' vertical: the
+  // vertical check fails, and the linear acceleration per rad/s (the lever)
+  // opens the swing start.
+  const uint32_t counted = run_arm_walk(kWrist, 3.0f);
+  EXPECT_GE(counted, 6u);
+  EXPECT_LE(counted, 8u);
+  // Without the lever alternative the same walk never confirms.
+  StepDetectorSettings off;
+  off.swing_min_linear_per_rotation_mps = 0.0f;
+  EXPECT_EQ(run_arm_walk(kWrist, 3.0f, 4, 1.0f, off), 0u);
+}
+
+TEST(StepDetector, FusedWristWalkSwingingWiderThanAPocketKeepsCounting) {
+  // The forearm swung through +-46 deg (4.5 rad/s): a tilt spread past the
+  // pocket's 30 deg bound, within the long lever's 35. Legs of 8 steps: the
+  // walk opened on the lever keeps counting to each leg's end.
+  const uint32_t counted = run_arm_walk(kWrist, 4.5f, 8);
+  EXPECT_GE(counted, 14u);
+  // Held to the pocket's bound instead, the walk ends as the swing's spread
+  // passes it (6 counted).
+  StepDetectorSettings narrow;
+  narrow.swing_max_tilt_spread_deg = narrow.max_tilt_spread_deg;
+  EXPECT_LT(run_arm_walk(kWrist, 4.5f, 8, 1.0f, narrow), counted / 2);
+}
+
+TEST(StepDetector, FusedHandMotionOnAShortLeverOrTumblingIsNoWristWalk) {
+  // The same lobes and rotation, the device rocked in the hand about a point
+  // 5 cm off while the hand moves it sideways (2 m/s^2): too little linear
+  // acceleration per rad/s for a limb.
+  EXPECT_EQ(run_arm_walk(ArmSwing{0.05f, 2.0f, true}, 3.0f), 0u);
+  // A device swept on the arm's lever but turned through +-60 deg (6 rad/s,
+  // from 2 s before the lobes): its tilt spread is past the swing's bound.
+  EXPECT_EQ(run_arm_walk(kWrist, 6.0f, 4, 4.0f), 0u);
+  // With the swing's tilt bound opened, that one would count: the tilt is
+  // what holds it back.
+  StepDetectorSettings wide;
+  wide.swing_max_tilt_spread_deg = 89.0f;
+  EXPECT_GT(run_arm_walk(kWrist, 6.0f, 4, 4.0f, wide), 0u);
 }
 
 TEST(StepDetector, CountsAGaitAtEveryRateWithinTheDelayContract) {
