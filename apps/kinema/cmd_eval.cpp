@@ -17,7 +17,7 @@ constexpr const char* kHelp =
     "usage: kinema eval attitude [--6d] [--json FILE] DIR\n"
     "       kinema eval gestures [--walk DIR2] [--json FILE] DIR\n"
     "       kinema eval vertical [--json FILE] DIR|FILE\n"
-    "       kinema eval steps [--json FILE] DIR   (see kinema eval steps --help)\n"
+    "       kinema eval steps [--rate HZ] [--json FILE] DIR   (see kinema eval steps --help)\n"
     "       kinema eval activity DIR --model FILE [--device NAME] [--settle S] [--json FILE]\n"
     "\n"
     "Runs the attitude filter over every recording with true_q* in DIR (from\n"

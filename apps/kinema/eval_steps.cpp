@@ -15,7 +15,7 @@ namespace kinema::cli {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: kinema eval steps [--json FILE] DIR\n"
+    "usage: kinema eval steps [--rate HZ] [--json FILE] DIR\n"
     "\n"
     "Runs the engine (default settings) over every recording in DIR and scores\n"
     "its STEP events as ../shared/tools/score_steps.py does. Per recording:\n"
@@ -25,7 +25,17 @@ constexpr const char* kHelp =
     "+-0.25 s), the removed offset, and t_emit - t median / p95. Summary: mean\n"
     "and median accuracy, the mean per '# position:', pooled P/R/F1, pooled\n"
     "delays; recordings without true steps are scored for false steps (files\n"
-    "with any step, steps counted). --json FILE writes the same as JSON.\n";
+    "with any step, steps counted). --json FILE writes the same as JSON.\n"
+    "--rate HZ (12.5 to 500): each recording's IMU stream is resampled to HZ\n"
+    "before it reaches the engine, as a device at that rate would record it\n"
+    "(going down: a causal 4th-order Butterworth anti-alias low-pass at\n"
+    "0.4 x HZ, then a uniform grid; going up: a cubic spline through the\n"
+    "samples; barometer samples pass at their own times); the truth is\n"
+    "unchanged.\n";
+
+/// The sampling rates the step detector is specified for (issue 10), Hz.
+constexpr double kMinRateHz = 12.5;
+constexpr double kMaxRateHz = 500.0;
 
 std::string score_json(const eval::StepScore& s) {
   JsonLine j(nullptr);
@@ -74,10 +84,18 @@ int eval_steps(int argc, char** argv) {
   }
   std::string json_path;
   args.value("json", json_path);
+  std::string rate_text;
+  double rate_hz = 0.0;
+  const bool resample = args.value("rate", rate_text);
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1) {
     std::fprintf(stderr, "kinema eval steps: %s\n%s", args.error().empty() ? "give one DIR" : args.error().c_str(),
                  kHelp);
+    return kExitUsage;
+  }
+  if (resample && (!parse_positive(rate_text, rate_hz) || rate_hz < kMinRateHz || rate_hz > kMaxRateHz)) {
+    std::fprintf(stderr, "kinema eval steps: --rate '%s': give a sampling rate from %g to %g Hz\n",
+                 rate_text.c_str(), kMinRateHz, kMaxRateHz);
     return kExitUsage;
   }
   const std::vector<std::string> files = eval::list_recordings(pos[0]);
@@ -89,7 +107,7 @@ int eval_steps(int argc, char** argv) {
   std::printf("%-36s %-13s %5s %5s %7s %6s %6s %6s %6s %6s %6s %5s %5s\n", "trial", "position", "true", "count",
               "acc", "P", "R", "F1", "off_s", "dmed_s", "d95_s", "walks", "late");
   for (const std::string& f : files) {
-    eval::StepRun run = eval::run_steps_file(f, MotionEngineSettings{});
+    eval::StepRun run = eval::run_steps_file(f, MotionEngineSettings{}, static_cast<float>(rate_hz));
     if (!run.ok) {
       std::fprintf(stderr, "kinema eval steps: %s: skipped (%s)\n", f.c_str(), run.error.c_str());
       continue;

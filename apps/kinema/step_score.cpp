@@ -6,6 +6,8 @@
 #include <memory>
 
 #include "apps/kinema/replay.hpp"
+#include "drivers/source/log_source.hpp"
+#include "drivers/source/resampled_source.hpp"
 
 #if KINEMA_WITH_STEPS
 namespace kinema::eval {
@@ -37,35 +39,33 @@ double percentile(std::vector<double> v, double q) {
   return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
 }
 
-StepRun run_steps(log::LabelledLogReader& reader, const MotionEngineSettings& settings,
-                  const StepRowHook& on_row, const StepEventHook& on_event) {
-  StepRun run;
-  run.file = stem(reader.name());
-  run.trial = reader.meta("trial");
-  run.position = reader.meta("position");
-  MotionEngineSettings s = settings;
-  s.pipeline = cli::settings_for(reader, settings.pipeline);
-  // Detector state can be large for a stack; the host keeps the engine on the heap.
-  auto engine = std::make_unique<MotionEngine>(s);
-  cli::ReplayHooks hooks;
+namespace {
+
+/// Every STEP event into run.detected.
+void keep_step(StepRun& run, const Event& e) {
+  if (e.cls != EventClass::kStep) return;
+  run.detected.push_back(DetectedStep{e.t_us * kSPerUs, e.t_emit_us * kSPerUs, e.step.count, e.step.cadence_spm});
+}
+
+/// The truth rows (event=step) and the time span, row by row.
+struct RowTally {
   bool first = true;
   double t0_s = 0.0, t1_s = 0.0;
-  hooks.on_row = [&](const log::LogRow& row, bool) {
+  void add(StepRun& run, const log::LogRow& row) {
     if (first) t0_s = row.t_s;
     first = false;
     t1_s = row.t_s;
     if (row.event == "step") run.true_t_s.push_back(row.t_s);
-    if (on_row) on_row(row, *engine);
-  };
-  hooks.on_event = [&](const Event& e) {
-    if (on_event) on_event(e);
-    if (e.cls != EventClass::kStep) return;
-    run.detected.push_back(DetectedStep{e.t_us * kSPerUs, e.t_emit_us * kSPerUs, e.step.count,
-                                        e.step.cadence_spm});
-  };
-  cli::replay(reader, engine->pipeline(), hooks);
-  run.final_state = engine->steps().state();
-  run.duration_s = t1_s - t0_s;
+  }
+};
+
+/// What every run ends with: metadata, the truth's count, time order.
+void finish_run(StepRun& run, const log::LabelledLogReader& reader, const RowTally& rows,
+                const StepCounterState& state, const std::string& error) {
+  run.trial = reader.meta("trial");
+  run.position = reader.meta("position");
+  run.final_state = state;
+  run.duration_s = rows.t1_s - rows.t0_s;
   const std::string meta_steps = reader.meta("true_steps");
   run.has_truth = !meta_steps.empty() || !run.true_t_s.empty();
   run.true_steps = meta_steps.empty() ? static_cast<int64_t>(run.true_t_s.size())
@@ -73,12 +73,61 @@ StepRun run_steps(log::LabelledLogReader& reader, const MotionEngineSettings& se
   std::sort(run.true_t_s.begin(), run.true_t_s.end());
   std::stable_sort(run.detected.begin(), run.detected.end(),
                    [](const DetectedStep& a, const DetectedStep& b) { return a.t_s < b.t_s; });
-  run.ok = reader.error().empty();
-  run.error = reader.error();
+  run.ok = error.empty();
+  run.error = error;
+}
+
+/// run_steps_file with the IMU stream resampled to rate_hz on its way in.
+StepRun run_steps_resampled(const std::string& path, const MotionEngineSettings& settings, float rate_hz) {
+  StepRun run;
+  run.file = stem(path);
+  source::LogSampleSource src;
+  if (!src.open(path)) {
+    run.error = src.error();
+    return run;
+  }
+  RowTally rows;
+  src.set_row_hook([&](const log::LogRow& row) { rows.add(run, row); });
+  source::ResampleSettings rs;
+  rs.rate_hz = rate_hz;
+  source::ResampledSource resampled(src, rs);
+  MotionEngineSettings s = settings;
+  s.pipeline = cli::settings_for(resampled, settings.pipeline);
+  auto engine = std::make_unique<MotionEngine>(s);
+  cli::SourceReplayHooks hooks;
+  hooks.on_event = [&](const Event& e) { keep_step(run, e); };
+  cli::replay_source(resampled, engine->pipeline(), hooks);
+  finish_run(run, src.reader(), rows, engine->steps().state(), src.error());
   return run;
 }
 
-StepRun run_steps_file(const std::string& path, const MotionEngineSettings& settings) {
+}  // namespace
+
+StepRun run_steps(log::LabelledLogReader& reader, const MotionEngineSettings& settings,
+                  const StepRowHook& on_row, const StepEventHook& on_event) {
+  StepRun run;
+  run.file = stem(reader.name());
+  MotionEngineSettings s = settings;
+  s.pipeline = cli::settings_for(reader, settings.pipeline);
+  // Detector state can be large for a stack; the host keeps the engine on the heap.
+  auto engine = std::make_unique<MotionEngine>(s);
+  cli::ReplayHooks hooks;
+  RowTally rows;
+  hooks.on_row = [&](const log::LogRow& row, bool) {
+    rows.add(run, row);
+    if (on_row) on_row(row, *engine);
+  };
+  hooks.on_event = [&](const Event& e) {
+    if (on_event) on_event(e);
+    keep_step(run, e);
+  };
+  cli::replay(reader, engine->pipeline(), hooks);
+  finish_run(run, reader, rows, engine->steps().state(), reader.error());
+  return run;
+}
+
+StepRun run_steps_file(const std::string& path, const MotionEngineSettings& settings, float resample_hz) {
+  if (resample_hz > 0.0f) return run_steps_resampled(path, settings, resample_hz);
   log::LabelledLogReader reader;
   reader.set_diagnostic_sink([](const std::string&) {});  // counted by the reader
   if (!reader.open(path)) {

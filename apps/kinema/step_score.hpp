@@ -53,7 +53,10 @@ using StepEventHook = std::function<void(const Event& e)>;
 /// Runs the whole engine (MotionEngine, defaults + `settings`) over a recording.
 StepRun run_steps(log::LabelledLogReader& reader, const MotionEngineSettings& settings,
                   const StepRowHook& on_row = {}, const StepEventHook& on_event = {});
-StepRun run_steps_file(const std::string& path, const MotionEngineSettings& settings);
+/// resample_hz > 0: the recording's IMU stream is resampled to that rate on
+/// its way in (drivers/source/resampled_source.hpp: as a device at that rate
+/// would have recorded it), the truth unchanged.
+StepRun run_steps_file(const std::string& path, const MotionEngineSettings& settings, float resample_hz = 0.0f);
 
 struct StepScore {
   StepRun run;

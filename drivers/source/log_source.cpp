@@ -66,6 +66,7 @@ bool LogSampleSource::next(SourceItem& item) {
     while (pending_.empty()) {
       if (stop_ || !reader_.next(row)) break;
       last_t_us_ = row.t_us;
+      if (row_hook_) row_hook_(row);
       if (row.has_pressure) {
         SourceItem b;
         b.kind = SourceItem::Kind::kBaro;

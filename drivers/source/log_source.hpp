@@ -5,8 +5,10 @@
 // skips become kMalformedRow issues with their line.
 #pragma once
 #include <deque>
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "drivers/log/labelled_log.hpp"
 #include "drivers/source/sample_source.hpp"
@@ -30,6 +32,10 @@ class LogSampleSource final : public SampleSource {
   const SourceStats& stats() const override { return stats_; }
 
   const log::LabelledLogReader& reader() const { return reader_; }
+  /// Sees every good row as it is read, before its samples are handed out
+  /// (callers that need more than the samples: the truth of an evaluation).
+  using RowHook = std::function<void(const log::LogRow& row)>;
+  void set_row_hook(RowHook hook) { row_hook_ = std::move(hook); }
 
  private:
   void after_open();
@@ -41,6 +47,7 @@ class LogSampleSource final : public SampleSource {
   int64_t last_t_us_ = 0;
   bool pending_mag_ = false;
   Vec3 pending_mag_ut_;
+  RowHook row_hook_;
   volatile bool stop_ = false;
 };
 

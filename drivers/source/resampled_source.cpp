@@ -1,0 +1,213 @@
+#include "drivers/source/resampled_source.hpp"
+
+#include <cmath>
+
+namespace kinema::source {
+
+namespace {
+
+constexpr double kUsPerS = 1e6;
+constexpr float kPi = 3.14159265358979f;
+/// Quality factors of the two sections of a 4th-order Butterworth low-pass:
+/// 1 / (2 cos(pi/8)) and 1 / (2 cos(3 pi/8)).
+constexpr float kButterworth4Q[2] = {0.54119610f, 1.30656296f};
+/// The pre-warped cut-off stays below the input's Nyquist frequency.
+constexpr float kMaxWarpRad = 0.49f * kPi;
+/// The filter is redesigned when the measured input interval moves by more than this fraction.
+constexpr float kRedesignFraction = 0.01f;
+
+Vec3 hermite(const Vec3& p0, const Vec3& m0, const Vec3& p1, const Vec3& m1, float s, float h_s) {
+  const float s2 = s * s, s3 = s2 * s;
+  const float h00 = 2.0f * s3 - 3.0f * s2 + 1.0f, h10 = s3 - 2.0f * s2 + s;
+  const float h01 = -2.0f * s3 + 3.0f * s2, h11 = s3 - s2;
+  return p0 * h00 + m0 * (h10 * h_s) + p1 * h01 + m1 * (h11 * h_s);
+}
+
+float seconds(int64_t dt_us) { return static_cast<float>(static_cast<double>(dt_us) / kUsPerS); }
+
+}  // namespace
+
+void Biquad3::design_lowpass(float fc_hz, float q, float dt_s) {
+  const float warp = kPi * fc_hz * dt_s;
+  const float c = std::tan(warp < kMaxWarpRad ? warp : kMaxWarpRad);
+  const float d = c * c + c / q + 1.0f;
+  b0 = c * c / d;
+  b1 = 2.0f * b0;
+  b2 = b0;
+  a1 = 2.0f * (c * c - 1.0f) / d;
+  a2 = (c * c - c / q + 1.0f) / d;
+}
+
+void Biquad3::settle(const Vec3& x) {
+  s1 = x * (1.0f - b0);
+  s2 = x * (b2 - a2);
+}
+
+Vec3 Biquad3::update(const Vec3& x) {
+  const Vec3 y = x * b0 + s1;
+  s1 = x * b1 - y * a1 + s2;
+  s2 = x * b2 - y * a2;
+  return y;
+}
+
+ResampledSource::ResampledSource(SampleSource& inner, const ResampleSettings& settings)
+    : inner_(inner), settings_(settings) {}
+
+void ResampledSource::restart_grid(int64_t t_us) {
+  grid_t0_us_ = t_us;
+  grid_n_ = 0;
+  n_knots_ = 0;
+}
+
+void ResampledSource::push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro) {
+  while (!held_baro_.empty() && held_baro_.front().baro.t_us <= t_us) {
+    out_.push_back(held_baro_.front());
+    held_baro_.pop_front();
+  }
+  SourceItem item;
+  item.kind = SourceItem::Kind::kImu;
+  item.imu.t_us = t_us;
+  item.imu.accel_mps2 = accel;
+  item.imu.has_gyro = has_gyro_;
+  if (has_gyro_) item.imu.gyro_rps = gyro;
+  if (pending_mag_ && t_us >= pending_mag_t_us_) {
+    item.imu.has_mag = true;
+    item.imu.mag_ut = pending_mag_ut_;
+    pending_mag_ = false;
+  }
+  out_.push_back(item);
+}
+
+void ResampledSource::emit_segment(bool last) {
+  const Knot& a = knots_[0];
+  const Knot& b = knots_[1];
+  const float h_s = seconds(b.t_us - a.t_us);
+  const double period_us = kUsPerS / settings_.rate_hz;
+  for (;;) {
+    const int64_t t_us = grid_t0_us_ + std::llround(static_cast<double>(grid_n_) * period_us);
+    if (t_us > b.t_us || (t_us == b.t_us && !last)) break;
+    const float s = h_s > 0.0f ? seconds(t_us - a.t_us) / h_s : 0.0f;
+    push_output(t_us, hermite(a.accel_mps2, tangent_[0].accel_mps2, b.accel_mps2, tangent_[1].accel_mps2, s, h_s),
+                hermite(a.gyro_rps, tangent_[0].gyro_rps, b.gyro_rps, tangent_[1].gyro_rps, s, h_s));
+    ++grid_n_;
+  }
+}
+
+void ResampledSource::flush_spline() {
+  if (n_knots_ == 1) {  // a lone sample: output sample 0 of its grid sits on it
+    knots_[1] = knots_[0];
+    tangent_[0] = tangent_[1] = Knot{};
+    emit_segment(true);
+  } else if (n_knots_ == 2) {
+    tangent_[1] = slope(knots_[0], knots_[1]);  // one-sided at the end
+    emit_segment(true);
+  }
+  n_knots_ = 0;
+}
+
+ResampledSource::Knot ResampledSource::slope(const Knot& a, const Knot& b) {
+  Knot m;
+  const float dt_s = seconds(b.t_us - a.t_us);
+  if (dt_s <= 0.0f) return m;
+  m.accel_mps2 = (b.accel_mps2 - a.accel_mps2) * (1.0f / dt_s);
+  m.gyro_rps = (b.gyro_rps - a.gyro_rps) * (1.0f / dt_s);
+  return m;
+}
+
+void ResampledSource::design_filter(float input_dt_s, const Knot& settle_on) {
+  const bool first_design = designed_dt_s_ <= 0.0f;
+  designed_dt_s_ = input_dt_s;
+  filtering_ = settings_.rate_hz * input_dt_s < 1.0f;
+  const float fc_hz = settings_.cutoff_per_rate * settings_.rate_hz;
+  for (int i = 0; i < 2; ++i) {
+    accel_lp_[i].design_lowpass(fc_hz, kButterworth4Q[i], input_dt_s);
+    gyro_lp_[i].design_lowpass(fc_hz, kButterworth4Q[i], input_dt_s);
+    // A redesign keeps the state (the interval moved by ~1 %); the first one
+    // starts at the signal's level instead of ringing up from zero.
+    if (first_design) {
+      accel_lp_[i].settle(settle_on.accel_mps2);
+      gyro_lp_[i].settle(settle_on.gyro_rps);
+    }
+  }
+}
+
+void ResampledSource::add_input(const ImuSample& s) {
+  has_gyro_ = s.has_gyro;
+  if (s.has_mag) {
+    pending_mag_ = true;
+    pending_mag_ut_ = s.mag_ut;
+    pending_mag_t_us_ = s.t_us;
+  }
+  Knot k;
+  k.t_us = s.t_us;
+  k.accel_mps2 = s.accel_mps2;
+  k.gyro_rps = s.has_gyro ? s.gyro_rps : Vec3{};
+  const bool first = n_inputs_ == 0;
+  const float dt_s = first ? 0.0f : seconds(s.t_us - last_input_t_us_);
+  ++n_inputs_;
+  last_input_t_us_ = s.t_us;
+  // The filter's design interval: the source's nominal one when it knows it,
+  // else the running mean of the intervals the spline bridges.
+  if (first && inner_.imu_rate_hz() > 0.0f) design_filter(1.0f / inner_.imu_rate_hz(), k);
+  if (!first && inner_.imu_rate_hz() <= 0.0f && dt_s > 0.0f && dt_s <= settings_.max_bridge_s) {
+    ++n_intervals_;
+    mean_dt_s_ += (dt_s - mean_dt_s_) / static_cast<float>(n_intervals_);
+    if (std::fabs(mean_dt_s_ - designed_dt_s_) > kRedesignFraction * designed_dt_s_) design_filter(mean_dt_s_, k);
+  }
+  if (first) restart_grid(s.t_us);
+  if (filtering_) {
+    for (int i = 0; i < 2; ++i) {
+      k.accel_mps2 = accel_lp_[i].update(k.accel_mps2);
+      k.gyro_rps = gyro_lp_[i].update(k.gyro_rps);
+    }
+  }
+  if (dt_s > settings_.max_bridge_s) {
+    flush_spline();
+    restart_grid(s.t_us);
+  }
+  if (n_knots_ == 0) {
+    knots_[0] = k;
+    n_knots_ = 1;
+  } else if (n_knots_ == 1) {
+    knots_[1] = k;
+    tangent_[0] = slope(knots_[0], knots_[1]);  // one-sided at the start
+    n_knots_ = 2;
+  } else {
+    // Central difference over the true times of the neighbours.
+    tangent_[1] = slope(knots_[0], k);
+    emit_segment(false);
+    knots_[0] = knots_[1];
+    tangent_[0] = tangent_[1];
+    knots_[1] = k;
+  }
+}
+
+bool ResampledSource::next(SourceItem& item) {
+  while (out_.empty() && !ended_) {
+    SourceItem in;
+    if (!inner_.next(in)) {
+      ended_ = true;
+      flush_spline();
+      while (!held_baro_.empty()) {
+        out_.push_back(held_baro_.front());
+        held_baro_.pop_front();
+      }
+      break;
+    }
+    switch (in.kind) {
+      case SourceItem::Kind::kImu: add_input(in.imu); break;
+      case SourceItem::Kind::kBaro: held_baro_.push_back(in); break;
+      case SourceItem::Kind::kIssue: out_.push_back(in); break;
+    }
+  }
+  if (out_.empty()) return false;
+  item = std::move(out_.front());
+  out_.pop_front();
+  if (item.kind == SourceItem::Kind::kImu) ++stats_.imu_samples;
+  if (item.kind == SourceItem::Kind::kBaro) ++stats_.baro_samples;
+  if (item.kind == SourceItem::Kind::kIssue) ++stats_.issues;
+  stats_.skipped = inner_.stats().skipped;
+  return true;
+}
+
+}  // namespace kinema::source

@@ -1,0 +1,135 @@
+// kinema — a SampleSource that hands out another source's IMU stream at a
+// different sampling rate, as a device running at that rate would have
+// recorded the same motion. For evaluating the engine at rates the recordings
+// were not made at (`kinema eval steps --rate HZ`).
+//
+// Going down (output rate below the input's): an anti-alias low-pass, then
+// the filtered stream read off a uniform grid. The low-pass is a 4th-order
+// Butterworth (two biquads, bilinear transform with pre-warping) run forward
+// only, at the input rate, with its cut-off at 0.4 x the output rate: causal,
+// as a device's own digital filter is, and where accelerometers put theirs
+// (Bosch BMI160 normal mode: 3 dB at 0.405 x the output data rate, 5.06 Hz at
+// 12.5 Hz through 324 Hz at 800 Hz). Its group delay (about 0.08 s at 12.5 Hz,
+// 0.01 s at 100 Hz) is part of what such a device delivers.
+// Going up: no filter (the input is band-limited already by its own device)
+// and a cubic Hermite spline through the input samples, tangents from the
+// neighbours' central differences over their true times (Catmull-Rom on a
+// non-uniform grid). A high-rate device samples the continuous motion, which
+// is smooth; linear interpolation would give a polyline with a corner at
+// every input sample (energy at the input rate's harmonics, a derivative that
+// jumps), and holding the last value would give steps. The spline follows a
+// sine of a fifth of the input rate to within 1 % and has no corners. The
+// content above the input's band is unknown and stays absent (a 3 Hz step
+// filter does not see it; neither does it see the extra white noise per
+// sample a wider-band device has, so none is added).
+// Both ways the output grid is uniform: t0 + round(n x 1e6 / rate) us from the
+// first input sample; a hole in the input longer than max_bridge_s is not
+// bridged: the grid starts again after it, so the engine sees (and reports)
+// the hole as it would in the original.
+// The accelerometer and the gyroscope are resampled alike. A magnetometer
+// reading rides on the first output sample at or after its time (magnetometers run at their own,
+// lower rates; the latest reading wins when several fall in one output
+// period). Barometer samples and issues pass through at their own times, in
+// time order with the output IMU samples.
+//
+// Host side (drivers/): nothing throws out of this interface.
+#pragma once
+#include <cstdint>
+#include <deque>
+#include <string>
+
+#include "drivers/source/sample_source.hpp"
+
+namespace kinema::source {
+
+struct ResampleSettings {
+  /// Output IMU rate, Hz. Required (> 0); the CLI checks 12.5-500 Hz.
+  float rate_hz = 0.0f;
+  /// Anti-alias cut-off (-3 dB) as a fraction of the output rate, applied
+  /// only when going down. Default 0.4 (BMI160 normal mode, above).
+  float cutoff_per_rate = 0.4f;
+  /// Longest input interval the interpolation bridges, s; a longer hole
+  /// restarts the grid after it. Default 0.05 (phones deliver in bursts of up
+  /// to ~0.02 s; a step's lobe lasts ~0.25 s, so 0.05 s of spline through it
+  /// keeps its shape).
+  float max_bridge_s = 0.05f;
+};
+
+/// One 2nd-order section (direct form II transposed) on a Vec3 stream.
+struct Biquad3 {
+  float b0 = 1.0f, b1 = 0.0f, b2 = 0.0f, a1 = 0.0f, a2 = 0.0f;
+  Vec3 s1, s2;
+  /// Low-pass section of cut-off fc_hz and quality factor q at sampling period dt_s.
+  void design_lowpass(float fc_hz, float q, float dt_s);
+  /// Sets the state to the steady state of a constant input x (no ringing up from 0).
+  void settle(const Vec3& x);
+  Vec3 update(const Vec3& x);
+};
+
+class ResampledSource final : public SampleSource {
+ public:
+  /// `inner` must outlive this source.
+  ResampledSource(SampleSource& inner, const ResampleSettings& settings);
+
+  bool next(SourceItem& item) override;
+  void request_stop() override { inner_.request_stop(); }
+  std::string name() const override { return inner_.name(); }
+  std::string error() const override { return inner_.error(); }
+  float imu_rate_hz() const override { return settings_.rate_hz; }
+  bool has_mag() const override { return inner_.has_mag(); }
+  const SourceStats& stats() const override { return stats_; }
+
+  /// Whether the anti-alias low-pass runs (output rate below the input's;
+  /// known after the first two input samples).
+  bool filtering() const { return filtering_; }
+
+ private:
+  struct Knot {
+    int64_t t_us = 0;
+    Vec3 accel_mps2, gyro_rps;
+  };
+  void add_input(const ImuSample& s);
+  /// Output samples from the spline segment knots_[0] -> knots_[1]: grid times
+  /// in [t0, t1), or up to and including t1 when `last`.
+  void emit_segment(bool last);
+  /// The last segment (one-sided tangent at its end), before a hole or the end.
+  void flush_spline();
+  void push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro);
+  /// Designs the anti-alias sections for an input interval; the first design
+  /// settles them on `settle_on`.
+  void design_filter(float input_dt_s, const Knot& settle_on);
+  void restart_grid(int64_t t_us);
+  /// (b - a) / (t_b - t_a), per sensor.
+  static Knot slope(const Knot& a, const Knot& b);
+
+  SampleSource& inner_;
+  ResampleSettings settings_;
+  SourceStats stats_;
+  std::deque<SourceItem> out_;       ///< ready to hand out
+  std::deque<SourceItem> held_baro_; ///< barometer samples waiting for the IMU grid to pass them
+  bool ended_ = false;
+
+  // Anti-alias filter (two sections per sensor): designed on the source's
+  // nominal interval, or on the measured mean one when it has none.
+  bool filtering_ = false;
+  Biquad3 accel_lp_[2], gyro_lp_[2];
+  float designed_dt_s_ = 0.0f;
+  float mean_dt_s_ = 0.0f;
+  int64_t n_intervals_ = 0;
+  int64_t n_inputs_ = 0;
+  int64_t last_input_t_us_ = 0;
+  bool has_gyro_ = false;
+
+  // Spline segment: its two knots (filtered values) and their tangents (the
+  // same struct holding d/dt per second); n_knots_ of them held.
+  Knot knots_[2];
+  Knot tangent_[2];
+  int n_knots_ = 0;
+  int64_t grid_t0_us_ = 0;   ///< time of output sample 0 of the current grid
+  int64_t grid_n_ = 0;       ///< index of the next output sample
+  bool pending_mag_ = false;       ///< a magnetometer reading waits for the grid to reach its time
+  int64_t pending_mag_t_us_ = 0;
+  Vec3 pending_mag_ut_;
+};
+
+}  // namespace kinema::source

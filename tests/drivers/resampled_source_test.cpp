@@ -1,0 +1,186 @@
+// A source's IMU stream at another rate (`kinema eval steps --rate`): going
+// down, a sine below the anti-alias cut-off keeps its amplitude and one above
+// it loses it; going up, the spline follows a sine closely; either way the
+// output times are uniform, even from jittered input; barometer samples pass
+// through at their own times in time order, a magnetometer reading rides on
+// the next output sample, and a hole in the input stays a hole.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "drivers/source/log_source.hpp"
+#include "drivers/source/resampled_source.hpp"
+
+namespace kinema {
+namespace {
+
+using source::SourceItem;
+
+constexpr double kTwoPi = 6.283185307179586;
+
+struct Tone {
+  double freq_hz = 1.0, amp = 1.0;
+};
+
+/// A log at `rate_hz` for `duration_s`: ax = the tone, az = g, gy = the tone /
+/// 10; times jittered by +-jitter of a period (deterministic pattern).
+std::string sine_log(double rate_hz, double duration_s, const Tone& tone, double jitter = 0.0,
+                     bool nominal_rate = true) {
+  std::string log = "# format: kinema-log 1\n";
+  if (nominal_rate) log += "# rate_hz: " + std::to_string(rate_hz) + "\n";
+  log += "t,ax,ay,az,gx,gy,gz\n";
+  const int n = static_cast<int>(duration_s * rate_hz);
+  char line[160];
+  for (int i = 0; i < n; ++i) {
+    const double wobble = (i % 3 == 0) ? jitter : (i % 3 == 1 ? -jitter : 0.0);
+    const double t = (i + (i > 0 ? wobble : 0.0)) / rate_hz;
+    const double v = tone.amp * std::sin(kTwoPi * tone.freq_hz * t);
+    std::snprintf(line, sizeof line, "%.6f,%.6f,0,9.80665,0,%.6f,0\n", t, v, v / 10.0);
+    log += line;
+  }
+  return log;
+}
+
+std::vector<ImuSample> resample(const std::string& log, float rate_hz) {
+  source::LogSampleSource in;
+  EXPECT_TRUE(in.open_memory(log, "sine.csv"));
+  source::ResampleSettings rs;
+  rs.rate_hz = rate_hz;
+  source::ResampledSource out(in, rs);
+  EXPECT_FLOAT_EQ(out.imu_rate_hz(), rate_hz);
+  std::vector<ImuSample> samples;
+  SourceItem item;
+  while (out.next(item)) {
+    if (item.kind == SourceItem::Kind::kImu) samples.push_back(item.imu);
+  }
+  return samples;
+}
+
+/// sqrt(2) x the rms of ax about its mean over samples after `from_s`: a pure
+/// tone's amplitude.
+double amplitude(const std::vector<ImuSample>& s, double from_s) {
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (const ImuSample& x : s) {
+    if (x.t_us < from_s * 1e6) continue;
+    sum += x.accel_mps2.x;
+    sum2 += static_cast<double>(x.accel_mps2.x) * x.accel_mps2.x;
+    ++n;
+  }
+  const double mean = sum / n;
+  return std::sqrt(2.0 * (sum2 / n - mean * mean));
+}
+
+void expect_uniform(const std::vector<ImuSample>& s, int64_t period_us) {
+  ASSERT_GT(s.size(), 2u);
+  for (size_t i = 1; i < s.size(); ++i) {
+    ASSERT_NEAR(static_cast<double>(s[i].t_us - s[i - 1].t_us), static_cast<double>(period_us), 1.0) << i;
+  }
+}
+
+TEST(ResampledSource, DownsamplingKeepsASineBelowTheCutOff) {
+  const auto out = resample(sine_log(200.0, 12.0, {2.0, 1.0}), 25.0f);
+  expect_uniform(out, 40000);
+  EXPECT_NEAR(out.size(), 12.0 * 25.0, 2.0);
+  EXPECT_NEAR(amplitude(out, 2.0), 1.0, 0.02);
+  EXPECT_NEAR(out.back().accel_mps2.z, 9.80665f, 1e-3f);  // unit DC gain: gravity kept
+}
+
+TEST(ResampledSource, DownsamplingRemovesASineAboveTheCutOff) {
+  // 20 Hz: twice the 10 Hz cut-off at 25 Hz and above its Nyquist frequency;
+  // unfiltered it would alias to 5 Hz at full amplitude.
+  const auto out = resample(sine_log(200.0, 12.0, {20.0, 1.0}), 25.0f);
+  expect_uniform(out, 40000);
+  EXPECT_LT(amplitude(out, 2.0), 0.08);  // 4th-order Butterworth at 2 fc: 0.06
+  // Just above the cut-off it is already down (0.4 x 12.5 Hz = 5 Hz; at 7 Hz, 0.25).
+  const auto low = resample(sine_log(200.0, 12.0, {7.0, 1.0}), 12.5f);
+  expect_uniform(low, 80000);
+  EXPECT_LT(amplitude(low, 2.0), 0.35);
+  // The gyroscope goes through the same filter.
+  EXPECT_LT(std::fabs(out.back().gyro_rps.y), 0.01f);
+}
+
+TEST(ResampledSource, JitteredInputGivesAUniformGridWithOrWithoutANominalRate) {
+  for (bool nominal : {true, false}) {
+    SCOPED_TRACE(nominal);
+    const auto out = resample(sine_log(200.0, 10.0, {1.0, 1.0}, 0.3, nominal), 50.0f);
+    expect_uniform(out, 20000);
+    EXPECT_NEAR(amplitude(out, 2.0), 1.0, 0.02);
+  }
+}
+
+TEST(ResampledSource, UpsamplingFollowsTheSignalSmoothly) {
+  const Tone tone{5.0, 1.0};  // a twentieth of the input rate
+  const auto out = resample(sine_log(100.0, 5.0, tone), 500.0f);
+  expect_uniform(out, 2000);
+  EXPECT_NEAR(out.size(), 5.0 * 500.0, 6.0);
+  double worst = 0.0;
+  for (const ImuSample& s : out) {
+    const double truth = tone.amp * std::sin(kTwoPi * tone.freq_hz * s.t_us * 1e-6);
+    worst = std::max(worst, std::fabs(s.accel_mps2.x - truth));
+  }
+  // Linear interpolation is off by up to 1 - cos(pi f / fs) = 1.2 % at mid-interval.
+  EXPECT_LT(worst, 0.005);
+  EXPECT_NEAR(amplitude(out, 1.0), 1.0, 0.01);
+}
+
+TEST(ResampledSource, BarometerAndMagnetometerPassThroughAndHolesStay) {
+  const std::string log =
+      "# format: kinema-log 1\n"
+      "# rate_hz: 100\n"
+      "t,ax,ay,az,gx,gy,gz,mx,my,mz,p\n"
+      "0.00,0,0,9.8,0,0,0,,,,\n"
+      "0.01,0,0,9.8,0,0,0,,,,\n"
+      "0.02,0,0,9.8,0,0,0,,,,\n"
+      "0.025,,,,,,,20,0,-40,1000.5\n"
+      "0.03,0,0,9.8,0,0,0,,,,\n"
+      "0.04,0,0,9.8,0,0,0,,,,\n"
+      "0.05,0,0,9.8,0,0,0,,,,\n"
+      "0.30,0,0,9.8,0,0,0,,,,\n"  // a 0.25 s hole
+      "0.31,0,0,9.8,0,0,0,,,,\n"
+      "0.32,0,0,9.8,0,0,0,,,,\n";
+  source::LogSampleSource in;
+  ASSERT_TRUE(in.open_memory(log, "mixed.csv"));
+  source::ResampleSettings rs;
+  rs.rate_hz = 200.0f;
+  source::ResampledSource out(in, rs);
+  std::vector<SourceItem> items;
+  SourceItem item;
+  while (out.next(item)) items.push_back(item);
+  int64_t last_t_us = -1;
+  int baro = 0, mag = 0;
+  std::vector<int64_t> imu_t;
+  for (const SourceItem& it : items) {
+    EXPECT_GE(it.t_us(), last_t_us);  // one stream in time order
+    last_t_us = it.t_us();
+    if (it.kind == SourceItem::Kind::kBaro) {
+      ++baro;
+      EXPECT_EQ(it.baro.t_us, 25000);
+      EXPECT_FLOAT_EQ(it.baro.pressure_hpa, 1000.5f);
+    }
+    if (it.kind == SourceItem::Kind::kImu) {
+      imu_t.push_back(it.imu.t_us);
+      if (it.imu.has_mag) {
+        ++mag;
+        EXPECT_FLOAT_EQ(it.imu.mag_ut.z, -40.0f);
+        EXPECT_GE(it.imu.t_us, 25000);
+      }
+      EXPECT_NEAR(it.imu.accel_mps2.z, 9.8f, 1e-4f);
+    }
+  }
+  EXPECT_EQ(baro, 1);
+  EXPECT_EQ(mag, 1);
+  // 0 .. 0.05 s at 5 ms, then the grid starts again at 0.30 s.
+  const std::vector<int64_t> want = {0,      5000,   10000,  15000,  20000,  25000,  30000,
+                                     35000,  40000,  45000,  50000,  300000, 305000, 310000,
+                                     315000, 320000};
+  EXPECT_EQ(imu_t, want);
+  EXPECT_EQ(out.stats().baro_samples, 1u);
+  EXPECT_EQ(out.stats().imu_samples, want.size());
+}
+
+}  // namespace
+}  // namespace kinema
