@@ -116,7 +116,15 @@ void StepSwingRing::add(const Vec3& w) {
 }
 
 void StepSwingRing::close_period(const Vec3& g) {
-  if (n_ == 0) return;
+  if (n_ == 0) {
+    // Below kRateHz x 2 a sample can span two periods: the second holds the
+    // first's value, so that the lags stay in seconds at any rate.
+    if (count_ == 0) return;
+    ring_[head_] = ring_[(head_ - 1 + kSize) % kSize];
+    head_ = (head_ + 1) % kSize;
+    if (count_ < kSize) ++count_;
+    return;
+  }
   const Vec3 w = sum_ * (1.0f / static_cast<float>(n_));
   const float gg = g.norm_sq();
   const float k = gg > 0.0f ? w.dot(g) / gg : 0.0f;
@@ -158,6 +166,8 @@ void StepDetector::reset() {
   uses_vertical_ = fused_ = false;
   in_lobe_ = false;
   lobe_max_ = valley_ = lobe_valley_ = peak_height_ = 0.0f;
+  lobe_before_max_ = lobe_after_max_ = 0.0f;
+  lobe_after_seen_ = false;
   lobe_max_t_us_ = 0;
   run_len_ = 0;
   last_sample_t_us_ = 0;
@@ -277,6 +287,7 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
       gravity_dir_mean_.z += k * g.z - tilt_k_ * gravity_dir_mean_.z;
     }
   }
+  const float x_prev = signal_;
   signal_ = x;
   uses_vertical_ = vertical;
   fused_ = frame.fused;
@@ -286,13 +297,15 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   ++decim_n_;
   decim_elapsed_s_ += dt_s;
   constexpr float kDecimPeriodS = 1.0f / static_cast<float>(kDecimatedRateHz);
-  if (decim_elapsed_s_ >= kDecimPeriodS) {
+  // Below kDecimatedRateHz a sample spans more than one ring period: it fills
+  // each of them (held), so that the ring's lags stay in seconds at any rate.
+  // Bounded: a bridged hole spans max_bridged_gap_s, a longer one resets the ring.
+  int filled = 0;
+  for (; decim_elapsed_s_ >= kDecimPeriodS && filled < kRingSize; ++filled) {
     const float mean = decim_acc_ / static_cast<float>(decim_n_);
     ring_[ring_head_] = to_lsb(mean * kRingLsbPerMps2, kRingFullScaleMps2 * kRingLsbPerMps2);
     ring_head_ = (ring_head_ + 1) % kRingSize;
     if (ring_count_ < kRingSize) ++ring_count_;
-    decim_acc_ = 0.0f;
-    decim_n_ = 0;
     decim_elapsed_s_ -= kDecimPeriodS;
 #if KINEMA_WITH_ATTITUDE
     constexpr int kSwingTicks = kDecimatedRateHz / StepSwingRing::kRateHz;
@@ -301,6 +314,11 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
       swing_ticks_ = 0;
     }
 #endif
+  }
+  if (filled > 0) {
+    decim_acc_ = 0.0f;
+    decim_n_ = 0;
+    if (decim_elapsed_s_ >= kDecimPeriodS) decim_elapsed_s_ = 0.0f;  // a hole longer than the ring
   }
 
   // A walk that has gone quiet ends (the display's cadence drops to 0).
@@ -325,6 +343,9 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
       in_lobe_ = true;
       lobe_max_ = x;
       lobe_max_t_us_ = now_us;
+      lobe_before_max_ = x_prev;
+      lobe_after_max_ = x;
+      lobe_after_seen_ = false;
       lobe_valley_ = valley_;
     }
     return;
@@ -332,14 +353,29 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   if (x > lobe_max_) {
     lobe_max_ = x;
     lobe_max_t_us_ = now_us;
+    lobe_before_max_ = x_prev;
+    lobe_after_max_ = x;
+    lobe_after_seen_ = false;
+  } else if (!lobe_after_seen_) {
+    lobe_after_max_ = x;  // the first sample after the maximum
+    lobe_after_seen_ = true;
   }
   if (x >= leave) return;
   in_lobe_ = false;
   valley_ = x;
-  peak_height_ += (lobe_max_ - peak_height_) / settings_.peak_height_tau_steps;
+  // The lobe's top lies between samples: a parabola through the highest
+  // sample and its two neighbours places it (within a fraction of a sample
+  // for a smooth lobe; a 12.5 Hz device's samples are 0.08 s apart, a sixth
+  // of a step, where picking the highest sample alone moves the step by up
+  // to half of that).
+  const float curvature = lobe_before_max_ - 2.0f * lobe_max_ + lobe_after_max_;
+  const float shift = curvature < 0.0f ? clampf(0.5f * (lobe_before_max_ - lobe_after_max_) / curvature, -0.5f, 0.5f)
+                                       : 0.0f;
+  const float top = lobe_max_ - 0.25f * (lobe_before_max_ - lobe_after_max_) * shift;
+  peak_height_ += (top - peak_height_) / settings_.peak_height_tau_steps;
   Candidate c;
-  c.t_us = lobe_max_t_us_ - micros(group_delay_s_);
-  c.height = lobe_max_ - lobe_valley_;
+  c.t_us = lobe_max_t_us_ + micros(shift * mean_dt_s_ - group_delay_s_);
+  c.height = top - lobe_valley_;
   on_candidate(c, now_us, sink);
 }
 

@@ -397,6 +397,9 @@ class StepDetector final : public Detector {
   bool in_lobe_ = false;
   float lobe_max_ = 0.0f;
   int64_t lobe_max_t_us_ = 0;
+  float lobe_before_max_ = 0.0f;  ///< the sample before the lobe's highest
+  float lobe_after_max_ = 0.0f;   ///< the sample after it
+  bool lobe_after_seen_ = false;  ///< lobe_after_max_ has arrived
   float valley_ = 0.0f;          ///< lowest signal since the last lobe
   float lobe_valley_ = 0.0f;     ///< valley before the current lobe
   float peak_height_ = 0.0f;     ///< recent peak value (EMA over steps, decaying in time)

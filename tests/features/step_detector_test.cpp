@@ -281,14 +281,15 @@ TEST(StepDetector, FusedRotationAtTheLobeRateIsNoSwing) {
 }
 
 TEST(StepDetector, CountsAGaitAtEveryRateWithinTheDelayContract) {
-  for (float rate : {12.5f, 50.0f, 100.0f, 200.0f, 500.0f}) {
+  for (float rate : {12.5f, 25.0f, 50.0f, 100.0f, 200.0f, 500.0f}) {
     StepDetector det;
     Gait g;
     const auto events = run(det, rate, 40.0f, [&](float t) { return g.extra(t); });
     SCOPED_TRACE(rate);
-    // At 12.5 Hz a heel-strike pulse is one or two samples wide and some are
-    // missed (measured: 56 of 60); at 50 Hz and above within 2.
-    EXPECT_NEAR(static_cast<int>(det.state().total), g.steps, rate < 20.0f ? 5 : 2);
+    // Measured: 60 of 60 at every rate. At 12.5 Hz (a heel-strike pulse one or
+    // two samples wide) 56 until the steps13 round: the autocorrelation ring
+    // took one entry per sample below its 20 Hz, so its lags were off in time.
+    EXPECT_NEAR(static_cast<int>(det.state().total), g.steps, 1);
     ASSERT_FALSE(events.empty());
     uint32_t last = 0;
     for (const Event& e : events) {
