@@ -410,6 +410,7 @@ class StepDetector final : public Detector {
   int run_len_ = 0;
   float interval_s_ = 0.0f;      ///< expected step interval while walking
   int64_t prev_step_t_us_ = 0;   ///< the step before the last (0: none in this walk)
+  int64_t last_step_known_us_ = 0;  ///< time of the sample at which the last step was counted
   int64_t last_sample_t_us_ = 0;  ///< time of the last IMU sample (0: none)
   bool missed_last_ = false;     ///< the last step was counted for a missed lobe
   int64_t resume_until_us_ = 0;  ///< a run may resume the last walk until then (0: none)

@@ -22,9 +22,9 @@ namespace {
 // fails, float noise does not. Tighten as the detector improves; never looser
 // than the Oxford algorithm's published 93.7 % mean (kOxfordMeanAccuracy).
 constexpr double kOxfordMeanAccuracy = 0.937;
-/// Mean accuracy over the 48 recordings [0.9878].
+/// Mean accuracy over the 48 recordings [0.9884; 0.9878 before the steps13 round].
 constexpr double kMinMeanAccuracy = 0.986;
-/// Median accuracy [0.9928].
+/// Median accuracy [0.9933; 0.9928].
 constexpr double kMinMedianAccuracy = 0.992;
 /// Worst carrying position's mean accuracy [swinging_arm 0.9445].
 constexpr double kMinPositionAccuracy = 0.943;
@@ -39,21 +39,25 @@ constexpr double kMaxDelayS = 0.5;
 constexpr int64_t kMaxBroadFalseSteps = 5;
 /// BROAD with its gyroscope and magnetometer columns dropped (accelerometer
 /// alone, as a pedometer-only product records it): most steps counted over
-/// the 17 trials (goal 0) [414 in 7 trials: the fast rotations, the
-/// translations, which keep the tilt, and the magnet trials; 853 in 13 before
+/// the 17 trials (goal 0) [418 in 7 trials: the fast rotations, the
+/// translations, which keep the tilt, and the magnet trials; 414 before the
+/// steps13 quiet timer (false walks last a little longer), 853 in 13 before
 /// the accelerometer's tilt check]. A margin of one false walk's 5 steps.
-constexpr int64_t kMaxBroadAccelOnlyFalseSteps = 419;
+constexpr int64_t kMaxBroadAccelOnlyFalseSteps = 423;
 /// Wiimote gestures: most files with any step, fraction (goal <= 5 %) [0 of
 /// 378; 1 before the half-step check]. At most 1 file.
 constexpr double kMaxWiimoteFilesWithSteps = 0.005;
 /// spsw with the gyroscope (fused): STEP events in walking+turning rows per
-/// minute of those rows, phone in a pocket [57.5; 47.1 before the swing
-/// start; 43.5 before the early start; 3.4 before the limb-swing alternative
-/// of the vertical check] and watch [41.7; 37.6; 33.5; 6.1].
-constexpr double kMinSpswPhoneStepsPerMin = 56.0;
-constexpr double kMinSpswWatchStepsPerMin = 40.0;
-/// Most STEP events in seated rows over one device's 155 files [phone 1, watch 1].
-constexpr int kMaxSpswSeatedSteps = 3;
+/// minute of those rows, phone in a pocket [58.4; 57.5 before the steps13
+/// quiet timer; 47.1 before the swing start; 43.5 before the early start; 3.4
+/// before the limb-swing alternative of the vertical check] and watch [43.4;
+/// 41.7; 37.6; 33.5; 6.1].
+constexpr double kMinSpswPhoneStepsPerMin = 57.5;
+constexpr double kMinSpswWatchStepsPerMin = 42.5;
+/// Most STEP events in seated rows over one device's 155 files [phone 1,
+/// watch 3; 1 and 1 before the steps13 quiet timer: walks that end as the
+/// person sits down last a candidate longer].
+constexpr int kMaxSpswSeatedSteps = 4;
 static_assert(kMinMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");
 
 std::vector<kinema::eval::StepScore> score_dir(const std::string& dir) {

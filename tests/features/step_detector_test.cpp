@@ -507,6 +507,26 @@ std::vector<Event> run_pulses(StepDetector& det, const std::vector<float>& at_s,
   });
 }
 
+TEST(StepDetector, AWalkWaitsForTheLateKnownCandidateOfAMissedStep) {
+  // Steps with one left out: the candidate after the hole lands a stride
+  // after the last step, and is known only when its lobe ends, ~0.2-0.3 s
+  // after its time (more behind a low-rate device's own filter). The walk
+  // waits for it, timed from when the last step was known: one walk, at an
+  // ordinary and a slow cadence (0.55 s and 0.9 s steps; timed from the last
+  // step's time, 1.6 intervals + 0.5 s, the slow walk broke in two).
+  for (float interval_s : {0.55f, 0.9f}) for (float width_s : {0.04f, 0.08f, 0.12f}) {
+    SCOPED_TRACE(testing::Message() << interval_s << " s, width " << width_s << " s");
+    std::vector<float> at;
+    for (int k = 0; k < 40; ++k) {
+      if (k != 20) at.push_back(2.0f + interval_s * static_cast<float>(k));
+    }
+    StepDetector det;
+    run_pulses(det, at, 4.0f, width_s, 3.0f + 40.0f * interval_s);
+    EXPECT_EQ(det.state().walks, 1u);
+    EXPECT_NEAR(static_cast<int>(det.state().total), 40, 1);
+  }
+}
+
 /// Times from t0_s to t1_s with uniformly random gaps in [gap_lo_s, gap_hi_s].
 std::vector<float> random_times(uint32_t seed, float gap_lo_s, float gap_hi_s, float t0_s, float t1_s) {
   std::mt19937 rng(seed);
