@@ -31,7 +31,7 @@ constexpr const char* kHelp =
     "(going down: a causal 4th-order Butterworth anti-alias low-pass at\n"
     "0.4 x HZ, then a uniform grid; going up: a cubic spline through the\n"
     "samples; barometer samples pass at their own times); the truth is\n"
-    "unchanged.\n";
+    "unchanged; the JSON summary then carries rate_hz.\n";
 
 /// The sampling rates the step detector is specified for (issue 10), Hz.
 constexpr double kMinRateHz = 12.5;
@@ -52,8 +52,10 @@ std::string score_json(const eval::StepScore& s) {
   return j.text() + "}";
 }
 
-std::string summary_json(const eval::StepSummary& s) {
+/// rate_hz > 0: the --rate the recordings were resampled to (a field only then).
+std::string summary_json(const eval::StepSummary& s, double rate_hz) {
   JsonLine j(nullptr);
+  if (rate_hz > 0.0) j.num("rate_hz", rate_hz, 3);
   j.integer("files", s.files).integer("true_steps", s.true_steps).integer("counted_steps", s.counted_steps);
   if (s.scored > 0) {
     j.num("mean_accuracy", s.mean_accuracy, 6).num("median_accuracy", s.median_accuracy, 6);
@@ -148,7 +150,7 @@ int eval_steps(int argc, char** argv) {
       std::fprintf(stderr, "kinema eval steps: cannot write %s\n", json_path.c_str());
       return kExitBadInput;
     }
-    std::string out = "{\"summary\":" + summary_json(sum) + ",\"files\":[";
+    std::string out = "{\"summary\":" + summary_json(sum, rate_hz) + ",\"files\":[";
     for (size_t i = 0; i < scores.size(); ++i) out += (i ? "," : "") + score_json(scores[i]);
     out += "]}\n";
     std::fputs(out.c_str(), f);

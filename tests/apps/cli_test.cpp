@@ -498,6 +498,32 @@ TEST_F(CliTest, EvalAttitudeOnSimulatedDir) {
   EXPECT_NE(six.out.find("\nmean (2 trials)"), std::string::npos) << six.out;
 }
 
+TEST_F(CliTest, EvalStepsRateResamplesWithinTheIssuesRange) {
+  const fs::path data = path("walks");
+  fs::create_directories(data);
+  simulate("walk_pocket", "walks/walk.csv");  // 90 true steps, 100 Hz
+  for (const std::string rate : {"12.5", "500"}) {  // the ends of the range
+    SCOPED_TRACE(rate);
+    const fs::path json = path("steps.json");
+    const RunResult r = run("eval steps --rate " + rate + " --json " + quoted(json) + " " + quoted(data));
+    ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+    EXPECT_NE(r.out.find("\nwalk_pocket "), std::string::npos) << r.out;
+    const std::string j = read_text(json);
+    EXPECT_DOUBLE_EQ(number(j, "rate_hz"), std::stod(rate)) << j;
+    // The truth is unchanged and the walk is counted at every rate.
+    EXPECT_NE(j.find("\"true_steps\":90,"), std::string::npos) << j;
+    EXPECT_NEAR(number(j, "counted_steps"), 90.0, 2.0) << j;  // measured: 90 at each
+  }
+  const RunResult native = run("eval steps --json " + quoted(path("native.json")) + " " + quoted(data));
+  ASSERT_EQ(native.exit_code, kExitOk) << native.err;
+  EXPECT_EQ(read_text(path("native.json")).find("rate_hz"), std::string::npos);  // only with --rate
+  for (const std::string bad : {"5", "12.4", "501", "abc", "-25", ""}) {
+    const RunResult r = run("eval steps --rate '" + bad + "' " + quoted(data));
+    EXPECT_EQ(r.exit_code, kExitUsage) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--rate"), std::string::npos) << r.err;
+  }
+}
+
 TEST_F(CliTest, EvalAttitudeWithoutRecordingsExitsOne) {
   const fs::path empty = path("empty");
   fs::create_directories(empty);

@@ -2,8 +2,9 @@
 // a gyroscope on the spsw pocket and wrist walks (no true counts: steps per
 // minute of walking), and false steps where nobody walks (BROAD, Wiimote
 // gestures; BROAD also with the accelerometer alone), scored as
-// `kinema eval steps` scores them, against regression floors. Skips when the
-// data is absent.
+// `kinema eval steps` scores them, at the recordings' rates and resampled to
+// other devices' (12.5, 25, 500 Hz: `kinema eval steps --rate`), against
+// regression floors. Skips when the data is absent.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -60,32 +61,64 @@ constexpr double kMinSpswWatchStepsPerMin = 42.5;
 constexpr int kMaxSpswSeatedSteps = 4;
 static_assert(kMinMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");
 
-std::vector<kinema::eval::StepScore> score_dir(const std::string& dir) {
+/// Other devices' rates (issue 10: 12.5-500 Hz), each recording resampled to
+/// it as `kinema eval steps --rate` does: a wearable's low rates and a
+/// phone's high one. Oxford floors in brackets as above, measured at each rate.
+struct RateFloors {
+  float rate_hz;
+  double min_mean, min_median, min_position, min_f1;
+};
+constexpr RateFloors kRateFloors[] = {
+    {12.5f, 0.984, 0.990, 0.925, 0.977},  // [0.9862, 0.9925, swinging_arm 0.9280, 0.9792; 0.6907 mean before the steps13 round]
+    {25.0f, 0.986, 0.991, 0.940, 0.978},  // [0.9882, 0.9929, swinging_arm 0.9427, 0.9805]
+    {500.0f, 0.986, 0.991, 0.942, 0.978}, // [0.9880, 0.9930, swinging_arm 0.9445, 0.9806]
+};
+constexpr bool rate_floors_above_oxford() {
+  for (const RateFloors& r : kRateFloors) {
+    if (r.min_mean < kOxfordMeanAccuracy) return false;
+  }
+  return true;
+}
+static_assert(rate_floors_above_oxford(), "a rate's floor looser than the Oxford algorithm");
+
+std::vector<kinema::eval::StepScore> score_dir(const std::string& dir, float rate_hz = 0.0f) {
   std::vector<kinema::eval::StepScore> out;
   for (const std::string& f : kinema::eval::list_recordings(dir)) {
-    kinema::eval::StepRun run = kinema::eval::run_steps_file(f, kinema::MotionEngineSettings{});
+    kinema::eval::StepRun run = kinema::eval::run_steps_file(f, kinema::MotionEngineSettings{}, rate_hz);
     EXPECT_TRUE(run.ok) << f << ": " << run.error;
     out.push_back(kinema::eval::score_steps(std::move(run)));
   }
   return out;
 }
 
-TEST(OxfordSteps, AccuracyF1AndDelayFloors) {
+/// The Oxford recordings (resampled to rate_hz when > 0) against the floors.
+void expect_oxford_floors(float rate_hz, double min_mean, double min_median, double min_position, double min_f1) {
   const std::string dir = KINEMA_DATA_DIR "/oxford-steps";
-  const auto scores = score_dir(dir);
+  const auto scores = score_dir(dir, rate_hz);
   if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
   ASSERT_EQ(scores.size(), 48u);
   const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
-  EXPECT_GE(s.mean_accuracy, kMinMeanAccuracy);
-  EXPECT_GE(s.median_accuracy, kMinMedianAccuracy);
-  EXPECT_GE(s.worst_position_accuracy, kMinPositionAccuracy);
-  EXPECT_GE(s.f1, kMinStepF1);
+  EXPECT_GE(s.mean_accuracy, min_mean);
+  EXPECT_GE(s.median_accuracy, min_median);
+  EXPECT_GE(s.worst_position_accuracy, min_position);
+  EXPECT_GE(s.f1, min_f1);
   ASSERT_TRUE(s.has_delays);
   for (const auto& sc : scores) {
     for (double d : sc.delays_s) {
       EXPECT_LE(d, kMaxDelayS) << sc.run.file;
       EXPECT_GE(d, 0.0) << sc.run.file;
     }
+  }
+}
+
+TEST(OxfordSteps, AccuracyF1AndDelayFloors) {
+  expect_oxford_floors(0.0f, kMinMeanAccuracy, kMinMedianAccuracy, kMinPositionAccuracy, kMinStepF1);
+}
+
+TEST(OxfordSteps, FloorsAtOtherDevicesRates) {
+  for (const RateFloors& r : kRateFloors) {
+    SCOPED_TRACE(testing::Message() << "--rate " << r.rate_hz);
+    expect_oxford_floors(r.rate_hz, r.min_mean, r.min_median, r.min_position, r.min_f1);
   }
 }
 
@@ -151,6 +184,17 @@ TEST(BroadSteps, FalseStepsCeiling) {
   EXPECT_LE(s.false_steps, kMaxBroadFalseSteps);
 }
 
+/// [0 at each rate; 5 in one trial at 50 Hz before the steps13 peak parabola.]
+TEST(BroadSteps, FalseStepsCeilingAtOtherDevicesRates) {
+  const std::string dir = KINEMA_DATA_DIR "/broad";
+  for (const RateFloors& r : kRateFloors) {
+    SCOPED_TRACE(testing::Message() << "--rate " << r.rate_hz);
+    const auto scores = score_dir(dir, r.rate_hz);
+    if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
+    EXPECT_LE(kinema::eval::summarise_steps(scores).false_steps, kMaxBroadFalseSteps);
+  }
+}
+
 /// The recording at `path` as an accelerometer-only log, in memory: `t` and
 /// ax, ay, az as read (float values printed exactly), every other column
 /// dropped. Empty when the file cannot be read.
@@ -194,6 +238,18 @@ TEST(WiimoteSteps, FewFilesWithAnyStep) {
   if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
   const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
   EXPECT_LE(static_cast<double>(s.files_with_false_steps), kMaxWiimoteFilesWithSteps * s.files);
+}
+
+/// [0 of 378 at each rate.]
+TEST(WiimoteSteps, FewFilesWithAnyStepAtOtherDevicesRates) {
+  const std::string dir = KINEMA_DATA_DIR "/wiimote-gestures";
+  for (const RateFloors& r : kRateFloors) {
+    SCOPED_TRACE(testing::Message() << "--rate " << r.rate_hz);
+    const auto scores = score_dir(dir, r.rate_hz);
+    if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
+    const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
+    EXPECT_LE(static_cast<double>(s.files_with_false_steps), kMaxWiimoteFilesWithSteps * s.files);
+  }
 }
 
 }  // namespace
