@@ -175,7 +175,7 @@ void StepDetector::reset() {
   resume_interval_s_ = 0.0f;
   interval_s_ = 0.0f;
   prev_step_t_us_ = 0;
-  last_step_known_us_ = 0;
+  last_step_latency_s_ = 0.0f;
   ring_head_ = ring_count_ = 0;
   decim_acc_ = decim_elapsed_s_ = 0.0f;
   decim_n_ = 0;
@@ -328,7 +328,8 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   // one was, and that latency grows behind a low-rate device's own filter and
   // samples (0.2 s at 100 Hz, 0.25-0.3 s at 12.5 Hz), so it cancels out.
   if (state_.walking &&
-      seconds(now_us - last_step_known_us_) > settings_.break_fraction * interval_s_ + settings_.max_emit_delay_s) {
+      seconds(now_us - state_.last_step_t_us) >
+          settings_.break_fraction * interval_s_ + settings_.max_emit_delay_s + last_step_latency_s_) {
     end_walk(true);
   }
 
@@ -621,7 +622,7 @@ void StepDetector::count_step(const Candidate& c, int64_t now_us, EventSink& sin
   ++state_.total;
   prev_step_t_us_ = state_.walking && state_.total > 1 ? state_.last_step_t_us : 0;
   state_.last_step_t_us = c.t_us;
-  last_step_known_us_ = now_us;
+  last_step_latency_s_ = seconds(now_us - c.t_us);
   state_.cadence_spm = interval_s_ > 0.0f ? kSPerMin / interval_s_ : 0.0f;
   const float ratio = clampf(
       s.step_length_per_height * (1.0f + s.step_length_per_spm * (state_.cadence_spm - s.reference_cadence_spm)),

@@ -395,11 +395,11 @@ class StepDetector final : public Detector {
 
   // Lobe tracking.
   bool in_lobe_ = false;
+  bool lobe_after_seen_ = false;  ///< lobe_after_max_ (below) has arrived
   float lobe_max_ = 0.0f;
   int64_t lobe_max_t_us_ = 0;
   float lobe_before_max_ = 0.0f;  ///< the sample before the lobe's highest
   float lobe_after_max_ = 0.0f;   ///< the sample after it
-  bool lobe_after_seen_ = false;  ///< lobe_after_max_ has arrived
   float valley_ = 0.0f;          ///< lowest signal since the last lobe
   float lobe_valley_ = 0.0f;     ///< valley before the current lobe
   float peak_height_ = 0.0f;     ///< recent peak value (EMA over steps, decaying in time)
@@ -410,7 +410,7 @@ class StepDetector final : public Detector {
   int run_len_ = 0;
   float interval_s_ = 0.0f;      ///< expected step interval while walking
   int64_t prev_step_t_us_ = 0;   ///< the step before the last (0: none in this walk)
-  int64_t last_step_known_us_ = 0;  ///< time of the sample at which the last step was counted
+  float last_step_latency_s_ = 0.0f;  ///< how long after its time the last step was counted
   int64_t last_sample_t_us_ = 0;  ///< time of the last IMU sample (0: none)
   bool missed_last_ = false;     ///< the last step was counted for a missed lobe
   int64_t resume_until_us_ = 0;  ///< a run may resume the last walk until then (0: none)

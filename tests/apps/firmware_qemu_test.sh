@@ -31,10 +31,11 @@ qemu_timeout_s=120
 # < 16 KiB RAM (static; the stack is reported on its own).
 full_flash_limit=$((64 * 1024))
 full_ram_limit=$((16 * 1024))
-# Pedometer only: goals < 16 KiB flash, < 2 KiB RAM; reached 10,560 / 1,576
-# (README, "Firmware"; 10,448 / 1,560 before the steps11 round's
+# Pedometer only: goals < 16 KiB flash, < 2 KiB RAM; reached 10,768 / 1,592
+# (README, "Firmware"; 10,560 / 1,576 before the steps13 round's sampling-rate
+# mends to the step detector, 10,448 / 1,560 before the steps11 round's
 # accelerometer-only tilt check): the floors sit just past that.
-ped_flash_limit=10600
+ped_flash_limit=10800
 ped_ram_limit=1600
 # The pedometer must count the walk: within this share of the log's true_steps.
 ped_step_tolerance=0.2
