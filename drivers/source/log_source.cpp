@@ -103,9 +103,7 @@ bool LogSampleSource::next(SourceItem& item) {
   if (pending_.empty()) return false;
   item = std::move(pending_.front());
   pending_.pop_front();
-  if (item.kind == SourceItem::Kind::kImu) ++stats_.imu_samples;
-  if (item.kind == SourceItem::Kind::kBaro) ++stats_.baro_samples;
-  if (item.kind == SourceItem::Kind::kIssue) ++stats_.issues;
+  stats_.count(item);
   return true;
 }
 

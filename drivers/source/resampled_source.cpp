@@ -203,9 +203,7 @@ bool ResampledSource::next(SourceItem& item) {
   if (out_.empty()) return false;
   item = std::move(out_.front());
   out_.pop_front();
-  if (item.kind == SourceItem::Kind::kImu) ++stats_.imu_samples;
-  if (item.kind == SourceItem::Kind::kBaro) ++stats_.baro_samples;
-  if (item.kind == SourceItem::Kind::kIssue) ++stats_.issues;
+  stats_.count(item);
   stats_.skipped = inner_.stats().skipped;
   return true;
 }

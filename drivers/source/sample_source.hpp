@@ -63,6 +63,12 @@ struct SourceStats {
   uint64_t baro_samples = 0;
   uint64_t issues = 0;
   uint64_t skipped = 0;  ///< log rows skipped as malformed (logs only)
+  /// Counts one item handed out.
+  void count(const SourceItem& item) {
+    if (item.kind == SourceItem::Kind::kImu) ++imu_samples;
+    if (item.kind == SourceItem::Kind::kBaro) ++baro_samples;
+    if (item.kind == SourceItem::Kind::kIssue) ++issues;
+  }
 };
 
 class SampleSource {

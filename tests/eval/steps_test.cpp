@@ -184,15 +184,23 @@ TEST(BroadSteps, FalseStepsCeiling) {
   EXPECT_LE(s.false_steps, kMaxBroadFalseSteps);
 }
 
-/// [0 at each rate; 5 in one trial at 50 Hz before the steps13 peak parabola.]
-TEST(BroadSteps, FalseStepsCeilingAtOtherDevicesRates) {
-  const std::string dir = KINEMA_DATA_DIR "/broad";
+/// `check` on the summary of `dir` resampled to each of kRateFloors' rates;
+/// skips when the data is absent.
+template <typename Check>
+void at_each_rate(const std::string& dir, const Check& check) {
   for (const RateFloors& r : kRateFloors) {
     SCOPED_TRACE(testing::Message() << "--rate " << r.rate_hz);
     const auto scores = score_dir(dir, r.rate_hz);
     if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
-    EXPECT_LE(kinema::eval::summarise_steps(scores).false_steps, kMaxBroadFalseSteps);
+    check(kinema::eval::summarise_steps(scores));
   }
+}
+
+/// [0 at each rate; 5 in one trial at 50 Hz before the steps13 peak parabola.]
+TEST(BroadSteps, FalseStepsCeilingAtOtherDevicesRates) {
+  at_each_rate(KINEMA_DATA_DIR "/broad", [](const kinema::eval::StepSummary& s) {
+    EXPECT_LE(s.false_steps, kMaxBroadFalseSteps);
+  });
 }
 
 /// The recording at `path` as an accelerometer-only log, in memory: `t` and
@@ -242,14 +250,9 @@ TEST(WiimoteSteps, FewFilesWithAnyStep) {
 
 /// [0 of 378 at each rate.]
 TEST(WiimoteSteps, FewFilesWithAnyStepAtOtherDevicesRates) {
-  const std::string dir = KINEMA_DATA_DIR "/wiimote-gestures";
-  for (const RateFloors& r : kRateFloors) {
-    SCOPED_TRACE(testing::Message() << "--rate " << r.rate_hz);
-    const auto scores = score_dir(dir, r.rate_hz);
-    if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
-    const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
+  at_each_rate(KINEMA_DATA_DIR "/wiimote-gestures", [](const kinema::eval::StepSummary& s) {
     EXPECT_LE(static_cast<double>(s.files_with_false_steps), kMaxWiimoteFilesWithSteps * s.files);
-  }
+  });
 }
 
 }  // namespace
