@@ -433,8 +433,11 @@ class StepDetector final : public Detector {
 
   // Lobe tracking.
   bool in_lobe_ = false;
+  bool lobe_after_seen_ = false;  ///< lobe_after_max_ (below) has arrived
   float lobe_max_ = 0.0f;
   int64_t lobe_max_t_us_ = 0;
+  float lobe_before_max_ = 0.0f;  ///< the sample before the lobe's highest
+  float lobe_after_max_ = 0.0f;   ///< the sample after it
   float valley_ = 0.0f;          ///< lowest signal since the last lobe
   float lobe_valley_ = 0.0f;     ///< valley before the current lobe
   float peak_height_ = 0.0f;     ///< recent peak value (EMA over steps, decaying in time)
@@ -445,6 +448,7 @@ class StepDetector final : public Detector {
   int run_len_ = 0;
   float interval_s_ = 0.0f;      ///< expected step interval while walking
   int64_t prev_step_t_us_ = 0;   ///< the step before the last (0: none in this walk)
+  float last_step_latency_s_ = 0.0f;  ///< how long after its time the last step was counted
   int64_t last_sample_t_us_ = 0;  ///< time of the last IMU sample (0: none)
   bool missed_last_ = false;     ///< the last step was counted for a missed lobe
   bool lever_walk_ = false;      ///< this walk was confirmed on the long lever (swing start)

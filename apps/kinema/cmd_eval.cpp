@@ -18,7 +18,7 @@ constexpr const char* kHelp =
     "\n"
     "Scores the engine on labelled recordings (default settings):\n"
     "  attitude [--6d] [--json FILE] DIR      attitude error against true_q*\n"
-    "  steps [--json FILE] DIR                step counts, step F1, delays, false steps\n"
+    "  steps [--rate HZ] [--json FILE] DIR    step counts, step F1, delays, false steps\n"
     "  gestures [--walk DIR2] [--json FILE] DIR   shake and flick per gesture file\n"
     "  vertical [--json FILE] DIR|FILE        stairs and lift segments, altitude change\n"
     "  activity DIR --model FILE [--device NAME] [--settle S] [--json FILE]\n"

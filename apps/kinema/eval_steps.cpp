@@ -15,7 +15,7 @@ namespace kinema::cli {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: kinema eval steps [--json FILE] DIR\n"
+    "usage: kinema eval steps [--rate HZ] [--json FILE] DIR\n"
     "\n"
     "Runs the engine (default settings) over every recording in DIR and scores\n"
     "its STEP events as ../shared/tools/score_steps.py does. Per recording:\n"
@@ -25,7 +25,17 @@ constexpr const char* kHelp =
     "+-0.25 s), the removed offset, and t_emit - t median / p95. Summary: mean\n"
     "and median accuracy, the mean per '# position:', pooled P/R/F1, pooled\n"
     "delays; recordings without true steps are scored for false steps (files\n"
-    "with any step, steps counted). --json FILE writes the same as JSON.\n";
+    "with any step, steps counted). --json FILE writes the same as JSON.\n"
+    "--rate HZ (12.5 to 500): each recording's IMU stream is resampled to HZ\n"
+    "before it reaches the engine, as a device at that rate would record it\n"
+    "(going down: a causal 4th-order Butterworth anti-alias low-pass at\n"
+    "0.4 x HZ, then a uniform grid; going up: a cubic spline through the\n"
+    "samples; barometer samples pass at their own times); the truth is\n"
+    "unchanged; the JSON summary then carries rate_hz.\n";
+
+/// The sampling rates the step detector is specified for (issue 10), Hz.
+constexpr double kMinRateHz = 12.5;
+constexpr double kMaxRateHz = 500.0;
 
 std::string score_json(const eval::StepScore& s) {
   JsonLine j(nullptr);
@@ -42,8 +52,10 @@ std::string score_json(const eval::StepScore& s) {
   return j.text() + "}";
 }
 
-std::string summary_json(const eval::StepSummary& s) {
+/// rate_hz > 0: the --rate the recordings were resampled to (a field only then).
+std::string summary_json(const eval::StepSummary& s, double rate_hz) {
   JsonLine j(nullptr);
+  if (rate_hz > 0.0) j.num("rate_hz", rate_hz, 3);
   j.integer("files", s.files).integer("true_steps", s.true_steps).integer("counted_steps", s.counted_steps);
   if (s.scored > 0) {
     j.num("mean_accuracy", s.mean_accuracy, 6).num("median_accuracy", s.median_accuracy, 6);
@@ -70,6 +82,8 @@ int eval_steps(Args& args) {
   if (args.help()) return print_help(kHelp);
   std::string json_path;
   args.value("json", json_path);
+  double rate_hz = 0.0;  // 0: the recording's own rate
+  args.number("rate", {kMinRateHz, kMaxRateHz, "Hz"}, rate_hz);
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1) {
     std::fprintf(stderr, "kinema eval steps: %s\n%s", args.error().empty() ? "give one DIR" : args.error().c_str(),
@@ -85,7 +99,7 @@ int eval_steps(Args& args) {
   std::printf("%-36s %-13s %5s %5s %7s %6s %6s %6s %6s %6s %6s %5s %5s\n", "trial", "position", "true", "count",
               "acc", "P", "R", "F1", "off_s", "dmed_s", "d95_s", "walks", "late");
   for (const std::string& f : files) {
-    eval::StepRun run = eval::run_steps_file(f, MotionEngineSettings{});
+    eval::StepRun run = eval::run_steps_file(f, MotionEngineSettings{}, static_cast<float>(rate_hz));
     if (!run.ok) {
       std::fprintf(stderr, "kinema eval steps: %s: skipped (%s)\n", f.c_str(), run.error.c_str());
       continue;
@@ -126,7 +140,7 @@ int eval_steps(Args& args) {
       std::fprintf(stderr, "kinema eval steps: cannot write %s\n", json_path.c_str());
       return kExitBadInput;
     }
-    std::string out = "{\"summary\":" + summary_json(sum) + ",\"files\":[";
+    std::string out = "{\"summary\":" + summary_json(sum, rate_hz) + ",\"files\":[";
     for (size_t i = 0; i < scores.size(); ++i) out += (i ? "," : "") + score_json(scores[i]);
     out += "]}\n";
     std::fputs(out.c_str(), f);

@@ -66,6 +66,7 @@ bool LogSampleSource::next(SourceItem& item) {
     while (pending_.empty()) {
       if (stop_ || !reader_.next(row)) break;
       last_t_us_ = row.t_us;
+      if (row_hook_) row_hook_(row);
       if (row.has_pressure) {
         SourceItem b;
         b.kind = SourceItem::Kind::kBaro;
@@ -102,9 +103,7 @@ bool LogSampleSource::next(SourceItem& item) {
   if (pending_.empty()) return false;
   item = std::move(pending_.front());
   pending_.pop_front();
-  if (item.kind == SourceItem::Kind::kImu) ++stats_.imu_samples;
-  if (item.kind == SourceItem::Kind::kBaro) ++stats_.baro_samples;
-  if (item.kind == SourceItem::Kind::kIssue) ++stats_.issues;
+  stats_.count(item);
   return true;
 }
 

@@ -343,14 +343,15 @@ TEST(StepDetector, FusedHandMotionOnAShortLeverOrTumblingIsNoWristWalk) {
 }
 
 TEST(StepDetector, CountsAGaitAtEveryRateWithinTheDelayContract) {
-  for (float rate : {12.5f, 50.0f, 100.0f, 200.0f, 500.0f}) {
+  for (float rate : {12.5f, 25.0f, 50.0f, 100.0f, 200.0f, 500.0f}) {
     StepDetector det;
     Gait g;
     const auto events = run(det, rate, 40.0f, [&](float t) { return g.extra(t); });
     SCOPED_TRACE(rate);
-    // At 12.5 Hz a heel-strike pulse is one or two samples wide and some are
-    // missed (measured: 56 of 60); at 50 Hz and above within 2.
-    EXPECT_NEAR(static_cast<int>(det.state().total), g.steps, rate < 20.0f ? 5 : 2);
+    // Measured: 60 of 60 at every rate. At 12.5 Hz (a heel-strike pulse one or
+    // two samples wide) 56 until the steps13 round: the autocorrelation ring
+    // took one entry per sample below its 20 Hz, so its lags were off in time.
+    EXPECT_NEAR(static_cast<int>(det.state().total), g.steps, 1);
     ASSERT_FALSE(events.empty());
     uint32_t last = 0;
     for (const Event& e : events) {
@@ -566,6 +567,26 @@ std::vector<Event> run_pulses(StepDetector& det, const std::vector<float>& at_s,
     }
     return a;
   });
+}
+
+TEST(StepDetector, AWalkWaitsForTheLateKnownCandidateOfAMissedStep) {
+  // Steps with one left out: the candidate after the hole lands a stride
+  // after the last step, and is known only when its lobe ends, ~0.2-0.3 s
+  // after its time (more behind a low-rate device's own filter). The walk
+  // waits for it, timed from when the last step was known: one walk, at an
+  // ordinary and a slow cadence (0.55 s and 0.9 s steps; timed from the last
+  // step's time, 1.6 intervals + 0.5 s, the slow walk broke in two).
+  for (float interval_s : {0.55f, 0.9f}) for (float width_s : {0.04f, 0.08f, 0.12f}) {
+    SCOPED_TRACE(testing::Message() << interval_s << " s, width " << width_s << " s");
+    std::vector<float> at;
+    for (int k = 0; k < 40; ++k) {
+      if (k != 20) at.push_back(2.0f + interval_s * static_cast<float>(k));
+    }
+    StepDetector det;
+    run_pulses(det, at, 4.0f, width_s, 3.0f + 40.0f * interval_s);
+    EXPECT_EQ(det.state().walks, 1u);
+    EXPECT_NEAR(static_cast<int>(det.state().total), 40, 1);
+  }
 }
 
 /// Times from t0_s to t1_s with uniformly random gaps in [gap_lo_s, gap_hi_s].
