@@ -1,13 +1,15 @@
 // Step counting on the Oxford recordings (../shared/data/oxford-steps), with
-// a gyroscope on the spsw pocket and wrist walks (no true counts: steps per
-// minute of walking), and false steps where nobody walks (BROAD, Wiimote
-// gestures; BROAD also with the accelerometer alone), scored as
-// `kinema eval steps` scores them, against regression floors. Skips when the
-// data is absent.
+// a gyroscope on the spsw pocket and wrist walks and the HAPT waist walks
+// between daily postures (no true counts: steps per minute of walking, and
+// steps in the posture rows), and false steps where nobody walks (BROAD,
+// Wiimote gestures; BROAD and HAPT also with the accelerometer alone), scored
+// as `kinema eval steps` scores them, against regression floors. Skips when
+// the data is absent.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,6 +57,16 @@ constexpr double kMinSpswPhoneStepsPerMin = 59.5;
 constexpr double kMinSpswWatchStepsPerMin = 51.0;
 /// Most STEP events in seated rows over one device's 155 files [phone 1, watch 1].
 constexpr int kMaxSpswSeatedSteps = 3;
+/// HAPT (phone on the waist, 21 subjects): STEP events in walking,
+/// walking_upstairs and walking_downstairs rows per minute of them, fused
+/// [92.22; 97.37 walking, 88.55 upstairs, 90.24 downstairs].
+constexpr double kMinHaptWalkingStepsPerMin = 92.0;
+/// The same with the gyroscope columns dropped [91.34].
+constexpr double kMinHaptAccelOnlyWalkingStepsPerMin = 91.0;
+/// HAPT: most STEP events in the sitting, standing, lying and posture
+/// transition rows (1.86 h), fused and with the accelerometer alone
+/// [fused 5, one walk in a stand_to_lie; accelerometer alone 3]. A margin of one false walk's 5 steps.
+constexpr int kMaxHaptPostureSteps = 10;
 static_assert(kMinMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");
 
 std::vector<kinema::eval::StepScore> score_dir(const std::string& dir) {
@@ -86,23 +98,62 @@ TEST(OxfordSteps, AccuracyF1AndDelayFloors) {
   }
 }
 
+/// The recording at `path` as an accelerometer-only log, in memory: `t` and
+/// ax, ay, az as read (float values printed exactly) and the row's label,
+/// every other column dropped. Empty when the file cannot be read.
+std::string accelerometer_only(const std::string& path) {
+  kinema::log::LabelledLogReader reader;
+  if (!reader.open(path)) {
+    ADD_FAILURE() << path << ": " << reader.error();
+    return {};
+  }
+  std::string out = "t,ax,ay,az,label\n";
+  kinema::log::LogRow row;
+  char cells[96];
+  while (reader.next(row)) {
+    if (!row.has_accel) continue;
+    std::snprintf(cells, sizeof cells, ",%.9g,%.9g,%.9g,", row.accel_mps2.x, row.accel_mps2.y, row.accel_mps2.z);
+    out.append(row.t_text.data(), row.t_text.size()).append(cells).append(row.label.data(), row.label.size()).append("\n");
+  }
+  return out;
+}
+
+/// STEP events and the duration of the rows of each label, over a set of files.
+struct LabelTally {
+  double seconds = 0.0;
+  int steps = 0;
+};
 struct LabelledSteps {
-  double walking_s = 0.0;  ///< duration of walking and turning rows
-  int walking_steps = 0, seated_steps = 0;
+  std::map<std::string, LabelTally> by_label;
   int files = 0;
+  /// Totals over the labels `pick` accepts.
+  template <typename Pick>
+  LabelTally over(Pick pick) const {
+    LabelTally sum;
+    for (const auto& [label, t] : by_label) {
+      if (!pick(label)) continue;
+      sum.seconds += t.seconds;
+      sum.steps += t.steps;
+    }
+    return sum;
+  }
 };
 
-/// Each detected step takes the label of the last row at or before its time.
-LabelledSteps tally_spsw(const std::string& dir, const std::string& suffix) {
+/// Each row's label holds from its time to the next row's; each detected step
+/// takes the label of the last row at or before its time. Files whose name
+/// lacks `suffix` are skipped; with `accel_only` each file is read as
+/// accelerometer_only() writes it.
+LabelledSteps tally_by_label(const std::string& dir, const std::string& suffix, bool accel_only = false) {
   LabelledSteps out;
   for (const std::string& f : kinema::eval::list_recordings(dir)) {
     if (f.find(suffix) == std::string::npos) continue;
     kinema::log::LabelledLogReader reader;
     reader.set_diagnostic_sink([](const std::string&) {});
-    if (!reader.open(f)) {
+    if (!(accel_only ? reader.open_memory(accelerometer_only(f), f) : reader.open(f))) {
       ADD_FAILURE() << f << ": " << reader.error();
       continue;
     }
+    EXPECT_TRUE(!accel_only || !reader.has_gyro()) << f;
     std::vector<std::pair<double, std::string>> rows;
     const kinema::eval::StepRun run = kinema::eval::run_steps(
         reader, kinema::MotionEngineSettings{},
@@ -111,16 +162,11 @@ LabelledSteps tally_spsw(const std::string& dir, const std::string& suffix) {
         });
     EXPECT_TRUE(run.ok) << f << ": " << run.error;
     ++out.files;
-    const auto walking = [](const std::string& l) { return l == "walking" || l == "turning"; };
-    for (size_t i = 1; i < rows.size(); ++i) {
-      if (walking(rows[i].second)) out.walking_s += rows[i].first - rows[i - 1].first;
-    }
+    for (size_t i = 1; i < rows.size(); ++i) out.by_label[rows[i].second].seconds += rows[i].first - rows[i - 1].first;
     for (const auto& step : run.detected) {
       auto it = std::upper_bound(rows.begin(), rows.end(), std::make_pair(step.t_s, std::string("\xff")));
       if (it == rows.begin()) continue;
-      const std::string& label = std::prev(it)->second;
-      if (walking(label)) ++out.walking_steps;
-      if (label == "seated") ++out.seated_steps;
+      ++out.by_label[std::prev(it)->second].steps;
     }
   }
   return out;
@@ -131,11 +177,36 @@ TEST(SpswSteps, PocketAndWristWalksCountWithAGyroscope) {
   for (const auto& [suffix, floor] : {std::make_pair(std::string("_sp"), kMinSpswPhoneStepsPerMin),
                                       std::make_pair(std::string("_sw"), kMinSpswWatchStepsPerMin)}) {
     SCOPED_TRACE(suffix);
-    const LabelledSteps t = tally_spsw(dir, suffix);
+    const LabelledSteps t = tally_by_label(dir, suffix);
     if (t.files == 0) GTEST_SKIP() << "no recordings in " << dir;
-    ASSERT_GT(t.walking_s, 0.0);
-    EXPECT_GE(60.0 * t.walking_steps / t.walking_s, floor);
-    EXPECT_LE(t.seated_steps, kMaxSpswSeatedSteps);
+    const LabelTally walking = t.over([](const std::string& l) { return l == "walking" || l == "turning"; });
+    ASSERT_GT(walking.seconds, 0.0);
+    EXPECT_GE(60.0 * walking.steps / walking.seconds, floor);
+    EXPECT_LE(t.over([](const std::string& l) { return l == "seated"; }).steps, kMaxSpswSeatedSteps);
+  }
+}
+
+TEST(HaptSteps, WalkingBoutsCountAndPosturesDoNot) {
+  const std::string dir = KINEMA_DATA_DIR "/hapt";
+  for (const bool accel_only : {false, true}) {
+    SCOPED_TRACE(accel_only ? "accelerometer alone" : "fused");
+    const LabelledSteps t = tally_by_label(dir, ".csv", accel_only);
+    if (t.files == 0) GTEST_SKIP() << "no recordings in " << dir;
+    EXPECT_EQ(t.files, 42);
+    const auto walking = [](const std::string& l) { return l.rfind("walking", 0) == 0; };
+    const LabelTally walks = t.over(walking);
+    // The unlabelled rows are left out of both: they hold the walks between
+    // the protocol's bouts (turns, the walk to the start after getting up).
+    const LabelTally postures = t.over([&](const std::string& l) { return !l.empty() && !walking(l); });
+    ASSERT_GT(walks.seconds, 0.0);
+    ASSERT_GT(postures.seconds, 0.0);
+    EXPECT_GE(60.0 * walks.steps / walks.seconds,
+              accel_only ? kMinHaptAccelOnlyWalkingStepsPerMin : kMinHaptWalkingStepsPerMin);
+    EXPECT_LE(postures.steps, kMaxHaptPostureSteps);
+    for (const auto& [label, tally] : t.by_label) {
+      std::printf("hapt %-20s %8.1f min %6d STEP events %7.2f /min\n", label.empty() ? "(unlabelled)" : label.c_str(),
+                  tally.seconds / 60.0, tally.steps, 60.0 * tally.steps / tally.seconds);
+    }
   }
 }
 
@@ -146,26 +217,6 @@ TEST(BroadSteps, FalseStepsCeiling) {
   const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
   EXPECT_EQ(s.files_without_truth, s.files);
   EXPECT_LE(s.false_steps, kMaxBroadFalseSteps);
-}
-
-/// The recording at `path` as an accelerometer-only log, in memory: `t` and
-/// ax, ay, az as read (float values printed exactly), every other column
-/// dropped. Empty when the file cannot be read.
-std::string accelerometer_only(const std::string& path) {
-  kinema::log::LabelledLogReader reader;
-  if (!reader.open(path)) {
-    ADD_FAILURE() << path << ": " << reader.error();
-    return {};
-  }
-  std::string out = "t,ax,ay,az\n";
-  kinema::log::LogRow row;
-  char cells[96];
-  while (reader.next(row)) {
-    if (!row.has_accel) continue;
-    std::snprintf(cells, sizeof cells, ",%.9g,%.9g,%.9g\n", row.accel_mps2.x, row.accel_mps2.y, row.accel_mps2.z);
-    out.append(row.t_text.data(), row.t_text.size()).append(cells);
-  }
-  return out;
 }
 
 TEST(BroadSteps, FalseStepsCeilingWithTheAccelerometerAlone) {
