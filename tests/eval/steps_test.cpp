@@ -133,16 +133,19 @@ TEST(OxfordSteps, FloorsAtOtherDevicesRates) {
   }
 }
 
-/// The recording at `path` as an accelerometer-only log, in memory: `t` and
-/// ax, ay, az as read (float values printed exactly) and the row's label,
-/// every other column dropped. Empty when the file cannot be read.
+/// The recording at `path` as an accelerometer-only log, in memory: its
+/// metadata (the nominal rate among them), `t` and ax, ay, az as read (float
+/// values printed exactly) and the row's label, every other column dropped.
+/// Empty when the file cannot be read.
 std::string accelerometer_only(const std::string& path) {
   kinema::log::LabelledLogReader reader;
   if (!reader.open(path)) {
     ADD_FAILURE() << path << ": " << reader.error();
     return {};
   }
-  std::string out = "t,ax,ay,az,label\n";
+  std::string out;
+  for (const auto& [key, value] : reader.metadata()) out += "# " + key + ": " + value + "\n";
+  out += "t,ax,ay,az,label\n";
   kinema::log::LogRow row;
   char cells[96];
   while (reader.next(row)) {
