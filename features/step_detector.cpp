@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "engine/attitude.hpp"
 #include "engine/fast_math.hpp"
 
 namespace kinema {
@@ -11,7 +12,10 @@ namespace {
 constexpr float kUsPerS = 1e6f;
 constexpr float kSPerMin = 60.0f;
 constexpr float kTwoPi = 6.28318530718f;
-constexpr float kRadPerDeg = 0.01745329252f;
+/// How far the fused attitude leads the accelerometer, in samples: the
+/// filter integrates each gyroscope sample over the interval before it, so
+/// at a steady rate its attitude is the one half a sample later.
+constexpr float kAttitudeLeadSamples = 0.5f;
 /// Tilt spreads at or above this disable the tilt check, deg.
 constexpr float kTiltCheckOffDeg = 90.0f;
 /// The filters are re-tuned when the mean sampling interval moves by more
@@ -201,6 +205,11 @@ void StepDetector::configure_filters(float dt_s) {
   min_tilt_resultant_ = fast::cos_half_turn(settings_.max_tilt_spread_deg * kRadPerDeg);
   swing_min_tilt_resultant_ = fast::cos_half_turn(settings_.swing_max_tilt_spread_deg * kRadPerDeg);
   accel_min_tilt_resultant_ = fast::cos_half_turn(settings_.accel_max_tilt_spread_deg * kRadPerDeg);
+#if KINEMA_WITH_ATTITUDE
+  const float lever_mps = settings_.swing_min_linear_per_rotation_mps;
+  const float lever_bound_mps = lever_mps + kAttitudeLeadSamples * kStandardGravity_mps2 * dt_s;
+  lever_min_sq_ = lever_mps > 0.0f ? lever_bound_mps * lever_bound_mps : 0.0f;
+#endif
   // Group delay of a 2nd-order Butterworth at low frequency: sqrt(2) / omega_c,
   // which is exactly the tau above; the peak is this late behind the step.
   group_delay_s_ = tau_s;
@@ -610,12 +619,19 @@ bool StepDetector::vertical_ok() const {
 }
 
 bool StepDetector::on_a_long_lever() const {
+#if KINEMA_WITH_ATTITUDE
   // The limb's tangential acceleration per rad/s of its swing is its radius
   // times the swing's angular frequency; a device pivoting in the hand has a
-  // radius of a few cm (StepDetectorSettings).
-  const float k = settings_.swing_min_linear_per_rotation_mps;
-  return k > 0.0f && vertical_energy_ + horizontal_energy_ >= k * k * rotation_energy_ &&
+  // radius of a few cm, one translated by the hand more than an arm's
+  // (StepDetectorSettings).
+  const float lin_sq = vertical_energy_ + horizontal_energy_;
+  const float cap_mps = settings_.swing_max_linear_per_rotation_mps;
+  return lever_min_sq_ > 0.0f && lin_sq >= lever_min_sq_ * rotation_energy_ &&
+         (cap_mps <= 0.0f || lin_sq <= cap_mps * cap_mps * rotation_energy_) &&
          tilt_resultant_at_least(swing_min_tilt_resultant_);
+#else
+  return false;
+#endif
 }
 
 bool StepDetector::tilt_resultant_at_least(float r) const {

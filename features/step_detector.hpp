@@ -177,7 +177,24 @@ struct StepDetectorSettings {
   ///   percentile; pocket 1.34-2.34). A device rocked or turned in the hand
   ///   pivots a few cm from its centre: BROAD's hand motions reach at most
   ///   1.11 m/s where their tilt spread is within 35 deg (trial 36 opens
-  ///   between 1.0 and 1.15). Default 1.3; <= 0 disables.
+  ///   between 1.0 and 1.15). The bound applied is
+  ///   swing_min_linear_per_rotation_mps + g dt / 2 at the sampling interval
+  ///   dt: the fused attitude integrates each gyroscope sample over the
+  ///   interval before it, so it leads the accelerometer by about half a
+  ///   sample and the gravity it removes is off by g |w| dt / 2, a linear
+  ///   acceleration per rad/s that no lever makes (steps16 round: BROAD trial
+  ///   36's highest lever at a tilt within 35 deg, 1.11 native (286 Hz), 1.13
+  ///   at 100 Hz, 1.17 at 50, 1.28 at 25, 1.44 at 12.5 Hz, its rotation rate
+  ///   the same at every rate; g dt / 2 is 0.05 / 0.10 / 0.20 / 0.39 m/s
+  ///   there). Default 1.25 m/s (1.30 at spsw's 100-104 Hz, the steps14
+  ///   bound; 1.27 at 286 Hz, 1.64 at 12.5 Hz); <= 0 disables.
+  /// - the same ratio at most swing_max_linear_per_rotation_mps, m/s: an arm
+  ///   is the longest lever a carried device rides (a wrist ~0.6 m from the
+  ///   shoulder at a stride's W ~ 5.5 rad/s: ~3.3 m/s), and more linear
+  ///   acceleration per rad/s is the hand translating the device (spsw runs
+  ///   at most 2.30 watch / 2.34 phone, native; BROAD trial 16, fast
+  ///   translation, 5.4-5.8 m/s at 50 and 500 Hz, where it opened a walk of
+  ///   3-6 steps). Default 3.5 m/s; <= 0 disables the cap.
   /// - the tilt spread (as max_tilt_spread_deg, over tilt_tau_s) at most
   ///   swing_max_tilt_spread_deg, deg: an arm swings the wrist wider than a
   ///   thigh swings a pocket, and the walk starts right after the stand-up,
@@ -187,7 +204,8 @@ struct StepDetectorSettings {
   ///   opens at 45). Default 35; >= 90 disables.
   /// A walk confirmed this way ends when its tilt passes
   /// swing_max_tilt_spread_deg (others at max_tilt_spread_deg).
-  float swing_min_linear_per_rotation_mps = 1.3f;
+  float swing_min_linear_per_rotation_mps = 1.25f;
+  float swing_max_linear_per_rotation_mps = 3.5f;
   float swing_max_tilt_spread_deg = 35.0f;
   /// Largest relative deviation of a stride (two steps) from the run's
   /// median stride. Default 0.15.
@@ -430,6 +448,11 @@ class StepDetector final : public Detector {
   bool tilt_resultant_at_least(float r) const;
   /// The swing start's long-lever alternative to the vertical and tilt checks.
   bool on_a_long_lever() const;
+#if KINEMA_WITH_ATTITUDE
+  /// The long lever's bound squared at the configured rate, (m/s)^2: the
+  /// setting plus the fused attitude's own leak per rad/s (settings).
+  float lever_min_sq_ = 0.0f;
+#endif
 
   // Lobe tracking.
   bool in_lobe_ = false;

@@ -49,13 +49,16 @@ constexpr int64_t kMaxBroadAccelOnlyFalseSteps = 423;
 /// 378; 1 before the half-step check]. At most 1 file.
 constexpr double kMaxWiimoteFilesWithSteps = 0.005;
 /// spsw with the gyroscope (fused): STEP events in walking+turning rows per
-/// minute of those rows, phone in a pocket [60.3; 57.5 before the long-lever
-/// swing start; 47.1 before the swing start; 43.5 before the early start; 3.4
-/// before the limb-swing alternative of the vertical check] and watch [51.7;
-/// 41.7; 37.6; 33.5; 6.1].
-constexpr double kMinSpswPhoneStepsPerMin = 59.5;
-constexpr double kMinSpswWatchStepsPerMin = 51.0;
-/// Most STEP events in seated rows over one device's 155 files [phone 1, watch 1].
+/// minute of those rows, phone in a pocket [61.4 with the steps13 mends and
+/// the steps14 lever together, the same after the steps16 lever bound; 60.3
+/// with the lever alone; 57.5 before the long-lever swing start; 47.1 before
+/// the swing start; 43.5 before the early start; 3.4 before the limb-swing
+/// alternative of the vertical check] and watch [53.2, the same; 51.7; 41.7;
+/// 37.6; 33.5; 6.1].
+constexpr double kMinSpswPhoneStepsPerMin = 61.0;
+constexpr double kMinSpswWatchStepsPerMin = 52.8;
+/// Most STEP events in seated rows over one device's 155 files [phone 1, watch
+/// 3 since the steps13 quiet timer; phone 1, watch 1 before].
 constexpr int kMaxSpswSeatedSteps = 3;
 static_assert(kMinMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");
 
@@ -194,7 +197,10 @@ void at_each_rate(const std::string& dir, const Check& check) {
   }
 }
 
-/// [0 at each rate; 5 in one trial at 50 Hz before the steps13 peak parabola.]
+/// [0 at each rate; before the steps16 lever bound (the fused attitude's
+/// leak per rad/s added) and cap, 19 at 12.5 Hz (trials 32 and 36) and 6 / 3
+/// at 50 / 500 Hz (trial 16, a fast translation) through the steps14 long
+/// lever; 5 in one trial at 50 Hz before the steps13 peak parabola.]
 TEST(BroadSteps, FalseStepsCeilingAtOtherDevicesRates) {
   at_each_rate(KINEMA_DATA_DIR "/broad", [](const kinema::eval::StepSummary& s) {
     EXPECT_LE(s.false_steps, kMaxBroadFalseSteps);

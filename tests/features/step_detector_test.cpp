@@ -342,6 +342,19 @@ TEST(StepDetector, FusedHandMotionOnAShortLeverOrTumblingIsNoWristWalk) {
   EXPECT_GT(run_arm_walk(kWrist, 6.0f, 4, 4.0f, wide), 0u);
 }
 
+TEST(StepDetector, FusedHandTranslationIsNoLongerLeverThanAnArm) {
+  // The same lobes with the device turned a little once per stride (1 rad/s)
+  // while the hand sweeps it sideways (8 m/s^2): 8 m/s of linear
+  // acceleration per rad/s, more than an arm's lever gives a wrist (BROAD's
+  // fast translation, trial 16, opened a walk so at 50 and 500 Hz).
+  const ArmSwing hand{0.0f, 8.0f, true};
+  EXPECT_EQ(run_arm_walk(hand, 1.0f), 0u);
+  // Without the cap the lever takes it for a wrist's walk.
+  StepDetectorSettings uncapped;
+  uncapped.swing_max_linear_per_rotation_mps = 0.0f;
+  EXPECT_GT(run_arm_walk(hand, 1.0f, 4, 1.0f, uncapped), 0u);
+}
+
 TEST(StepDetector, CountsAGaitAtEveryRateWithinTheDelayContract) {
   for (float rate : {12.5f, 25.0f, 50.0f, 100.0f, 200.0f, 500.0f}) {
     StepDetector det;
