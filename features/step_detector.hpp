@@ -448,11 +448,6 @@ class StepDetector final : public Detector {
   bool tilt_resultant_at_least(float r) const;
   /// The swing start's long-lever alternative to the vertical and tilt checks.
   bool on_a_long_lever() const;
-#if KINEMA_WITH_ATTITUDE
-  /// The long lever's bound squared at the configured rate, (m/s)^2: the
-  /// setting plus the fused attitude's own leak per rad/s (settings).
-  float lever_min_sq_ = 0.0f;
-#endif
 
   // Lobe tracking.
   bool in_lobe_ = false;
@@ -488,6 +483,9 @@ class StepDetector final : public Detector {
 #if KINEMA_WITH_ATTITUDE
   StepSwingRing swing_;
   int swing_ticks_ = 0;  ///< kDecimatedRateHz periods since the swing ring's last one
+  /// The long lever's bound squared at the configured rate, (m/s)^2: the
+  /// setting plus the fused attitude's own leak per rad/s (settings).
+  float lever_min_sq_ = 0.0f;
 #endif
 };
 
