@@ -184,10 +184,12 @@ struct StepDetectorSettings {
   ///   sample and the gravity it removes is off by g |w| dt / 2, a linear
   ///   acceleration per rad/s that no lever makes (steps16 round: BROAD trial
   ///   36's highest lever at a tilt within 35 deg, 1.11 native (286 Hz), 1.13
-  ///   at 100 Hz, 1.17 at 50, 1.28 at 25, 1.44 at 12.5 Hz, its rotation rate
-  ///   the same at every rate; g dt / 2 is 0.05 / 0.10 / 0.20 / 0.39 m/s
-  ///   there). Default 1.25 m/s (1.30 at spsw's 100-104 Hz, the steps14
-  ///   bound; 1.27 at 286 Hz, 1.64 at 12.5 Hz); <= 0 disables.
+  ///   at 100 Hz, 1.17 at 50, 1.28 at 25, 1.55 at 12.5 Hz, its rotation rate
+  ///   the same at every rate; less g dt / 2, 1.07-1.09 m/s, 1.16 at 12.5 Hz;
+  ///   the spsw watch's, 1.18 at least, 1.39 at the 5th percentile). Default
+  ///   1.25 m/s (1.30 at spsw's 100-104 Hz, the steps14 bound; 1.27 at 286
+  ///   Hz, 1.64 at 12.5 Hz; BROAD opens at 12.5 Hz between 1.15 and 1.2);
+  ///   <= 0 disables.
   /// - the same ratio at most swing_max_linear_per_rotation_mps, m/s: an arm
   ///   is the longest lever a carried device rides (a wrist ~0.6 m from the
   ///   shoulder at a stride's W ~ 5.5 rad/s: ~3.3 m/s), and more linear
