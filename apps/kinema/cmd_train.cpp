@@ -15,6 +15,7 @@
 // on everything and written.
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <memory>
@@ -33,12 +34,17 @@
 namespace kinema::cli {
 namespace {
 
+/// --mlp-iterations' ceiling: an hour-long fit on spsw's 16 000 windows is
+/// already far past where the error stops falling.
+constexpr int kMaxMlpIterations = 100000;
+
 constexpr const char* kHelp =
     "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
     "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--stride N]\n"
     "         [--evidence LIST] [--class-weights] [--min-windows]\n"
     "         [--fully-nested]\n"
+    "         [--hidden N[,N]] [--mlp-iterations N] [--mlp-method rprop|backprop]\n"
     "         [--drop-features NAMES] [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
@@ -58,6 +64,11 @@ constexpr const char* kHelp =
     "  --trees N         random trees: forest size (default 40)\n"
     "  --weak N          boosting: trees per class (default 60)\n"
     "  --depth N         boosting: depth of each tree (default 3)\n"
+    "  --hidden N[,N]    MLP: widths of its 1-3 hidden layers, input side first,\n"
+    "                    each 1-128 (default 48)\n"
+    "  --mlp-iterations N  MLP: most training epochs, 1-100000 (default 300; fewer\n"
+    "                    once an epoch changes the error by less than 1e-5)\n"
+    "  --mlp-method M    MLP: rprop or backprop (default rprop)\n"
     "  --confirm N, --smooth N  classifier hysteresis in the CV (defaults: the classifier's);\n"
     "                    the model file records the confirm count it was scored with\n"
     "  --stride N        the classifier evaluates a window every N hops (default 1):\n"
@@ -110,6 +121,45 @@ bool parse_float(const std::string& s, float& out) {
   char* end = nullptr;
   out = std::strtof(s.c_str(), &end);
   return !s.empty() && end != nullptr && *end == '\0' && out > 0.0f;
+}
+
+/// A whole number in [lo, hi] and nothing else.
+bool parse_int(const std::string& s, int lo, int hi, int& out) {
+  char* end = nullptr;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || end == nullptr || *end != '\0' || v < lo || v > hi) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+
+/// --hidden, --mlp-iterations, --mlp-method into `p`; empty, or why not.
+std::string parse_mlp_options(Args& args, training::TrainParams& p) {
+  std::string value;
+  char why[160];
+  if (args.value("hidden", value)) {
+    p.mlp_hidden.clear();
+    for (const std::string& w : split_list(value)) {
+      int n = 0;
+      if (!parse_int(w, 1, kMaxMlpWidth, n)) {
+        std::snprintf(why, sizeof why, "--hidden %s: each width a whole number 1-%d", value.c_str(), kMaxMlpWidth);
+        return why;
+      }
+      p.mlp_hidden.push_back(n);
+    }
+    if (p.mlp_hidden.empty() || p.mlp_hidden.size() > static_cast<size_t>(kMaxMlpLayers - 1)) {
+      std::snprintf(why, sizeof why, "--hidden %s: 1-%d hidden layers (the core evaluates %d weight layers)",
+                    value.c_str(), kMaxMlpLayers - 1, kMaxMlpLayers);
+      return why;
+    }
+  }
+  if (args.value("mlp-iterations", value) && !parse_int(value, 1, kMaxMlpIterations, p.mlp_iterations)) {
+    std::snprintf(why, sizeof why, "--mlp-iterations %s: a whole number 1-%d", value.c_str(), kMaxMlpIterations);
+    return why;
+  }
+  if (args.value("mlp-method", value) && !training::parse_mlp_method(value, p.mlp_method)) {
+    return "--mlp-method " + value + ": rprop or backprop";
+  }
+  return "";
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -184,6 +234,10 @@ int parse_options(Args& args, TrainOptions& o) {
   if (args.value("trees", value)) o.params.rtrees_trees = std::atoi(value.c_str());
   if (args.value("weak", value)) o.params.boost_weak_count = std::atoi(value.c_str());
   if (args.value("depth", value)) o.params.boost_max_depth = std::atoi(value.c_str());
+  if (const std::string why = parse_mlp_options(args, o.params); !why.empty()) {
+    std::fprintf(stderr, "kinema train activity: %s\n%s", why.c_str(), kHelp);
+    return kExitUsage;
+  }
   // The CV scores with the classifier's default unless --confirm is given;
   // either way the model records the value it was scored with.
   o.decision.confirm_windows = ActivityClassifier::kDefaultConfirmWindows;
@@ -611,6 +665,13 @@ void add_comments(const TrainOptions& o, const TrainingData& d, const std::vecto
                 window_count);
   core.comments.push_back(line);
   if (!o.dropped.empty()) core.comments.push_back("# dropped features (not used by the model): " + o.drop_arg);
+  if (best.type == training::ModelType::kMlp) {
+    std::string hidden;
+    for (int w : o.params.mlp_hidden) hidden += (hidden.empty() ? "" : ",") + std::to_string(w);
+    std::snprintf(line, sizeof line, "# mlp: hidden %s, %s, at most %d iterations", hidden.c_str(),
+                  training::mlp_method_name(o.params.mlp_method), o.params.mlp_iterations);
+    core.comments.push_back(line);
+  }
   for (const CvResult& r : results) {
     if (r.rows_scored) {
       std::snprintf(line, sizeof line,

@@ -187,10 +187,12 @@ class MlpModel final : public TrainedModel {
  public:
   MlpModel(const TrainingSet& d, int classes, const TrainParams& p) : classes_(classes), params_(p) {
     model_ = cv::ml::ANN_MLP::create();
-    Mat layers = (cv::Mat_<int>(1, 3) << d.feature_count, p.mlp_hidden, classes);
+    std::vector<int> layers = {d.feature_count};
+    layers.insert(layers.end(), p.mlp_hidden.begin(), p.mlp_hidden.end());
+    layers.push_back(classes);
     model_->setLayerSizes(layers);
     model_->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, p.mlp_alpha, p.mlp_beta);
-    model_->setTrainMethod(cv::ml::ANN_MLP::RPROP);
+    model_->setTrainMethod(p.mlp_method == MlpMethod::kBackprop ? cv::ml::ANN_MLP::BACKPROP : cv::ml::ANN_MLP::RPROP);
     model_->setTermCriteria(
         cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, p.mlp_iterations, kMlpEpsilon));
     Mat targets = Mat::zeros(static_cast<int>(d.rows()), classes, CV_32F);
@@ -318,6 +320,18 @@ const char* model_type_name(ModelType t) {
     case ModelType::kMlp: return "mlp";
   }
   return "?";
+}
+
+const char* mlp_method_name(MlpMethod m) { return m == MlpMethod::kBackprop ? "backprop" : "rprop"; }
+
+bool parse_mlp_method(const std::string& name, MlpMethod& out) {
+  for (MlpMethod m : {MlpMethod::kRprop, MlpMethod::kBackprop}) {
+    if (name == mlp_method_name(m)) {
+      out = m;
+      return true;
+    }
+  }
+  return false;
 }
 
 bool parse_model_type(const std::string& name, ModelType& out) {

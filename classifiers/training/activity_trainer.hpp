@@ -31,6 +31,12 @@ enum class ModelType { kRTrees, kBoost, kSvm, kMlp };
 const char* model_type_name(ModelType t);  ///< "rtrees", "boost", "svm", "mlp"
 bool parse_model_type(const std::string& name, ModelType& out);
 
+/// How the MLP's weights are fitted (cv::ml::ANN_MLP::RPROP, ::BACKPROP with
+/// OpenCV's default step 0.1 and momentum 0.1).
+enum class MlpMethod { kRprop, kBackprop };
+const char* mlp_method_name(MlpMethod m);  ///< "rprop", "backprop"
+bool parse_mlp_method(const std::string& name, MlpMethod& out);
+
 struct TrainParams {
   int rtrees_trees = 40;       ///< trees in the forest
   int rtrees_max_depth = 14;   ///< deepest split level
@@ -39,8 +45,12 @@ struct TrainParams {
   int boost_max_depth = 3;
   double svm_c = 10.0;
   size_t svm_max_rows = 8000;  ///< training rows kept (even stride): SVM training is O(n^2)
-  int mlp_hidden = 48;
-  int mlp_iterations = 300;
+  /// Widths of the MLP's hidden layers, input side first (1 to
+  /// kMaxMlpLayers - 1 layers, each 1 to kMaxMlpWidth neurons: what the core
+  /// evaluates). Default one layer of 48.
+  std::vector<int> mlp_hidden = {48};
+  int mlp_iterations = 300;  ///< most training epochs (fewer once an epoch changes the error by < 1e-5)
+  MlpMethod mlp_method = MlpMethod::kRprop;
   float mlp_alpha = 2.0f / 3.0f;  ///< symmetric sigmoid slope (OpenCV's default)
   float mlp_beta = 1.7159f;       ///< symmetric sigmoid range (OpenCV's default)
   uint64_t seed = 1;

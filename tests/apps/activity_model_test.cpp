@@ -46,9 +46,8 @@ TrainParams quick_params() {
   return p;
 }
 
-void expect_same_predictions(ModelType type) {
+void expect_same_predictions(ModelType type, const TrainParams& p = quick_params()) {
   const TrainingSet train = make_set(1200, 1), test = make_set(600, 2);
-  TrainParams p = quick_params();
   auto model = train_model(type, train, kClasses, p);
   ASSERT_TRUE(model->exportable());
   auto core = model->export_model(kLabelText, config());
@@ -154,6 +153,33 @@ TEST(TemporalModel, CountsTransitionsBetweenEvaluatedWindows) {
 TEST(ActivityModelVsOpenCV, RandomTrees) { expect_same_predictions(ModelType::kRTrees); }
 TEST(ActivityModelVsOpenCV, BoostOneVsRest) { expect_same_predictions(ModelType::kBoost); }
 TEST(ActivityModelVsOpenCV, Mlp) { expect_same_predictions(ModelType::kMlp); }
+
+// `kinema train activity --hidden 16,8 --mlp-method backprop`: two hidden
+// layers fitted by plain back-propagation; the core evaluates them as OpenCV
+// does, and the exported layers are the ones asked for.
+TEST(ActivityModelVsOpenCV, MlpTwoHiddenLayersByBackprop) {
+  TrainParams p = quick_params();
+  p.mlp_hidden = {16, 8};
+  p.mlp_method = MlpMethod::kBackprop;
+  expect_same_predictions(ModelType::kMlp, p);
+  auto core = train_model(ModelType::kMlp, make_set(1200, 1), kClasses, p)->export_model(kLabelText, config());
+  EXPECT_EQ(core->layer_sizes, (std::vector<uint16_t>{static_cast<uint16_t>(kF), 16, 8, kClasses}));
+}
+
+// The method and the iteration count reach OpenCV: each changes the weights.
+TEST(ActivityModelTraining, MlpMethodAndIterationsTakeEffect) {
+  const TrainingSet train = make_set(1200, 1);
+  const auto weights = [&](MlpMethod method, int iterations) {
+    TrainParams p = quick_params();
+    p.mlp_method = method;
+    p.mlp_iterations = iterations;
+    return train_model(ModelType::kMlp, train, kClasses, p)->export_model(kLabelText, config())->weights;
+  };
+  const std::vector<float> rprop = weights(MlpMethod::kRprop, 60);
+  EXPECT_EQ(weights(MlpMethod::kRprop, 60), rprop);  // seeded: a difference below is the setting's
+  EXPECT_NE(weights(MlpMethod::kBackprop, 60), rprop);
+  EXPECT_NE(weights(MlpMethod::kRprop, 2), rprop);
+}
 
 // A dropped feature (`--drop-features`) changes nothing in the core's
 // predictions whatever value the core computes for it, and the core agrees

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -229,6 +230,29 @@ TEST_F(CliTest, BadUsageExitsTwo) {
     EXPECT_EQ(r.exit_code, kExitUsage) << "kinema " << args << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << "kinema " << args << " should say why";
   }
+}
+
+// The MLP's training options are range-checked before any data is read:
+// usage errors (exit 2) that name the option and its range.
+TEST_F(CliTest, TrainRefusesBadMlpOptions) {
+  const std::string base = "train activity " + quoted(dir_) + " --out " + quoted(path("m.kam")) + " ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--hidden 0", "--hidden 0: each width a whole number 1-128"},
+      {"--hidden 129", "--hidden 129: each width a whole number 1-128"},
+      {"--hidden 32,x", "--hidden 32,x: each width a whole number 1-128"},
+      {"--hidden 32,32,32,32", "--hidden 32,32,32,32: 1-3 hidden layers"},
+      {"--mlp-iterations 0", "--mlp-iterations 0: a whole number 1-100000"},
+      {"--mlp-iterations 300x", "--mlp-iterations 300x: a whole number 1-100000"},
+      {"--mlp-method sgd", "--mlp-method sgd: rprop or backprop"}};
+  for (const auto& [bad, why] : cases) {
+    const RunResult r = run(base + bad);
+    EXPECT_EQ(r.exit_code, kExitUsage) << bad << "\n" << r.err;
+    EXPECT_NE(r.err.find(why), std::string::npos) << bad << ": " << r.err;
+  }
+  // Valid values pass the check: the run then fails on the data (none here), not on usage.
+  const RunResult ok = run(base + "--hidden 64,32 --mlp-iterations 1000 --mlp-method backprop");
+  EXPECT_EQ(ok.exit_code, kExitBadInput) << ok.err;
+  EXPECT_NE(ok.err.find("no recordings"), std::string::npos) << ok.err;
 }
 
 TEST_F(CliTest, MissingFileExitsOneNamingIt) {

@@ -149,14 +149,15 @@ TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
 }
 
 /// A quick `kinema train activity` run on 8 spsw phone files (`folds` folds,
-/// a forest of 5, the spsw models' windows, stride and confirm count) with
-/// `options`, written to `out`; the model read back, or nullptr (a failure
-/// already reported).
-std::unique_ptr<training::HostActivityModel> train_quick_spsw_phone_model(const std::string& options,
-                                                                          const std::string& out, int folds = 2) {
+/// `types`, by default a forest of 5; the spsw models' windows, stride and
+/// confirm count) with `options`, written to `out`; the model read back, or
+/// nullptr (a failure already reported).
+std::unique_ptr<training::HostActivityModel> train_quick_spsw_phone_model(
+    const std::string& options, const std::string& out, int folds = 2,
+    const std::string& types = "--types rtrees --trees 5") {
   const std::string cmd = std::string("'") + KINEMA_BINARY + "' train activity '" + KINEMA_DATA_DIR +
                           "/spsw' --device phone --max-files 8 --folds " + std::to_string(folds) +
-                          " --window 0.8 --hop 0.1 --settle 0.25 --types rtrees --trees 5 --confirm 1 --stride 2 " +
+                          " --window 0.8 --hop 0.1 --settle 0.25 " + types + " --confirm 1 --stride 2 " +
                           options + " --out '" + out + "' >/dev/null 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::string error;
@@ -261,6 +262,37 @@ TEST(ActivityTrain, DroppedFeaturesAreNeverReadAndListed) {
   std::remove(out.c_str());
   const std::string unknown = base + "sway.no_such_feature >/dev/null 2>&1";
   EXPECT_NE(std::system(unknown.c_str()), 0) << unknown;
+}
+
+// `--types mlp --hidden 12,6 --mlp-method backprop --mlp-iterations 20`: the
+// model written has the two hidden layers asked for (on the full feature
+// vector, the dropped input at zero weight) and its file says how it was
+// trained; the iteration count changes the weights (a quick run as above).
+TEST(ActivityTrain, MlpOptionsShapeTheModelWritten) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const std::string out = testing::TempDir() + "/train_mlp.kam";
+  const auto train = [&](const std::string& iterations) {
+    return train_quick_spsw_phone_model(
+        "--hidden 12,6 --mlp-method backprop --mlp-iterations " + iterations + " --drop-features sway.yaw_rate_log_std",
+        out, 2, "--types mlp");
+  };
+  auto model = train("20");
+  ASSERT_TRUE(model);
+  EXPECT_EQ(model->kind, ActivityModelKind::kMlp);
+  const auto classes = static_cast<uint16_t>(model->labels.size());
+  EXPECT_EQ(model->layer_sizes,
+            (std::vector<uint16_t>{static_cast<uint16_t>(ActivityFeatures::kFeatureCount), 12, 6, classes}));
+  const int dropped = ActivityFeatures::feature_index("sway.yaw_rate_log_std");
+  ASSERT_GE(dropped, 0);
+  ASSERT_GE(model->weights.size(), static_cast<size_t>(ActivityFeatures::kFeatureCount) * 12);
+  for (size_t k = 0; k < 12; ++k) EXPECT_EQ(model->weights[static_cast<size_t>(dropped) * 12 + k], 0.0f);
+  bool described = false;
+  for (const std::string& c : model->comments) described |= c == "# mlp: hidden 12,6, backprop, at most 20 iterations";
+  EXPECT_TRUE(described);
+  auto shorter = train("2");
+  ASSERT_TRUE(shorter);
+  EXPECT_NE(shorter->weights, model->weights);
+  std::remove(out.c_str());
 }
 
 // A `--window` longer than the features hold (kMaxBlocks hops, kMaxWindowTicks
