@@ -34,8 +34,8 @@
 namespace kinema::cli {
 namespace {
 
-/// --mlp-iterations' ceiling: an hour-long fit on spsw's 16 000 windows is
-/// already far past where the error stops falling.
+/// --mlp-iterations' ceiling, against a slip of the keyboard: 1 000 RPROP
+/// epochs already score lower on held-out subjects than 300 (models/README.md).
 constexpr int kMaxMlpIterations = 100000;
 
 constexpr const char* kHelp =
