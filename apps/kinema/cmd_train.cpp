@@ -152,10 +152,7 @@ std::string parse_mlp_options(Args& args, training::TrainParams& p) {
       return why;
     }
   }
-  if (args.value("mlp-iterations", value) && !parse_int(value, 1, kMaxMlpIterations, p.mlp_iterations)) {
-    std::snprintf(why, sizeof why, "--mlp-iterations %s: a whole number 1-%d", value.c_str(), kMaxMlpIterations);
-    return why;
-  }
+  if (!args.number("mlp-iterations", {1, kMaxMlpIterations, "", true}, p.mlp_iterations)) return args.error();
   if (args.value("mlp-method", value) && !training::parse_mlp_method(value, p.mlp_method)) {
     return "--mlp-method " + value + ": rprop or backprop";
   }
@@ -217,7 +214,7 @@ struct TrainOptions {
 /// Reads and checks the options into `o`; kExitOk, or the exit code after
 /// printing why not.
 int parse_options(Args& args, TrainOptions& o) {
-  std::string types_arg = "rtrees,boost,mlp,svm", evidence_arg = "off", value;
+  std::string types_arg = "rtrees,boost,mlp,svm", evidence_arg = "off";
   args.value("drop-features", o.drop_arg);
   o.class_weights = args.flag("class-weights");
   o.min_windows = args.flag("min-windows");
@@ -228,12 +225,12 @@ int parse_options(Args& args, TrainOptions& o) {
   args.value("device", o.device);
   args.value("classes", o.classes_arg);
   args.value("types", types_arg);
-  if (args.value("folds", value)) o.folds = std::atoi(value.c_str());
-  if (args.value("max-files", value)) o.max_files = static_cast<size_t>(std::atol(value.c_str()));
-  if (args.value("settle", value)) o.settle_s = std::atof(value.c_str());
-  if (args.value("trees", value)) o.params.rtrees_trees = std::atoi(value.c_str());
-  if (args.value("weak", value)) o.params.boost_weak_count = std::atoi(value.c_str());
-  if (args.value("depth", value)) o.params.boost_max_depth = std::atoi(value.c_str());
+  args.number("folds", {2, 100, "", true}, o.folds);
+  args.number("max-files", {1, 1e6, "", true}, o.max_files);
+  args.number("settle", {0.0, 60.0, "s"}, o.settle_s);
+  args.number("trees", {1, 1000, "", true}, o.params.rtrees_trees);
+  args.number("weak", {1, 1000, "", true}, o.params.boost_weak_count);
+  args.number("depth", {1, 30, "", true}, o.params.boost_max_depth);
   if (const std::string why = parse_mlp_options(args, o.params); !why.empty()) {
     std::fprintf(stderr, "kinema train activity: %s\n%s", why.c_str(), kHelp);
     return kExitUsage;
@@ -241,34 +238,30 @@ int parse_options(Args& args, TrainOptions& o) {
   // The CV scores with the classifier's default unless --confirm is given;
   // either way the model records the value it was scored with.
   o.decision.confirm_windows = ActivityClassifier::kDefaultConfirmWindows;
-  if (args.value("confirm", value)) o.decision.confirm_windows = std::atoi(value.c_str());
-  if (args.value("smooth", value)) o.decision.smoothing_windows = std::atoi(value.c_str());
+  args.number("confirm", {1, 255, "", true}, o.decision.confirm_windows);
+  args.number("smooth", {1, ActivityClassifier::kMaxSmoothingWindows, "", true}, o.decision.smoothing_windows);
   o.decision.window_stride_hops = 1;
-  if (args.value("stride", value)) o.decision.window_stride_hops = std::atoi(value.c_str());
-  bool bad = false;
-  if (args.value("window", value)) bad |= !parse_float(value, o.fs.window_s);
-  if (args.value("hop", value)) bad |= !parse_float(value, o.fs.hop_s);
-  if (args.value("rate", value)) bad |= !parse_float(value, o.fs.rate_hz);
-  bad |= o.params.boost_weak_count < 1 || o.params.boost_max_depth < 1;
-  bad |= o.decision.confirm_windows < 1 || o.decision.confirm_windows > 255;
-  bad |= o.decision.window_stride_hops < 1 || o.decision.window_stride_hops > 255;
+  args.number("stride", {1, 255, "", true}, o.decision.window_stride_hops);
+  args.number("window", {0.02, 60.0, "s"}, o.fs.window_s);
+  args.number("hop", {0.02, 60.0, "s"}, o.fs.hop_s);
+  args.number("rate", {1.0, 1000.0, "Hz"}, o.fs.rate_hz);
+  std::string why;
   for (const std::string& e : split_list(evidence_arg)) {
     float v = 0.0f;
     if (e == "off") o.decodings.push_back(0.0f);
     else if (parse_float(e, v)) o.decodings.push_back(v);
-    else bad = true;
+    else why = "--evidence: '" + e + "' is neither off nor a positive number";
   }
-  bad |= o.decodings.empty();
+  if (why.empty() && o.decodings.empty()) why = "--evidence needs off or a positive number";
   // Fully nested: fold k's inner models leave out k and the fold they predict.
-  bad |= o.fully_nested && (o.folds < 3 || !(o.class_weights || o.min_windows));
+  if (why.empty() && o.fully_nested && (o.folds < 3 || !(o.class_weights || o.min_windows))) {
+    why = "--fully-nested needs --folds 3 or more and --class-weights or --min-windows";
+  }
   const std::vector<std::string> pos = args.positional();
-  if (!args.error().empty() || pos.size() != 1 || o.out_path.empty() || bad || o.folds < 2 ||
-      o.params.rtrees_trees < 1) {
-    std::fprintf(stderr, "kinema train activity: %s\n%s",
-                 !args.error().empty() ? args.error().c_str()
-                 : bad || o.folds < 2 ? "bad option value"
-                                      : "give DIR and --out FILE",
-                 kHelp);
+  if (!args.error().empty()) why = args.error();
+  if (why.empty() && (pos.size() != 1 || o.out_path.empty())) why = "give DIR and --out FILE";
+  if (!why.empty()) {
+    std::fprintf(stderr, "kinema train activity: %s\n%s", why.c_str(), kHelp);
     return kExitUsage;
   }
   o.dir = pos[0];

@@ -237,6 +237,9 @@ TEST_F(CliTest, ABadNumberIsAUsageErrorNamingTheOptionAndItsRange) {
       {"eval activity " + quoted(dir_) + " --model m.kam --confirm 2.5", "--confirm needs a whole number from 1 to 255"},
       {"eval activity " + quoted(dir_) + " --model m.kam --smooth 9", "--smooth needs a whole number from 1 to 8"},
       {"events --floor-height 3x " + quoted(log), "--floor-height needs a number from 2 to 10 m, not '3x'"},
+      {"train activity " + quoted(dir_) + " --out m.kam --folds x", "--folds needs a whole number from 2 to 100, not 'x'"},
+      {"train activity " + quoted(dir_) + " --out m.kam --settle -1", "--settle needs a number from 0 to 60 s, not '-1'"},
+      {"train activity " + quoted(dir_) + " --out m.kam --evidence 0.25,y", "--evidence: 'y' is neither off nor"},
   };
   for (const auto& c : cases) {
     const RunResult r = run(c.args);
@@ -268,8 +271,8 @@ TEST_F(CliTest, TrainRefusesBadMlpOptions) {
       {"--hidden 129", "--hidden 129: each width a whole number 1-128"},
       {"--hidden 32,x", "--hidden 32,x: each width a whole number 1-128"},
       {"--hidden 32,32,32,32", "--hidden 32,32,32,32: 1-3 hidden layers"},
-      {"--mlp-iterations 0", "--mlp-iterations 0: a whole number 1-100000"},
-      {"--mlp-iterations 300x", "--mlp-iterations 300x: a whole number 1-100000"},
+      {"--mlp-iterations 0", "--mlp-iterations needs a whole number from 1 to 100000, not '0'"},
+      {"--mlp-iterations 300x", "--mlp-iterations needs a whole number from 1 to 100000, not '300x'"},
       {"--mlp-method sgd", "--mlp-method sgd: rprop or backprop"}};
   for (const auto& [bad, why] : cases) {
     const RunResult r = run(base + bad);
