@@ -88,12 +88,16 @@ TEST_F(Pedometer, JsonSummaryAndHeight) {
 }
 
 TEST_F(Pedometer, SpeedReplaysFasterThanRealTime) {
-  // 60 s of recording at 50x: about 1.2 s, far below real time.
+  // 60 s of recording at 50x is paced to about 1.2 s. The bounds are what
+  // load cannot move: a replay that does not pace at all ends well inside
+  // 1 s, and one that ignores --speed takes the recording's 60 s (a loaded
+  // machine stretches the 1.2 s by its sleeps' overshoot, 27 s seen at a
+  // load of 9, so no tighter bound is a test of kinema).
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(sh(bin() + " pedometer --speed 50 --json " + log_).code, kExitOk);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GT(s, 1.0);
-  EXPECT_LT(s, 10.0);
+  EXPECT_LT(s, 60.0);
 }
 
 TEST_F(Pedometer, PlotIsAPng) {
