@@ -213,6 +213,44 @@ inline const ActivityTreeNode& activity_tree_leaf(const ActivityTreeNode* node, 
   return *node;
 }
 
+namespace detail {
+
+/// tanh(h) rounds to +-1 in float beyond |h| = 9 (1 - tanh 9 = 3e-8).
+constexpr float kMlpTanhSaturation = 9.0f;
+/// Below this |h| tanh is taken from its series h - h^3/3 + 2h^5/15.
+constexpr float kMlpTanhSeriesBelow = 0.05f;
+
+/// One MLP layer: out = beta tanh(alpha / 2 (W^T in + bias)), W stored input
+/// by input (row i: its n_out weights), the bias row after them. The
+/// restrict-qualified pointers let the output loop vectorise: in, w and out
+/// never overlap (two stack buffers and the model's constant weights).
+inline void mlp_layer(const float* __restrict in, uint16_t n_in, const float* __restrict w, uint16_t n_out,
+                      float alpha, float beta, float* __restrict out) {
+  const float* __restrict bias = w + n_in * n_out;
+  for (uint16_t j = 0; j < n_out; ++j) out[j] = bias[j];
+  for (uint16_t i = 0; i < n_in; ++i) {
+    const float xi = in[i];
+    const float* __restrict row = w + i * n_out;
+    for (uint16_t j = 0; j < n_out; ++j) out[j] += xi * row[j];
+  }
+  // beta (1 - e^-ax) / (1 + e^-ax) = beta tanh(ax / 2): through expf, about
+  // a third of tanhf's cost, as 1 - 2 / (e^2h + 1); below kMlpTanhSeriesBelow
+  // by its series instead, where that form would cancel (error < 1e-10).
+  // |h| is held below kMlpTanhSaturation, where tanh is 1 in float, so that
+  // expf cannot overflow.
+  for (uint16_t j = 0; j < n_out; ++j) {
+    float h = 0.5f * alpha * out[j];
+    h = h > kMlpTanhSaturation ? kMlpTanhSaturation : (h < -kMlpTanhSaturation ? -kMlpTanhSaturation : h);
+    const float h2 = h * h;
+    const float t = h2 < kMlpTanhSeriesBelow * kMlpTanhSeriesBelow
+                        ? h * (1.0f - h2 * (1.0f / 3.0f - h2 * (2.0f / 15.0f)))
+                        : 1.0f - 2.0f / (std::exp(2.0f * h) + 1.0f);
+    out[j] = beta * t;
+  }
+}
+
+}  // namespace detail
+
 /// Class probabilities (class_count values into `probs`) of a valid model for
 /// the feature vector x; returns the most probable class.
 inline uint16_t activity_model_predict(const ActivityModel& m, const float* x, float* probs) {
@@ -226,14 +264,7 @@ inline uint16_t activity_model_predict(const ActivityModel& m, const float* x, f
     float* out = b;
     for (uint8_t l = 0; l < m.layer_count; ++l) {
       const uint16_t n_in = m.layer_sizes[l], n_out = m.layer_sizes[l + 1];
-      for (uint16_t j = 0; j < n_out; ++j) out[j] = w[n_in * n_out + j];  // bias row
-      for (uint16_t i = 0; i < n_in; ++i) {
-        const float xi = in[i];
-        const float* row = w + i * n_out;
-        for (uint16_t j = 0; j < n_out; ++j) out[j] += xi * row[j];
-      }
-      // beta (1 - e^-ax) / (1 + e^-ax) = beta tanh(ax / 2), without overflow.
-      for (uint16_t j = 0; j < n_out; ++j) out[j] = m.activation_beta * std::tanh(0.5f * m.activation_alpha * out[j]);
+      detail::mlp_layer(in, n_in, w, n_out, m.activation_alpha, m.activation_beta, out);
       w += (n_in + 1) * n_out;
       float* t = in;
       in = out;
