@@ -634,10 +634,7 @@ bool StepDetector::on_a_long_lever() const {
 #endif
 }
 
-bool StepDetector::tilt_resultant_at_least(float r) const {
-  const Vec3& m = gravity_dir_mean_;
-  return m.x * m.x + m.y * m.y + m.z * m.z >= r * r;
-}
+bool StepDetector::tilt_resultant_at_least(float r) const { return gravity_dir_mean_.norm_sq() >= r * r; }
 
 bool StepDetector::walk_tilt_ok() const {
 #if KINEMA_WITH_ATTITUDE

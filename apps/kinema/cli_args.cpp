@@ -94,10 +94,4 @@ bool Args::number(const std::string& name, const Range& range, double& out) {
   return false;
 }
 
-bool parse_positive(const std::string& text, double& out) {
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return !text.empty() && end != nullptr && *end == '\0' && out > 0.0;
-}
-
 }  // namespace kinema::cli

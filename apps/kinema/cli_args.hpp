@@ -45,8 +45,6 @@ class Args {
   std::string error_;
 };
 
-/// A strictly positive decimal number, the whole of `text` (an option's value).
-bool parse_positive(const std::string& text, double& out);
 
 /// Commands of the form `kinema CMD KIND [ARGS]` (eval, train): no KIND, or
 /// `--help` in its place, prints `help` (the overview of the kinds); otherwise

@@ -51,6 +51,9 @@ constexpr double kDisplayPeriodS = 0.1;
 constexpr double kCadenceSampleS = 0.1;
 /// The replay sleeps only when it is this far ahead of the clock, s.
 constexpr double kMinSleepS = 0.005;
+/// --speed: from a thousandth of real time (a 1 s recording over 17 min) to
+/// a million times it (beyond, --fast is the same).
+const Args::Range kSpeedRange{1e-3, 1e6};
 
 std::string clock_text(double s) {
   char tmp[32];
@@ -118,9 +121,11 @@ int cmd_pedometer(int argc, char** argv) {
   }
   const bool fast = args.flag("fast");
   const bool json = args.flag("json");
-  std::string speed_text, plot_path;
-  double speed = 1.0;
-  const bool has_speed = args.value("speed", speed_text);
+  std::string plot_path;
+  double speed = 0.0;  // stays 0 without --speed (its range starts above 0)
+  args.number("speed", kSpeedRange, speed);
+  const bool has_speed = speed > 0.0;
+  if (!has_speed) speed = 1.0;
   args.value("plot", plot_path);
   MotionEngineSettings settings;
   DeviceArgs device;
@@ -134,9 +139,7 @@ int cmd_pedometer(int argc, char** argv) {
   if (usage_error.empty() && device.present && (fast || has_speed)) {
     usage_error = "--speed and --fast are for a recording; a device runs live";
   }
-  if (usage_error.empty() && has_speed && (fast || !parse_positive(speed_text, speed))) {
-    usage_error = fast ? "--speed and --fast exclude each other" : "--speed needs a positive number";
-  }
+  if (usage_error.empty() && has_speed && fast) usage_error = "--speed and --fast exclude each other";
   if (!usage_error.empty()) {
     std::fprintf(stderr, "kinema pedometer: %s\n%s", usage_error.c_str(), kHelp);
     return kExitUsage;

@@ -2,7 +2,6 @@
 
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 
 #include "apps/kinema/commands.hpp"
 #include "apps/kinema/json_writer.hpp"
@@ -62,14 +61,10 @@ bool take_device_args(Args& args, DeviceArgs& out, std::string& error) {
   const bool drdy = args.value("drdy", out.spec.drdy);
   args.value("iio-root", out.spec.iio_sysfs_root);
   args.value("dev-root", out.spec.iio_dev_root);
-  std::string duration;
-  if (args.value("duration", duration)) {
-    char* end = nullptr;
-    out.duration_s = std::strtod(duration.c_str(), &end);
-    if (duration.empty() || *end != '\0' || out.duration_s <= 0.0) {
-      error = "bad --duration '" + duration + "' (seconds, > 0)";
-      return false;
-    }
+  // --duration: a millisecond to about 30 years.
+  if (!args.number("duration", {1e-3, 1e9, "s"}, out.duration_s)) {
+    error = args.error();
+    return false;
   }
   if (!out.present && (baro || drdy)) {
     error = "--baro and --drdy need --device";

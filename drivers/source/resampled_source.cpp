@@ -1,6 +1,7 @@
 #include "drivers/source/resampled_source.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 namespace kinema::source {
 
@@ -33,11 +34,15 @@ void ResampledSource::restart_grid(int64_t t_us) {
   n_knots_ = 0;
 }
 
-void ResampledSource::push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro) {
+void ResampledSource::release_baro_until(int64_t t_us) {
   while (!held_baro_.empty() && held_baro_.front().baro.t_us <= t_us) {
     out_.push_back(held_baro_.front());
     held_baro_.pop_front();
   }
+}
+
+void ResampledSource::push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro) {
+  release_baro_until(t_us);
   SourceItem item;
   item.kind = SourceItem::Kind::kImu;
   item.imu.t_us = t_us;
@@ -162,10 +167,7 @@ bool ResampledSource::next(SourceItem& item) {
     if (!inner_.next(in)) {
       ended_ = true;
       flush_spline();
-      while (!held_baro_.empty()) {
-        out_.push_back(held_baro_.front());
-        held_baro_.pop_front();
-      }
+      release_baro_until(INT64_MAX);
       break;
     }
     switch (in.kind) {

@@ -84,6 +84,8 @@ class ResampledSource final : public SampleSource {
   void emit_segment(bool last);
   /// The last segment (one-sided tangent at its end), before a hole or the end.
   void flush_spline();
+  /// Hands out the held barometer samples up to t_us, in order.
+  void release_baro_until(int64_t t_us);
   void push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro);
   /// Designs the anti-alias sections for an input interval; the first design
   /// settles them on `settle_on`.
