@@ -57,6 +57,13 @@ Quat rotation_to_up(const Vec3& a) {
   return {w, a.y * k, -a.x * k, 0.0f};
 }
 
+/// How far, in sampling intervals, integrating each rate over the interval
+/// before its sample puts the attitude ahead of the sensors' instant where the
+/// rate changes: the sum of w_k dt is the integral of w shifted by dt / 2 (the
+/// rectangle rule at the interval's end instead of its midpoint). Exact for a
+/// steady rate, whose constant offset the inclination correction removes.
+constexpr float kEndpointLeadPeriods = 0.5f;
+
 }  // namespace
 
 AttitudeFilter::AttitudeFilter(const AttitudeFilterSettings& settings) : settings_(settings) {
@@ -86,7 +93,12 @@ void AttitudeFilter::configure_coefficients() {
   bias_lp_.configure(settings_.tau_accel_s, dt_slow);
   rest_gyro_lp_.configure(settings_.rest_filter_tau_s, dt);
   rest_accel_lp_.configure(settings_.rest_filter_tau_s, dt);
-  if (was) accel_lp_.update(acc_keep);
+  const Vec3 rate_keep = rate_lp_.value();
+  rate_lp_.configure(settings_.tau_accel_s, dt);
+  if (was) {
+    accel_lp_.update(acc_keep);
+    rate_lp_.update(rate_keep);
+  }
 
   k_mag_ = 1.0f - std::exp(-dt_slow / settings_.tau_mag_s);
   k_mag_ref_ = 1.0f - std::exp(-dt_slow / settings_.mag_ref_tau_s);
@@ -121,6 +133,7 @@ void AttitudeFilter::reset(bool keep_bias) {
   accel_lp_.reset();
   bias_lp_.reset();
   rest_gyro_lp_.reset();
+  rate_lp_.reset();
   rest_accel_lp_.reset();
   rest_time_s_ = 0.0f;
   rest_ = false;
@@ -149,6 +162,8 @@ void AttitudeFilter::update(const Vec3& gyro_rps, const Vec3& accel_mps2, const 
   const Vec3 rate_rps = gyro_rps - bias_rps_;
   if (initialised_) q_gyro_ = integrate_rate(q_gyro_, rate_rps, dt_s);
   rate_rps_ = rate_rps;
+  rate_lp_.update(rate_rps);
+  last_dt_s_ = dt_s;
   // The fast loop only moves the accelerometer into I; its low-pass (a time
   // constant of seconds) and every correction run in the slow loop on the
   // mean of the samples since its last run.
@@ -409,9 +424,19 @@ Quat AttitudeFilter::quaternion_6d() const {
   return q6_ * Quat{1.0f, h.x, h.y, h.z};
 }
 
-Quat AttitudeFilter::quaternion() const {
-  if (!settings_.use_magnetometer || !mag_seen_) return quaternion_6d();
-  return Quat{heading_c_, 0.0f, 0.0f, heading_s_} * quaternion_6d();
+Quat AttitudeFilter::with_heading(const Quat& q6) const {
+  if (!settings_.use_magnetometer || !mag_seen_) return q6;
+  return Quat{heading_c_, 0.0f, 0.0f, heading_s_} * q6;
+}
+
+Quat AttitudeFilter::quaternion() const { return with_heading(quaternion_6d()); }
+
+Quat AttitudeFilter::quaternion_at_sample() const {
+  // Only the rate's part above the inclination correction's bandwidth leaves
+  // the integration's lead; the correction has taken out the slower part's.
+  const Vec3 fast_rps = rate_rps_ - rate_lp_.value();
+  const Vec3 h = fast_rps * (-0.5f * kEndpointLeadPeriods * last_dt_s_);
+  return with_heading(q6_ * Quat{1.0f, h.x, h.y, h.z});
 }
 
 float AttitudeFilter::heading_rad() const { return 2.0f * std::atan2(heading_s_, heading_c_); }

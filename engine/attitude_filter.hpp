@@ -37,12 +37,14 @@ struct AttitudeFilterSettings {
   /// disturbance that slipped through. Default 15.
   float tau_mag_s = 15.0f;
 
-  /// The attitude reported for a sample is carried forward along the present
-  /// rotation rate by this many sample periods, to make up for the latency of
-  /// the gyroscope's output (its digital low-pass and sampling delay) behind
-  /// the instant the sample is stamped with. 0 reports the integrated attitude
-  /// as it is. Measured on BROAD (see README, "Attitude accuracy"): half a
-  /// period. Default 0.5.
+  /// The attitude reported for a sample (quaternion()) is carried forward
+  /// along the present rotation rate by this many sample periods, to make up
+  /// for the latency of the gyroscope's output (its digital low-pass and
+  /// sampling delay) behind the instant the sample is stamped with. 0 reports
+  /// the integrated attitude as it is. Measured on BROAD (see README,
+  /// "Attitude accuracy"): half a period. The sample's own accelerometer lags
+  /// its stamp the same way, so gravity is taken out of it with the attitude
+  /// before this carry (quaternion_at_sample()). Default 0.5.
   float latency_compensation_periods = 0.5f;
 
   /// Rate of the slow loop, Hz: the bias estimate and the magnetometer
@@ -128,10 +130,28 @@ class AttitudeFilter {
   /// Back to the initial state (attitude unknown, bias kept if keep_bias).
   void reset(bool keep_bias = true);
 
-  /// Device -> ENU attitude: 9-axis when the magnetometer is used, else 6-axis.
+  /// Device -> ENU attitude at the sample's time stamp: 9-axis when the
+  /// magnetometer is used, else 6-axis. The integrated attitude carried
+  /// forward by latency_compensation_periods along the present rate, because
+  /// the gyroscope's output lags its stamp: this is the attitude to report
+  /// (what an optical reference sees at that stamp; README, "Attitude
+  /// accuracy").
   Quat quaternion() const;
-  /// Device -> world attitude without magnetometer heading (game rotation vector).
+  /// Device -> world attitude without magnetometer heading (game rotation
+  /// vector), carried forward as quaternion().
   Quat quaternion_6d() const;
+  /// Device -> ENU attitude the sample's own accelerometer reading was taken
+  /// in (heading as quaternion()): the one to take gravity out of that
+  /// reading with. The accelerometer lags its stamp like the gyroscope (same
+  /// chip, same sampling and digital low-pass), so it has no forward carry;
+  /// with it, a turn at |w| would leave a spurious linear acceleration of
+  /// g |w| dt latency_compensation_periods (0.39 m/s^2 at 1 rad/s and 12.5
+  /// Hz). And integrating each rate over the interval before its sample puts
+  /// the attitude half an interval ahead wherever the rate changes (exact at a
+  /// steady rate), so it is carried back by that along the rate's part faster
+  /// than the inclination correction (the rate less its low-pass over
+  /// tau_accel_s): a device rocked at 1 Hz would read g |w| dt / 2 otherwise.
+  Quat quaternion_at_sample() const;
   Vec3 bias_rps() const { return bias_rps_; }
   /// Standard deviation of the bias estimate (largest axis), rad/s.
   float bias_sigma_rps() const;
@@ -151,6 +171,8 @@ class AttitudeFilter {
   void update_bias();
   void update_mag(const Vec3& mag_ut, float gyro_norm_rps);
   void configure_coefficients();
+  /// q6 turned by the magnetometer heading when it is in use.
+  Quat with_heading(const Quat& q6) const;
 
   AttitudeFilterSettings settings_;
   float dt_s_ = 0.01f;
@@ -168,11 +190,15 @@ class AttitudeFilter {
   Quat q_gyro_, q_incl_;
   Quat q6_;  ///< q_incl_ * q_gyro_, formed once per sample
   Vec3 rate_rps_;  ///< latest bias-corrected rate, for the latency compensation
+  float last_dt_s_ = 0.0f;  ///< the interval the latest rate was integrated over, s
   /// cos and sin of half the heading: the heading factor is the quaternion
   /// [heading_c_, 0, 0, heading_s_], so no trigonometry is needed per sample.
   float heading_c_ = 1.0f, heading_s_ = 0.0f;
   bool initialised_ = false;
   Butterworth2 accel_lp_;
+  /// The rate through the accelerometer's low-pass (tau_accel_s): the part
+  /// slow enough for the inclination correction to follow.
+  Butterworth2 rate_lp_;
 
   // bias Kalman filter (rad/s), P as a symmetric 3x3
   Vec3 bias_rps_;

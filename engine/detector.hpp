@@ -15,8 +15,14 @@ namespace kinema {
 struct ImuFrame {
   const ImuSample* sample = nullptr;
   float dt_s = 0.0f;        ///< time since the previous IMU sample (nominal after a gap)
-  Quat attitude;            ///< device -> ENU (6-axis when no magnetometer)
-  Vec3 gravity_device_mps2; ///< the reaction to gravity in the device frame
+  /// Device -> ENU at the sample's stamp (6-axis when no magnetometer), the
+  /// attitude to report (AttitudeFilter::quaternion()).
+  Quat attitude;
+  /// The reaction to gravity in the device frame, and the accelerometer less
+  /// it in ENU, both in the attitude the accelerometer reading was taken in
+  /// (AttitudeFilter::quaternion_at_sample(): not `attitude`, whose carry
+  /// ahead would leave g |w| dt / 2 of spurious linear acceleration).
+  Vec3 gravity_device_mps2;
   Vec3 linear_accel_world_mps2;
   bool at_rest = false;
   bool fused = false;       ///< false for accelerometer-only input (no gyroscope)

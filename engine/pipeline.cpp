@@ -177,9 +177,13 @@ void Pipeline::fuse(const ImuSample& s, const Vec3* mag_ut, float dt_s) {
   } else {
     filter_.update_without_gyro(s.accel_mps2, mag_ut, dt_s);
   }
+  // The attitude reported is the one at the stamp; gravity is taken out of
+  // the accelerometer in the attitude its reading was taken in, which lags
+  // the stamp like the gyroscope's (AttitudeFilter::quaternion_at_sample).
   frame_.attitude = filter_.quaternion();
-  frame_.gravity_device_mps2 = gravity_in_device(frame_.attitude);
-  frame_.linear_accel_world_mps2 = linear_accel_world(frame_.attitude, s.accel_mps2);
+  const Quat at_sample = filter_.quaternion_at_sample();
+  frame_.gravity_device_mps2 = gravity_in_device(at_sample);
+  frame_.linear_accel_world_mps2 = linear_accel_world(at_sample, s.accel_mps2);
   frame_.at_rest = filter_.at_rest();
   frame_.fused = s.has_gyro;
 }

@@ -12,10 +12,6 @@ namespace {
 constexpr float kUsPerS = 1e6f;
 constexpr float kSPerMin = 60.0f;
 constexpr float kTwoPi = 6.28318530718f;
-/// How far the fused attitude leads the accelerometer, in samples: the
-/// filter integrates each gyroscope sample over the interval before it, so
-/// at a steady rate its attitude is the one half a sample later.
-constexpr float kAttitudeLeadSamples = 0.5f;
 /// Tilt spreads at or above this disable the tilt check, deg.
 constexpr float kTiltCheckOffDeg = 90.0f;
 /// The filters are re-tuned when the mean sampling interval moves by more
@@ -207,8 +203,7 @@ void StepDetector::configure_filters(float dt_s) {
   accel_min_tilt_resultant_ = fast::cos_half_turn(settings_.accel_max_tilt_spread_deg * kRadPerDeg);
 #if KINEMA_WITH_ATTITUDE
   const float lever_mps = settings_.swing_min_linear_per_rotation_mps;
-  const float lever_bound_mps = lever_mps + kAttitudeLeadSamples * kStandardGravity_mps2 * dt_s;
-  lever_min_sq_ = lever_mps > 0.0f ? lever_bound_mps * lever_bound_mps : 0.0f;
+  lever_min_sq_ = lever_mps > 0.0f ? lever_mps * lever_mps : 0.0f;
 #endif
   // Group delay of a 2nd-order Butterworth at low frequency: sqrt(2) / omega_c,
   // which is exactly the tau above; the peak is this late behind the step.

@@ -177,19 +177,15 @@ struct StepDetectorSettings {
   ///   percentile; pocket 1.34-2.34). A device rocked or turned in the hand
   ///   pivots a few cm from its centre: BROAD's hand motions reach at most
   ///   1.11 m/s where their tilt spread is within 35 deg (trial 36 opens
-  ///   between 1.0 and 1.15). The bound applied is
-  ///   swing_min_linear_per_rotation_mps + g dt / 2 at the sampling interval
-  ///   dt: the fused attitude integrates each gyroscope sample over the
-  ///   interval before it, so it leads the accelerometer by about half a
-  ///   sample and the gravity it removes is off by g |w| dt / 2, a linear
-  ///   acceleration per rad/s that no lever makes (steps16 round: BROAD trial
-  ///   36's highest lever at a tilt within 35 deg, 1.11 native (286 Hz), 1.13
-  ///   at 100 Hz, 1.17 at 50, 1.28 at 25, 1.55 at 12.5 Hz, its rotation rate
-  ///   the same at every rate; less g dt / 2, 1.07-1.09 m/s, 1.16 at 12.5 Hz;
-  ///   the spsw watch's, 1.18 at least, 1.39 at the 5th percentile). Default
-  ///   1.25 m/s (1.30 at spsw's 100-104 Hz, the steps14 bound; 1.27 at 286
-  ///   Hz, 1.64 at 12.5 Hz; BROAD opens at 12.5 Hz between 1.15 and 1.2);
-  ///   <= 0 disables.
+  ///   between 1.0 and 1.15). The same bound at every sampling rate: the
+  ///   frame's linear acceleration no longer carries the attitude's timing
+  ///   leak of up to g |w| dt per rad/s (docs/notes/steps.md, frame1 round;
+  ///   steps16 added g dt / 2 to the bound for it). BROAD trial 36's highest
+  ///   lever at a tilt within 35 deg now reads 1.10 native (286 Hz), 1.10 at
+  ///   500 Hz, 1.10 at 100, 1.10 at 50, 1.12 at 25, 1.17 at 12.5 Hz (1.11,
+  ///   1.10, 1.13, 1.17, 1.28, 1.55 with the leak); the spsw watch's, 1.18 at
+  ///   least, 1.39 at the 5th percentile (steps16, leak-corrected). Default
+  ///   1.25 m/s; <= 0 disables.
   /// - the same ratio at most swing_max_linear_per_rotation_mps, m/s: an arm
   ///   is the longest lever a carried device rides (a wrist ~0.6 m from the
   ///   shoulder at a stride's W ~ 5.5 rad/s: ~3.3 m/s), and more linear
@@ -485,8 +481,7 @@ class StepDetector final : public Detector {
 #if KINEMA_WITH_ATTITUDE
   StepSwingRing swing_;
   int swing_ticks_ = 0;  ///< kDecimatedRateHz periods since the swing ring's last one
-  /// The long lever's bound squared at the configured rate, (m/s)^2: the
-  /// setting plus the fused attitude's own leak per rad/s (settings).
+  /// The long lever's bound squared, (m/s)^2 (settings).
   float lever_min_sq_ = 0.0f;
 #endif
 };

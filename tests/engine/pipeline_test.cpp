@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine/altitude.hpp"
@@ -160,6 +161,90 @@ TEST(Pipeline, RestAfterStillPeriodThenMotion) {
   EXPECT_EQ(events[1].t_emit_us, t_move_us);
   EXPECT_FALSE(p.at_rest());
 }
+
+/// What the frame reads while exact sensors, sampled at rate_hz, ride a
+/// device that only rotates, about device x (horizontal: east at the start),
+/// through angle_rad(t) at rate_rps(t). Judged after settle_s.
+struct PureRotation {
+  double worst_linear_mps2 = 0.0;  ///< largest |linear acceleration|, world frame
+  double worst_gravity_mps2 = 0.0; ///< largest |frame gravity - accelerometer|
+  double rms_linear_mps2 = 0.0;
+  double worst_lead_deg = 0.0;     ///< reported attitude against the truth lead_periods later
+};
+template <class Angle, class Rate>
+PureRotation rotate_about_x(float rate_hz, double duration_s, double settle_s, Angle angle_rad, Rate rate_rps) {
+  PipelineSettings settings;
+  settings.imu_rate_hz = rate_hz;
+  Pipeline p(settings);
+  const double period_s = 1.0 / rate_hz;
+  const double lead_s = settings.attitude.latency_compensation_periods * period_s;
+  const Vec3 east{1.0f, 0.0f, 0.0f};
+  PureRotation out;
+  test::Rms rms;
+  for (int k = 0; k * period_s <= duration_s; ++k) {
+    const double t_s = k * period_s;
+    test::RigidBodyReading r;
+    r.q = Quat::from_axis_angle(east, static_cast<float>(angle_rad(t_s)));
+    r.rate_rps = east * static_cast<float>(rate_rps(t_s));
+    const ImuSample s = test::imu_sample(to_us(t_s), r);
+    EXPECT_TRUE(p.push_imu(s));
+    if (t_s < settle_s) continue;
+    const ImuFrame& f = p.last_frame();
+    out.worst_linear_mps2 = std::fmax(out.worst_linear_mps2, f.linear_accel_world_mps2.norm());
+    out.worst_gravity_mps2 = std::fmax(out.worst_gravity_mps2, (f.gravity_device_mps2 - s.accel_mps2).norm());
+    rms.add(f.linear_accel_world_mps2.norm());
+    const Quat ahead = Quat::from_axis_angle(east, static_cast<float>(angle_rad(t_s + lead_s)));
+    out.worst_lead_deg = std::fmax(out.worst_lead_deg, test::attitude_error(f.attitude, ahead).total_deg);
+  }
+  out.rms_linear_mps2 = rms.value();
+  return out;
+}
+
+std::string rate_name(const ::testing::TestParamInfo<float>& info) {
+  return std::to_string(static_cast<int>(info.param * 10.0f)) + "dHz";
+}
+
+class PureRotationAt : public ::testing::TestWithParam<float> {};
+
+TEST_P(PureRotationAt, SteadyTurnReadsNoLinearAcceleration) {
+  const float rate_hz = GetParam();
+  constexpr double kTurnRate_rps = 1.0;
+  const PureRotation r = rotate_about_x(
+      rate_hz, 8.0, 2.0, [](double t_s) { return kTurnRate_rps * t_s; }, [](double) { return kTurnRate_rps; });
+  // Gravity taken out in the reported attitude, carried half a period ahead,
+  // would leave g |w| dt / 2 (0.39 m/s^2 at 12.5 Hz, 0.025 at 200); float
+  // rounding leaves ~1e-5.
+  const double dt_s = 1.0 / rate_hz;
+  const double lead_periods = PipelineSettings{}.attitude.latency_compensation_periods;
+  const double leak_mps2 = kStandardGravity_mps2 * kTurnRate_rps * dt_s * lead_periods;
+  EXPECT_LT(r.worst_linear_mps2, 0.1 * leak_mps2) << "leak " << leak_mps2;
+  EXPECT_LT(r.worst_gravity_mps2, 0.1 * leak_mps2);
+  // The reported attitude keeps that carry: it is the truth lead_periods
+  // later (the carry itself is 2.3 deg at 12.5 Hz).
+  const double lead_deg = lead_periods * kTurnRate_rps * dt_s * test::kDegPerRadD;
+  EXPECT_LT(r.worst_lead_deg, 0.1 * lead_deg);
+}
+
+TEST_P(PureRotationAt, DeviceRockedToAndFroReadsNoLinearAcceleration) {
+  const float rate_hz = GetParam();
+  // Rocked about its own centre at 1 Hz, 3 rad/s at the peak (+-27 deg), as a
+  // hand or a limb turns a device; judged once the rate's low-pass has settled.
+  constexpr double kRock_hz = 1.0, kPeakRate_rps = 3.0;
+  const double omega = 2.0 * 3.14159265358979323846 * kRock_hz;
+  const PureRotation r = rotate_about_x(
+      rate_hz, 16.0, 8.0, [&](double t_s) { return kPeakRate_rps / omega * std::sin(omega * t_s); },
+      [&](double t_s) { return kPeakRate_rps * std::cos(omega * t_s); });
+  // Integrating each rate over the interval before it puts the attitude half
+  // an interval ahead of a changing rate: uncorrected, its gravity leaves
+  // rms g |w| dt / 2 (0.83 m/s^2 at 12.5 Hz, 0.052 at 200). Carried back,
+  // what remains is second order in the rocking's phase step per sample:
+  // 8 % of that at 12.5 Hz, 2 % at 50, 0.5 % at 200.
+  const double dt_s = 1.0 / rate_hz;
+  const double leak_rms_mps2 = kStandardGravity_mps2 * kPeakRate_rps / std::sqrt(2.0) * dt_s * 0.5;
+  EXPECT_LT(r.rms_linear_mps2, 0.1 * leak_rms_mps2) << "leak " << leak_rms_mps2;
+}
+
+INSTANTIATE_TEST_SUITE_P(Rates, PureRotationAt, ::testing::Values(12.5f, 50.0f, 200.0f), rate_name);
 
 TEST(Pipeline, AltitudeFollowsThePressure) {
   constexpr float kPressures_hpa[] = {kSeaLevelish_hpa, 999.5f, 998.8f, 1001.2f};

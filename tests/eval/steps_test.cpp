@@ -52,13 +52,16 @@ constexpr int64_t kMaxBroadAccelOnlyFalseSteps = 423;
 /// 378; 1 before the half-step check]. At most 1 file.
 constexpr double kMaxWiimoteFilesWithSteps = 0.005;
 /// spsw with the gyroscope (fused): STEP events in walking+turning rows per
-/// minute of those rows, phone in a pocket [61.4 with the steps13 mends and
+/// minute of those rows, phone in a pocket [60.7 since the frame1 round:
+/// two recordings with broken time stamps lose their walk at the vertical
+/// check's 0.7 m/s bound, which the attitude's leak had lifted them past by
+/// 0.3 %; 61.4 with the steps13 mends and
 /// the steps14 lever together, the same after the steps16 lever bound; 60.3
 /// with the lever alone; 57.5 before the long-lever swing start; 47.1 before
 /// the swing start; 43.5 before the early start; 3.4 before the limb-swing
-/// alternative of the vertical check] and watch [53.2, the same; 51.7; 41.7;
-/// 37.6; 33.5; 6.1].
-constexpr double kMinSpswPhoneStepsPerMin = 61.0;
+/// alternative of the vertical check] and watch [53.2, the same since the
+/// frame1 round; 53.2; 51.7; 41.7; 37.6; 33.5; 6.1].
+constexpr double kMinSpswPhoneStepsPerMin = 60.5;
 constexpr double kMinSpswWatchStepsPerMin = 52.8;
 /// Most STEP events in seated rows over one device's 155 files [phone 1, watch
 /// 3 since the steps13 quiet timer; phone 1, watch 1 before].

@@ -208,7 +208,7 @@ TEST(StepDetector, FusedLimbSwingStillCountsButHandMotionDoesNot) {
 /// The device rotates about its x axis (horizontal: gravity along z) at
 /// rotation_hz with amplitude rotation_rps from lead_steps steps before the
 /// first strike (default 1: the leg swings forward before its first strike)
-/// to one step after the last. Returns the steps counted.
+/// to one step after the last, sampled at rate_hz. Returns the steps counted.
 /// A rigid device on a limb (ArmSwing) also moves horizontally with its
 /// tangential acceleration, and its gravity direction follows the rotation.
 struct ArmSwing {
@@ -218,7 +218,7 @@ struct ArmSwing {
 };
 uint32_t run_short_walk_with_turn(float rotation_hz, float rotation_rps, int steps_per_leg = 4,
                                   float lead_steps = 1.0f, const StepDetectorSettings& settings = {},
-                                  const ArmSwing& arm = {}) {
+                                  const ArmSwing& arm = {}, float rate_hz = 100.0f) {
   Gait a, b;
   a.steps = b.steps = steps_per_leg;
   a.uneven_s = b.uneven_s = 0.2f;
@@ -230,18 +230,17 @@ uint32_t run_short_walk_with_turn(float rotation_hz, float rotation_rps, int ste
   const float from_s = a.t_first_s - lead_steps * step_s, to_s = b.strike_s(b.steps - 1) + step_s;
   StepDetector det(settings);
   Collect sink;
-  constexpr float kRateHz = 100.0f;
   ImuSample s;
   s.has_gyro = true;
   ImuFrame f;
   f.sample = &s;
-  f.dt_s = 1.0f / kRateHz;
+  f.dt_s = 1.0f / rate_hz;
   f.fused = true;
   std::mt19937 rng(7);
   std::normal_distribution<float> noise(0.0f, 0.05f);  // m/s^2, as run()
-  for (int i = 0; static_cast<float>(i) < (to_s + 2.0f) * kRateHz; ++i) {
-    const float t = static_cast<float>(i) / kRateHz;
-    s.t_us = static_cast<int64_t>(i) * 10000;
+  for (int i = 0; static_cast<float>(i) < (to_s + 2.0f) * rate_hz; ++i) {
+    const float t = static_cast<float>(i) / rate_hz;
+    s.t_us = static_cast<int64_t>(std::llround(static_cast<double>(i) * 1e6 / rate_hz));
     const bool swinging = t >= from_s && t <= to_s;
     const float w = 2.0f * kPi * rotation_hz, phase = w * t;
     const float swing = swinging ? rotation_rps * std::cos(phase) : 0.0f;
@@ -294,8 +293,9 @@ TEST(StepDetector, FusedRotationAtTheLobeRateIsNoSwing) {
 
 /// The short walk with the device swinging once per stride on `arm`.
 uint32_t run_arm_walk(const ArmSwing& arm, float rotation_rps, int steps_per_leg = 4, float lead_steps = 1.0f,
-                      const StepDetectorSettings& settings = {}) {
-  return run_short_walk_with_turn(0.5f * Gait{}.step_hz, rotation_rps, steps_per_leg, lead_steps, settings, arm);
+                      const StepDetectorSettings& settings = {}, float rate_hz = 100.0f) {
+  return run_short_walk_with_turn(0.5f * Gait{}.step_hz, rotation_rps, steps_per_leg, lead_steps, settings, arm,
+                                  rate_hz);
 }
 /// A watch: on the forearm, 0.6 m from the shoulder, tilting with its swing.
 constexpr ArmSwing kWrist{0.6f, 0.0f, true};
@@ -340,6 +340,21 @@ TEST(StepDetector, FusedHandMotionOnAShortLeverOrTumblingIsNoWristWalk) {
   StepDetectorSettings wide;
   wide.swing_max_tilt_spread_deg = 89.0f;
   EXPECT_GT(run_arm_walk(kWrist, 6.0f, 4, 4.0f, wide), 0u);
+}
+
+TEST(StepDetector, FusedLeverBoundIsTheSameAtEveryRate) {
+  // A device 0.25 m from its swing's pivot (0.25 m x W = 1.4 m/s per rad/s
+  // before the low-pass), just past the 1.25 m/s bound, and 0.2 m, short of
+  // it. The frame's linear acceleration holds no timing leak of the attitude
+  // (the engine takes gravity out in the accelerometer's own attitude), so
+  // the bound needs no allowance that grows with the sampling interval:
+  // each counts alike at 25, 50 and 100 Hz (with steps16's + g dt / 2 on
+  // the bound the first counted 0 at 25 Hz and 4 at 50 and 100).
+  for (float rate_hz : {25.0f, 50.0f, 100.0f}) {
+    SCOPED_TRACE(rate_hz);
+    EXPECT_EQ(run_arm_walk(ArmSwing{0.25f, 0.0f, true}, 3.0f, 4, 1.0f, {}, rate_hz), 8u);
+    EXPECT_EQ(run_arm_walk(ArmSwing{0.2f, 0.0f, true}, 3.0f, 4, 1.0f, {}, rate_hz), 0u);
+  }
 }
 
 TEST(StepDetector, FusedHandTranslationIsNoLongerLeverThanAnArm) {
