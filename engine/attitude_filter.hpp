@@ -29,7 +29,9 @@ struct AttitudeFilterSettings {
   bool use_magnetometer = true;
 
   /// Time constant of the accelerometer low-pass that sets how fast the
-  /// inclination follows gravity, s. Default 3.0.
+  /// inclination follows gravity, s; the rate through a low-pass of the same
+  /// time constant is the part the inclination correction follows
+  /// (quaternion_at_sample()). Default 3.0.
   float tau_accel_s = 3.0f;
   /// Time constant of the heading correction toward magnetic north, s. Slow
   /// enough to average out field errors that change with the device's
