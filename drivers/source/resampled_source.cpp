@@ -34,15 +34,22 @@ void ResampledSource::restart_grid(int64_t t_us) {
   n_knots_ = 0;
 }
 
-void ResampledSource::release_baro_until(int64_t t_us) {
-  while (!held_baro_.empty() && held_baro_.front().baro.t_us <= t_us) {
-    out_.push_back(held_baro_.front());
-    held_baro_.pop_front();
+void ResampledSource::release_held_until(int64_t t_us) {
+  while (!held_.empty() && held_.front().t_us() <= t_us) {
+    out_.push_back(held_.front());
+    held_.pop_front();
   }
 }
 
+bool ResampledSource::plausible(const ImuSample& s) const {
+  const auto within = [](const Vec3& v, float max) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && v.norm_sq() <= max * max;
+  };
+  return within(s.accel_mps2, settings_.max_accel_mps2) && (!s.has_gyro || within(s.gyro_rps, settings_.max_gyro_rps));
+}
+
 void ResampledSource::push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro) {
-  release_baro_until(t_us);
+  release_held_until(t_us);
   SourceItem item;
   item.kind = SourceItem::Kind::kImu;
   item.imu.t_us = t_us;
@@ -167,12 +174,14 @@ bool ResampledSource::next(SourceItem& item) {
     if (!inner_.next(in)) {
       ended_ = true;
       flush_spline();
-      release_baro_until(INT64_MAX);
+      release_held_until(INT64_MAX);
       break;
     }
     switch (in.kind) {
-      case SourceItem::Kind::kImu: add_input(in.imu); break;
-      case SourceItem::Kind::kBaro: held_baro_.push_back(in); break;
+      case SourceItem::Kind::kImu:
+        if (plausible(in.imu)) add_input(in.imu); else held_.push_back(in);
+        break;
+      case SourceItem::Kind::kBaro: held_.push_back(in); break;
       case SourceItem::Kind::kIssue: out_.push_back(in); break;
     }
   }

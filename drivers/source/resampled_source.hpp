@@ -31,6 +31,12 @@
 // lower rates; the latest reading wins when several fall in one output
 // period). Barometer samples and issues pass through at their own times, in
 // time order with the output IMU samples.
+// An IMU sample the engine will refuse (non-finite, or beyond its plausible
+// magnitudes) is kept out of the filter and the spline and passes through
+// as it is, at its own time: the engine refuses and counts it as it would at
+// the input rate. Filtered, one 1e30 spike would ring through seconds of
+// output (all refused, or plausible and wrong), and interpolated it would
+// spread over the samples around it.
 //
 // Host side (drivers/): nothing throws out of this interface.
 #pragma once
@@ -40,6 +46,7 @@
 
 #include "drivers/source/sample_source.hpp"
 #include "engine/lowpass.hpp"
+#include "engine/pipeline.hpp"
 
 namespace kinema::source {
 
@@ -54,6 +61,11 @@ struct ResampleSettings {
   /// to ~0.02 s; a step's lobe lasts ~0.25 s, so 0.05 s of spline through it
   /// keeps its shape).
   float max_bridge_s = 0.05f;
+  /// IMU samples beyond these magnitudes (or not finite) pass through
+  /// unresampled, for the engine to refuse (above). Defaults: the engine's
+  /// own (PipelineStreamSettings), m/s^2 and rad/s.
+  float max_accel_mps2 = PipelineStreamSettings{}.max_accel_mps2;
+  float max_gyro_rps = PipelineStreamSettings{}.max_gyro_rps;
 };
 
 class ResampledSource final : public SampleSource {
@@ -84,8 +96,10 @@ class ResampledSource final : public SampleSource {
   void emit_segment(bool last);
   /// The last segment (one-sided tangent at its end), before a hole or the end.
   void flush_spline();
-  /// Hands out the held barometer samples up to t_us, in order.
-  void release_baro_until(int64_t t_us);
+  /// Hands out the held items (barometer samples, refused IMU samples) up to t_us, in order.
+  void release_held_until(int64_t t_us);
+  /// Whether the engine would take `s` (finite, within the plausible magnitudes).
+  bool plausible(const ImuSample& s) const;
   void push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro);
   /// Designs the anti-alias sections for an input interval; the first design
   /// settles them on `settle_on`.
@@ -98,7 +112,7 @@ class ResampledSource final : public SampleSource {
   ResampleSettings settings_;
   SourceStats stats_;
   std::deque<SourceItem> out_;       ///< ready to hand out
-  std::deque<SourceItem> held_baro_; ///< barometer samples waiting for the IMU grid to pass them
+  std::deque<SourceItem> held_;      ///< barometer and refused IMU samples waiting for the IMU grid to pass them
   bool ended_ = false;
 
   // Anti-alias filter (two sections per sensor): designed on the source's

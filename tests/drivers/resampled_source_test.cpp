@@ -3,7 +3,9 @@
 // it loses it; going up, the spline follows a sine closely; either way the
 // output times are uniform, even from jittered input; barometer samples pass
 // through at their own times in time order, a magnetometer reading rides on
-// the next output sample, and a hole in the input stays a hole.
+// the next output sample, and a hole in the input stays a hole; a sample the
+// engine refuses passes through as it is, for the engine to count, and
+// leaves the samples around it as they would be without it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +15,7 @@
 
 #include "drivers/source/log_source.hpp"
 #include "drivers/source/resampled_source.hpp"
+#include "engine/pipeline.hpp"
 
 namespace kinema {
 namespace {
@@ -180,6 +183,67 @@ TEST(ResampledSource, BarometerAndMagnetometerPassThroughAndHolesStay) {
   EXPECT_EQ(imu_t, want);
   EXPECT_EQ(out.stats().baro_samples, 1u);
   EXPECT_EQ(out.stats().imu_samples, want.size());
+}
+
+/// The log with the row at `t_text` given `cells` instead (empty: the row left out).
+std::string with_row(const std::string& log, const std::string& t_text, const std::string& cells) {
+  const size_t at = log.find("\n" + t_text + ",");
+  EXPECT_NE(at, std::string::npos) << t_text;
+  const size_t end = log.find('\n', at + 1);
+  return log.substr(0, at + 1) + (cells.empty() ? "" : t_text + "," + cells + "\n") + log.substr(end + 1);
+}
+
+std::vector<SourceItem> resample_items(const std::string& log, float rate_hz) {
+  source::LogSampleSource in;
+  EXPECT_TRUE(in.open_memory(log, "spike.csv"));
+  source::ResampleSettings rs;
+  rs.rate_hz = rate_hz;
+  source::ResampledSource out(in, rs);
+  std::vector<SourceItem> items;
+  SourceItem item;
+  while (out.next(item)) items.push_back(item);
+  return items;
+}
+
+TEST(ResampledSource, ASampleTheEngineRefusesPassesThroughAndTheRestIsUntouched) {
+  // One row of a 100 Hz walk-like tone with an implausible reading, as a
+  // glitching sensor writes it: the accelerometer at 1e30, the gyroscope at
+  // 1e30, the accelerometer just past the engine's limit. Native, the engine
+  // refuses that one sample; resampled, it must refuse that one sample too,
+  // and every grid sample must be what it is without the row (filtered,
+  // 1e30 rang through seconds of output; interpolated, it spread).
+  const std::string clean = sine_log(100.0, 8.0, {2.0, 3.0});
+  for (const char* cells : {"1e30,0,9.80665,0,0,0", "0,0,9.80665,1e30,0,0", "321,0,0,0,0,0"}) {
+    for (float rate_hz : {12.5f, 500.0f}) {
+      SCOPED_TRACE(std::string(cells) + " at " + std::to_string(rate_hz) + " Hz");
+      const auto spiked = resample_items(with_row(clean, "4.000000", cells), rate_hz);
+      const auto without = resample_items(with_row(clean, "4.000000", ""), rate_hz);
+      Pipeline engine;
+      int64_t last_t_us = -1;
+      std::vector<ImuSample> grid;
+      int passed = 0;
+      for (const SourceItem& it : spiked) {
+        ASSERT_EQ(it.kind, SourceItem::Kind::kImu);
+        EXPECT_GE(it.t_us(), last_t_us);
+        last_t_us = it.t_us();
+        engine.push_imu(it.imu);
+        if (it.imu.t_us == 4000000 && (it.imu.accel_mps2.norm() > 320.0f || it.imu.gyro_rps.norm() > 70.0f)) {
+          ++passed;
+        } else {
+          grid.push_back(it.imu);
+        }
+      }
+      EXPECT_EQ(passed, 1);
+      ASSERT_EQ(grid.size(), without.size());
+      for (size_t i = 0; i < grid.size(); ++i) {
+        ASSERT_EQ(grid[i].t_us, without[i].imu.t_us) << i;
+        ASSERT_EQ(grid[i].accel_mps2.x, without[i].imu.accel_mps2.x) << i;
+        ASSERT_EQ(grid[i].gyro_rps.x, without[i].imu.gyro_rps.x) << i;
+      }
+      EXPECT_EQ(engine.stats().rejected, 1u);
+      EXPECT_EQ(engine.stats().imu_samples, grid.size());
+    }
+  }
 }
 
 }  // namespace
