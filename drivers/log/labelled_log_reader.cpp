@@ -34,6 +34,7 @@ constexpr uint64_t kDefaultSinkShown = 20;
 /// become a megabyte of stderr.
 constexpr std::size_t kQuotedCellChars = 40;
 constexpr double kMicrosPerSecond = 1e6;
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
 /// |t| beyond this would overflow int64 microseconds in t_us.
 constexpr double kMaxAbsTimeS = 9.0e12;
 
@@ -197,6 +198,9 @@ struct LabelledLogReader::Impl {
         begin += newline != nullptr ? length + 1 : length;
         ++line_number;
         if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+        // A UTF-8 byte-order mark (spreadsheet exports on Windows write one)
+        // marks the encoding; it is not part of the first line.
+        if (line_number == 1 && text.substr(0, kUtf8Bom.size()) == kUtf8Bom) text.remove_prefix(kUtf8Bom.size());
         line.number = line_number;
         line.too_long = skipping_long_line;
         line.text = skipping_long_line ? std::string_view() : text;

@@ -63,8 +63,12 @@ class RawInput {
   /// Up to `capacity` bytes; 0 means end of input or a read error (failed()).
   std::size_t read(char* dst, std::size_t capacity) {
     if (file_ != nullptr) {
+      errno = 0;
       const std::size_t got = std::fread(dst, 1, capacity, file_);
-      if (got == 0 && std::ferror(file_)) failed_ = true;
+      if (got == 0 && std::ferror(file_)) {
+        failed_ = true;
+        why_ = errno;  // EISDIR for a directory given as the file, EBADF for a closed stdin
+      }
       return got;
     }
     const std::size_t left = memory_.size() - memory_pos_;
@@ -75,12 +79,17 @@ class RawInput {
   }
 
   bool failed() const { return failed_; }
+  /// "read error", with the system's reason when it gave one.
+  std::string failure() const {
+    return why_ != 0 ? std::string("read error (") + std::strerror(why_) + ")" : std::string("read error");
+  }
 
   void close() {
     if (owns_file_) std::fclose(file_);
     file_ = nullptr;
     owns_file_ = false;
     failed_ = false;
+    why_ = 0;
     memory_.clear();
     memory_pos_ = 0;
   }
@@ -89,6 +98,7 @@ class RawInput {
   std::FILE* file_ = nullptr;
   bool owns_file_ = false;
   bool failed_ = false;
+  int why_ = 0;  ///< errno of the failed read
   std::string memory_;
   std::size_t memory_pos_ = 0;
 };
@@ -118,7 +128,7 @@ class Decoder {
       chunk_len_ += got;
     }
     if (raw_.failed()) {
-      error = "read error";
+      error = raw_.failure();
       return false;
     }
     gzip_ = chunk_len_ >= sizeof kGzipMagic &&
@@ -152,7 +162,7 @@ class Decoder {
       return n;
     }
     const std::size_t got = raw_.read(dst, capacity);
-    if (got == 0 && raw_.failed()) error = "read error";
+    if (got == 0 && raw_.failed()) error = raw_.failure();
     return got;
   }
 
@@ -181,7 +191,7 @@ class Decoder {
       }
       if (finished_) break;
       if (stream_.avail_in == 0 && !refill()) {
-        error = raw_.failed() ? "read error" : "truncated gzip data";
+        error = raw_.failed() ? raw_.failure() : "truncated gzip data";
         break;
       }
       const int rc = inflate(&stream_, Z_NO_FLUSH);

@@ -222,6 +222,27 @@ TEST(LabelledLogReader, CrlfBlankLinesAndFinalLineWithoutNewline) {
   EXPECT_FLOAT_EQ(rows[1].row.accel_mps2.z, 6.0f);
 }
 
+TEST(LabelledLogReader, AUtf8ByteOrderMarkIsNotPartOfTheFirstLine) {
+  // Spreadsheet exports write one; the metadata key, or the `t` of a log
+  // without metadata, must read as without it. Only at the start of the input.
+  for (const std::string& first : {std::string("# k: v\n"), std::string()}) {
+    LabelledLogReader reader;
+    Capture capture;
+    const auto rows = read_memory("\xEF\xBB\xBF" + first + "t,ax,ay,az\n0,1,2,3\n1,4,5,6\n", capture, reader);
+    ASSERT_EQ(rows.size(), 2u) << reader.error();
+    EXPECT_TRUE(capture.messages.empty());
+    if (!first.empty()) {
+      EXPECT_EQ(reader.meta("k"), "v");
+    }
+    EXPECT_EQ(reader.columns().front(), "t");
+  }
+  LabelledLogReader reader;
+  Capture capture;
+  const auto rows = read_memory("t,ax,ay,az\n0,1,2,3\n\xEF\xBB\xBF" "1,4,5,6\n", capture, reader);
+  EXPECT_EQ(rows.size(), 1u);
+  EXPECT_EQ(reader.stats().skipped, 1u);
+}
+
 struct MalformedCase {
   const char* what;
   const char* bad_line;
@@ -313,6 +334,16 @@ TEST(LabelledLogReader, OpenFailsOnMissingFile) {
   EXPECT_FALSE(reader.open("/nonexistent/dir/log.csv"));
   EXPECT_NE(reader.error().find("/nonexistent/dir/log.csv"), std::string::npos);
   EXPECT_NE(reader.error().find("cannot open"), std::string::npos);
+}
+
+TEST(LabelledLogReader, ADirectoryGivenAsTheFileSaysSo) {
+  // fopen() takes a directory for reading; the first read fails with EISDIR,
+  // which the message must say rather than a bare "read error".
+  LabelledLogReader reader;
+  const std::string dir = fs::temp_directory_path().string();
+  EXPECT_FALSE(reader.open(dir));
+  EXPECT_EQ(reader.error().rfind(dir, 0), 0u) << reader.error();
+  EXPECT_NE(reader.error().find("Is a directory"), std::string::npos) << reader.error();
 }
 
 TEST(LabelledLogReader, HeaderWithIncompleteGroupDropsThatGroup) {
