@@ -1,8 +1,11 @@
 #include "apps/kinema/cli_args.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <system_error>
 
 #include "apps/kinema/commands.hpp"
 
@@ -15,33 +18,36 @@ bool Args::flag(const std::string& name) {
   for (size_t i = 0; i < args_.size(); ++i) {
     if (!used_[i] && args_[i] == want) {
       used_[i] = true;
+      taken_.push_back(want);
       return true;
     }
   }
   return false;
 }
 
-bool Args::value(const std::string& name, std::string& out) {
+Args::Found Args::find_value(const std::string& name, std::string& out) {
   const std::string want = "--" + name;
   for (size_t i = 0; i < args_.size(); ++i) {
     if (used_[i]) continue;
-    if (args_[i] == want) {
-      used_[i] = true;
-      if (i + 1 >= args_.size()) {
-        error_ = "option " + want + " needs a value";
-        return false;
-      }
-      used_[i + 1] = true;
-      out = args_[i + 1];
-      return true;
-    }
-    if (args_[i].compare(0, want.size() + 1, want + "=") == 0) {
-      used_[i] = true;
-      out = args_[i].substr(want.size() + 1);
-      return true;
-    }
+    const bool separate = args_[i] == want;
+    if (!separate && args_[i].compare(0, want.size() + 1, want + "=") != 0) continue;
+    used_[i] = true;
+    taken_.push_back(want);
+    if (separate && i + 1 < args_.size()) used_[i + 1] = true;
+    out = !separate ? args_[i].substr(want.size() + 1) : i + 1 < args_.size() ? args_[i + 1] : "";
+    return out.empty() ? Found::kEmpty : Found::kValue;
   }
-  return false;
+  return Found::kAbsent;
+}
+
+bool Args::value(const std::string& name, std::string& out) {
+  std::string text;
+  const Found found = find_value(name, text);
+  // `--json=` or a trailing `--json` is no file name, not "no file".
+  if (found == Found::kEmpty && error_.empty()) error_ = "option --" + name + " needs a value";
+  if (found != Found::kValue) return false;
+  out = text;
+  return true;
 }
 
 std::vector<std::string> Args::positional() {
@@ -50,7 +56,9 @@ std::vector<std::string> Args::positional() {
     if (used_[i]) continue;
     const std::string& a = args_[i];
     if (a.size() > 1 && a[0] == '-') {
-      if (error_.empty()) error_ = "unknown option " + a;
+      const std::string name = a.substr(0, a.find('='));
+      const bool again = std::find(taken_.begin(), taken_.end(), name) != taken_.end();
+      if (error_.empty()) error_ = again ? "option " + name + " given more than once" : "unknown option " + a;
       continue;
     }
     out.push_back(a);
@@ -76,10 +84,14 @@ int print_help(const char* help) {
 
 bool Args::number(const std::string& name, const Range& range, double& out) {
   std::string text;
-  if (!value(name, text)) return true;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  const bool parsed = !text.empty() && end != nullptr && *end == '\0' && std::isfinite(v);
+  if (find_value(name, text) == Found::kAbsent) return true;
+  // Decimal only: strtod would also take " 25", "0x10" and "0x1p4".
+  const char* begin = text.c_str();
+  const char* end = begin + text.size();
+  if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') ++begin;
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(begin, end, v);
+  const bool parsed = ec == std::errc() && ptr == end && std::isfinite(v);
   if (parsed && v >= range.min && v <= range.max && (!range.whole || v == std::floor(v))) {
     out = v;
     return true;

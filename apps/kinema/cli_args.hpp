@@ -13,10 +13,12 @@ class Args {
   Args(int argc, char** argv);
   /// True (and consumed) when `--name` is present.
   bool flag(const std::string& name);
-  /// Takes the value of `--name`; false when absent. A missing value is an error.
+  /// Takes the value of `--name`; false when absent. A missing or empty value
+  /// is an error (false, error() set).
   bool value(const std::string& name, std::string& out);
   /// The positional arguments left after the options were taken; sets error()
-  /// when an unknown option remains. "-" counts as positional (stdin).
+  /// when an unknown option remains (or one given twice: only the first is
+  /// taken). "-" counts as positional (stdin).
   std::vector<std::string> positional();
   /// Takes `--name` as a number in [range.min, range.max] (a whole one when
   /// range.whole) into `out`, which stays as it is when the option is absent.
@@ -40,8 +42,12 @@ class Args {
   bool help() { return flag("help") || flag("h"); }
 
  private:
+  enum class Found { kAbsent, kEmpty, kValue };
+  /// Takes `--name VALUE` or `--name=VALUE` (marked used); kEmpty for an empty or missing value.
+  Found find_value(const std::string& name, std::string& out);
   std::vector<std::string> args_;
   std::vector<bool> used_;
+  std::vector<std::string> taken_;  ///< options taken, as written ("--rate")
   std::string error_;
 };
 

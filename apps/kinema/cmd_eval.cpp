@@ -99,11 +99,6 @@ int eval_attitude(Args& args) {
                 g.inclination_deg);
   }
   if (!json_path.empty()) {
-    std::FILE* f = std::fopen(json_path.c_str(), "w");
-    if (f == nullptr) {
-      std::fprintf(stderr, "kinema eval attitude: cannot write %s\n", json_path.c_str());
-      return kExitBadInput;
-    }
     std::string out = "{\"mode\":\"";
     out += six_axis ? "6d" : "9d";
     out += "\",\"trials\":{";
@@ -124,8 +119,7 @@ int eval_attitude(Args& args) {
       out += json_quote(g.group) + ":" + errors_json(e, "", g.trials);
     }
     out += "}}\n";
-    std::fputs(out.c_str(), f);
-    std::fclose(f);
+    if (!write_text_file(json_path, out, "kinema eval attitude")) return kExitBadInput;
   }
   return kExitOk;
 }

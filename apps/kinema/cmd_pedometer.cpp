@@ -140,6 +140,7 @@ int cmd_pedometer(int argc, char** argv) {
     usage_error = "--speed and --fast are for a recording; a device runs live";
   }
   if (usage_error.empty() && has_speed && fast) usage_error = "--speed and --fast exclude each other";
+  if (usage_error.empty() && !plot_path.empty()) plot_path_usable(plot_path, &usage_error);
   if (!usage_error.empty()) {
     std::fprintf(stderr, "kinema pedometer: %s\n%s", usage_error.c_str(), kHelp);
     return kExitUsage;
@@ -209,9 +210,13 @@ int cmd_pedometer(int argc, char** argv) {
   state = run.final_state;
   draw(true);
   if (tty) std::fputs("\n", stdout);
+  // A read that failed part-way (a truncated .gz) still has its steps: the
+  // summary and the plot are written, then the error; the truth's count is
+  // the whole recording's, so no accuracy is claimed against it.
   if (!run.ok) {
-    std::fprintf(stderr, "kinema pedometer: %s\n", run.error.c_str());
-    return kExitBadInput;
+    run.has_truth = false;
+    run.true_steps = 0;
+    run.true_t_s.clear();
   }
   const eval::StepScore score = eval::score_steps(run);
   double cadence_sum = 0.0;
@@ -242,6 +247,10 @@ int cmd_pedometer(int argc, char** argv) {
       std::fprintf(stderr, "kinema pedometer: %s\n", error.c_str());
       return kExitBadInput;
     }
+  }
+  if (!run.ok) {
+    std::fprintf(stderr, "kinema pedometer: %s\n", run.error.c_str());
+    return kExitBadInput;
   }
   if (dev && !dev->error().empty()) {
     std::fprintf(stderr, "kinema pedometer: %s\n", dev->error().c_str());

@@ -9,6 +9,7 @@
 #include "apps/kinema/attitude_score.hpp"
 #include "apps/kinema/cli_args.hpp"
 #include "apps/kinema/commands.hpp"
+#include "apps/kinema/json_writer.hpp"
 #include "classifiers/training/activity_model_file.hpp"
 
 namespace kinema::cli {
@@ -77,15 +78,11 @@ int eval_activity(Args& args) {
               activity_model_bytes(model->view()));
   std::fputs(eval::format_activity_report(score).c_str(), stdout);
   if (!json_path.empty()) {
-    std::FILE* f = std::fopen(json_path.c_str(), "w");
-    if (f == nullptr) {
-      std::fprintf(stderr, "kinema eval activity: cannot write %s\n", json_path.c_str());
-      return kExitBadInput;
-    }
     char head[64];
     std::snprintf(head, sizeof head, "{\"files\":%zu,\"settle\":%g,\"score\":", scored_files, settle_s);
-    std::fputs((head + eval::activity_score_json(score) + "}\n").c_str(), f);
-    std::fclose(f);
+    if (!write_text_file(json_path, head + eval::activity_score_json(score) + "}\n", "kinema eval activity")) {
+      return kExitBadInput;
+    }
   }
   return kExitOk;
 }

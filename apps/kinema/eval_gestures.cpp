@@ -200,13 +200,7 @@ int eval_gestures(Args& args) {
     json.raw("walk", w.text() + "}");
   }
   if (!json_path.empty()) {
-    std::FILE* f = std::fopen(json_path.c_str(), "w");
-    if (f == nullptr) {
-      std::fprintf(stderr, "kinema eval gestures: cannot write %s\n", json_path.c_str());
-      return kExitBadInput;
-    }
-    std::fputs((json.text() + "}\n").c_str(), f);
-    std::fclose(f);
+    if (!write_text_file(json_path, json.text() + "}\n", "kinema eval gestures")) return kExitBadInput;
   }
   return kExitOk;
 }

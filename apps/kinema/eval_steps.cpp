@@ -135,16 +135,10 @@ int eval_steps(Args& args) {
                 100.0 * sum.files_with_false_steps / sum.files_without_truth, static_cast<long long>(sum.false_steps));
   }
   if (!json_path.empty()) {
-    std::FILE* f = std::fopen(json_path.c_str(), "w");
-    if (f == nullptr) {
-      std::fprintf(stderr, "kinema eval steps: cannot write %s\n", json_path.c_str());
-      return kExitBadInput;
-    }
     std::string out = "{\"summary\":" + summary_json(sum, rate_hz) + ",\"files\":[";
     for (size_t i = 0; i < scores.size(); ++i) out += (i ? "," : "") + score_json(scores[i]);
     out += "]}\n";
-    std::fputs(out.c_str(), f);
-    std::fclose(f);
+    if (!write_text_file(json_path, out, "kinema eval steps")) return kExitBadInput;
   }
   return kExitOk;
 }

@@ -215,17 +215,14 @@ int eval_vertical(Args& args) {
   std::printf(", false alarms %d in %.1f min (%.2f/10 min), mean |altitude error| %.2f m\n", false_alarms, minutes,
               per_10min, mean_abs);
   if (!json_path.empty()) {
-    std::FILE* f = std::fopen(json_path.c_str(), "w");
-    if (f == nullptr) {
-      std::fprintf(stderr, "kinema eval vertical: cannot write %s\n", json_path.c_str());
-      return kExitBadInput;
-    }
     JsonLine sj(nullptr);
     sj.integer("segments", nseg).integer("found", nfound).num("found_pct", nseg ? 100.0 * nfound / nseg : 0.0, 1)
         .raw("per_label", labels_json + "}").integer("false_alarms", false_alarms).num("minutes", minutes, 1)
         .num("false_alarms_per_10min", per_10min, 2).num("altitude_abs_err_m_mean", mean_abs, 2);
-    std::fputs(("{\"files\":" + files_json + "],\"summary\":" + sj.text() + "}}\n").c_str(), f);
-    std::fclose(f);
+    if (!write_text_file(json_path, "{\"files\":" + files_json + "],\"summary\":" + sj.text() + "}}\n",
+                         "kinema eval vertical")) {
+      return kExitBadInput;
+    }
   }
   return kExitOk;
 }

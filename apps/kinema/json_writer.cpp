@@ -1,9 +1,22 @@
 #include "apps/kinema/json_writer.hpp"
 
+#include <cerrno>
 #include <cinttypes>
 #include <cmath>
+#include <cstring>
 
 namespace kinema::cli {
+
+bool write_text_file(const std::string& path, const std::string& text, const char* who) {
+  errno = 0;
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  bool ok = f != nullptr && std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (f != nullptr && std::fclose(f) != 0) ok = false;
+  if (!ok) {
+    std::fprintf(stderr, "%s: cannot write %s (%s)\n", who, path.c_str(), errno != 0 ? std::strerror(errno) : "write error");
+  }
+  return ok;
+}
 
 std::string json_quote(std::string_view s) {
   std::string out;

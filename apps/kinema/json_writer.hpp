@@ -30,6 +30,11 @@ class JsonLine {
   bool first_ = true;
 };
 
+/// Writes `text` to the file `path` (a --json FILE). False, with "WHO: cannot
+/// write PATH (reason)" on stderr, when it cannot be opened, written or closed
+/// (a full disk shows only at the write or the close).
+bool write_text_file(const std::string& path, const std::string& text, const char* who);
+
 /// `s` as a JSON string literal, with quotes and escapes.
 std::string json_quote(std::string_view s);
 

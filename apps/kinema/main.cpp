@@ -1,4 +1,5 @@
 // kinema — command-line driver of the motion-sensing engine.
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -44,21 +45,33 @@ int main(int argc, char** argv) {
     std::printf("kinema %s\n", KINEMA_VERSION);
     return kExitOk;
   }
+  int rc = -1;
   // The host side catches what libraries throw here, at the boundary.
   try {
-    if (std::strcmp(cmd, "events") == 0) return cmd_events(argc - 2, argv + 2);
-    if (std::strcmp(cmd, "attitude") == 0) return cmd_attitude(argc - 2, argv + 2);
-    if (std::strcmp(cmd, "simulate") == 0) return cmd_simulate(argc - 2, argv + 2);
-    if (std::strcmp(cmd, "eval") == 0) return cmd_eval(argc - 2, argv + 2);
+    if (std::strcmp(cmd, "events") == 0) rc = cmd_events(argc - 2, argv + 2);
+    else if (std::strcmp(cmd, "attitude") == 0) rc = cmd_attitude(argc - 2, argv + 2);
+    else if (std::strcmp(cmd, "simulate") == 0) rc = cmd_simulate(argc - 2, argv + 2);
+    else if (std::strcmp(cmd, "eval") == 0) rc = cmd_eval(argc - 2, argv + 2);
     // further commands: one line each, declared in apps/kinema/commands.hpp
-    if (std::strcmp(cmd, "devices") == 0) return cmd_devices(argc - 2, argv + 2);
-    if (std::strcmp(cmd, "pedometer") == 0) return cmd_pedometer(argc - 2, argv + 2);
-    if (std::strcmp(cmd, "train") == 0) return cmd_train(argc - 2, argv + 2);
-    if (std::strcmp(cmd, "export-model") == 0) return cmd_export_model(argc - 2, argv + 2);
+    else if (std::strcmp(cmd, "devices") == 0) rc = cmd_devices(argc - 2, argv + 2);
+    else if (std::strcmp(cmd, "pedometer") == 0) rc = cmd_pedometer(argc - 2, argv + 2);
+    else if (std::strcmp(cmd, "train") == 0) rc = cmd_train(argc - 2, argv + 2);
+    else if (std::strcmp(cmd, "export-model") == 0) rc = cmd_export_model(argc - 2, argv + 2);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "kinema %s: %s\n", cmd, e.what());
     return kExitBadInput;
   }
-  std::fprintf(stderr, "kinema: unknown command '%s'\n\n%s", cmd, kUsage);
-  return kExitUsage;
+  if (rc < 0) {
+    std::fprintf(stderr, "kinema: unknown command '%s'\n\n%s", cmd, kUsage);
+    return kExitUsage;
+  }
+  // Output that did not reach stdout (a full disk, a closed descriptor) is a
+  // failed run, not a success with nothing said.
+  errno = 0;
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
+    const char* why = errno != 0 ? std::strerror(errno) : "write error";
+    if (rc == kExitOk) std::fprintf(stderr, "kinema %s: cannot write stdout (%s)\n", cmd, why);
+    return rc == kExitOk ? kExitBadInput : rc;
+  }
+  return rc;
 }

@@ -108,10 +108,21 @@ bool write_step_plot(const StepPlotData& d, const std::string& png_path, std::st
   try {
     ok = cv::imwrite(png_path, img);
   } catch (const cv::Exception& e) {
-    if (error != nullptr) *error = e.what();
+    if (error != nullptr) *error = "cannot write " + png_path + " (" + e.what() + ")";
     return false;
   }
   if (!ok && error != nullptr) *error = "cannot write " + png_path;
+  return ok;
+}
+
+bool plot_path_usable(const std::string& png_path, std::string* error) {
+  bool ok = false;
+  try {
+    ok = cv::haveImageWriter(png_path);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok && error != nullptr) *error = "--plot " + png_path + ": no image format for that name (give FILE.png)";
   return ok;
 }
 

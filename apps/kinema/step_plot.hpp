@@ -16,6 +16,10 @@ struct StepPlotData {
   std::vector<float> cadence_spm;      ///< ... and value (0 when not walking)
 };
 
+/// Whether OpenCV has an image writer for `png_path`'s extension (checked
+/// before a run, which may take as long as the recording); false with *error set.
+bool plot_path_usable(const std::string& png_path, std::string* error);
+
 /// Draws the plot into a PNG; false with *error set when it cannot be written.
 bool write_step_plot(const StepPlotData& data, const std::string& png_path, std::string* error);
 

@@ -148,14 +148,18 @@ class CliTest : public ::testing::Test {
 
   /// Runs `kinema ARGS` through the shell (ARGS may redirect stdin) and
   /// captures stdout, stderr and the exit status.
-  RunResult run(const std::string& args) const {
-    const fs::path out = path(".stdout"), err = path(".stderr");
+  RunResult run(const std::string& args) const { return run_to(args, path(".stdout").string()); }
+
+  /// run() with stdout going to `out_file` (/dev/full); RunResult::out is
+  /// what it holds then (nothing when it is no regular file).
+  RunResult run_to(const std::string& args, const std::string& out_file) const {
+    const fs::path out = out_file, err = path(".stderr");
     const std::string cmd = std::string("'") + KINEMA_BINARY + "' " + args + " >" + quoted(out) +
                             " 2>" + quoted(err);
     const int status = std::system(cmd.c_str());
     RunResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_text(out);
+    if (fs::is_regular_file(out)) r.out = read_text(out);
     r.err = read_text(err);
     return r;
   }
@@ -245,6 +249,61 @@ TEST_F(CliTest, ABadNumberIsAUsageErrorNamingTheOptionAndItsRange) {
     const RunResult r = run(c.args);
     EXPECT_EQ(r.exit_code, kExitUsage) << "kinema " << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.says), std::string::npos) << "kinema " << c.args << "\n" << r.err;
+  }
+}
+
+TEST_F(CliTest, AnOptionIsGivenOnceWithADecimalValue) {
+  // strtod took " 25", "0x10" (16 Hz) and "0x1p4"; an empty `--json=` wrote
+  // no file and said nothing; a repeated option read as "unknown".
+  const fs::path log = simulate("still", "still.csv");
+  const std::string dir = quoted(dir_);
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {"eval steps --rate 0x10 " + dir, "--rate needs a number from 12.5 to 500 Hz, not '0x10'"},
+      {"eval steps --rate 0x1p5 " + dir, "not '0x1p5'"},
+      {"eval steps --rate ' 25' " + dir, "not ' 25'"},
+      {"eval steps --rate= " + dir, "--rate needs a number from 12.5 to 500 Hz, not ''"},
+      {"eval steps " + dir + " --rate", "--rate needs a number from 12.5 to 500 Hz, not ''"},
+      {"eval steps --rate 25 --rate 50 " + dir, "option --rate given more than once"},
+      {"eval steps --json= " + dir, "option --json needs a value"},
+      {"events --6d --6d " + quoted(log), "option --6d given more than once"},
+      {"events --height-m=1.6 --height-m=1.7 " + quoted(log), "option --height-m given more than once"},
+      {"pedometer --fast --plot= " + quoted(log), "option --plot needs a value"},
+  };
+  for (const auto& c : cases) {
+    const RunResult r = run(c.args);
+    EXPECT_EQ(r.exit_code, kExitUsage) << "kinema " << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << "kinema " << c.args << "\n" << r.err;
+  }
+  // A sign and an exponent are still decimal.
+  EXPECT_EQ(run("events --height-m +1.6 --floor-height 3e0 " + quoted(log)).exit_code, kExitOk);
+}
+
+TEST_F(CliTest, OutputThatCannotBeWrittenIsAFailure) {
+  // A full disk (/dev/full) or a directory as --json FILE: exit 1 with the
+  // reason, never exit 0 with the output lost.
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  const fs::path log = simulate("walk_pocket", "walk.csv");
+  for (const std::string cmd : {"events", "attitude", "pedometer --fast"}) {
+    const RunResult r = run_to(cmd + " " + quoted(log), "/dev/full");
+    EXPECT_EQ(r.exit_code, kExitBadInput) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("cannot write stdout"), std::string::npos) << cmd << ": " << r.err;
+  }
+  const RunResult full = run("eval steps --json /dev/full " + quoted(dir_));
+  EXPECT_EQ(full.exit_code, kExitBadInput) << full.err;
+  EXPECT_NE(full.err.find("cannot write /dev/full (No space left on device)"), std::string::npos) << full.err;
+  EXPECT_NE(full.out.find("accuracy mean"), std::string::npos) << "the table still reaches stdout";
+  const RunResult dir = run("eval steps --json " + quoted(dir_) + " " + quoted(dir_));
+  EXPECT_EQ(dir.exit_code, kExitBadInput) << dir.err;
+  EXPECT_NE(dir.err.find("(Is a directory)"), std::string::npos) << dir.err;
+}
+
+TEST_F(CliTest, ADirectoryAsTheFileSaysSo) {
+  for (const std::string cmd : {"events", "attitude"}) {
+    const RunResult r = run(cmd + " " + quoted(dir_));
+    EXPECT_EQ(r.exit_code, kExitBadInput) << cmd;
+    EXPECT_NE(r.err.find(dir_.string() + ": read error (Is a directory)"), std::string::npos) << cmd << ": " << r.err;
   }
 }
 

@@ -118,4 +118,46 @@ TEST_F(Pedometer, UsageAndInputErrors) {
   EXPECT_EQ(sh(bin() + " pedometer --help").code, kExitOk);
 }
 
+/// `cmd` with its stderr in the output too.
+ShellRun sh_both(const std::string& cmd) { return sh("(" + cmd + " 2>&1)"); }
+
+TEST_F(Pedometer, ATruncatedRecordingStillGetsItsSummaryThenExitsOne) {
+  // A .csv.gz cut at 60 %: the steps read before the cut are counted and
+  // summarised (text and --json), then the error names file and line. The
+  // truth's 90 steps are the whole walk's, so no accuracy is claimed.
+  const std::string gz = (dir_ / "walk.csv.gz").string(), cut = (dir_ / "cut.csv.gz").string();
+  ASSERT_EQ(sh("gzip -c " + log_ + " > " + gz + " && head -c $(( $(wc -c < " + gz + ") * 6 / 10 )) " + gz +
+               " > " + cut).code, kExitOk);
+  const ShellRun text = sh_both(bin() + " pedometer --fast " + cut);
+  EXPECT_EQ(text.code, kExitBadInput) << text.out;
+  const size_t at = text.out.find("summary: ");
+  ASSERT_NE(at, std::string::npos) << text.out;
+  const int steps = std::atoi(text.out.c_str() + at + 9);
+  EXPECT_GT(steps, kTrueSteps / 4) << text.out;
+  EXPECT_LT(steps, kTrueSteps) << text.out;
+  EXPECT_EQ(text.out.find("truth: "), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("cut.csv.gz:"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("truncated gzip data"), std::string::npos) << text.out;
+  const ShellRun json = sh(bin() + " pedometer --fast --json " + cut);
+  EXPECT_EQ(json.code, kExitBadInput);
+  EXPECT_EQ(json_int(json.out, "steps"), steps) << json.out;
+  EXPECT_EQ(json_int(json.out, "true_steps"), -1) << json.out;
+}
+
+TEST_F(Pedometer, APlotNameWithNoImageFormatIsAUsageErrorBeforeTheRun) {
+  // OpenCV picks the format by the extension; without one (or with an
+  // unknown one) imwrite throws. That is found before the replay, not after
+  // a real-time run of the whole recording (this one is not --fast).
+  for (const std::string& name : {std::string("plot"), std::string("plot.pngx"), dir_.string()}) {
+    const ShellRun r = sh_both(bin() + " pedometer --plot " + name + " " + log_);
+    EXPECT_EQ(r.code, kExitUsage) << name << ": " << r.out;
+    EXPECT_NE(r.out.find("--plot " + name + ": no image format"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("summary: "), std::string::npos) << r.out;
+  }
+  // A writable name that cannot be created fails at the end, naming it.
+  const ShellRun r = sh_both(bin() + " pedometer --fast --plot /proc/kinema.png " + log_);
+  EXPECT_EQ(r.code, kExitBadInput) << r.out;
+  EXPECT_NE(r.out.find("cannot write /proc/kinema.png"), std::string::npos) << r.out;
+}
+
 }  // namespace
