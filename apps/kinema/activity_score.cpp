@@ -148,6 +148,7 @@ bool run_activity(const std::string& path, const ActivityClassifierSettings& set
     add_activity_mark(*classifier, e, events);
   };
   cli::replay(reader, pipeline, hooks);
+  cli::report_skipped_rows(reader);
   error = reader.error();
   return error.empty();
 }

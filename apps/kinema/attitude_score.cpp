@@ -84,6 +84,7 @@ TrialScore score_attitude_file(const std::string& path, const PipelineSettings& 
     if (row.has_accel && row.has_truth && row.true_moving == 1) acc.add(pipeline.attitude(), row.true_q);
   };
   cli::replay(reader, pipeline, hooks);
+  cli::report_skipped_rows(reader);
   if (!reader.error().empty()) {
     score.error = reader.error();
     return score;

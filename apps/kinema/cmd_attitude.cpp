@@ -74,7 +74,7 @@ int cmd_attitude(int argc, char** argv) {
   };
   replay(reader, pipeline, hooks);
   std::fflush(stdout);
-  if (reader.stats().skipped > 0) std::fprintf(stderr, "%s\n", reader.summary().c_str());
+  report_skipped_rows(reader);
   if (!reader.error().empty()) {
     std::fprintf(stderr, "kinema attitude: %s\n", reader.error().c_str());
     return kExitBadInput;

@@ -241,7 +241,7 @@ int cmd_events(int argc, char** argv) {
     std::fprintf(stderr, "kinema events: %s\n", reader.error().c_str());
     return kExitBadInput;
   }
-  if (reader.stats().skipped > 0) std::fprintf(stderr, "%s\n", reader.summary().c_str());
+  report_skipped_rows(reader);
   return kExitOk;
 }
 

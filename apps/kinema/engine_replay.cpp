@@ -27,7 +27,7 @@ EngineRun run_engine(const std::string& path, const std::function<void(const log
   EngineRun run;
   run.file = recording_stem(path);
   log::LabelledLogReader reader;
-  reader.set_diagnostic_sink([](const std::string&) {});  // counted by the reader
+  reader.set_diagnostic_sink([](const std::string&) {});  // counted; one summary line per file
   if (!reader.open(path)) {
     run.error = reader.error();
     return run;
@@ -46,6 +46,7 @@ EngineRun run_engine(const std::string& path, const std::function<void(const log
   };
   hooks.on_event = [&](const Event& e) { run.events.push_back(e); };
   cli::replay(reader, engine->pipeline(), hooks);
+  cli::report_skipped_rows(reader);
   if (!reader.error().empty()) {
     run.error = reader.error();
     return run;

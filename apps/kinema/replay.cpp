@@ -1,5 +1,6 @@
 #include "apps/kinema/replay.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 
 namespace kinema::cli {
@@ -67,6 +68,10 @@ void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHook
   }
   pipeline.finish();
   drain();
+}
+
+void report_skipped_rows(const log::LabelledLogReader& reader) {
+  if (reader.stats().skipped > 0) std::fprintf(stderr, "%s\n", reader.summary().c_str());
 }
 
 PipelineSettings settings_for(const source::SampleSource& src, PipelineSettings base) {

@@ -27,6 +27,11 @@ struct ReplayHooks {
 /// in rows of their own ride on the next IMU sample.
 void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHooks& hooks);
 
+/// The reader's summary line on stderr ("NAME: N rows read, M skipped (first
+/// at line L: reason)") when it skipped rows: every command that reads a log,
+/// the evaluations too (whose per-row messages are silenced), says so.
+void report_skipped_rows(const log::LabelledLogReader& reader);
+
 /// Settings for a sample source (a device, or a log read as a source): the
 /// defaults, with the nominal rate the source reports when it knows one.
 PipelineSettings settings_for(const source::SampleSource& src, PipelineSettings base);

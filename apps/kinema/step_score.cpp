@@ -99,6 +99,7 @@ StepRun run_steps_resampled(const std::string& path, const MotionEngineSettings&
   cli::SourceReplayHooks hooks;
   hooks.on_event = [&](const Event& e) { keep_step(run, e); };
   cli::replay_source(resampled, engine->pipeline(), hooks);
+  cli::report_skipped_rows(src.reader());
   finish_run(run, src.reader(), rows, engine->steps().state(), src.error());
   return run;
 }
@@ -124,6 +125,7 @@ StepRun run_steps(log::LabelledLogReader& reader, const MotionEngineSettings& se
     keep_step(run, e);
   };
   cli::replay(reader, engine->pipeline(), hooks);
+  cli::report_skipped_rows(reader);
   finish_run(run, reader, rows, engine->steps().state(), reader.error());
   return run;
 }
@@ -131,7 +133,7 @@ StepRun run_steps(log::LabelledLogReader& reader, const MotionEngineSettings& se
 StepRun run_steps_file(const std::string& path, const MotionEngineSettings& settings, float resample_hz) {
   if (resample_hz > 0.0f) return run_steps_resampled(path, settings, resample_hz);
   log::LabelledLogReader reader;
-  reader.set_diagnostic_sink([](const std::string&) {});  // counted by the reader
+  reader.set_diagnostic_sink([](const std::string&) {});  // counted; one summary line per file
   if (!reader.open(path)) {
     StepRun run;
     run.file = stem(path);

@@ -1,5 +1,6 @@
 #include "drivers/source/resampled_source.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -117,6 +118,20 @@ void ResampledSource::design_filter(float input_dt_s, const Knot& settle_on) {
   }
 }
 
+float ResampledSource::bridge_limit_s() const {
+  float interval_s = 0.0f;
+  if (n_intervals_ > 0) {
+    interval_s = mean_dt_s_;
+  } else if (inner_.imu_rate_hz() > 0.0f) {
+    interval_s = 1.0f / inner_.imu_rate_hz();
+  } else {
+    // No interval known yet: the first one is bridged unless it is a hole at
+    // any rate, as the engine learns its rate from it.
+    return seconds(PipelineStreamSettings{}.attitude_reset_gap_us);
+  }
+  return std::max(settings_.max_bridge_s, settings_.bridge_periods * interval_s);
+}
+
 void ResampledSource::add_input(const ImuSample& s) {
   has_gyro_ = s.has_gyro;
   if (s.has_mag) {
@@ -135,10 +150,13 @@ void ResampledSource::add_input(const ImuSample& s) {
   // The filter's design interval: the source's nominal one when it knows it,
   // else the running mean of the intervals the spline bridges.
   if (first && inner_.imu_rate_hz() > 0.0f) design_filter(1.0f / inner_.imu_rate_hz(), k);
-  if (!first && inner_.imu_rate_hz() <= 0.0f && dt_s > 0.0f && dt_s <= settings_.max_bridge_s) {
+  const bool hole = !first && dt_s > bridge_limit_s();
+  if (!first && !hole && dt_s > 0.0f) {
     ++n_intervals_;
     mean_dt_s_ += (dt_s - mean_dt_s_) / static_cast<float>(n_intervals_);
-    if (std::fabs(mean_dt_s_ - designed_dt_s_) > kRedesignFraction * designed_dt_s_) design_filter(mean_dt_s_, k);
+    if (inner_.imu_rate_hz() <= 0.0f && std::fabs(mean_dt_s_ - designed_dt_s_) > kRedesignFraction * designed_dt_s_) {
+      design_filter(mean_dt_s_, k);
+    }
   }
   if (first) restart_grid(s.t_us);
   if (filtering_) {
@@ -147,7 +165,7 @@ void ResampledSource::add_input(const ImuSample& s) {
       k.gyro_rps = gyro_lp_[i].update(k.gyro_rps);
     }
   }
-  if (dt_s > settings_.max_bridge_s) {
+  if (hole) {
     flush_spline();
     restart_grid(s.t_us);
   }

@@ -23,9 +23,11 @@
 // filter does not see it; neither does it see the extra white noise per
 // sample a wider-band device has, so none is added).
 // Both ways the output grid is uniform: t0 + round(n x 1e6 / rate) us from the
-// first input sample; a hole in the input longer than max_bridge_s is not
-// bridged: the grid starts again after it, so the engine sees (and reports)
-// the hole as it would in the original.
+// first input sample; a hole in the input (longer than max_bridge_s and than
+// bridge_periods input intervals: the engine's own gap rule) is not bridged:
+// the grid starts again after it, so the engine sees (and reports) the hole
+// as it would in the original. A slow input's every interval is no hole:
+// 12.5 Hz data (80 ms apart) goes up to 500 Hz through its spline.
 // The accelerometer and the gyroscope are resampled alike. A magnetometer
 // reading rides on the first output sample at or after its time (magnetometers run at their own,
 // lower rates; the latest reading wins when several fall in one output
@@ -61,6 +63,12 @@ struct ResampleSettings {
   /// to ~0.02 s; a step's lobe lasts ~0.25 s, so 0.05 s of spline through it
   /// keeps its shape).
   float max_bridge_s = 0.05f;
+  /// ... or, when longer, this many input intervals (the measured mean one;
+  /// before one is measured, the nominal one, else any first interval under
+  /// the engine's attitude_reset_gap_us). Default: the engine's gap_periods
+  /// (5), so that what the engine would take as a GAP in the original is one
+  /// here, and a 12.5 Hz input's 80 ms intervals are bridged, not each a hole.
+  float bridge_periods = PipelineStreamSettings{}.gap_periods;
   /// IMU samples beyond these magnitudes (or not finite) pass through
   /// unresampled, for the engine to refuse (above). Defaults: the engine's
   /// own (PipelineStreamSettings), m/s^2 and rad/s.
@@ -104,6 +112,8 @@ class ResampledSource final : public SampleSource {
   /// Designs the anti-alias sections for an input interval; the first design
   /// settles them on `settle_on`.
   void design_filter(float input_dt_s, const Knot& settle_on);
+  /// The longest input interval the spline bridges now, s (max_bridge_s, bridge_periods).
+  float bridge_limit_s() const;
   void restart_grid(int64_t t_us);
   /// (b - a) / (t_b - t_a), per sensor.
   static Knot slope(const Knot& a, const Knot& b);
@@ -120,7 +130,7 @@ class ResampledSource final : public SampleSource {
   bool filtering_ = false;
   BiquadLowpass accel_lp_[2], gyro_lp_[2];  ///< two sections: a 4th-order Butterworth
   float designed_dt_s_ = 0.0f;
-  float mean_dt_s_ = 0.0f;
+  float mean_dt_s_ = 0.0f;    ///< mean of the bridged input intervals, s
   int64_t n_intervals_ = 0;
   int64_t n_inputs_ = 0;
   int64_t last_input_t_us_ = 0;

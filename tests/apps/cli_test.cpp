@@ -637,6 +637,31 @@ TEST_F(CliTest, EvalStepsRateResamplesWithinTheIssuesRange) {
   }
 }
 
+TEST_F(CliTest, EvaluationsSayWhichRowsOfAFileTheySkipped) {
+  // The evaluations silence the reader's per-row messages; the rows were
+  // still skipped, and each file that lost some says how many and where,
+  // natively and resampled alike.
+  const fs::path data = path("walks");
+  fs::create_directories(data);
+  const Table walk = parse_csv(read_text(simulate("walk_pocket", "walk.csv")));
+  std::string text = "# true_steps: 90\n";
+  for (size_t c = 0; c < walk.header.size(); ++c) text += (c ? "," : "") + walk.header[c];
+  text += "\n";
+  for (size_t i = 0; i < walk.rows.size(); ++i) {
+    for (size_t c = 0; c < walk.rows[i].size(); ++c) {
+      text += (c ? "," : "") + (i == 500 && walk.header[c] == "ax" ? std::string("nan") : walk.rows[i][c]);
+    }
+    text += "\n";
+  }
+  write_text(data / "walk.csv", text);
+  const std::string says = (data / "walk.csv").string() + ": " + std::to_string(walk.rows.size() - 1) +
+                           " rows read, 1 skipped (first at line 503: not a finite number)";
+  for (const std::string args : {"eval steps", "eval steps --rate 25", "eval gestures", "eval vertical"}) {
+    const RunResult r = run(args + " " + quoted(data));
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << ": " << r.err;
+  }
+}
+
 TEST_F(CliTest, EvalAttitudeWithoutRecordingsExitsOne) {
   const fs::path empty = path("empty");
   fs::create_directories(empty);

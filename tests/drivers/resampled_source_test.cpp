@@ -130,6 +130,36 @@ TEST(ResampledSource, UpsamplingFollowsTheSignalSmoothly) {
   EXPECT_NEAR(amplitude(out, 1.0), 1.0, 0.01);
 }
 
+TEST(ResampledSource, ASlowInputIsUpsampledNotCutAtEverySample) {
+  // 12.5 Hz data (80 ms apart, as wearables log) to 500 Hz: each interval is
+  // longer than max_bridge_s, but it is the input's own interval, not a
+  // hole. Before, every sample restarted the grid: the output was the 12.5 Hz
+  // samples themselves, which the engine (told 500 Hz) read as a GAP each,
+  // and a walk counted 0 steps.
+  for (bool nominal : {true, false}) {
+    SCOPED_TRACE(nominal);
+    const std::string log = sine_log(12.5, 8.0, {1.0, 1.0}, 0.0, nominal);
+    const auto out = resample(log, 500.0f);
+    expect_uniform(out, 2000);
+    EXPECT_NEAR(out.size(), (8.0 - 0.08) * 500.0, 3.0);
+    EXPECT_NEAR(amplitude(out, 1.0), 1.0, 0.02);
+    // A hole of 1 s in it (the engine's GAP at any rate) is still one.
+    const size_t from = log.find("\n3.040000,"), to = log.find("\n4.000000,");
+    ASSERT_NE(from, std::string::npos);
+    ASSERT_NE(to, std::string::npos);
+    const auto holed = resample(log.substr(0, from) + log.substr(to), 500.0f);
+    int holes = 0;
+    for (size_t i = 1; i < holed.size(); ++i) {
+      const int64_t dt_us = holed[i].t_us - holed[i - 1].t_us;
+      if (dt_us != 2000) {
+        ++holes;
+        EXPECT_GT(dt_us, 900000) << i;
+      }
+    }
+    EXPECT_EQ(holes, 1);
+  }
+}
+
 TEST(ResampledSource, BarometerAndMagnetometerPassThroughAndHolesStay) {
   const std::string log =
       "# format: kinema-log 1\n"
