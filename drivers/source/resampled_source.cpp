@@ -49,14 +49,14 @@ bool ResampledSource::plausible(const ImuSample& s) const {
   return within(s.accel_mps2, settings_.max_accel_mps2) && (!s.has_gyro || within(s.gyro_rps, settings_.max_gyro_rps));
 }
 
-void ResampledSource::push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro) {
+void ResampledSource::push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro, bool has_gyro) {
   release_held_until(t_us);
   SourceItem item;
   item.kind = SourceItem::Kind::kImu;
   item.imu.t_us = t_us;
   item.imu.accel_mps2 = accel;
-  item.imu.has_gyro = has_gyro_;
-  if (has_gyro_) item.imu.gyro_rps = gyro;
+  item.imu.has_gyro = has_gyro;
+  if (has_gyro) item.imu.gyro_rps = gyro;
   if (pending_mag_ && t_us >= pending_mag_t_us_) {
     item.imu.has_mag = true;
     item.imu.mag_ut = pending_mag_ut_;
@@ -75,7 +75,8 @@ void ResampledSource::emit_segment(bool last) {
     if (t_us > b.t_us || (t_us == b.t_us && !last)) break;
     const float s = h_s > 0.0f ? seconds(t_us - a.t_us) / h_s : 0.0f;
     push_output(t_us, hermite(a.accel_mps2, tangent_[0].accel_mps2, b.accel_mps2, tangent_[1].accel_mps2, s, h_s),
-                hermite(a.gyro_rps, tangent_[0].gyro_rps, b.gyro_rps, tangent_[1].gyro_rps, s, h_s));
+                hermite(a.gyro_rps, tangent_[0].gyro_rps, b.gyro_rps, tangent_[1].gyro_rps, s, h_s),
+                a.has_gyro && b.has_gyro);
     ++grid_n_;
   }
 }
@@ -133,7 +134,6 @@ float ResampledSource::bridge_limit_s() const {
 }
 
 void ResampledSource::add_input(const ImuSample& s) {
-  has_gyro_ = s.has_gyro;
   if (s.has_mag) {
     pending_mag_ = true;
     pending_mag_ut_ = s.mag_ut;
@@ -142,7 +142,13 @@ void ResampledSource::add_input(const ImuSample& s) {
   Knot k;
   k.t_us = s.t_us;
   k.accel_mps2 = s.accel_mps2;
-  k.gyro_rps = s.has_gyro ? s.gyro_rps : Vec3{};
+  if (s.has_gyro) {
+    last_gyro_rps_ = s.gyro_rps;
+    last_gyro_t_us_ = s.t_us;
+    gyro_seen_ = true;
+  }
+  k.has_gyro = gyro_seen_ && seconds(s.t_us - last_gyro_t_us_) <= bridge_limit_s();
+  k.gyro_rps = last_gyro_rps_;
   const bool first = n_inputs_ == 0;
   const float dt_s = first ? 0.0f : seconds(s.t_us - last_input_t_us_);
   ++n_inputs_;

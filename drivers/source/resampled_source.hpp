@@ -28,7 +28,11 @@
 // the grid starts again after it, so the engine sees (and reports) the hole
 // as it would in the original. A slow input's every interval is no hole:
 // 12.5 Hz data (80 ms apart) goes up to 500 Hz through its spline.
-// The accelerometer and the gyroscope are resampled alike. A magnetometer
+// The accelerometer and the gyroscope are resampled alike. An IMU sample
+// without a gyroscope reading (its cells empty) carries the last reading
+// through the filter and the spline, as a missing sample is bridged (a zero
+// in its place would drag the rate towards 0 there); once the readings have
+// stopped for longer than a hole, the output has none either. A magnetometer
 // reading rides on the first output sample at or after its time (magnetometers run at their own,
 // lower rates; the latest reading wins when several fall in one output
 // period). Barometer samples and issues pass through at their own times, in
@@ -97,6 +101,7 @@ class ResampledSource final : public SampleSource {
   struct Knot {
     int64_t t_us = 0;
     Vec3 accel_mps2, gyro_rps;
+    bool has_gyro = false;  ///< a reading at most a hole old (gyro_rps: the last one)
   };
   void add_input(const ImuSample& s);
   /// Output samples from the spline segment knots_[0] -> knots_[1]: grid times
@@ -108,7 +113,7 @@ class ResampledSource final : public SampleSource {
   void release_held_until(int64_t t_us);
   /// Whether the engine would take `s` (finite, within the plausible magnitudes).
   bool plausible(const ImuSample& s) const;
-  void push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro);
+  void push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro, bool has_gyro);
   /// Designs the anti-alias sections for an input interval; the first design
   /// settles them on `settle_on`.
   void design_filter(float input_dt_s, const Knot& settle_on);
@@ -134,7 +139,9 @@ class ResampledSource final : public SampleSource {
   int64_t n_intervals_ = 0;
   int64_t n_inputs_ = 0;
   int64_t last_input_t_us_ = 0;
-  bool has_gyro_ = false;
+  Vec3 last_gyro_rps_;  ///< the latest gyroscope reading, held across samples without one
+  int64_t last_gyro_t_us_ = 0;
+  bool gyro_seen_ = false;
 
   // Spline segment: its two knots (filtered values) and their tangents (the
   // same struct holding d/dt per second); n_knots_ of them held.

@@ -160,6 +160,37 @@ TEST(ResampledSource, ASlowInputIsUpsampledNotCutAtEverySample) {
   }
 }
 
+TEST(ResampledSource, ARowWithoutAGyroscopeReadingIsNoZeroRate) {
+  // A turn at a steady 1 rad/s, 100 Hz, with every 10th row's gyroscope
+  // cells empty (a log merged from sensors that do not always both deliver),
+  // and none at all from 4 s on. Before, a missing reading entered the
+  // filter and the spline as 0: the rate read 0.9 at 12.5 Hz and dipped
+  // towards 0 at 500 Hz, each output sample claiming a reading, also after
+  // the gyroscope had stopped. Now a missing reading is bridged like a
+  // missing sample, and once they have stopped the output has none.
+  std::string log = "# format: kinema-log 1\n# rate_hz: 100\nt,ax,ay,az,gx,gy,gz\n";
+  char line[96];
+  for (int i = 0; i < 600; ++i) {
+    const bool reading = i % 10 != 9 && i < 400;
+    std::snprintf(line, sizeof line, reading ? "%.2f,0,0,9.80665,0,0,1\n" : "%.2f,0,0,9.80665,,,\n", i / 100.0);
+    log += line;
+  }
+  for (float rate_hz : {12.5f, 500.0f}) {
+    SCOPED_TRACE(rate_hz);
+    const auto out = resample(log, rate_hz);
+    ASSERT_GT(out.size(), 10u);
+    for (const ImuSample& s : out) {
+      if (s.t_us < 3900000) {
+        ASSERT_TRUE(s.has_gyro) << s.t_us;
+        ASSERT_NEAR(s.gyro_rps.z, 1.0f, 1e-4f) << s.t_us;
+      }
+      if (s.t_us > 4100000) {
+        ASSERT_FALSE(s.has_gyro) << s.t_us;
+      }
+    }
+  }
+}
+
 TEST(ResampledSource, BarometerAndMagnetometerPassThroughAndHolesStay) {
   const std::string log =
       "# format: kinema-log 1\n"
