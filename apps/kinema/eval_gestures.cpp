@@ -86,6 +86,12 @@ int eval_gestures(Args& args) {
     std::fprintf(stderr, "kinema eval gestures: no recordings (.csv, .csv.gz) in %s\n", pos[0].c_str());
     return kExitBadInput;
   }
+  // --walk's files are listed first: an empty DIR2 must not pass as "0 gestures".
+  const std::vector<std::string> walks = walk ? eval::list_recordings(walk_dir) : std::vector<std::string>{};
+  if (walk && walks.empty()) {
+    std::fprintf(stderr, "kinema eval gestures: no recordings (.csv, .csv.gz) in %s\n", walk_dir.c_str());
+    return kExitBadInput;
+  }
   std::vector<FileGestures> per;
   std::map<std::string, int> class_counts;
   for (const std::string& f : files) {
@@ -96,6 +102,10 @@ int eval_gestures(Args& args) {
     }
     per.push_back(gestures_of(run));
     ++class_counts[per.back().truth];
+  }
+  if (per.empty()) {
+    std::fprintf(stderr, "kinema eval gestures: no recording in %s could be read\n", pos[0].c_str());
+    return kExitBadInput;
   }
   int shake_n = 0, shake_hit = 0, other_n = 0, other_hit = 0;
   int pick_n = 0, pick_flick = 0, circle_n = 0, circle_flick = 0;
@@ -180,16 +190,22 @@ int eval_gestures(Args& args) {
       .num("pick_up_files_with_flick_pct", pct(pick_flick, pick_n), 1)
       .num("circle_files_with_flick_pct", pct(circle_flick, circle_n), 1);
   if (walk) {
-    const std::vector<std::string> walks = eval::list_recordings(walk_dir);
     int64_t gestures = 0;
     double seconds = 0.0;
     int nfiles = 0;
     for (const std::string& f : walks) {
       const eval::EngineRun run = eval::run_engine(f);
-      if (!run.ok) continue;
+      if (!run.ok) {
+        std::fprintf(stderr, "kinema eval gestures: %s: skipped (%s)\n", f.c_str(), run.error.c_str());
+        continue;
+      }
       ++nfiles;
       seconds += run.last_t_s - run.first_t_s;
       for (const Event& e : run.events) gestures += e.cls == EventClass::kGesture;
+    }
+    if (nfiles == 0) {
+      std::fprintf(stderr, "kinema eval gestures: no recording in %s could be read\n", walk_dir.c_str());
+      return kExitBadInput;
     }
     const double per_10min = seconds > 0.0 ? gestures / (seconds / kSecondsPer10Min) : 0.0;
     std::printf("walk: %d files, %.1f min, %lld gestures, %.2f per 10 min\n", nfiles, seconds / kSecondsPerMinute,

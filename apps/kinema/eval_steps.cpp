@@ -116,7 +116,10 @@ int eval_steps(Args& args) {
     std::fflush(stdout);
     scores.push_back(std::move(s));
   }
-  if (scores.empty()) return kExitBadInput;
+  if (scores.empty()) {
+    std::fprintf(stderr, "kinema eval steps: no recording in %s could be read\n", pos[0].c_str());
+    return kExitBadInput;
+  }
   const eval::StepSummary sum = eval::summarise_steps(scores);
   std::printf("\nfiles %d  true %lld  counted %lld\n", sum.files, static_cast<long long>(sum.true_steps),
               static_cast<long long>(sum.counted_steps));

@@ -90,6 +90,7 @@ int eval_vertical(Args& args) {
   double seconds = 0.0;
   std::vector<double> errors;
   std::string files_json = "[";
+  int read_files = 0;
   for (const std::string& path : files) {
     std::vector<double> tp, hp;
     std::vector<Segment> segs;
@@ -121,6 +122,7 @@ int eval_vertical(Args& args) {
       std::fprintf(stderr, "kinema eval vertical: %s: skipped (%s)\n", path.c_str(), run.error.c_str());
       continue;
     }
+    ++read_files;
     // Altitude reports: VERTICAL, FLOOR and END, by time (stable, as the reference sorts).
     std::vector<AltitudeReport> alts;
     std::vector<const Event*> moves;
@@ -194,6 +196,10 @@ int eval_vertical(Args& args) {
     fj.str("file", path).raw("segments", segs_json + "]").integer("false_alarms", file_false)
         .raw("false_alarm_times", false_times + "]");
     files_json += (files_json.size() > 1 ? "," : "") + fj.text() + "}";
+  }
+  if (read_files == 0) {
+    std::fprintf(stderr, "kinema eval vertical: no recording in %s could be read\n", pos[0].c_str());
+    return kExitBadInput;
   }
   int nseg = 0, nfound = 0;
   for (int i = 0; i < 4; ++i) {

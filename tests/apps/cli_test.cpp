@@ -662,6 +662,34 @@ TEST_F(CliTest, EvaluationsSayWhichRowsOfAFileTheySkipped) {
   }
 }
 
+TEST_F(CliTest, ABadRecordingIsSkippedAndNoneReadableIsAFailure) {
+  // One bad file among good ones: named, skipped, the rest scored. Only bad
+  // files (or an empty --walk DIR2): exit 1 with a message, not a summary of
+  // zeros ("0 false alarms, 0.00 per 10 min") that reads as a perfect score.
+  const fs::path good = path("good"), bad = path("bad"), none = path("none");
+  fs::create_directories(good);
+  fs::create_directories(bad);
+  fs::create_directories(none);
+  simulate("walk_pocket", "good/walk.csv");
+  write_text(good / "broken.csv", "no header here\n1,2,3\n");
+  write_text(bad / "broken.csv", "no header here\n1,2,3\n");
+  const RunResult mixed = run("eval steps " + quoted(good));
+  EXPECT_EQ(mixed.exit_code, kExitOk) << mixed.err;
+  EXPECT_NE(mixed.err.find((good / "broken.csv").string() + ": skipped"), std::string::npos) << mixed.err;
+  EXPECT_NE(mixed.out.find("\nwalk_pocket "), std::string::npos) << mixed.out;
+  for (const std::string kind : {"steps", "gestures", "vertical"}) {
+    const RunResult r = run("eval " + kind + " " + quoted(bad));
+    EXPECT_EQ(r.exit_code, kExitBadInput) << kind << ": " << r.out;
+    EXPECT_NE(r.err.find("no recording in " + bad.string() + " could be read"), std::string::npos) << kind << ": " << r.err;
+  }
+  const RunResult empty_walk = run("eval gestures --walk " + quoted(none) + " " + quoted(good));
+  EXPECT_EQ(empty_walk.exit_code, kExitBadInput) << empty_walk.out;
+  EXPECT_NE(empty_walk.err.find("no recordings (.csv, .csv.gz) in " + none.string()), std::string::npos) << empty_walk.err;
+  const RunResult bad_walk = run("eval gestures --walk " + quoted(bad) + " " + quoted(good));
+  EXPECT_EQ(bad_walk.exit_code, kExitBadInput) << bad_walk.out;
+  EXPECT_NE(bad_walk.err.find((bad / "broken.csv").string() + ": skipped"), std::string::npos) << bad_walk.err;
+}
+
 TEST_F(CliTest, EvalAttitudeWithoutRecordingsExitsOne) {
   const fs::path empty = path("empty");
   fs::create_directories(empty);
