@@ -47,16 +47,24 @@ std::string sine_log(double rate_hz, double duration_s, const Tone& tone, double
   return log;
 }
 
-std::vector<ImuSample> resample(const std::string& log, float rate_hz) {
+/// Every item the resampled source hands out, in order.
+std::vector<SourceItem> resample_items(const std::string& log, float rate_hz) {
   source::LogSampleSource in;
   EXPECT_TRUE(in.open_memory(log, "sine.csv"));
   source::ResampleSettings rs;
   rs.rate_hz = rate_hz;
   source::ResampledSource out(in, rs);
   EXPECT_FLOAT_EQ(out.imu_rate_hz(), rate_hz);
-  std::vector<ImuSample> samples;
+  std::vector<SourceItem> items;
   SourceItem item;
-  while (out.next(item)) {
+  while (out.next(item)) items.push_back(item);
+  return items;
+}
+
+/// The IMU samples of resample_items.
+std::vector<ImuSample> resample(const std::string& log, float rate_hz) {
+  std::vector<ImuSample> samples;
+  for (const SourceItem& item : resample_items(log, rate_hz)) {
     if (item.kind == SourceItem::Kind::kImu) samples.push_back(item.imu);
   }
   return samples;
@@ -254,17 +262,6 @@ std::string with_row(const std::string& log, const std::string& t_text, const st
   return log.substr(0, at + 1) + (cells.empty() ? "" : t_text + "," + cells + "\n") + log.substr(end + 1);
 }
 
-std::vector<SourceItem> resample_items(const std::string& log, float rate_hz) {
-  source::LogSampleSource in;
-  EXPECT_TRUE(in.open_memory(log, "spike.csv"));
-  source::ResampleSettings rs;
-  rs.rate_hz = rate_hz;
-  source::ResampledSource out(in, rs);
-  std::vector<SourceItem> items;
-  SourceItem item;
-  while (out.next(item)) items.push_back(item);
-  return items;
-}
 
 TEST(ResampledSource, ASampleTheEngineRefusesPassesThroughAndTheRestIsUntouched) {
   // One row of a 100 Hz walk-like tone with an implausible reading, as a
