@@ -1,8 +1,11 @@
 #include "apps/kinema/step_score.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <system_error>
 #include <memory>
 
 #include "apps/kinema/replay.hpp"
@@ -66,10 +69,19 @@ void finish_run(StepRun& run, const log::LabelledLogReader& reader, const RowTal
   run.position = reader.meta("position");
   run.final_state = state;
   run.duration_s = rows.t1_s - rows.t0_s;
+  // '# true_steps:' is a count: strtoll read "1e2" as 1 (accuracy -25) and
+  // "abc" as 0. Anything else is reported and the event=step rows count.
   const std::string meta_steps = reader.meta("true_steps");
-  run.has_truth = !meta_steps.empty() || !run.true_t_s.empty();
-  run.true_steps = meta_steps.empty() ? static_cast<int64_t>(run.true_t_s.size())
-                                      : std::strtoll(meta_steps.c_str(), nullptr, 10);
+  int64_t meta_count = -1;
+  const char* end = meta_steps.data() + meta_steps.size();
+  const auto [ptr, ec] = std::from_chars(meta_steps.data(), end, meta_count);
+  const bool meta_ok = !meta_steps.empty() && ec == std::errc() && ptr == end && meta_count >= 0;
+  if (!meta_steps.empty() && !meta_ok) {
+    std::fprintf(stderr, "%s: '# true_steps: %s' is no count of steps; ignored (%zu event=step rows)\n",
+                 reader.name().c_str(), meta_steps.c_str(), run.true_t_s.size());
+  }
+  run.has_truth = meta_ok || !run.true_t_s.empty();
+  run.true_steps = meta_ok ? meta_count : static_cast<int64_t>(run.true_t_s.size());
   std::sort(run.true_t_s.begin(), run.true_t_s.end());
   std::stable_sort(run.detected.begin(), run.detected.end(),
                    [](const DetectedStep& a, const DetectedStep& b) { return a.t_s < b.t_s; });

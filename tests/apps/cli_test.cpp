@@ -690,6 +690,23 @@ TEST_F(CliTest, ABadRecordingIsSkippedAndNoneReadableIsAFailure) {
   EXPECT_NE(bad_walk.err.find((bad / "broken.csv").string() + ": skipped"), std::string::npos) << bad_walk.err;
 }
 
+TEST_F(CliTest, AMalformedTrueStepCountIsReportedAndTheStepRowsCount) {
+  // strtoll read '# true_steps: 1e2' as 1 (accuracy -25) and 'abc' as 0.
+  const fs::path data = path("walks");
+  fs::create_directories(data);
+  std::string text = read_text(simulate("walk_pocket", "walk.csv"));
+  const size_t at = text.find("# true_steps: 90\n");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 17, "# true_steps: 1e2\n");
+  write_text(data / "walk.csv", text);
+  const fs::path json = path("steps.json");
+  const RunResult r = run("eval steps --json " + quoted(json) + " " + quoted(data));
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  EXPECT_NE(r.err.find("walk.csv: '# true_steps: 1e2' is no count of steps; ignored (90 event=step rows)"),
+            std::string::npos) << r.err;
+  EXPECT_NE(read_text(json).find("\"true\":90,"), std::string::npos) << read_text(json);
+}
+
 TEST_F(CliTest, EvalAttitudeWithoutRecordingsExitsOne) {
   const fs::path empty = path("empty");
   fs::create_directories(empty);
