@@ -66,8 +66,9 @@ bool take_device_args(Args& args, DeviceArgs& out, std::string& error) {
     error = args.error();
     return false;
   }
-  if (!out.present && (baro || drdy)) {
-    error = "--baro and --drdy need --device";
+  // A recording is read whole: --duration given with a FILE was ignored without a word.
+  if (!out.present && (baro || drdy || out.duration_s > 0.0)) {
+    error = "--baro, --drdy and --duration need --device";
     return false;
   }
   return args.error().empty() || (error = args.error(), false);
