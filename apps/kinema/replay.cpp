@@ -1,19 +1,51 @@
 #include "apps/kinema/replay.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
 namespace kinema::cli {
 
-PipelineSettings settings_for(const log::LabelledLogReader& reader, PipelineSettings base) {
-  if (base.imu_rate_hz <= 0.0f) {
-    const std::string rate = reader.meta("rate_hz");
-    char* end = nullptr;
-    const double rate_hz = std::strtod(rate.c_str(), &end);
-    if (!rate.empty() && end != nullptr && *end == '\0' && rate_hz > 0.0) {
-      base.imu_rate_hz = static_cast<float>(rate_hz);
+namespace {
+
+/// The log's `# rate_hz:`, 0 when absent or no rate (1e300 would reach the engine as an infinite float).
+float meta_rate_hz(const log::LabelledLogReader& reader) {
+  const std::string rate = reader.meta("rate_hz");
+  char* end = nullptr;
+  const double rate_hz = std::strtod(rate.c_str(), &end);
+  const bool ok = !rate.empty() && end != nullptr && *end == '\0' && rate_hz > 0.0 &&
+                  std::isfinite(static_cast<float>(rate_hz));
+  return ok ? static_cast<float>(rate_hz) : 0.0f;
+}
+
+/// Says once on stderr when the log's `# rate_hz:` is far from what its IMU
+/// intervals show (source::NominalRateCheck): the engine is told the
+/// metadata's rate, and on 100 Hz data marked 10000 it reports a GAP at every
+/// sample (engine/pipeline does not re-learn a rate it is given), so its
+/// figures are wrong; not silently.
+class WarnOnWrongRate {
+ public:
+  explicit WarnOnWrongRate(const log::LabelledLogReader& reader) : reader_(reader), check_(meta_rate_hz(reader)) {}
+  void imu_row(int64_t t_us) {
+    if (seen_ && check_.add(t_us - last_us_) && check_.wrong()) {
+      std::fprintf(stderr, "%s: '# rate_hz: %s' but its samples come at %.1f Hz; the engine runs on the metadata's\n",
+                   reader_.name().c_str(), reader_.meta("rate_hz").c_str(), check_.measured_hz());
     }
+    seen_ = true;
+    last_us_ = t_us;
   }
+
+ private:
+  const log::LabelledLogReader& reader_;
+  source::NominalRateCheck check_;
+  bool seen_ = false;
+  int64_t last_us_ = 0;
+};
+
+}  // namespace
+
+PipelineSettings settings_for(const log::LabelledLogReader& reader, PipelineSettings base) {
+  if (base.imu_rate_hz <= 0.0f) base.imu_rate_hz = meta_rate_hz(reader);
   return base;
 }
 
@@ -36,6 +68,7 @@ void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHook
   log::LogRow row;
   bool pending_mag = false;
   Vec3 pending_mag_ut;
+  WarnOnWrongRate rate_check(reader);
   while (reader.next(row)) {
     if (row.has_pressure) {
       BaroSample b;
@@ -45,6 +78,7 @@ void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHook
     }
     bool imu_pushed = false;
     if (row.has_accel) {
+      rate_check.imu_row(row.t_us);
       ImuSample s;
       s.t_us = row.t_us;
       s.accel_mps2 = row.accel_mps2;

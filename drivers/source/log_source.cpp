@@ -1,5 +1,6 @@
 #include "drivers/source/log_source.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 
@@ -57,7 +58,10 @@ void LogSampleSource::after_open() {
   const std::string rate = reader_.meta("rate_hz");
   char* end = nullptr;
   const double hz = std::strtod(rate.c_str(), &end);
-  if (!rate.empty() && end != nullptr && *end == '\0' && hz > 0.0) rate_hz_ = static_cast<float>(hz);
+  // 1e300 is no rate either: it would reach the engine as an infinite float.
+  if (!rate.empty() && end != nullptr && *end == '\0' && hz > 0.0 && std::isfinite(static_cast<float>(hz))) {
+    rate_hz_ = static_cast<float>(hz);
+  }
 }
 
 bool LogSampleSource::next(SourceItem& item) {

@@ -15,6 +15,7 @@ constexpr float kButterworth4InvQ[2] = {1.84775907f, 0.76536686f};
 /// The filter is redesigned when the measured input interval moves by more than this fraction.
 constexpr float kRedesignFraction = 0.01f;
 
+
 Vec3 hermite(const Vec3& p0, const Vec3& m0, const Vec3& p1, const Vec3& m1, float s, float h_s) {
   const float s2 = s * s, s3 = s2 * s;
   const float h00 = 2.0f * s3 - 3.0f * s2 + 1.0f, h10 = s3 - 2.0f * s2 + s;
@@ -151,6 +152,7 @@ void ResampledSource::add_input(const ImuSample& s) {
   k.gyro_rps = last_gyro_rps_;
   const bool first = n_inputs_ == 0;
   const float dt_s = first ? 0.0f : seconds(s.t_us - last_input_t_us_);
+  const int64_t last_t_us_before = last_input_t_us_;
   ++n_inputs_;
   last_input_t_us_ = s.t_us;
   // The filter's design interval: the source's nominal one when it knows it,
@@ -160,7 +162,11 @@ void ResampledSource::add_input(const ImuSample& s) {
   if (!first && !hole && dt_s > 0.0f) {
     ++n_intervals_;
     mean_dt_s_ += (dt_s - mean_dt_s_) / static_cast<float>(n_intervals_);
-    if (inner_.imu_rate_hz() <= 0.0f && std::fabs(mean_dt_s_ - designed_dt_s_) > kRedesignFraction * designed_dt_s_) {
+    // '# rate_hz: 10000' on 100 Hz data put the cut-off at 1/100 of its place:
+    // a wrong nominal rate gives way to the measured one.
+    nominal_check_.add(s.t_us - last_t_us_before);
+    const bool measured_design = inner_.imu_rate_hz() <= 0.0f || nominal_check_.wrong();
+    if (measured_design && std::fabs(mean_dt_s_ - designed_dt_s_) > kRedesignFraction * designed_dt_s_) {
       design_filter(mean_dt_s_, k);
     }
   }

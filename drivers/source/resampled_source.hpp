@@ -131,11 +131,13 @@ class ResampledSource final : public SampleSource {
   bool ended_ = false;
 
   // Anti-alias filter (two sections per sensor): designed on the source's
-  // nominal interval, or on the measured mean one when it has none.
+  // nominal interval, or on the measured mean one when it has none or the
+  // measured one contradicts it.
   bool filtering_ = false;
   BiquadLowpass accel_lp_[2], gyro_lp_[2];  ///< two sections: a 4th-order Butterworth
   float designed_dt_s_ = 0.0f;
   float mean_dt_s_ = 0.0f;    ///< mean of the bridged input intervals, s
+  NominalRateCheck nominal_check_{inner_.imu_rate_hz()};  ///< whether the source's nominal rate holds
   int64_t n_intervals_ = 0;
   int64_t n_inputs_ = 0;
   int64_t last_input_t_us_ = 0;

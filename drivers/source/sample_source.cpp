@@ -17,4 +17,16 @@ const char* source_error_name(SourceError e) {
   return "unknown";
 }
 
+bool NominalRateCheck::add(int64_t interval_us) {
+  if (nominal_hz_ <= 0.0f || n_ >= kSkipped + kIntervals || interval_us <= 0) return false;
+  if (n_++ < kSkipped) return false;
+  sum_us_ += interval_us;
+  if (n_ < kSkipped + kIntervals) return false;
+  constexpr double kUsPerS = 1e6;
+  measured_hz_ = kUsPerS * kIntervals / static_cast<double>(sum_us_);
+  const double ratio = nominal_hz_ / measured_hz_;
+  wrong_ = ratio > kMismatch || ratio < 1.0 / kMismatch;
+  return true;
+}
+
 }  // namespace kinema::source

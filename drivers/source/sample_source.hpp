@@ -57,6 +57,34 @@ struct SourceItem {
   }
 };
 
+/// Whether a nominal IMU rate (log metadata) agrees with the samples: the
+/// mean of kIntervals intervals after the first kSkipped against it. A rate
+/// off by more than kMismatch either way is wrong, not jitter (phones drift
+/// by a few %; the mean, as some deliver in bursts: an Oxford Samsung file's
+/// median interval reads 300 Hz, its mean 225, nominal 200); the first ones
+/// skipped, as phones log them at another rate (Oxford's Pixel files: 10 at
+/// 50 Hz, then 200 Hz).
+class NominalRateCheck {
+ public:
+  static constexpr int kSkipped = 16;
+  static constexpr int kIntervals = 256;
+  static constexpr float kMismatch = 1.5f;
+  /// nominal_hz <= 0: nothing to check.
+  explicit NominalRateCheck(float nominal_hz) : nominal_hz_(nominal_hz) {}
+  /// One interval between IMU samples; true once, when the judgement is made.
+  bool add(int64_t interval_us);
+  bool wrong() const { return wrong_; }
+  /// The mean interval's rate, Hz, once judged.
+  double measured_hz() const { return measured_hz_; }
+
+ private:
+  float nominal_hz_;
+  int64_t sum_us_ = 0;
+  int n_ = 0;
+  bool wrong_ = false;
+  double measured_hz_ = 0.0;
+};
+
 /// Counters every source keeps, for END and for tests.
 struct SourceStats {
   uint64_t imu_samples = 0;

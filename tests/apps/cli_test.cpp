@@ -709,6 +709,32 @@ TEST_F(CliTest, AMalformedTrueStepCountIsReportedAndTheStepRowsCount) {
   EXPECT_NE(read_text(json).find("\"true\":90,"), std::string::npos) << read_text(json);
 }
 
+TEST_F(CliTest, ARateTheSamplesContradictIsSaidAndNoRateIsIgnored) {
+  // '# rate_hz: 10000' on 100 Hz data: the engine, told 10000 Hz, reports a
+  // GAP at every sample and counts no step; that is said on stderr (the
+  // engine keeps a rate it is given). '# rate_hz: 1e300' is no rate at all
+  // (an infinite float in the engine, the same GAP at every sample): ignored,
+  // the rate is learnt from the samples.
+  std::string text = read_text(simulate("walk_pocket", "walk.csv"));
+  const size_t at = text.find("# rate_hz: 100\n");
+  ASSERT_NE(at, std::string::npos);
+  std::string wrong = text, huge = text;
+  wrong.replace(at, 15, "# rate_hz: 10000\n");
+  huge.replace(at, 15, "# rate_hz: 1e300\n");
+  write_text(path("wrong.csv"), wrong);
+  write_text(path("huge.csv"), huge);
+  const RunResult w = run("events --only STEP " + quoted(path("wrong.csv")));
+  EXPECT_EQ(w.exit_code, kExitOk) << w.err;
+  EXPECT_NE(w.err.find("wrong.csv: '# rate_hz: 10000' but its samples come at 100.0 Hz"), std::string::npos) << w.err;
+  const RunResult h = run("events --only STEP " + quoted(path("huge.csv")));
+  EXPECT_EQ(h.exit_code, kExitOk) << h.err;
+  EXPECT_TRUE(h.err.empty()) << h.err;
+  const std::vector<std::string> lines = check_event_stream(h.out);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(field(lines.back(), "gaps"), "0") << lines.back();
+  EXPECT_NEAR(number(lines.back(), "steps"), 90.0, 3.0) << lines.back();
+}
+
 TEST_F(CliTest, EvalAttitudeWithoutRecordingsExitsOne) {
   const fs::path empty = path("empty");
   fs::create_directories(empty);

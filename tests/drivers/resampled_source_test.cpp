@@ -199,6 +199,20 @@ TEST(ResampledSource, ARowWithoutAGyroscopeReadingIsNoZeroRate) {
   }
 }
 
+TEST(ResampledSource, ANominalRateTheSamplesContradictGivesWay) {
+  // 100 Hz data marked '# rate_hz: 10000': the anti-alias filter designed on
+  // the nominal interval put its cut-off (0.4 x 25 Hz) 100 times too low and
+  // took a 2 Hz walk-like tone out. Marked 0.5 Hz, the same the other way.
+  for (const char* nominal : {"10000", "0.5"}) {
+    SCOPED_TRACE(nominal);
+    std::string log = sine_log(100.0, 12.0, {2.0, 1.0}, 0.0, false);
+    log.insert(log.find('\n') + 1, std::string("# rate_hz: ") + nominal + "\n");
+    const auto out = resample(log, 25.0f);
+    expect_uniform(out, 40000);
+    EXPECT_NEAR(amplitude(out, 6.0), 1.0, 0.03);
+  }
+}
+
 TEST(ResampledSource, BarometerAndMagnetometerPassThroughAndHolesStay) {
   const std::string log =
       "# format: kinema-log 1\n"
