@@ -82,16 +82,22 @@ int print_help(const char* help) {
   return kExitOk;
 }
 
-bool Args::number(const std::string& name, const Range& range, double& out) {
-  std::string text;
-  if (find_value(name, text) == Found::kAbsent) return true;
-  // Decimal only: strtod would also take " 25", "0x10" and "0x1p4".
+bool parse_decimal(const std::string& text, double& out) {
   const char* begin = text.c_str();
   const char* end = begin + text.size();
   if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') ++begin;
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(begin, end, v);
-  const bool parsed = ec == std::errc() && ptr == end && std::isfinite(v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v)) return false;
+  out = v;
+  return true;
+}
+
+bool Args::number(const std::string& name, const Range& range, double& out) {
+  std::string text;
+  if (find_value(name, text) == Found::kAbsent) return true;
+  double v = 0.0;
+  const bool parsed = parse_decimal(text, v);
   if (parsed && v >= range.min && v <= range.max && (!range.whole || v == std::floor(v))) {
     out = v;
     return true;

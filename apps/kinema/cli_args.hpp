@@ -59,6 +59,10 @@ class Args {
 int run_kind_command(int argc, char** argv, const char* help,
                      const std::function<int(const std::string& kind, Args& args)>& run);
 
+/// A finite decimal number ("25", "+1.6", "3e0"), the whole text; false for
+/// anything else: strtod would also take " 25", "0x10" and "0x1p4".
+bool parse_decimal(const std::string& text, double& out);
+
 /// `help` on stdout; kExitOk (a command's answer to --help).
 int print_help(const char* help);
 

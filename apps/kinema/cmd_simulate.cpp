@@ -5,7 +5,6 @@
 //
 // Exit codes as in commands.hpp: 0 written, 1 write failure, 2 bad usage.
 #include <cerrno>
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -51,16 +50,6 @@ int usage_error(const std::string& message) {
   return kExitUsage;
 }
 
-bool parse_double(const std::string& text, double* value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (errno != 0 || *end != '\0' || !std::isfinite(v)) return false;
-  *value = v;
-  return true;
-}
-
 bool parse_u64(const std::string& text, uint64_t* value) {
   if (text.empty() || text[0] == '-' || text[0] == '+') return false;
   constexpr int kBase = 10;
@@ -96,7 +85,7 @@ int cmd_simulate(int argc, char** argv) {
                                 NumberOption{"baro-rate", &settings.baro_rate_hz},
                                 NumberOption{"start", &settings.start_s},
                                 NumberOption{"duration", &settings.duration_s}}) {
-    if (args.value(o.name, text) && !parse_double(text, o.value))
+    if (args.value(o.name, text) && !parse_decimal(text, *o.value))
       return usage_error("bad value '" + text + "' for --" + o.name);
   }
   const std::vector<std::string> positional = args.positional();

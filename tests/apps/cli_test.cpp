@@ -270,6 +270,7 @@ TEST_F(CliTest, AnOptionIsGivenOnceWithADecimalValue) {
       {"events --6d --6d " + quoted(log), "option --6d given more than once"},
       {"events --height-m=1.6 --height-m=1.7 " + quoted(log), "option --height-m given more than once"},
       {"pedometer --fast --plot= " + quoted(log), "option --plot needs a value"},
+      {"simulate still --rate 0x10", "bad value '0x10' for --rate"},
       {"events --duration 5 " + quoted(log), "--baro, --drdy and --duration need --device"},
       {"pedometer --fast --duration 5 " + quoted(log), "--baro, --drdy and --duration need --device"},
   };
