@@ -90,6 +90,7 @@ int eval_vertical(Args& args) {
   double seconds = 0.0;
   std::vector<double> errors;
   std::string files_json = "[";
+  int read_files = 0;
   for (const std::string& path : files) {
     std::vector<double> tp, hp;
     std::vector<Segment> segs;
@@ -121,6 +122,7 @@ int eval_vertical(Args& args) {
       std::fprintf(stderr, "kinema eval vertical: %s: skipped (%s)\n", path.c_str(), run.error.c_str());
       continue;
     }
+    ++read_files;
     // Altitude reports: VERTICAL, FLOOR and END, by time (stable, as the reference sorts).
     std::vector<AltitudeReport> alts;
     std::vector<const Event*> moves;
@@ -195,6 +197,10 @@ int eval_vertical(Args& args) {
         .raw("false_alarm_times", false_times + "]");
     files_json += (files_json.size() > 1 ? "," : "") + fj.text() + "}";
   }
+  if (read_files == 0) {
+    std::fprintf(stderr, "kinema eval vertical: no recording in %s could be read\n", pos[0].c_str());
+    return kExitBadInput;
+  }
   int nseg = 0, nfound = 0;
   for (int i = 0; i < 4; ++i) {
     nseg += per_label_n[i];
@@ -215,17 +221,14 @@ int eval_vertical(Args& args) {
   std::printf(", false alarms %d in %.1f min (%.2f/10 min), mean |altitude error| %.2f m\n", false_alarms, minutes,
               per_10min, mean_abs);
   if (!json_path.empty()) {
-    std::FILE* f = std::fopen(json_path.c_str(), "w");
-    if (f == nullptr) {
-      std::fprintf(stderr, "kinema eval vertical: cannot write %s\n", json_path.c_str());
-      return kExitBadInput;
-    }
     JsonLine sj(nullptr);
     sj.integer("segments", nseg).integer("found", nfound).num("found_pct", nseg ? 100.0 * nfound / nseg : 0.0, 1)
         .raw("per_label", labels_json + "}").integer("false_alarms", false_alarms).num("minutes", minutes, 1)
         .num("false_alarms_per_10min", per_10min, 2).num("altitude_abs_err_m_mean", mean_abs, 2);
-    std::fputs(("{\"files\":" + files_json + "],\"summary\":" + sj.text() + "}}\n").c_str(), f);
-    std::fclose(f);
+    if (!write_text_file(json_path, "{\"files\":" + files_json + "],\"summary\":" + sj.text() + "}}\n",
+                         "kinema eval vertical")) {
+      return kExitBadInput;
+    }
   }
   return kExitOk;
 }

@@ -1,5 +1,6 @@
 #include "drivers/source/resampled_source.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -13,6 +14,7 @@ constexpr double kUsPerS = 1e6;
 constexpr float kButterworth4InvQ[2] = {1.84775907f, 0.76536686f};
 /// The filter is redesigned when the measured input interval moves by more than this fraction.
 constexpr float kRedesignFraction = 0.01f;
+
 
 Vec3 hermite(const Vec3& p0, const Vec3& m0, const Vec3& p1, const Vec3& m1, float s, float h_s) {
   const float s2 = s * s, s3 = s2 * s;
@@ -34,21 +36,28 @@ void ResampledSource::restart_grid(int64_t t_us) {
   n_knots_ = 0;
 }
 
-void ResampledSource::release_baro_until(int64_t t_us) {
-  while (!held_baro_.empty() && held_baro_.front().baro.t_us <= t_us) {
-    out_.push_back(held_baro_.front());
-    held_baro_.pop_front();
+void ResampledSource::release_held_until(int64_t t_us) {
+  while (!held_.empty() && held_.front().t_us() <= t_us) {
+    out_.push_back(held_.front());
+    held_.pop_front();
   }
 }
 
-void ResampledSource::push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro) {
-  release_baro_until(t_us);
+bool ResampledSource::plausible(const ImuSample& s) const {
+  const auto within = [](const Vec3& v, float max) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && v.norm_sq() <= max * max;
+  };
+  return within(s.accel_mps2, settings_.max_accel_mps2) && (!s.has_gyro || within(s.gyro_rps, settings_.max_gyro_rps));
+}
+
+void ResampledSource::push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro, bool has_gyro) {
+  release_held_until(t_us);
   SourceItem item;
   item.kind = SourceItem::Kind::kImu;
   item.imu.t_us = t_us;
   item.imu.accel_mps2 = accel;
-  item.imu.has_gyro = has_gyro_;
-  if (has_gyro_) item.imu.gyro_rps = gyro;
+  item.imu.has_gyro = has_gyro;
+  if (has_gyro) item.imu.gyro_rps = gyro;
   if (pending_mag_ && t_us >= pending_mag_t_us_) {
     item.imu.has_mag = true;
     item.imu.mag_ut = pending_mag_ut_;
@@ -67,7 +76,8 @@ void ResampledSource::emit_segment(bool last) {
     if (t_us > b.t_us || (t_us == b.t_us && !last)) break;
     const float s = h_s > 0.0f ? seconds(t_us - a.t_us) / h_s : 0.0f;
     push_output(t_us, hermite(a.accel_mps2, tangent_[0].accel_mps2, b.accel_mps2, tangent_[1].accel_mps2, s, h_s),
-                hermite(a.gyro_rps, tangent_[0].gyro_rps, b.gyro_rps, tangent_[1].gyro_rps, s, h_s));
+                hermite(a.gyro_rps, tangent_[0].gyro_rps, b.gyro_rps, tangent_[1].gyro_rps, s, h_s),
+                a.has_gyro && b.has_gyro);
     ++grid_n_;
   }
 }
@@ -110,8 +120,21 @@ void ResampledSource::design_filter(float input_dt_s, const Knot& settle_on) {
   }
 }
 
+float ResampledSource::bridge_limit_s() const {
+  float interval_s = 0.0f;
+  if (n_intervals_ > 0) {
+    interval_s = mean_dt_s_;
+  } else if (inner_.imu_rate_hz() > 0.0f) {
+    interval_s = 1.0f / inner_.imu_rate_hz();
+  } else {
+    // No interval known yet: the first one is bridged unless it is a hole at
+    // any rate, as the engine learns its rate from it.
+    return seconds(PipelineStreamSettings{}.attitude_reset_gap_us);
+  }
+  return std::max(settings_.max_bridge_s, settings_.bridge_periods * interval_s);
+}
+
 void ResampledSource::add_input(const ImuSample& s) {
-  has_gyro_ = s.has_gyro;
   if (s.has_mag) {
     pending_mag_ = true;
     pending_mag_ut_ = s.mag_ut;
@@ -120,18 +143,32 @@ void ResampledSource::add_input(const ImuSample& s) {
   Knot k;
   k.t_us = s.t_us;
   k.accel_mps2 = s.accel_mps2;
-  k.gyro_rps = s.has_gyro ? s.gyro_rps : Vec3{};
+  if (s.has_gyro) {
+    last_gyro_rps_ = s.gyro_rps;
+    last_gyro_t_us_ = s.t_us;
+    gyro_seen_ = true;
+  }
+  k.has_gyro = gyro_seen_ && seconds(s.t_us - last_gyro_t_us_) <= bridge_limit_s();
+  k.gyro_rps = last_gyro_rps_;
   const bool first = n_inputs_ == 0;
   const float dt_s = first ? 0.0f : seconds(s.t_us - last_input_t_us_);
+  const int64_t last_t_us_before = last_input_t_us_;
   ++n_inputs_;
   last_input_t_us_ = s.t_us;
   // The filter's design interval: the source's nominal one when it knows it,
   // else the running mean of the intervals the spline bridges.
   if (first && inner_.imu_rate_hz() > 0.0f) design_filter(1.0f / inner_.imu_rate_hz(), k);
-  if (!first && inner_.imu_rate_hz() <= 0.0f && dt_s > 0.0f && dt_s <= settings_.max_bridge_s) {
+  const bool hole = !first && dt_s > bridge_limit_s();
+  if (!first && !hole && dt_s > 0.0f) {
     ++n_intervals_;
     mean_dt_s_ += (dt_s - mean_dt_s_) / static_cast<float>(n_intervals_);
-    if (std::fabs(mean_dt_s_ - designed_dt_s_) > kRedesignFraction * designed_dt_s_) design_filter(mean_dt_s_, k);
+    // '# rate_hz: 10000' on 100 Hz data put the cut-off at 1/100 of its place:
+    // a wrong nominal rate gives way to the measured one.
+    nominal_check_.add(s.t_us - last_t_us_before);
+    const bool measured_design = inner_.imu_rate_hz() <= 0.0f || nominal_check_.wrong();
+    if (measured_design && std::fabs(mean_dt_s_ - designed_dt_s_) > kRedesignFraction * designed_dt_s_) {
+      design_filter(mean_dt_s_, k);
+    }
   }
   if (first) restart_grid(s.t_us);
   if (filtering_) {
@@ -140,7 +177,7 @@ void ResampledSource::add_input(const ImuSample& s) {
       k.gyro_rps = gyro_lp_[i].update(k.gyro_rps);
     }
   }
-  if (dt_s > settings_.max_bridge_s) {
+  if (hole) {
     flush_spline();
     restart_grid(s.t_us);
   }
@@ -167,12 +204,14 @@ bool ResampledSource::next(SourceItem& item) {
     if (!inner_.next(in)) {
       ended_ = true;
       flush_spline();
-      release_baro_until(INT64_MAX);
+      release_held_until(INT64_MAX);
       break;
     }
     switch (in.kind) {
-      case SourceItem::Kind::kImu: add_input(in.imu); break;
-      case SourceItem::Kind::kBaro: held_baro_.push_back(in); break;
+      case SourceItem::Kind::kImu:
+        if (plausible(in.imu)) add_input(in.imu); else held_.push_back(in);
+        break;
+      case SourceItem::Kind::kBaro: held_.push_back(in); break;
       case SourceItem::Kind::kIssue: out_.push_back(in); break;
     }
   }

@@ -23,14 +23,26 @@
 // filter does not see it; neither does it see the extra white noise per
 // sample a wider-band device has, so none is added).
 // Both ways the output grid is uniform: t0 + round(n x 1e6 / rate) us from the
-// first input sample; a hole in the input longer than max_bridge_s is not
-// bridged: the grid starts again after it, so the engine sees (and reports)
-// the hole as it would in the original.
-// The accelerometer and the gyroscope are resampled alike. A magnetometer
+// first input sample; a hole in the input (longer than max_bridge_s and than
+// bridge_periods input intervals: the engine's own gap rule) is not bridged:
+// the grid starts again after it, so the engine sees (and reports) the hole
+// as it would in the original. A slow input's every interval is no hole:
+// 12.5 Hz data (80 ms apart) goes up to 500 Hz through its spline.
+// The accelerometer and the gyroscope are resampled alike. An IMU sample
+// without a gyroscope reading (its cells empty) carries the last reading
+// through the filter and the spline, as a missing sample is bridged (a zero
+// in its place would drag the rate towards 0 there); once the readings have
+// stopped for longer than a hole, the output has none either. A magnetometer
 // reading rides on the first output sample at or after its time (magnetometers run at their own,
 // lower rates; the latest reading wins when several fall in one output
 // period). Barometer samples and issues pass through at their own times, in
 // time order with the output IMU samples.
+// An IMU sample the engine will refuse (non-finite, or beyond its plausible
+// magnitudes) is kept out of the filter and the spline and passes through
+// as it is, at its own time: the engine refuses and counts it as it would at
+// the input rate. Filtered, one 1e30 spike would ring through seconds of
+// output (all refused, or plausible and wrong), and interpolated it would
+// spread over the samples around it.
 //
 // Host side (drivers/): nothing throws out of this interface.
 #pragma once
@@ -40,6 +52,7 @@
 
 #include "drivers/source/sample_source.hpp"
 #include "engine/lowpass.hpp"
+#include "engine/pipeline.hpp"
 
 namespace kinema::source {
 
@@ -54,6 +67,17 @@ struct ResampleSettings {
   /// to ~0.02 s; a step's lobe lasts ~0.25 s, so 0.05 s of spline through it
   /// keeps its shape).
   float max_bridge_s = 0.05f;
+  /// ... or, when longer, this many input intervals (the measured mean one;
+  /// before one is measured, the nominal one, else any first interval under
+  /// the engine's attitude_reset_gap_us). Default: the engine's gap_periods
+  /// (5), so that what the engine would take as a GAP in the original is one
+  /// here, and a 12.5 Hz input's 80 ms intervals are bridged, not each a hole.
+  float bridge_periods = PipelineStreamSettings{}.gap_periods;
+  /// IMU samples beyond these magnitudes (or not finite) pass through
+  /// unresampled, for the engine to refuse (above). Defaults: the engine's
+  /// own (PipelineStreamSettings), m/s^2 and rad/s.
+  float max_accel_mps2 = PipelineStreamSettings{}.max_accel_mps2;
+  float max_gyro_rps = PipelineStreamSettings{}.max_gyro_rps;
 };
 
 class ResampledSource final : public SampleSource {
@@ -77,6 +101,7 @@ class ResampledSource final : public SampleSource {
   struct Knot {
     int64_t t_us = 0;
     Vec3 accel_mps2, gyro_rps;
+    bool has_gyro = false;  ///< a reading at most a hole old (gyro_rps: the last one)
   };
   void add_input(const ImuSample& s);
   /// Output samples from the spline segment knots_[0] -> knots_[1]: grid times
@@ -84,12 +109,16 @@ class ResampledSource final : public SampleSource {
   void emit_segment(bool last);
   /// The last segment (one-sided tangent at its end), before a hole or the end.
   void flush_spline();
-  /// Hands out the held barometer samples up to t_us, in order.
-  void release_baro_until(int64_t t_us);
-  void push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro);
+  /// Hands out the held items (barometer samples, refused IMU samples) up to t_us, in order.
+  void release_held_until(int64_t t_us);
+  /// Whether the engine would take `s` (finite, within the plausible magnitudes).
+  bool plausible(const ImuSample& s) const;
+  void push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro, bool has_gyro);
   /// Designs the anti-alias sections for an input interval; the first design
   /// settles them on `settle_on`.
   void design_filter(float input_dt_s, const Knot& settle_on);
+  /// The longest input interval the spline bridges now, s (max_bridge_s, bridge_periods).
+  float bridge_limit_s() const;
   void restart_grid(int64_t t_us);
   /// (b - a) / (t_b - t_a), per sensor.
   static Knot slope(const Knot& a, const Knot& b);
@@ -98,19 +127,23 @@ class ResampledSource final : public SampleSource {
   ResampleSettings settings_;
   SourceStats stats_;
   std::deque<SourceItem> out_;       ///< ready to hand out
-  std::deque<SourceItem> held_baro_; ///< barometer samples waiting for the IMU grid to pass them
+  std::deque<SourceItem> held_;      ///< barometer and refused IMU samples waiting for the IMU grid to pass them
   bool ended_ = false;
 
   // Anti-alias filter (two sections per sensor): designed on the source's
-  // nominal interval, or on the measured mean one when it has none.
+  // nominal interval, or on the measured mean one when it has none or the
+  // measured one contradicts it.
   bool filtering_ = false;
   BiquadLowpass accel_lp_[2], gyro_lp_[2];  ///< two sections: a 4th-order Butterworth
   float designed_dt_s_ = 0.0f;
-  float mean_dt_s_ = 0.0f;
+  float mean_dt_s_ = 0.0f;    ///< mean of the bridged input intervals, s
+  NominalRateCheck nominal_check_{inner_.imu_rate_hz()};  ///< whether the source's nominal rate holds
   int64_t n_intervals_ = 0;
   int64_t n_inputs_ = 0;
   int64_t last_input_t_us_ = 0;
-  bool has_gyro_ = false;
+  Vec3 last_gyro_rps_;  ///< the latest gyroscope reading, held across samples without one
+  int64_t last_gyro_t_us_ = 0;
+  bool gyro_seen_ = false;
 
   // Spline segment: its two knots (filtered values) and their tangents (the
   // same struct holding d/dt per second); n_knots_ of them held.

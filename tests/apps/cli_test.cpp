@@ -148,14 +148,18 @@ class CliTest : public ::testing::Test {
 
   /// Runs `kinema ARGS` through the shell (ARGS may redirect stdin) and
   /// captures stdout, stderr and the exit status.
-  RunResult run(const std::string& args) const {
-    const fs::path out = path(".stdout"), err = path(".stderr");
+  RunResult run(const std::string& args) const { return run_to(args, path(".stdout").string()); }
+
+  /// run() with stdout going to `out_file` (/dev/full); RunResult::out is
+  /// what it holds then (nothing when it is no regular file).
+  RunResult run_to(const std::string& args, const std::string& out_file) const {
+    const fs::path out = out_file, err = path(".stderr");
     const std::string cmd = std::string("'") + KINEMA_BINARY + "' " + args + " >" + quoted(out) +
                             " 2>" + quoted(err);
     const int status = std::system(cmd.c_str());
     RunResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_text(out);
+    if (fs::is_regular_file(out)) r.out = read_text(out);
     r.err = read_text(err);
     return r;
   }
@@ -245,6 +249,64 @@ TEST_F(CliTest, ABadNumberIsAUsageErrorNamingTheOptionAndItsRange) {
     const RunResult r = run(c.args);
     EXPECT_EQ(r.exit_code, kExitUsage) << "kinema " << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.says), std::string::npos) << "kinema " << c.args << "\n" << r.err;
+  }
+}
+
+TEST_F(CliTest, AnOptionIsGivenOnceWithADecimalValue) {
+  // strtod took " 25", "0x10" (16 Hz) and "0x1p4"; an empty `--json=` wrote
+  // no file and said nothing; a repeated option read as "unknown".
+  const fs::path log = simulate("still", "still.csv");
+  const std::string dir = quoted(dir_);
+  const struct {
+    std::string args, says;
+  } cases[] = {
+      {"eval steps --rate 0x10 " + dir, "--rate needs a number from 12.5 to 500 Hz, not '0x10'"},
+      {"eval steps --rate 0x1p5 " + dir, "not '0x1p5'"},
+      {"eval steps --rate ' 25' " + dir, "not ' 25'"},
+      {"eval steps --rate= " + dir, "--rate needs a number from 12.5 to 500 Hz, not ''"},
+      {"eval steps " + dir + " --rate", "--rate needs a number from 12.5 to 500 Hz, not ''"},
+      {"eval steps --rate 25 --rate 50 " + dir, "option --rate given more than once"},
+      {"eval steps --json= " + dir, "option --json needs a value"},
+      {"events --6d --6d " + quoted(log), "option --6d given more than once"},
+      {"events --height-m=1.6 --height-m=1.7 " + quoted(log), "option --height-m given more than once"},
+      {"pedometer --fast --plot= " + quoted(log), "option --plot needs a value"},
+      {"simulate still --rate 0x10", "bad value '0x10' for --rate"},
+      {"events --duration 5 " + quoted(log), "--baro, --drdy and --duration need --device"},
+      {"pedometer --fast --duration 5 " + quoted(log), "--baro, --drdy and --duration need --device"},
+  };
+  for (const auto& c : cases) {
+    const RunResult r = run(c.args);
+    EXPECT_EQ(r.exit_code, kExitUsage) << "kinema " << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << "kinema " << c.args << "\n" << r.err;
+  }
+  // A sign and an exponent are still decimal.
+  EXPECT_EQ(run("events --height-m +1.6 --floor-height 3e0 " + quoted(log)).exit_code, kExitOk);
+}
+
+TEST_F(CliTest, OutputThatCannotBeWrittenIsAFailure) {
+  // A full disk (/dev/full) or a directory as --json FILE: exit 1 with the
+  // reason, never exit 0 with the output lost.
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  const fs::path log = simulate("walk_pocket", "walk.csv");
+  for (const std::string cmd : {"events", "attitude", "pedometer --fast"}) {
+    const RunResult r = run_to(cmd + " " + quoted(log), "/dev/full");
+    EXPECT_EQ(r.exit_code, kExitBadInput) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("cannot write stdout"), std::string::npos) << cmd << ": " << r.err;
+  }
+  const RunResult full = run("eval steps --json /dev/full " + quoted(dir_));
+  EXPECT_EQ(full.exit_code, kExitBadInput) << full.err;
+  EXPECT_NE(full.err.find("cannot write /dev/full (No space left on device)"), std::string::npos) << full.err;
+  EXPECT_NE(full.out.find("accuracy mean"), std::string::npos) << "the table still reaches stdout";
+  const RunResult dir = run("eval steps --json " + quoted(dir_) + " " + quoted(dir_));
+  EXPECT_EQ(dir.exit_code, kExitBadInput) << dir.err;
+  EXPECT_NE(dir.err.find("(Is a directory)"), std::string::npos) << dir.err;
+}
+
+TEST_F(CliTest, ADirectoryAsTheFileSaysSo) {
+  for (const std::string cmd : {"events", "attitude"}) {
+    const RunResult r = run(cmd + " " + quoted(dir_));
+    EXPECT_EQ(r.exit_code, kExitBadInput) << cmd;
+    EXPECT_NE(r.err.find(dir_.string() + ": read error (Is a directory)"), std::string::npos) << cmd << ": " << r.err;
   }
 }
 
@@ -576,6 +638,102 @@ TEST_F(CliTest, EvalStepsRateResamplesWithinTheIssuesRange) {
     EXPECT_EQ(r.exit_code, kExitUsage) << bad << ": " << r.err;
     EXPECT_NE(r.err.find("--rate"), std::string::npos) << r.err;
   }
+}
+
+TEST_F(CliTest, EvaluationsSayWhichRowsOfAFileTheySkipped) {
+  // The evaluations silence the reader's per-row messages; the rows were
+  // still skipped, and each file that lost some says how many and where,
+  // natively and resampled alike.
+  const fs::path data = path("walks");
+  fs::create_directories(data);
+  const Table walk = parse_csv(read_text(simulate("walk_pocket", "walk.csv")));
+  std::string text = "# true_steps: 90\n";
+  for (size_t c = 0; c < walk.header.size(); ++c) text += (c ? "," : "") + walk.header[c];
+  text += "\n";
+  for (size_t i = 0; i < walk.rows.size(); ++i) {
+    for (size_t c = 0; c < walk.rows[i].size(); ++c) {
+      text += (c ? "," : "") + (i == 500 && walk.header[c] == "ax" ? std::string("nan") : walk.rows[i][c]);
+    }
+    text += "\n";
+  }
+  write_text(data / "walk.csv", text);
+  const std::string says = (data / "walk.csv").string() + ": " + std::to_string(walk.rows.size() - 1) +
+                           " rows read, 1 skipped (first at line 503: not a finite number)";
+  for (const std::string args : {"eval steps", "eval steps --rate 25", "eval gestures", "eval vertical"}) {
+    const RunResult r = run(args + " " + quoted(data));
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << ": " << r.err;
+  }
+}
+
+TEST_F(CliTest, ABadRecordingIsSkippedAndNoneReadableIsAFailure) {
+  // One bad file among good ones: named, skipped, the rest scored. Only bad
+  // files (or an empty --walk DIR2): exit 1 with a message, not a summary of
+  // zeros ("0 false alarms, 0.00 per 10 min") that reads as a perfect score.
+  const fs::path good = path("good"), bad = path("bad"), none = path("none");
+  fs::create_directories(good);
+  fs::create_directories(bad);
+  fs::create_directories(none);
+  simulate("walk_pocket", "good/walk.csv");
+  write_text(good / "broken.csv", "no header here\n1,2,3\n");
+  write_text(bad / "broken.csv", "no header here\n1,2,3\n");
+  const RunResult mixed = run("eval steps " + quoted(good));
+  EXPECT_EQ(mixed.exit_code, kExitOk) << mixed.err;
+  EXPECT_NE(mixed.err.find((good / "broken.csv").string() + ": skipped"), std::string::npos) << mixed.err;
+  EXPECT_NE(mixed.out.find("\nwalk_pocket "), std::string::npos) << mixed.out;
+  for (const std::string kind : {"steps", "gestures", "vertical"}) {
+    const RunResult r = run("eval " + kind + " " + quoted(bad));
+    EXPECT_EQ(r.exit_code, kExitBadInput) << kind << ": " << r.out;
+    EXPECT_NE(r.err.find("no recording in " + bad.string() + " could be read"), std::string::npos) << kind << ": " << r.err;
+  }
+  const RunResult empty_walk = run("eval gestures --walk " + quoted(none) + " " + quoted(good));
+  EXPECT_EQ(empty_walk.exit_code, kExitBadInput) << empty_walk.out;
+  EXPECT_NE(empty_walk.err.find("no recordings (.csv, .csv.gz) in " + none.string()), std::string::npos) << empty_walk.err;
+  const RunResult bad_walk = run("eval gestures --walk " + quoted(bad) + " " + quoted(good));
+  EXPECT_EQ(bad_walk.exit_code, kExitBadInput) << bad_walk.out;
+  EXPECT_NE(bad_walk.err.find((bad / "broken.csv").string() + ": skipped"), std::string::npos) << bad_walk.err;
+}
+
+TEST_F(CliTest, AMalformedTrueStepCountIsReportedAndTheStepRowsCount) {
+  // strtoll read '# true_steps: 1e2' as 1 (accuracy -25) and 'abc' as 0.
+  const fs::path data = path("walks");
+  fs::create_directories(data);
+  std::string text = read_text(simulate("walk_pocket", "walk.csv"));
+  const size_t at = text.find("# true_steps: 90\n");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 17, "# true_steps: 1e2\n");
+  write_text(data / "walk.csv", text);
+  const fs::path json = path("steps.json");
+  const RunResult r = run("eval steps --json " + quoted(json) + " " + quoted(data));
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  EXPECT_NE(r.err.find("walk.csv: '# true_steps: 1e2' is no count of steps; ignored (90 event=step rows)"),
+            std::string::npos) << r.err;
+  EXPECT_NE(read_text(json).find("\"true\":90,"), std::string::npos) << read_text(json);
+}
+
+TEST_F(CliTest, ARateTheSamplesContradictIsSaidAndNoRateIsIgnored) {
+  // '# rate_hz: 10000' on 100 Hz data: the engine, told 10000 Hz, reports a
+  // GAP at every sample and counts no step; that is said on stderr (the
+  // engine keeps a rate it is given). '# rate_hz: 1e300' is no rate at all
+  // (an infinite float in the engine, the same GAP at every sample): ignored,
+  // the rate is learnt from the samples.
+  std::string text = read_text(simulate("walk_pocket", "walk.csv"));
+  const size_t at = text.find("# rate_hz: 100\n");
+  ASSERT_NE(at, std::string::npos);
+  std::string wrong = text, huge = text;
+  wrong.replace(at, 15, "# rate_hz: 10000\n");
+  huge.replace(at, 15, "# rate_hz: 1e300\n");
+  write_text(path("wrong.csv"), wrong);
+  write_text(path("huge.csv"), huge);
+  const RunResult w = run("events --only STEP " + quoted(path("wrong.csv")));
+  EXPECT_EQ(w.exit_code, kExitOk) << w.err;
+  EXPECT_NE(w.err.find("wrong.csv: '# rate_hz: 10000' but its samples come at 100.0 Hz"), std::string::npos) << w.err;
+  const RunResult h = run("events --only STEP " + quoted(path("huge.csv")));
+  EXPECT_EQ(h.exit_code, kExitOk) << h.err;
+  EXPECT_TRUE(h.err.empty()) << h.err;
+  const std::vector<std::string> lines = check_event_stream(h.out);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(field(lines.back(), "gaps"), "0") << lines.back();
+  EXPECT_NEAR(number(lines.back(), "steps"), 90.0, 3.0) << lines.back();
 }
 
 TEST_F(CliTest, EvalAttitudeWithoutRecordingsExitsOne) {

@@ -3,7 +3,9 @@
 // it loses it; going up, the spline follows a sine closely; either way the
 // output times are uniform, even from jittered input; barometer samples pass
 // through at their own times in time order, a magnetometer reading rides on
-// the next output sample, and a hole in the input stays a hole.
+// the next output sample, and a hole in the input stays a hole; a sample the
+// engine refuses passes through as it is, for the engine to count, and
+// leaves the samples around it as they would be without it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +15,7 @@
 
 #include "drivers/source/log_source.hpp"
 #include "drivers/source/resampled_source.hpp"
+#include "engine/pipeline.hpp"
 
 namespace kinema {
 namespace {
@@ -44,16 +47,24 @@ std::string sine_log(double rate_hz, double duration_s, const Tone& tone, double
   return log;
 }
 
-std::vector<ImuSample> resample(const std::string& log, float rate_hz) {
+/// Every item the resampled source hands out, in order.
+std::vector<SourceItem> resample_items(const std::string& log, float rate_hz) {
   source::LogSampleSource in;
   EXPECT_TRUE(in.open_memory(log, "sine.csv"));
   source::ResampleSettings rs;
   rs.rate_hz = rate_hz;
   source::ResampledSource out(in, rs);
   EXPECT_FLOAT_EQ(out.imu_rate_hz(), rate_hz);
-  std::vector<ImuSample> samples;
+  std::vector<SourceItem> items;
   SourceItem item;
-  while (out.next(item)) {
+  while (out.next(item)) items.push_back(item);
+  return items;
+}
+
+/// The IMU samples of resample_items.
+std::vector<ImuSample> resample(const std::string& log, float rate_hz) {
+  std::vector<ImuSample> samples;
+  for (const SourceItem& item : resample_items(log, rate_hz)) {
     if (item.kind == SourceItem::Kind::kImu) samples.push_back(item.imu);
   }
   return samples;
@@ -127,6 +138,81 @@ TEST(ResampledSource, UpsamplingFollowsTheSignalSmoothly) {
   EXPECT_NEAR(amplitude(out, 1.0), 1.0, 0.01);
 }
 
+TEST(ResampledSource, ASlowInputIsUpsampledNotCutAtEverySample) {
+  // 12.5 Hz data (80 ms apart, as wearables log) to 500 Hz: each interval is
+  // longer than max_bridge_s, but it is the input's own interval, not a
+  // hole. Before, every sample restarted the grid: the output was the 12.5 Hz
+  // samples themselves, which the engine (told 500 Hz) read as a GAP each,
+  // and a walk counted 0 steps.
+  for (bool nominal : {true, false}) {
+    SCOPED_TRACE(nominal);
+    const std::string log = sine_log(12.5, 8.0, {1.0, 1.0}, 0.0, nominal);
+    const auto out = resample(log, 500.0f);
+    expect_uniform(out, 2000);
+    EXPECT_NEAR(out.size(), (8.0 - 0.08) * 500.0, 3.0);
+    EXPECT_NEAR(amplitude(out, 1.0), 1.0, 0.02);
+    // A hole of 1 s in it (the engine's GAP at any rate) is still one.
+    const size_t from = log.find("\n3.040000,"), to = log.find("\n4.000000,");
+    ASSERT_NE(from, std::string::npos);
+    ASSERT_NE(to, std::string::npos);
+    const auto holed = resample(log.substr(0, from) + log.substr(to), 500.0f);
+    int holes = 0;
+    for (size_t i = 1; i < holed.size(); ++i) {
+      const int64_t dt_us = holed[i].t_us - holed[i - 1].t_us;
+      if (dt_us != 2000) {
+        ++holes;
+        EXPECT_GT(dt_us, 900000) << i;
+      }
+    }
+    EXPECT_EQ(holes, 1);
+  }
+}
+
+TEST(ResampledSource, ARowWithoutAGyroscopeReadingIsNoZeroRate) {
+  // A turn at a steady 1 rad/s, 100 Hz, with every 10th row's gyroscope
+  // cells empty (a log merged from sensors that do not always both deliver),
+  // and none at all from 4 s on. Before, a missing reading entered the
+  // filter and the spline as 0: the rate read 0.9 at 12.5 Hz and dipped
+  // towards 0 at 500 Hz, each output sample claiming a reading, also after
+  // the gyroscope had stopped. Now a missing reading is bridged like a
+  // missing sample, and once they have stopped the output has none.
+  std::string log = "# format: kinema-log 1\n# rate_hz: 100\nt,ax,ay,az,gx,gy,gz\n";
+  char line[96];
+  for (int i = 0; i < 600; ++i) {
+    const bool reading = i % 10 != 9 && i < 400;
+    std::snprintf(line, sizeof line, reading ? "%.2f,0,0,9.80665,0,0,1\n" : "%.2f,0,0,9.80665,,,\n", i / 100.0);
+    log += line;
+  }
+  for (float rate_hz : {12.5f, 500.0f}) {
+    SCOPED_TRACE(rate_hz);
+    const auto out = resample(log, rate_hz);
+    ASSERT_GT(out.size(), 10u);
+    for (const ImuSample& s : out) {
+      if (s.t_us < 3900000) {
+        ASSERT_TRUE(s.has_gyro) << s.t_us;
+        ASSERT_NEAR(s.gyro_rps.z, 1.0f, 1e-4f) << s.t_us;
+      }
+      if (s.t_us > 4100000) {
+        ASSERT_FALSE(s.has_gyro) << s.t_us;
+      }
+    }
+  }
+}
+
+TEST(ResampledSource, ANominalRateTheSamplesContradictGivesWay) {
+  // 100 Hz data marked '# rate_hz: 10000': the anti-alias filter designed on
+  // the nominal interval put its cut-off (0.4 x 25 Hz) 100 times too low and
+  // took a 2 Hz walk-like tone out. Marked 0.5 Hz, the same the other way.
+  for (const char* nominal : {"10000", "0.5"}) {
+    SCOPED_TRACE(nominal);
+    std::string log = sine_log(100.0, 12.0, {2.0, 1.0}, 0.0, false);
+    log.insert(log.find('\n') + 1, std::string("# rate_hz: ") + nominal + "\n");
+    const auto out = resample(log, 25.0f);
+    expect_uniform(out, 40000);
+    EXPECT_NEAR(amplitude(out, 6.0), 1.0, 0.03);
+  }
+}
+
 TEST(ResampledSource, BarometerAndMagnetometerPassThroughAndHolesStay) {
   const std::string log =
       "# format: kinema-log 1\n"
@@ -180,6 +266,56 @@ TEST(ResampledSource, BarometerAndMagnetometerPassThroughAndHolesStay) {
   EXPECT_EQ(imu_t, want);
   EXPECT_EQ(out.stats().baro_samples, 1u);
   EXPECT_EQ(out.stats().imu_samples, want.size());
+}
+
+/// The log with the row at `t_text` given `cells` instead (empty: the row left out).
+std::string with_row(const std::string& log, const std::string& t_text, const std::string& cells) {
+  const size_t at = log.find("\n" + t_text + ",");
+  EXPECT_NE(at, std::string::npos) << t_text;
+  const size_t end = log.find('\n', at + 1);
+  return log.substr(0, at + 1) + (cells.empty() ? "" : t_text + "," + cells + "\n") + log.substr(end + 1);
+}
+
+
+TEST(ResampledSource, ASampleTheEngineRefusesPassesThroughAndTheRestIsUntouched) {
+  // One row of a 100 Hz walk-like tone with an implausible reading, as a
+  // glitching sensor writes it: the accelerometer at 1e30, the gyroscope at
+  // 1e30, the accelerometer just past the engine's limit. Native, the engine
+  // refuses that one sample; resampled, it must refuse that one sample too,
+  // and every grid sample must be what it is without the row (filtered,
+  // 1e30 rang through seconds of output; interpolated, it spread).
+  const std::string clean = sine_log(100.0, 8.0, {2.0, 3.0});
+  for (const char* cells : {"1e30,0,9.80665,0,0,0", "0,0,9.80665,1e30,0,0", "321,0,0,0,0,0"}) {
+    for (float rate_hz : {12.5f, 500.0f}) {
+      SCOPED_TRACE(std::string(cells) + " at " + std::to_string(rate_hz) + " Hz");
+      const auto spiked = resample_items(with_row(clean, "4.000000", cells), rate_hz);
+      const auto without = resample_items(with_row(clean, "4.000000", ""), rate_hz);
+      Pipeline engine;
+      int64_t last_t_us = -1;
+      std::vector<ImuSample> grid;
+      int passed = 0;
+      for (const SourceItem& it : spiked) {
+        ASSERT_EQ(it.kind, SourceItem::Kind::kImu);
+        EXPECT_GE(it.t_us(), last_t_us);
+        last_t_us = it.t_us();
+        engine.push_imu(it.imu);
+        if (it.imu.t_us == 4000000 && (it.imu.accel_mps2.norm() > 320.0f || it.imu.gyro_rps.norm() > 70.0f)) {
+          ++passed;
+        } else {
+          grid.push_back(it.imu);
+        }
+      }
+      EXPECT_EQ(passed, 1);
+      ASSERT_EQ(grid.size(), without.size());
+      for (size_t i = 0; i < grid.size(); ++i) {
+        ASSERT_EQ(grid[i].t_us, without[i].imu.t_us) << i;
+        ASSERT_EQ(grid[i].accel_mps2.x, without[i].imu.accel_mps2.x) << i;
+        ASSERT_EQ(grid[i].gyro_rps.x, without[i].imu.gyro_rps.x) << i;
+      }
+      EXPECT_EQ(engine.stats().rejected, 1u);
+      EXPECT_EQ(engine.stats().imu_samples, grid.size());
+    }
+  }
 }
 
 }  // namespace
