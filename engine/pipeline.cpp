@@ -105,6 +105,23 @@ void Pipeline::touch_time(int64_t t_us) {
   if (t_us > last_t_us_) last_t_us_ = t_us;
 }
 
+bool Pipeline::gap_is_the_rate(int64_t interval_us) {
+  if (settings_.rate_relearn_gaps <= 0 || interval_us >= settings_.attitude_reset_gap_us) {
+    steady_gaps_ = 0;
+    return false;
+  }
+  const float spread_us = std::fabs(us_to_float(interval_us - last_gap_us_));
+  const bool like_the_last = steady_gaps_ > 0 && spread_us <= kRateRetuneFraction * us_to_float(last_gap_us_);
+  steady_gaps_ = like_the_last ? steady_gaps_ + 1 : 1;
+  last_gap_us_ = interval_us;
+  if (steady_gaps_ < settings_.rate_relearn_gaps) return false;
+  // The gaps before this one were reported as such; from here on the rate is
+  // the stream's (track_imu_rate takes the first interval after !rate_known_).
+  rate_known_ = false;
+  steady_gaps_ = 0;
+  return true;
+}
+
 void Pipeline::track_imu_rate(int64_t interval_us) {
   const float interval = us_to_float(interval_us);
   if (!rate_known_) {
@@ -146,7 +163,7 @@ bool Pipeline::push_imu(const ImuSample& s) {
     // guess: a stream slower than it would be all gaps and never teach its
     // rate. The first interval teaches it unless it is a hole at any rate.
     const bool learning_rate = !rate_known_ && interval_us < settings_.attitude_reset_gap_us;
-    if (!learning_rate && us_to_float(interval_us) > gap_limit_us) {
+    if (!learning_rate && us_to_float(interval_us) > gap_limit_us && !gap_is_the_rate(interval_us)) {
       emit_gap(s.t_us, SensorId::kImu, interval_us);
       // The motion inside the hole is unknown: integrate one nominal period,
       // and after a long hole start the attitude afresh from this sample.
@@ -154,6 +171,7 @@ bool Pipeline::push_imu(const ImuSample& s) {
       if (interval_us >= settings_.attitude_reset_gap_us) filter_.reset(true);
 #endif
     } else {
+      steady_gaps_ = 0;
       track_imu_rate(interval_us);
       dt_s = us_to_float(interval_us) / kMicrosPerSecond;
     }
@@ -257,6 +275,7 @@ void Pipeline::reset() {
   queue_.clear();
   for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->reset();
   imu_seen_ = false;
+  steady_gaps_ = 0;
   baro_seen_ = false;
   rest_reported_ = false;
   last_t_us_ = 0;

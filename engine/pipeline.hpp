@@ -31,6 +31,14 @@ struct PipelineStreamSettings {
   float fallback_rate_hz = 100.0f;
   /// A sample interval longer than this many nominal periods is a gap. Default 5.
   float gap_periods = 5.0f;
+  /// This many "gaps" in a row, each within 10 % of the one before and all
+  /// shorter than attitude_reset_gap_us, are the stream's own rate, not holes:
+  /// the nominal rate (imu_rate_hz, or one learnt before) was wrong, and the
+  /// rate is learnt afresh from them. A hole is a one-off; a device that
+  /// keeps its time stamps steady at another rate than it was declared with
+  /// (a log whose `# rate_hz:` is wrong) would otherwise be all gaps.
+  /// 0 = never. Default 3.
+  int rate_relearn_gaps = 3;
   /// A gap at least this long restarts the attitude from the next sample (the
   /// gyroscope bias is kept): integrating across it would be a guess, us.
   /// Default 1 s.
@@ -121,6 +129,8 @@ class Pipeline final : private EventSink {
   void emit_error(int64_t t_us, SensorId sensor, ErrorCode code);
   void emit_gap(int64_t t_us, SensorId sensor, int64_t duration_us);
   void track_imu_rate(int64_t interval_us);
+  /// Counts a gap towards rate_relearn_gaps; true when the rate was relearnt.
+  bool gap_is_the_rate(int64_t interval_us);
   void touch_time(int64_t t_us);
   void set_imu_period(float dt_s);
   /// Runs the attitude filter (if built in) on the accepted sample; fills the
@@ -145,6 +155,8 @@ class Pipeline final : private EventSink {
   bool imu_seen_ = false;
   bool rate_known_ = false;
   float mean_interval_us_ = 0.0f;  ///< running mean of regular IMU intervals
+  int steady_gaps_ = 0;            ///< gaps in a row of about the same length
+  int64_t last_gap_us_ = 0;        ///< the latest of them
   bool rest_reported_ = false;
   int64_t t_emit_us_ = 0;          ///< time of the sample being processed
   int64_t last_t_us_ = 0;          ///< latest accepted sample of any sensor

@@ -711,9 +711,10 @@ TEST_F(CliTest, AMalformedTrueStepCountIsReportedAndTheStepRowsCount) {
 }
 
 TEST_F(CliTest, ARateTheSamplesContradictIsSaidAndNoRateIsIgnored) {
-  // '# rate_hz: 10000' on 100 Hz data: the engine, told 10000 Hz, reports a
-  // GAP at every sample and counts no step; that is said on stderr (the
-  // engine keeps a rate it is given). '# rate_hz: 1e300' is no rate at all
+  // '# rate_hz: 10000' on 100 Hz data: that is said on stderr, and the
+  // engine, told 10000 Hz, reports the first steady intervals as GAPs
+  // (rate_relearn_gaps - 1 of them) before it relearns the rate from them and
+  // counts the walk. '# rate_hz: 1e300' is no rate at all
   // (an infinite float in the engine, the same GAP at every sample): ignored,
   // the rate is learnt from the samples.
   std::string text = read_text(simulate("walk_pocket", "walk.csv"));
@@ -727,6 +728,10 @@ TEST_F(CliTest, ARateTheSamplesContradictIsSaidAndNoRateIsIgnored) {
   const RunResult w = run("events --only STEP " + quoted(path("wrong.csv")));
   EXPECT_EQ(w.exit_code, kExitOk) << w.err;
   EXPECT_NE(w.err.find("wrong.csv: '# rate_hz: 10000' but its samples come at 100.0 Hz"), std::string::npos) << w.err;
+  const std::vector<std::string> wrong_lines = check_event_stream(w.out);
+  ASSERT_FALSE(wrong_lines.empty());
+  EXPECT_EQ(field(wrong_lines.back(), "gaps"), "2") << wrong_lines.back();
+  EXPECT_NEAR(number(wrong_lines.back(), "steps"), 90.0, 3.0) << wrong_lines.back();
   const RunResult h = run("events --only STEP " + quoted(path("huge.csv")));
   EXPECT_EQ(h.exit_code, kExitOk) << h.err;
   EXPECT_TRUE(h.err.empty()) << h.err;

@@ -433,6 +433,33 @@ TEST(Pipeline, SlowStreamRateIsLearntWithoutGaps) {
   EXPECT_NEAR(p.imu_period_s() * kSlowRate_hz, 1.0, kTolerance);
 }
 
+TEST(Pipeline, WrongNominalRateIsRelearntFromSteadyIntervals) {
+  // Declared at 1000 Hz, delivered at 100 Hz: every interval is ten nominal
+  // periods. The first rate_relearn_gaps - 1 of them are reported as gaps;
+  // then the steady "gaps" are the rate, and the rest of the stream is not.
+  PipelineSettings s;
+  s.imu_rate_hz = 1000.0f;
+  Pipeline p(s);
+  constexpr int kSamples = 500;
+  constexpr double kTolerance = 0.01;
+  push_still(p, 0, kSamples * kPeriod_us);
+  EXPECT_EQ(p.stats().gaps, static_cast<uint64_t>(s.rate_relearn_gaps - 1));
+  EXPECT_NEAR(p.imu_period_s() * kRate_hz, 1.0, kTolerance);
+}
+
+TEST(Pipeline, RepeatedHolesBetweenRegularSamplesStayGaps) {
+  // Holes of the same length, each followed by regular samples, are holes:
+  // only gaps in a row teach a new rate.
+  Pipeline p(fixed_rate());
+  constexpr int kHoles = 6;
+  constexpr int64_t kHole_us = 20 * kPeriod_us;
+  constexpr int64_t kRun_us = 50 * kPeriod_us;
+  int64_t t_us = 0;
+  for (int h = 0; h < kHoles; ++h) t_us = push_still(p, t_us, t_us + kRun_us) + kHole_us - kPeriod_us;
+  EXPECT_EQ(p.stats().gaps, static_cast<uint64_t>(kHoles - 1));
+  EXPECT_NEAR(p.imu_period_s() * kRate_hz, 1.0, 0.01);
+}
+
 TEST(Pipeline, EmitTimesNeverGoBackwardsInAMixedStream) {
   constexpr double kRun_s = 20.0;
   constexpr double kJitter = 0.02;
