@@ -1,7 +1,9 @@
 #include "apps/kinema/attitude_score.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <dirent.h>
 
 #include "apps/kinema/replay.hpp"
@@ -95,16 +97,20 @@ TrialScore score_attitude_file(const std::string& path, const PipelineSettings& 
   return score;
 }
 
-std::vector<std::string> list_recordings(const std::string& dir) {
+std::vector<std::string> list_recordings(const std::string& dir, std::string* why_none) {
   std::vector<std::string> out;
   DIR* d = opendir(dir.c_str());
-  if (d == nullptr) return out;
+  if (d == nullptr) {
+    if (why_none != nullptr) *why_none = "cannot open " + dir + " (" + std::strerror(errno) + ")";
+    return out;
+  }
   while (const dirent* ent = readdir(d)) {
     const std::string name = ent->d_name;
     if (ends_with(name, ".csv") || ends_with(name, ".csv.gz")) out.push_back(dir + "/" + name);
   }
   closedir(d);
   std::sort(out.begin(), out.end());
+  if (out.empty() && why_none != nullptr) *why_none = "no recordings (.csv, .csv.gz) in " + dir;
   return out;
 }
 

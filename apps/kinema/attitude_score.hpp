@@ -41,8 +41,10 @@ struct TrialScore {
 /// come back with ok = false and a reason.
 TrialScore score_attitude_file(const std::string& path, const PipelineSettings& base);
 
-/// Recordings (.csv, .csv.gz) in a directory, sorted by name.
-std::vector<std::string> list_recordings(const std::string& dir);
+/// Recordings (.csv, .csv.gz) in a directory, sorted by name. When there are
+/// none, *why_none (if given) says why: the directory cannot be opened (the
+/// system's reason) or holds no recording.
+std::vector<std::string> list_recordings(const std::string& dir, std::string* why_none = nullptr);
 
 struct GroupMean {
   std::string group;  ///< "all", or a `# group:` value

@@ -64,9 +64,10 @@ int eval_attitude(Args& args) {
                  args.error().empty() ? "give one DIR" : args.error().c_str(), kAttitudeHelp);
     return kExitUsage;
   }
-  const std::vector<std::string> files = eval::list_recordings(pos[0]);
+  std::string why_none;
+  const std::vector<std::string> files = eval::list_recordings(pos[0], &why_none);
   if (files.empty()) {
-    std::fprintf(stderr, "kinema eval attitude: no recordings (.csv, .csv.gz) in %s\n", pos[0].c_str());
+    std::fprintf(stderr, "kinema eval attitude: %s\n", why_none.c_str());
     return kExitBadInput;
   }
   PipelineSettings settings;

@@ -338,7 +338,12 @@ struct TrainingData {
 /// dealt into folds by subject; prints the data summary. kExitOk or the exit
 /// code after printing why not.
 int load_windows(const TrainOptions& o, TrainingData& d) {
-  std::vector<std::string> paths = eval::list_recordings(o.dir);
+  std::string why_none;
+  std::vector<std::string> paths = eval::list_recordings(o.dir, &why_none);
+  if (paths.empty()) {
+    std::fprintf(stderr, "kinema train activity: %s\n", why_none.c_str());
+    return kExitBadInput;
+  }
   std::vector<std::vector<eval::RecordedWindow>> raw;
   std::set<std::string> seen_labels;
   for (const std::string& p : paths) {

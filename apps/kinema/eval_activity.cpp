@@ -54,7 +54,13 @@ int eval_activity(Args& args) {
   cs.model = &model->view();
   eval::ActivityScore score(model->labels);
   size_t scored_files = 0;
-  for (const std::string& path : eval::list_recordings(pos[0])) {
+  std::string why_none;
+  const std::vector<std::string> files = eval::list_recordings(pos[0], &why_none);
+  if (files.empty()) {
+    std::fprintf(stderr, "kinema eval activity: %s\n", why_none.c_str());
+    return kExitBadInput;
+  }
+  for (const std::string& path : files) {
     eval::TruthRows truth;
     if (!eval::read_truth_rows(path, truth, error)) {
       std::fprintf(stderr, "kinema eval activity: %s: skipped (%s)\n", path.c_str(), error.c_str());

@@ -81,15 +81,16 @@ int eval_gestures(Args& args) {
                  args.error().empty() ? "give one DIR" : args.error().c_str(), kHelp);
     return kExitUsage;
   }
-  const std::vector<std::string> files = eval::list_recordings(pos[0]);
+  std::string why_none;
+  const std::vector<std::string> files = eval::list_recordings(pos[0], &why_none);
   if (files.empty()) {
-    std::fprintf(stderr, "kinema eval gestures: no recordings (.csv, .csv.gz) in %s\n", pos[0].c_str());
+    std::fprintf(stderr, "kinema eval gestures: %s\n", why_none.c_str());
     return kExitBadInput;
   }
   // --walk's files are listed first: an empty DIR2 must not pass as "0 gestures".
-  const std::vector<std::string> walks = walk ? eval::list_recordings(walk_dir) : std::vector<std::string>{};
+  const std::vector<std::string> walks = walk ? eval::list_recordings(walk_dir, &why_none) : std::vector<std::string>{};
   if (walk && walks.empty()) {
-    std::fprintf(stderr, "kinema eval gestures: no recordings (.csv, .csv.gz) in %s\n", walk_dir.c_str());
+    std::fprintf(stderr, "kinema eval gestures: %s\n", why_none.c_str());
     return kExitBadInput;
   }
   std::vector<FileGestures> per;

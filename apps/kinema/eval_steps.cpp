@@ -90,9 +90,10 @@ int eval_steps(Args& args) {
                  kHelp);
     return kExitUsage;
   }
-  const std::vector<std::string> files = eval::list_recordings(pos[0]);
+  std::string why_none;
+  const std::vector<std::string> files = eval::list_recordings(pos[0], &why_none);
   if (files.empty()) {
-    std::fprintf(stderr, "kinema eval steps: no recordings (.csv, .csv.gz) in %s\n", pos[0].c_str());
+    std::fprintf(stderr, "kinema eval steps: %s\n", why_none.c_str());
     return kExitBadInput;
   }
   std::vector<eval::StepScore> scores;

@@ -80,9 +80,14 @@ int eval_vertical(Args& args) {
   }
   struct stat st {};
   std::vector<std::string> files;
-  if (stat(pos[0].c_str(), &st) == 0 && S_ISREG(st.st_mode)) files.push_back(pos[0]); else files = eval::list_recordings(pos[0]);
+  std::string why_none;
+  if (stat(pos[0].c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+    files.push_back(pos[0]);
+  } else {
+    files = eval::list_recordings(pos[0], &why_none);
+  }
   if (files.empty()) {
-    std::fprintf(stderr, "kinema eval vertical: no recordings (.csv, .csv.gz) in %s\n", pos[0].c_str());
+    std::fprintf(stderr, "kinema eval vertical: %s\n", why_none.c_str());
     return kExitBadInput;
   }
   int per_label_n[4] = {0, 0, 0, 0}, per_label_found[4] = {0, 0, 0, 0};

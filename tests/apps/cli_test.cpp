@@ -752,4 +752,23 @@ TEST_F(CliTest, EvalAttitudeWithoutRecordingsExitsOne) {
   EXPECT_EQ(run("eval attitude " + quoted(empty)).exit_code, kExitBadInput);
 }
 
+TEST_F(CliTest, EveryEvalAndTheTrainerSayWhyADirCannotBeRead) {
+  // A DIR that does not exist is not "a DIR without recordings": the message
+  // gives the system's reason, an empty one says it holds none.
+  const fs::path missing = path("no_such_dir");
+  const fs::path empty = path("empty_dir");
+  fs::create_directories(empty);
+  for (const std::string& cmd : std::vector<std::string>{"eval steps", "eval gestures", "eval vertical", "eval attitude",
+                                "eval activity --model " + std::string(KINEMA_SOURCE_DIR) + "/models/hapt-waist.kam",
+                                "train activity --out " + path("m.kam").string()}) {
+    const RunResult r = run(cmd + " " + quoted(missing));
+    EXPECT_EQ(r.exit_code, kExitBadInput) << cmd;
+    EXPECT_NE(r.err.find("cannot open " + missing.string() + " (No such file or directory)"), std::string::npos)
+        << cmd << ": " << r.err;
+  }
+  const RunResult r = run("eval steps " + quoted(empty));
+  EXPECT_EQ(r.exit_code, kExitBadInput);
+  EXPECT_NE(r.err.find("no recordings (.csv, .csv.gz) in " + empty.string()), std::string::npos) << r.err;
+}
+
 }  // namespace
