@@ -12,6 +12,9 @@
 //   * kMlp: a multilayer perceptron (cv::ml::ANN_MLP, symmetric sigmoid
 //     f(x) = beta (1 - e^-ax) / (1 + e^-ax) on every layer, OpenCV's input and
 //     output scaling); scaled outputs (trained on one-hot 0/1) clamped to [0, 1] and normalised.
+//     An ensemble of mlp_members such nets (same layer sizes, each its own
+//     initialisation) averages their normalised outputs: averaging independently
+//     initialised nets cuts the variance of one fit's local optimum.
 // Trees are flat arrays in pre-order: a node's left child is the next node,
 // its right child `right` nodes further on.
 //
@@ -26,6 +29,7 @@ namespace kinema {
 constexpr int kMaxActivityClasses = 16;
 constexpr int kMaxMlpWidth = 128;  ///< widest MLP layer the core evaluates
 constexpr int kMaxMlpLayers = 4;   ///< weight layers (hidden layers + output)
+constexpr int kMaxMlpMembers = 8;  ///< most nets an MLP ensemble averages
 /// How far a stored probability row may sum from 1 (9-digit floats summed in float).
 constexpr float kProbabilitySumTolerance = 1e-3f;
 
@@ -61,13 +65,15 @@ struct ActivityModel {
   const uint16_t* tree_class = nullptr;    ///< kBoost: the class each tree scores
 
   // kMlp: layer_sizes[0] inputs ... layer_sizes[layer_count] outputs; layer l's
-  // weights are (in + 1) x out, row-major, the last row the bias.
+  // weights are (in + 1) x out, row-major, the last row the bias. With
+  // mlp_members > 1 (below) the members' weights, input scales and output
+  // scales are stored one member after another.
   uint8_t layer_count = 0;
   const uint16_t* layer_sizes = nullptr;
   const float* weights = nullptr;
   uint32_t weight_count = 0;
-  const float* input_scale = nullptr;   ///< 2 per input: x' = x * scale + shift
-  const float* output_scale = nullptr;  ///< 2 per output: y' = y * scale + shift
+  const float* input_scale = nullptr;   ///< 2 per input and member: x' = x * scale + shift
+  const float* output_scale = nullptr;  ///< 2 per output and member: y' = y * scale + shift
   float activation_alpha = 0.0f;
   float activation_beta = 0.0f;
 
@@ -108,7 +114,14 @@ struct ActivityModel {
   /// out-of-fold predictions; a hold against the flicker at a boundary that
   /// costs latency, not dating. nullptr = none.
   const uint8_t* min_windows = nullptr;
+
+  /// kMlp: nets averaged (1 to kMaxMlpMembers), all with layer_sizes; 0 = 1.
+  /// Last, so that the C++ source of a model without it stays as it was.
+  uint8_t mlp_members = 0;
 };
+
+/// Nets an MLP model averages (ActivityModel::mlp_members, 0 read as 1).
+inline uint32_t activity_mlp_members(const ActivityModel& m) { return m.mlp_members > 1 ? m.mlp_members : 1u; }
 
 /// Size of the model's arrays in bytes (what it costs in flash).
 inline uint32_t activity_model_bytes(const ActivityModel& m) {
@@ -127,7 +140,8 @@ inline uint32_t activity_model_bytes(const ActivityModel& m) {
   if (m.kind == ActivityModelKind::kMlp && m.layer_sizes != nullptr) {
     bytes += (m.layer_count + 1u) * static_cast<uint32_t>(sizeof(uint16_t));
     bytes += m.weight_count * static_cast<uint32_t>(sizeof(float));
-    bytes += 2u * (m.layer_sizes[0] + m.layer_sizes[m.layer_count]) * static_cast<uint32_t>(sizeof(float));
+    bytes += 2u * (m.layer_sizes[0] + m.layer_sizes[m.layer_count]) * activity_mlp_members(m) *
+             static_cast<uint32_t>(sizeof(float));
   }
   return bytes;
 }
@@ -171,6 +185,7 @@ inline bool activity_model_valid(const ActivityModel& m, uint16_t feature_count)
       return false;
     }
     if (m.layer_sizes[0] != feature_count || m.layer_sizes[m.layer_count] != m.class_count) return false;
+    if (m.mlp_members > kMaxMlpMembers) return false;
     uint32_t need = 0;
     for (uint8_t l = 0; l < m.layer_count; ++l) {
       if (m.layer_sizes[l] == 0 || m.layer_sizes[l] > kMaxMlpWidth || m.layer_sizes[l + 1] == 0 ||
@@ -179,7 +194,7 @@ inline bool activity_model_valid(const ActivityModel& m, uint16_t feature_count)
       }
       need += (m.layer_sizes[l] + 1u) * m.layer_sizes[l + 1];
     }
-    return need == m.weight_count;
+    return need * activity_mlp_members(m) == m.weight_count;
   }
   if (m.tree_count == 0 || m.tree_offsets == nullptr || m.nodes == nullptr) return false;
   if (m.kind == ActivityModelKind::kBoost && m.tree_class == nullptr) return false;
@@ -249,6 +264,49 @@ inline void mlp_layer(const float* __restrict in, uint16_t n_in, const float* __
   }
 }
 
+/// One net of a valid kMlp model (its input scale, weights and output scale):
+/// its normalised outputs into probs (class_count values); returns its class.
+inline uint16_t mlp_member_predict(const ActivityModel& m, const float* x, const float* input_scale,
+                                   const float* weights, const float* output_scale, float* probs) {
+  const uint16_t k = m.class_count;
+  float a[kMaxMlpWidth], b[kMaxMlpWidth];
+  for (uint16_t i = 0; i < m.layer_sizes[0]; ++i) a[i] = x[i] * input_scale[2 * i] + input_scale[2 * i + 1];
+  const float* w = weights;
+  float* in = a;
+  float* out = b;
+  for (uint8_t l = 0; l < m.layer_count; ++l) {
+    const uint16_t n_in = m.layer_sizes[l], n_out = m.layer_sizes[l + 1];
+    mlp_layer(in, n_in, w, n_out, m.activation_alpha, m.activation_beta, out);
+    w += (n_in + 1) * n_out;
+    float* t = in;
+    in = out;
+    out = t;
+  }
+  // Trained on one-hot 0/1 targets: the scaled output estimates the
+  // probability; clamp to [0, 1] and normalise.
+  float sum = 0.0f;
+  for (uint16_t c = 0; c < k; ++c) {
+    const float y = in[c] * output_scale[2 * c] + output_scale[2 * c + 1];
+    probs[c] = y < 0.0f ? 0.0f : (y > 1.0f ? 1.0f : y);
+    sum += probs[c];
+  }
+  uint16_t best = 0;
+  for (uint16_t c = 1; c < k; ++c) {
+    // argmax on the raw outputs: the clamped ones may tie.
+    if (in[c] * output_scale[2 * c] + output_scale[2 * c + 1] >
+        in[best] * output_scale[2 * best] + output_scale[2 * best + 1]) {
+      best = c;
+    }
+  }
+  if (sum > 0.0f) {
+    for (uint16_t c = 0; c < k; ++c) probs[c] /= sum;
+  } else {
+    for (uint16_t c = 0; c < k; ++c) probs[c] = 0.0f;
+    probs[best] = 1.0f;  // every output at or below 0: the least negative wins outright
+  }
+  return best;
+}
+
 }  // namespace detail
 
 /// Class probabilities (class_count values into `probs`) of a valid model for
@@ -257,39 +315,21 @@ inline uint16_t activity_model_predict(const ActivityModel& m, const float* x, f
   const uint16_t k = m.class_count;
   for (uint16_t c = 0; c < k; ++c) probs[c] = 0.0f;
   if (m.kind == ActivityModelKind::kMlp) {
-    float a[kMaxMlpWidth], b[kMaxMlpWidth];
-    for (uint16_t i = 0; i < m.layer_sizes[0]; ++i) a[i] = x[i] * m.input_scale[2 * i] + m.input_scale[2 * i + 1];
-    const float* w = m.weights;
-    float* in = a;
-    float* out = b;
-    for (uint8_t l = 0; l < m.layer_count; ++l) {
-      const uint16_t n_in = m.layer_sizes[l], n_out = m.layer_sizes[l + 1];
-      detail::mlp_layer(in, n_in, w, n_out, m.activation_alpha, m.activation_beta, out);
-      w += (n_in + 1) * n_out;
-      float* t = in;
-      in = out;
-      out = t;
+    const uint32_t members = activity_mlp_members(m);
+    if (members == 1) return detail::mlp_member_predict(m, x, m.input_scale, m.weights, m.output_scale, probs);
+    const uint32_t member_weights = m.weight_count / members;
+    const uint16_t n_in = m.layer_sizes[0];
+    float member_probs[kMaxActivityClasses];
+    for (uint32_t e = 0; e < members; ++e) {
+      detail::mlp_member_predict(m, x, m.input_scale + 2u * n_in * e, m.weights + member_weights * e,
+                                 m.output_scale + 2u * k * e, member_probs);
+      for (uint16_t c = 0; c < k; ++c) probs[c] += member_probs[c];
     }
-    // Trained on one-hot 0/1 targets: the scaled output estimates the
-    // probability; clamp to [0, 1] and normalise.
-    float sum = 0.0f;
-    for (uint16_t c = 0; c < k; ++c) {
-      const float y = in[c] * m.output_scale[2 * c] + m.output_scale[2 * c + 1];
-      probs[c] = y < 0.0f ? 0.0f : (y > 1.0f ? 1.0f : y);
-      sum += probs[c];
-    }
+    const float inv = 1.0f / static_cast<float>(members);
     uint16_t best = 0;
-    for (uint16_t c = 1; c < k; ++c) {
-      // argmax on the raw outputs: the clamped ones may tie.
-      if (in[c] * m.output_scale[2 * c] + m.output_scale[2 * c + 1] >
-          in[best] * m.output_scale[2 * best] + m.output_scale[2 * best + 1]) {
-        best = c;
-      }
-    }
-    if (sum > 0.0f) {
-      for (uint16_t c = 0; c < k; ++c) probs[c] /= sum;
-    } else {
-      probs[best] = 1.0f;  // every output at or below 0: the least negative wins outright
+    for (uint16_t c = 0; c < k; ++c) {
+      probs[c] *= inv;
+      if (probs[c] > probs[best]) best = c;  // ties: the lower class
     }
     return best;
   }

@@ -13,6 +13,7 @@
 // nested (fold k's on the other folds' out-of-fold rows). The (type,
 // decoding) with the best row-by-row macro F1 (accuracy on ties) is trained
 // on everything and written.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -45,6 +46,7 @@ constexpr const char* kHelp =
     "         [--evidence LIST] [--class-weights] [--min-windows]\n"
     "         [--fully-nested]\n"
     "         [--hidden N[,N]] [--mlp-iterations N] [--mlp-method rprop|backprop]\n"
+    "         [--mlp-members K] [--seed N]\n"
     "         [--drop-features NAMES] [--max-files N]\n"
     "\n"
     "Trains an activity model (OpenCV ml) on the labelled logs in DIR (rows'\n"
@@ -69,6 +71,13 @@ constexpr const char* kHelp =
     "  --mlp-iterations N  MLP: most training epochs, 1-100000 (default 300; fewer\n"
     "                    once an epoch changes the error by less than 1e-5)\n"
     "  --mlp-method M    MLP: rprop or backprop (default rprop)\n"
+    "  --mlp-members K   MLP: an ensemble of K nets, 1-8 (default 1), each its own\n"
+    "                    initialisation (seeds N..N+K-1), their normalised outputs\n"
+    "                    averaged; the CV also prints each member alone and the\n"
+    "                    mean of the first 2..K-1 (the same fits), for comparison\n"
+    "  --seed N          MLP: which initial weights and back-propagation sample\n"
+    "                    order, 1-10000 (default 1: OpenCV's own; the CV of a seed\n"
+    "                    reproduces to the last digit)\n"
     "  --confirm N, --smooth N  classifier hysteresis in the CV (defaults: the classifier's);\n"
     "                    the model file records the confirm count it was scored with\n"
     "  --stride N        the classifier evaluates a window every N hops (default 1):\n"
@@ -156,12 +165,23 @@ std::string parse_mlp_options(Args& args, training::TrainParams& p) {
   if (args.value("mlp-method", value) && !training::parse_mlp_method(value, p.mlp_method)) {
     return "--mlp-method " + value + ": rprop or backprop";
   }
+  if (!args.number("mlp-members", {1, kMaxMlpMembers, "", true}, p.mlp_members)) return args.error();
+  if (!args.number("seed", {1, static_cast<double>(training::kMaxMlpSeed), "", true}, p.seed)) return args.error();
+  if (p.seed + static_cast<uint64_t>(p.mlp_members) - 1 > training::kMaxMlpSeed) {
+    std::snprintf(why, sizeof why, "--seed %llu with --mlp-members %d: the members' seeds pass %llu",
+                  static_cast<unsigned long long>(p.seed), p.mlp_members,
+                  static_cast<unsigned long long>(training::kMaxMlpSeed));
+    return why;
+  }
   return "";
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+struct CvResult;
+std::string candidate_name(const CvResult& r);
 
 /// A temporal decoding the CV scores: evidence exponent, 0 = no filter.
 std::string decoding_name(float evidence) {
@@ -179,6 +199,10 @@ std::string labels_text(const std::vector<std::string>& labels) {
 
 struct CvResult {
   training::ModelType type;
+  /// kMlp: nets averaged (TrainParams::mlp_members); `seed` > 0: one net of
+  /// that seed scored alone (a member of the ensemble, for its spread).
+  int members = 1;
+  uint64_t seed = 0;
   float evidence = 0.0f;  ///< the decoding (decoding_name)
   const char* tuned = nullptr;  ///< scored with this TuningSearch's choice, nested; nullptr = none
   Tuning tuning;               ///< tuned: chosen on every fold's out-of-fold rows
@@ -189,6 +213,14 @@ struct CvResult {
   double train_s = 0.0;
   uint32_t model_bytes = 0;  ///< of the last fold's model
 };
+
+/// The type, and for an MLP ensemble or one of its members alone which.
+std::string candidate_name(const CvResult& r) {
+  std::string name = training::model_type_name(r.type);
+  if (r.seed > 0) return name + " seed " + std::to_string(r.seed);
+  if (r.members > 1) name += " x" + std::to_string(r.members);
+  return name;
+}
 
 /// What the command line asks for, checked.
 struct TrainOptions {
@@ -431,6 +463,14 @@ struct TypeFolds {
   std::chrono::steady_clock::time_point t_start;
   /// Every file's out-of-fold model probabilities for its classified windows.
   Probabilities oof;
+  /// An MLP ensemble (--mlp-members K > 1): each member's out-of-fold
+  /// probabilities (oof is member 0's), and its core probabilities for every
+  /// held-out labelled window (window_truth: their classes), so that the mean
+  /// of any first k members is scored from the same fits.
+  std::vector<Probabilities> member_oof;
+  std::vector<std::vector<float>> member_windows;
+  std::vector<int> window_truth;
+  uint32_t member_bytes = 0;  ///< what each member beyond the first adds to the model
   /// Each fold's core model (the decision replays need its settings); null: none.
   std::vector<std::unique_ptr<training::HostActivityModel>> fold_models;
   /// --fully-nested: inner[k][i], file i's probabilities from a model trained
@@ -462,24 +502,56 @@ TypeFolds train_folds(const TrainOptions& o, const TrainingData& d, training::Mo
   t.t_start = std::chrono::steady_clock::now();
   t.oof.resize(d.files.size());
   t.fold_models.resize(static_cast<size_t>(folds));
+  // An ensemble's members are trained one by one (one net each, seed + m),
+  // so that every first k of them can be scored.
+  const int members = type == training::ModelType::kMlp ? o.params.mlp_members : 1;
+  if (members > 1) {
+    t.member_oof.assign(static_cast<size_t>(members), Probabilities(d.files.size()));
+    t.member_windows.resize(static_cast<size_t>(members));
+  }
   for (int fold = 0; fold < folds; ++fold) {
     const training::TrainingSet train = d.gather(fold, -1);
     if (train.rows() == 0) continue;
-    auto model = training::train_model(type, train, static_cast<int>(class_count), o.params);
-    for (const FileData& f : d.files) {
-      if (f.fold != fold) continue;
-      for (size_t i = 0; i < f.windows.rows(); ++i) {
-        win_correct += model->predict(f.windows.row(i)) == f.windows.y[i];
-        ++win_total;
+    for (int m = 0; m < members; ++m) {
+      training::TrainParams p = o.params;
+      p.mlp_members = 1;
+      p.seed = o.params.seed + static_cast<uint64_t>(m);
+      auto model = training::train_model(type, train, static_cast<int>(class_count), p);
+      if (m == 0) {
+        for (const FileData& f : d.files) {
+          if (f.fold != fold) continue;
+          for (size_t i = 0; i < f.windows.rows(); ++i) {
+            win_correct += model->predict(f.windows.row(i)) == f.windows.y[i];
+            ++win_total;
+          }
+        }
       }
+      if (!model->exportable()) break;
+      auto core = model->export_model(d.labels, o.config);
+      const ActivityModel& view = core->view();
+      if (members > 1) {
+        predict_fold(d, view, fold, t.member_oof[static_cast<size_t>(m)]);
+        std::vector<float>& w = t.member_windows[static_cast<size_t>(m)];
+        for (const FileData& f : d.files) {
+          if (f.fold != fold) continue;
+          for (size_t i = 0; i < f.windows.rows(); ++i) {
+            w.resize(w.size() + class_count);
+            activity_model_predict(view, f.windows.row(i), w.data() + w.size() - class_count);
+            if (m == 0) t.window_truth.push_back(f.windows.y[i]);
+          }
+        }
+      }
+      if (m > 0) continue;
+      model_bytes = activity_model_bytes(view);
+      // A member more: its weights and input and output scales.
+      t.member_bytes = (view.weight_count + 2u * (view.layer_sizes != nullptr
+                                                      ? view.layer_sizes[0] + view.layer_sizes[view.layer_count]
+                                                      : 0u)) *
+                       static_cast<uint32_t>(sizeof(float));
+      predict_fold(d, view, fold, t.oof);
+      t.fold_models[static_cast<size_t>(fold)] = std::move(core);
+      rows_scored = true;
     }
-    if (!model->exportable()) continue;
-    auto core = model->export_model(d.labels, o.config);
-    const ActivityModel& view = core->view();
-    model_bytes = activity_model_bytes(view);
-    predict_fold(d, view, fold, t.oof);
-    t.fold_models[static_cast<size_t>(fold)] = std::move(core);
-    rows_scored = true;
   }
   if (rows_scored && o.fully_nested) {
     t.inner.assign(static_cast<size_t>(folds), Probabilities(d.files.size()));
@@ -571,7 +643,7 @@ class DecodingCv {
     std::printf(
         "# cv %-6s %s%s%s%s: windows %.4f | rows accuracy %.4f macro F1 %.4f latency %.2f s | model %u bytes | "
         "%.0f s\n",
-        training::model_type_name(r.type), decoding_name(evidence_).c_str(), r.tuned ? ", " : "",
+        candidate_name(r).c_str(), decoding_name(evidence_).c_str(), r.tuned ? ", " : "",
         r.tuned ? r.tuned : "", r.tuned ? o_.nesting : "", r.window_accuracy, r.accuracy, r.macro_f1,
         r.latency_s, r.model_bytes, seconds_since(t_.t_start));
     std::printf("%s", eval::format_activity_report(s).c_str());
@@ -617,6 +689,61 @@ class DecodingCv {
   std::vector<const ActivityModel*> fold_views_;  ///< per fold, with this decoding; null: none
 };
 
+/// Mean of the first `k` members' probabilities (per file, or one flat array).
+std::vector<float> mean_of(const std::vector<const std::vector<float>*>& members) {
+  std::vector<float> mean(members[0]->size(), 0.0f);
+  for (const std::vector<float>* m : members) {
+    for (size_t i = 0; i < mean.size(); ++i) mean[i] += (*m)[i];
+  }
+  for (float& v : mean) v /= static_cast<float>(members.size());
+  return mean;
+}
+
+/// Step 2, an MLP ensemble of K: member 0 alone (the plain row, as without
+/// --mlp-members), each other member alone (seed + m: the spread of one fit),
+/// the mean of the first 2..K-1 (printed only) and of all K (a candidate).
+/// Windows for another member or a mean: the argmax of the (mean) core
+/// probabilities.
+void score_ensemble(const TrainOptions& o, const TrainingData& d, TypeFolds& t, std::vector<CvResult>& results) {
+  const size_t members = t.member_oof.size(), class_count = d.class_count();
+  std::vector<CvResult> printed_only;
+  const CvResult base = t.base;
+  const auto run = [&](std::vector<CvResult>& into) {
+    for (float evidence : o.decodings) DecodingCv(o, d, t, evidence, into).run();
+  };
+  // Windows: the argmax of the given probabilities of the held-out labelled windows.
+  const auto window_accuracy = [&](const std::vector<float>& probs) {
+    size_t correct = 0;
+    for (size_t i = 0; i < t.window_truth.size(); ++i) {
+      const float* p = probs.data() + i * class_count;
+      correct += static_cast<int>(std::max_element(p, p + class_count) - p) == t.window_truth[i];
+    }
+    return t.window_truth.empty() ? 0.0 : static_cast<double>(correct) / static_cast<double>(t.window_truth.size());
+  };
+  run(printed_only);  // member 0, the plain row
+  for (size_t m = 1; m < members; ++m) {
+    t.oof = t.member_oof[m];
+    t.base = base;
+    t.base.seed = o.params.seed + m;
+    t.base.window_accuracy = window_accuracy(t.member_windows[m]);
+    run(printed_only);
+  }
+  for (size_t k = 2; k <= members; ++k) {
+    std::vector<const std::vector<float>*> windows;
+    for (size_t m = 0; m < k; ++m) windows.push_back(&t.member_windows[m]);
+    for (size_t f = 0; f < d.files.size(); ++f) {
+      std::vector<const std::vector<float>*> file;
+      for (size_t m = 0; m < k; ++m) file.push_back(&t.member_oof[m][f]);
+      t.oof[f] = file[0]->empty() ? std::vector<float>{} : mean_of(file);
+    }
+    t.base = base;
+    t.base.members = static_cast<int>(k);
+    t.base.model_bytes = base.model_bytes + static_cast<uint32_t>(k - 1) * t.member_bytes;
+    t.base.window_accuracy = window_accuracy(mean_of(windows));
+    run(k == members ? results : printed_only);
+  }
+}
+
 /// Step 2: every (type, decoding) candidate's cross-validated results, in the
 /// order they are printed.
 std::vector<CvResult> cross_validate(const TrainOptions& o, const TrainingData& d) {
@@ -630,7 +757,11 @@ std::vector<CvResult> cross_validate(const TrainOptions& o, const TrainingData& 
       results.push_back(t.base);
       continue;
     }
-    for (float evidence : o.decodings) DecodingCv(o, d, t, evidence, results).run();
+    if (t.member_oof.empty()) {
+      for (float evidence : o.decodings) DecodingCv(o, d, t, evidence, results).run();
+      continue;
+    }
+    score_ensemble(o, d, t, results);
   }
   return results;
 }
@@ -663,14 +794,21 @@ void add_comments(const TrainOptions& o, const TrainingData& d, const std::vecto
     for (int w : o.params.mlp_hidden) hidden += (hidden.empty() ? "" : ",") + std::to_string(w);
     std::snprintf(line, sizeof line, "# mlp: hidden %s, %s, at most %d iterations", hidden.c_str(),
                   training::mlp_method_name(o.params.mlp_method), o.params.mlp_iterations);
-    core.comments.push_back(line);
+    std::string text = line;
+    if (o.params.mlp_members > 1 || o.params.seed != 1) {
+      std::snprintf(line, sizeof line, ", %d net%s averaged, seed %llu%s", o.params.mlp_members,
+                    o.params.mlp_members == 1 ? "" : "s", static_cast<unsigned long long>(o.params.seed),
+                    o.params.mlp_members == 1 ? "" : " + member");
+      text += line;
+    }
+    core.comments.push_back(text);
   }
   for (const CvResult& r : results) {
     if (r.rows_scored) {
       std::snprintf(line, sizeof line,
                     "# cv %s, %s%s%s%s (%d folds by subject, settle %.2f s): rows accuracy %.4f, macro F1 %.4f; "
                     "windows %.4f",
-                    training::model_type_name(r.type), decoding_name(r.evidence).c_str(), r.tuned ? ", " : "",
+                    candidate_name(r).c_str(), decoding_name(r.evidence).c_str(), r.tuned ? ", " : "",
                     r.tuned ? r.tuned : "", r.tuned ? o.nesting : "", o.folds, o.settle_s, r.accuracy, r.macro_f1,
                     r.window_accuracy);
     } else {
@@ -680,7 +818,7 @@ void add_comments(const TrainOptions& o, const TrainingData& d, const std::vecto
     core.comments.push_back(line);
   }
   std::snprintf(line, sizeof line, "# chosen: %s, %s%s%s (best row-by-row CV macro F1)",
-                training::model_type_name(best.type), decoding_name(best.evidence).c_str(), best.tuned ? ", " : "",
+                candidate_name(best).c_str(), decoding_name(best.evidence).c_str(), best.tuned ? ", " : "",
                 best.tuned ? best.tuned : "");
   core.comments.push_back(line);
   if (best.tuned) {
@@ -695,7 +833,7 @@ void add_comments(const TrainOptions& o, const TrainingData& d, const std::vecto
 int train_and_write(const TrainOptions& o, const TrainingData& d, const std::vector<CvResult>& results,
                     const CvResult& best, std::chrono::steady_clock::time_point t0) {
   training::TrainingSet all = d.gather(-1, -1);
-  auto final_model = training::train_model(best.type, all, static_cast<int>(d.labels.size()), o.params);
+  auto final_model = training::train_model(best.type, all, static_cast<int>(d.labels.size()), o.params);  // K members
   auto core = final_model->export_model(d.labels, o.config);
   // The hysteresis the CV scored with travels with the model.
   core->confirm_windows = static_cast<uint8_t>(o.decision.confirm_windows);

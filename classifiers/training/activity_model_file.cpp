@@ -13,6 +13,9 @@ constexpr const char* kMagic = "kinema-activity-model";
 constexpr int kFormatVersion = 1;
 constexpr int kFloatDigits = 9;  ///< round-trips every float
 
+/// Nets an MLP model holds (its `members` record; 1 without one).
+size_t members_of(const HostActivityModel& m) { return m.mlp_members > 1 ? m.mlp_members : 1u; }
+
 const char* kind_name(ActivityModelKind k) {
   switch (k) {
     case ActivityModelKind::kForest: return "forest";
@@ -76,6 +79,7 @@ const ActivityModel& HostActivityModel::view() {
   view_.evidence_exponent = evidence_exponent;
   view_.class_weights = class_weights.empty() ? nullptr : class_weights.data();
   view_.min_windows = min_windows.empty() ? nullptr : min_windows.data();
+  view_.mlp_members = mlp_members;
   return view_;
 }
 
@@ -178,14 +182,24 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
       if (!read_n(in, layers + 1, m->layer_sizes)) return fail("bad layer sizes");
     } else if (key == "activation") {
       if (!(in >> m->activation_alpha >> m->activation_beta)) return fail("bad activation");
+    } else if (key == "members") {
+      int k = 0;
+      if (!(in >> k) || k < 1 || k > kMaxMlpMembers || !m->input_scale.empty()) {
+        return fail("bad members (1.." + std::to_string(kMaxMlpMembers) + ", before input_scale)");
+      }
+      m->mlp_members = static_cast<uint8_t>(k);
     } else if (key == "input_scale") {
-      if (m->layer_sizes.empty() || !read_n(in, 2u * m->layer_sizes.front(), m->input_scale)) return fail("bad input_scale");
+      if (m->layer_sizes.empty() || !read_n(in, 2u * m->layer_sizes.front() * members_of(*m), m->input_scale)) {
+        return fail("bad input_scale");
+      }
     } else if (key == "output_scale") {
-      if (m->layer_sizes.empty() || !read_n(in, 2u * m->layer_sizes.back(), m->output_scale)) return fail("bad output_scale");
+      if (m->layer_sizes.empty() || !read_n(in, 2u * m->layer_sizes.back() * members_of(*m), m->output_scale)) {
+        return fail("bad output_scale");
+      }
     } else if (key == "weights") {
       size_t n = 0;
       for (size_t l = 0; l + 1 < m->layer_sizes.size(); ++l) n += (m->layer_sizes[l] + 1u) * m->layer_sizes[l + 1];
-      if (!read_n(in, n, m->weights)) return fail("bad weights");
+      if (!read_n(in, n * members_of(*m), m->weights)) return fail("bad weights");
     } else if (key == "end") {
       ended = true;
       break;
@@ -238,7 +252,9 @@ bool save_activity_model(HostActivityModel& m, const std::string& path, std::str
   if (m.kind == ActivityModelKind::kMlp) {
     out << "mlp " << (m.layer_sizes.size() - 1);
     for (uint16_t s : m.layer_sizes) out << ' ' << s;
-    out << "\nactivation " << fmt(m.activation_alpha) << ' ' << fmt(m.activation_beta) << "\ninput_scale";
+    out << "\nactivation " << fmt(m.activation_alpha) << ' ' << fmt(m.activation_beta);
+    if (m.mlp_members > 1) out << "\nmembers " << static_cast<int>(m.mlp_members);
+    out << "\ninput_scale";
     for (float v : m.input_scale) out << ' ' << fmt(v);
     out << "\noutput_scale";
     for (float v : m.output_scale) out << ' ' << fmt(v);
@@ -307,6 +323,11 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
     for (size_t i = 0; i < m.min_windows.size(); ++i) o << (i ? ", " : "") << static_cast<int>(m.min_windows[i]);
     o << "};\n";
     optional_fields = (optional_fields.empty() ? std::string("    nullptr,\n") : optional_fields) + "    kMinWindows,\n";
+  }
+  if (m.mlp_members > 1) {
+    if (optional_fields.empty()) optional_fields = "    nullptr,\n";
+    if (m.min_windows.empty()) optional_fields += "    nullptr,\n";
+    optional_fields += "    " + std::to_string(m.mlp_members) + ",\n";
   }
   if (m.kind == ActivityModelKind::kMlp) {
     array("uint16_t", "kLayerSizes", m.layer_sizes, num);

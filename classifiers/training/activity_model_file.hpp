@@ -21,8 +21,11 @@
 //                            (ActivityModel::min_windows)
 //   trees T NODES            (forest, boost) then `offsets O...`, for boost
 //                            `classes C...`, then NODES lines `node F R V`
-//   mlp L SIZE...            (mlp) then `activation ALPHA BETA`,
-//                            `input_scale ...`, `output_scale ...`, `weights ...`
+//   mlp L SIZE...            (mlp) then `activation ALPHA BETA`, optionally
+//                            `members K` (an ensemble of K nets; a file
+//                            without it holds one), `input_scale ...`,
+//                            `output_scale ...`, `weights ...` (K nets' arrays
+//                            one after another)
 //   end
 // Floats are written with 9 significant digits, which float round-trips.
 #pragma once
@@ -57,6 +60,7 @@ class HostActivityModel {
   float evidence_exponent = 0.0f;  ///< ActivityModel::evidence_exponent
   std::vector<float> class_weights;  ///< ActivityModel::class_weights (empty: none)
   std::vector<uint8_t> min_windows;  ///< ActivityModel::min_windows (empty: none)
+  uint8_t mlp_members = 0;  ///< ActivityModel::mlp_members (0: one net)
   std::vector<std::string> comments;  ///< '#' lines: provenance, CV figures
 
   /// The core view of the arrays above; valid while this object lives and

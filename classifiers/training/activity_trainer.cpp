@@ -183,36 +183,90 @@ class SvmModel final : public TrainedModel {
   Ptr<cv::ml::SVM> model_;
 };
 
+/// Advances the private generator of a freshly laid-out ANN_MLP by `draws`
+/// throwaway trainings on the first row (TrainParams::seed): each draws a full
+/// set of initial weights from it.
+void advance_mlp_generator(cv::ml::ANN_MLP& net, const Mat& samples, const Mat& targets, uint64_t draws) {
+  if (draws == 0) return;
+  const cv::TermCriteria kept = net.getTermCriteria();
+  net.setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, 1, 0.0));
+  const Ptr<cv::ml::TrainData> one = cv::ml::TrainData::create(samples.rowRange(0, 1).clone(), cv::ml::ROW_SAMPLE,
+                                                               targets.rowRange(0, 1).clone());
+  for (uint64_t i = 0; i < draws; ++i) net.train(one);
+  net.setTermCriteria(kept);
+}
+
+/// mlp_members nets of one architecture, member m from seed + m; the
+/// prediction averages their normalised outputs, as the core does.
 class MlpModel final : public TrainedModel {
  public:
-  MlpModel(const TrainingSet& d, int classes, const TrainParams& p) : classes_(classes), params_(p) {
-    model_ = cv::ml::ANN_MLP::create();
+  MlpModel(const TrainingSet& d, int classes, const TrainParams& p) : params_(p) {
+    if (p.mlp_members < 1 || p.mlp_members > kMaxMlpMembers) throw std::runtime_error("MLP member count out of range");
+    if (p.seed < 1 || p.seed + static_cast<uint64_t>(p.mlp_members) - 1 > kMaxMlpSeed) {
+      throw std::runtime_error("MLP seed out of range");
+    }
     std::vector<int> layers = {d.feature_count};
     layers.insert(layers.end(), p.mlp_hidden.begin(), p.mlp_hidden.end());
     layers.push_back(classes);
-    model_->setLayerSizes(layers);
-    model_->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, p.mlp_alpha, p.mlp_beta);
-    model_->setTrainMethod(p.mlp_method == MlpMethod::kBackprop ? cv::ml::ANN_MLP::BACKPROP : cv::ml::ANN_MLP::RPROP);
-    model_->setTermCriteria(
-        cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, p.mlp_iterations, kMlpEpsilon));
+    const Mat samples = samples_of(d);
     Mat targets = Mat::zeros(static_cast<int>(d.rows()), classes, CV_32F);
     for (size_t i = 0; i < d.rows(); ++i) targets.at<float>(static_cast<int>(i), d.y[i]) = 1.0f;
-    cv::theRNG().state = p.seed;
-    model_->train(cv::ml::TrainData::create(samples_of(d), cv::ml::ROW_SAMPLE, targets));
+    const Ptr<cv::ml::TrainData> data = cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, targets);
+    for (int member = 0; member < p.mlp_members; ++member) {
+      Ptr<cv::ml::ANN_MLP> net = cv::ml::ANN_MLP::create();
+      net->setLayerSizes(layers);
+      net->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, p.mlp_alpha, p.mlp_beta);
+      net->setTrainMethod(p.mlp_method == MlpMethod::kBackprop ? cv::ml::ANN_MLP::BACKPROP : cv::ml::ANN_MLP::RPROP);
+      net->setTermCriteria(
+          cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, p.mlp_iterations, kMlpEpsilon));
+      advance_mlp_generator(*net, samples, targets, p.seed - 1 + static_cast<uint64_t>(member));
+      net->train(data);
+      nets_.push_back(net);
+    }
   }
   int predict(const float* x) const override {
-    Mat s(1, model_->getLayerSizes().at<int>(0), CV_32F, const_cast<float*>(x));
+    if (nets_.size() == 1) {
+      // One net: the argmax of its raw outputs (the clamped ones may tie).
+      Mat out;
+      nets_[0]->predict(Mat(1, nets_[0]->getLayerSizes().at<int>(0), CV_32F, const_cast<float*>(x)), out);
+      cv::Point best;
+      cv::minMaxLoc(out, nullptr, nullptr, nullptr, &best);
+      return best.x;
+    }
+    std::vector<double> p;
+    probabilities(x, p);
+    return static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
+  }
+  /// The mean over the nets of their outputs clamped to [0, 1] and
+  /// normalised (activity_model_predict); a net whose outputs are all at or
+  /// below 0 gives its largest one probability 1.
+  bool probabilities(const float* x, std::vector<double>& mean) const override {
+    const Mat s(1, nets_[0]->getLayerSizes().at<int>(0), CV_32F, const_cast<float*>(x));
     Mat out;
-    model_->predict(s, out);
-    cv::Point best;
-    cv::minMaxLoc(out, nullptr, nullptr, nullptr, &best);
-    return best.x;
+    for (const Ptr<cv::ml::ANN_MLP>& net : nets_) {
+      net->predict(s, out);
+      if (mean.empty()) mean.assign(static_cast<size_t>(out.cols), 0.0);
+      std::vector<double> p(mean.size());
+      double total = 0.0;
+      for (size_t c = 0; c < p.size(); ++c) {
+        p[c] = std::min(1.0, std::max(0.0, static_cast<double>(out.at<float>(0, static_cast<int>(c)))));
+        total += p[c];
+      }
+      if (total <= 0.0) {
+        cv::Point best;
+        cv::minMaxLoc(out, nullptr, nullptr, nullptr, &best);
+        p[static_cast<size_t>(best.x)] = total = 1.0;
+      }
+      for (size_t c = 0; c < p.size(); ++c) mean[c] += p[c] / total / static_cast<double>(nets_.size());
+    }
+    return true;
   }
   bool exportable() const override { return true; }
+  /// The members' arrays one after another (ActivityModel::mlp_members).
   std::unique_ptr<HostActivityModel> export_model(const std::vector<std::string>& labels,
                                                   const ActivityFeatureConfig& f) const override {
     auto m = base_model(ActivityModelKind::kMlp, labels, f);
-    const Mat sizes = model_->getLayerSizes();
+    const Mat sizes = nets_[0]->getLayerSizes();
     const int layers = static_cast<int>(sizes.total());
     for (int i = 0; i < layers; ++i) m->layer_sizes.push_back(static_cast<uint16_t>(sizes.at<int>(i)));
     // OpenCV keeps weights[0] = input scaling, weights[1..L-1] the layers,
@@ -222,19 +276,20 @@ class MlpModel final : public TrainedModel {
         for (int c = 0; c < w.cols; ++c) out.push_back(static_cast<float>(w.at<double>(r, c)));
       }
     };
-    append(model_->getWeights(0), m->input_scale);
-    for (int l = 1; l < layers; ++l) append(model_->getWeights(l), m->weights);
-    append(model_->getWeights(layers), m->output_scale);
+    for (const Ptr<cv::ml::ANN_MLP>& net : nets_) {
+      append(net->getWeights(0), m->input_scale);
+      for (int l = 1; l < layers; ++l) append(net->getWeights(l), m->weights);
+      append(net->getWeights(layers), m->output_scale);
+    }
+    m->mlp_members = nets_.size() > 1 ? static_cast<uint8_t>(nets_.size()) : 0;  // one net: as before ensembles
     m->activation_alpha = params_.mlp_alpha;
     m->activation_beta = params_.mlp_beta;
-    (void)classes_;
     return m;
   }
 
  private:
-  int classes_;
   TrainParams params_;
-  Ptr<cv::ml::ANN_MLP> model_;
+  std::vector<Ptr<cv::ml::ANN_MLP>> nets_;
 };
 
 /// A model trained on the kept columns of the feature vector (the others
@@ -253,11 +308,9 @@ class KeptColumnsModel final : public TrainedModel {
     }
     return r;
   }
-  int predict(const float* x) const override {
-    std::vector<float> kept_x;
-    kept_x.reserve(kept_.size());
-    for (int j : kept_) kept_x.push_back(x[j]);
-    return inner_->predict(kept_x.data());
+  int predict(const float* x) const override { return inner_->predict(kept_columns(x).data()); }
+  bool probabilities(const float* x, std::vector<double>& out) const override {
+    return inner_->probabilities(kept_columns(x).data(), out);
   }
   bool exportable() const override { return inner_->exportable(); }
   std::unique_ptr<HostActivityModel> export_model(const std::vector<std::string>& labels,
@@ -268,18 +321,27 @@ class KeptColumnsModel final : public TrainedModel {
       if (n.feature != ActivityTreeNode::kLeaf) n.feature = static_cast<int16_t>(kept_[static_cast<size_t>(n.feature)]);
     }
     if (m->kind == ActivityModelKind::kMlp) {
-      // First layer: one row of n_out weights per input, then the bias row;
-      // a dropped input gets zero weights and a zero input scale.
+      // Each member's first layer: one row of n_out weights per input, then
+      // the bias row; a dropped input gets zero weights and a zero input scale.
       const size_t n_out = m->layer_sizes.size() > 1 ? m->layer_sizes[1] : 0;
       const size_t full = static_cast<size_t>(feature_count_);
-      std::vector<float> scale(2 * full, 0.0f), weights(full * n_out, 0.0f);
-      for (size_t k = 0; k < kept_.size(); ++k) {
-        const size_t j = static_cast<size_t>(kept_[k]);
-        scale[2 * j] = m->input_scale[2 * k];
-        scale[2 * j + 1] = m->input_scale[2 * k + 1];
-        std::copy(m->weights.begin() + k * n_out, m->weights.begin() + (k + 1) * n_out, weights.begin() + j * n_out);
+      const size_t members = m->mlp_members > 0 ? m->mlp_members : 1;
+      const size_t member_weights = m->weights.size() / members;
+      std::vector<float> scale(2 * full * members, 0.0f), weights;
+      for (size_t member = 0; member < members; ++member) {
+        const float* in_scale = m->input_scale.data() + member * 2 * kept_.size();
+        const auto in_w = m->weights.begin() + static_cast<std::ptrdiff_t>(member * member_weights);
+        float* out_scale = scale.data() + member * 2 * full;
+        const size_t first = weights.size();
+        weights.resize(first + full * n_out, 0.0f);
+        for (size_t k = 0; k < kept_.size(); ++k) {
+          const size_t j = static_cast<size_t>(kept_[k]);
+          out_scale[2 * j] = in_scale[2 * k];
+          out_scale[2 * j + 1] = in_scale[2 * k + 1];
+          std::copy(in_w + k * n_out, in_w + (k + 1) * n_out, weights.begin() + first + j * n_out);
+        }
+        weights.insert(weights.end(), in_w + kept_.size() * n_out, in_w + member_weights);
       }
-      weights.insert(weights.end(), m->weights.begin() + kept_.size() * n_out, m->weights.end());
       m->input_scale = std::move(scale);
       m->weights = std::move(weights);
       m->layer_sizes[0] = static_cast<uint16_t>(full);
@@ -288,6 +350,12 @@ class KeptColumnsModel final : public TrainedModel {
   }
 
  private:
+  std::vector<float> kept_columns(const float* x) const {
+    std::vector<float> kept_x;
+    kept_x.reserve(kept_.size());
+    for (int j : kept_) kept_x.push_back(x[j]);
+    return kept_x;
+  }
   std::unique_ptr<TrainedModel> inner_;
   std::vector<int> kept_;
   int feature_count_;

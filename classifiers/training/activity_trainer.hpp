@@ -27,6 +27,10 @@ struct TrainingSet {
   void append(const TrainingSet& other, size_t i);
 };
 
+/// Highest TrainParams::seed of an MLP member (each costs a throwaway training
+/// of one row, microseconds).
+constexpr uint64_t kMaxMlpSeed = 10000;
+
 enum class ModelType { kRTrees, kBoost, kSvm, kMlp };
 const char* model_type_name(ModelType t);  ///< "rtrees", "boost", "svm", "mlp"
 bool parse_model_type(const std::string& name, ModelType& out);
@@ -53,6 +57,16 @@ struct TrainParams {
   MlpMethod mlp_method = MlpMethod::kRprop;
   float mlp_alpha = 2.0f / 3.0f;  ///< symmetric sigmoid slope (OpenCV's default)
   float mlp_beta = 1.7159f;       ///< symmetric sigmoid range (OpenCV's default)
+  /// Independently initialised nets whose normalised outputs the MLP
+  /// averages (1 to kMaxMlpMembers); member m is trained with seed + m.
+  /// Default 1.
+  int mlp_members = 1;
+  /// Random draws. The MLP: OpenCV's ANN_MLP draws its initial weights and
+  /// back-propagation's sample order from a generator of its own, reset to
+  /// one fixed state by setLayerSizes (cv::theRNG does not reach it); seed s
+  /// advances it by s - 1 throwaway trainings on one row first, so seed 1 is
+  /// OpenCV's own start (kMaxMlpSeed at most). The forest: cv::theRNG.
+  /// Default 1.
   uint64_t seed = 1;
   /// Feature indices the model may not use (`kinema train activity
   /// --drop-features`: features the core computes for another placement).
@@ -68,6 +82,10 @@ class TrainedModel {
   virtual ~TrainedModel() = default;
   /// Class index OpenCV predicts for one feature vector.
   virtual int predict(const float* x) const = 0;
+  /// The class probabilities OpenCV's outputs give for x (class count values),
+  /// as the core forms them; false for a type that has none here (the trees:
+  /// their votes and sums are checked through predict()).
+  virtual bool probabilities(const float* /*x*/, std::vector<double>& /*out*/) const { return false; }
   /// Whether export() gives a core model.
   virtual bool exportable() const = 0;
   /// The core form (nullptr when not exportable); labels and the feature

@@ -3,6 +3,7 @@
 // (Here in tests/apps because it needs OpenCV, which only the host links.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 #include <vector>
@@ -55,6 +56,7 @@ void expect_same_predictions(ModelType type, const TrainParams& p = quick_params
   ASSERT_TRUE(activity_model_valid(m, kF));
   int agree = 0, correct = 0;
   float probs[kMaxActivityClasses];
+  std::vector<double> theirs_p;
   for (size_t i = 0; i < test.rows(); ++i) {
     const int ours = activity_model_predict(m, test.row(i), probs);
     const int theirs = model->predict(test.row(i));
@@ -63,6 +65,13 @@ void expect_same_predictions(ModelType type, const TrainParams& p = quick_params
     float sum = 0.0f;
     for (int c = 0; c < kClasses; ++c) sum += probs[c];
     EXPECT_NEAR(sum, 1.0f, 1e-4f);
+    // The MLP's probabilities themselves (an ensemble's: the mean over its
+    // nets), in float against OpenCV's double.
+    theirs_p.clear();
+    if (model->probabilities(test.row(i), theirs_p)) {
+      ASSERT_EQ(theirs_p.size(), static_cast<size_t>(kClasses));
+      for (int c = 0; c < kClasses; ++c) ASSERT_NEAR(probs[c], theirs_p[static_cast<size_t>(c)], 2e-5) << i;
+    }
   }
   EXPECT_EQ(agree, static_cast<int>(test.rows())) << model_type_name(type);
   EXPECT_GT(correct, static_cast<int>(test.rows()) / 2) << model_type_name(type) << " learnt nothing";
@@ -86,6 +95,7 @@ void expect_same_predictions(ModelType type, const TrainParams& p = quick_params
   EXPECT_EQ(loaded->class_prior, core->class_prior);
   EXPECT_EQ(loaded->transitions, core->transitions);
   EXPECT_EQ(loaded->view().evidence_exponent, 0.5f);
+  EXPECT_EQ(loaded->mlp_members, core->mlp_members);
   float p2[kMaxActivityClasses];
   for (size_t i = 0; i < test.rows(); ++i) {
     ASSERT_EQ(activity_model_predict(loaded->view(), test.row(i), p2), activity_model_predict(m, test.row(i), probs));
@@ -94,8 +104,11 @@ void expect_same_predictions(ModelType type, const TrainParams& p = quick_params
   const std::string src = activity_model_source(*loaded, "test_ns", "x.kam");
   EXPECT_NE(src.find("inline constexpr kinema::ActivityModel kModel"), std::string::npos);
   EXPECT_NE(src.find("\"b_c\""), std::string::npos);
-  // confirm_windows, window_stride_hops, then the temporal model: the last fields
-  EXPECT_NE(src.find("    3, 2,\n    kTransitions, kClassPrior, 0.5f,\n};"), std::string::npos);
+  // confirm_windows, window_stride_hops, then the temporal model: the last
+  // fields, but for an ensemble's member count (after the weights and holds).
+  const std::string members_tail =
+      core->mlp_members > 1 ? "    nullptr,\n    nullptr,\n    " + std::to_string(core->mlp_members) + ",\n" : "";
+  EXPECT_NE(src.find("    3, 2,\n    kTransitions, kClassPrior, 0.5f,\n" + members_tail + "};"), std::string::npos);
   EXPECT_NE(src.find("kTransitions[] = {\n    0.699999988f, 0.100000001f,"), std::string::npos);
   EXPECT_EQ(src.find("kClassWeights"), std::string::npos);  // a model without them: the source as before
 
@@ -115,7 +128,10 @@ void expect_same_predictions(ModelType type, const TrainParams& p = quick_params
   EXPECT_EQ(activity_model_bytes(weighted->view()), activity_model_bytes(m) + kClasses * sizeof(float) +
                                                         (kClasses + 1) * kClasses * sizeof(float));
   const std::string weighted_src = activity_model_source(*weighted, "test_ns", "x.kam");
-  EXPECT_NE(weighted_src.find("kTransitions, kClassPrior, 0.5f,\n    kClassWeights,\n};"), std::string::npos);
+  const std::string members_only = core->mlp_members > 1 ? "    " + std::to_string(core->mlp_members) + ",\n" : "";
+  EXPECT_NE(weighted_src.find("kTransitions, kClassPrior, 0.5f,\n    kClassWeights,\n" +
+                              (members_only.empty() ? "" : "    nullptr,\n" + members_only) + "};"),
+            std::string::npos);
   EXPECT_NE(weighted_src.find("kClassWeights[] = {\n    2.0f, 1.0f, 0.5f, 1.25f,\n};"), std::string::npos);
   // Minimum durations likewise, after the weights (nullptr when there are none).
   weighted->min_windows = {0, 3, 10, 255};
@@ -124,11 +140,11 @@ void expect_same_predictions(ModelType type, const TrainParams& p = quick_params
   ASSERT_TRUE(held) << error;
   EXPECT_EQ(held->min_windows, weighted->min_windows);
   EXPECT_EQ(activity_model_bytes(held->view()), activity_model_bytes(loaded->view()) + kClasses);
-  EXPECT_NE(activity_model_source(*held, "test_ns", "x.kam").find("    kClassWeights,\n    kMinWindows,\n};"),
+  EXPECT_NE(activity_model_source(*held, "test_ns", "x.kam").find("    kClassWeights,\n    kMinWindows,\n" + members_only + "};"),
             std::string::npos);
   held->class_weights.clear();
   const std::string held_src = activity_model_source(*held, "test_ns", "x.kam");
-  EXPECT_NE(held_src.find("    nullptr,\n    kMinWindows,\n};"), std::string::npos);
+  EXPECT_NE(held_src.find("    nullptr,\n    kMinWindows,\n" + members_only + "};"), std::string::npos);
   EXPECT_NE(held_src.find("inline constexpr uint8_t kMinWindows[] = {0, 3, 10, 255};"), std::string::npos);
   std::remove(path.c_str());
 }
@@ -166,11 +182,73 @@ TEST(ActivityModelVsOpenCV, MlpTwoHiddenLayersByBackprop) {
   EXPECT_EQ(core->layer_sizes, (std::vector<uint16_t>{static_cast<uint16_t>(kF), 16, 8, kClasses}));
 }
 
-// The method and the iteration count reach OpenCV: each changes the weights.
-TEST(ActivityModelTraining, MlpMethodAndIterationsTakeEffect) {
+// `--mlp-members 3 --mlp-method backprop`: three nets from seeds 1-3, whose
+// normalised outputs the core averages as the trainer does (the probabilities
+// above); the first is the plain model of seed 1, and each is its own fit.
+TEST(ActivityModelVsOpenCV, MlpEnsembleAveragesItsNets) {
+  TrainParams p = quick_params();
+  p.mlp_method = MlpMethod::kBackprop;
+  p.mlp_members = 3;
+  expect_same_predictions(ModelType::kMlp, p);
   const TrainingSet train = make_set(1200, 1);
+  auto ensemble = train_model(ModelType::kMlp, train, kClasses, p)->export_model(kLabelText, config());
+  p.mlp_members = 1;
+  auto single = train_model(ModelType::kMlp, train, kClasses, p)->export_model(kLabelText, config());
+  ASSERT_EQ(ensemble->mlp_members, 3);
+  ASSERT_EQ(ensemble->weights.size(), 3 * single->weights.size());
+  ASSERT_EQ(ensemble->input_scale.size(), 3 * single->input_scale.size());
+  ASSERT_EQ(ensemble->output_scale.size(), 3 * single->output_scale.size());
+  const size_t n = single->weights.size();
+  EXPECT_TRUE(std::equal(single->weights.begin(), single->weights.end(), ensemble->weights.begin()));
+  EXPECT_FALSE(std::equal(single->weights.begin(), single->weights.end(), ensemble->weights.begin() + n));
+  EXPECT_FALSE(std::equal(ensemble->weights.begin() + n, ensemble->weights.begin() + 2 * n,
+                          ensemble->weights.begin() + 2 * n));
+  // Each member adds its weights and scales to the model's size.
+  const ActivityModel& e = ensemble->view();
+  const uint32_t one = activity_model_bytes(single->view());
+  EXPECT_EQ(activity_model_bytes(e), one + 2 * (n + 2 * (kF + kClasses)) * sizeof(float));
+  // Its view is checked whole: a member count the weights do not fill fails.
+  EXPECT_TRUE(activity_model_valid(e, kF));
+  ensemble->mlp_members = 4;
+  EXPECT_FALSE(activity_model_valid(ensemble->view(), kF));
+  ensemble->mlp_members = kMaxMlpMembers + 1;
+  EXPECT_FALSE(activity_model_valid(ensemble->view(), kF));
+  ensemble->mlp_members = 3;
+  EXPECT_TRUE(activity_model_valid(ensemble->view(), kF));
+}
+
+// A file of one net has no `members` record and loads as one (the files
+// written before ensembles); an ensemble's carries its count.
+TEST(ActivityModelFile, MlpMembersRecordOnlyForAnEnsemble) {
+  TrainParams p = quick_params();
+  const std::string path = testing::TempDir() + "/model_members.kam";
+  std::string error;
+  for (int members : {1, 2}) {
+    p.mlp_members = members;
+    auto core = train_model(ModelType::kMlp, make_set(400, 1), kClasses, p)->export_model(kLabelText, config());
+    ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
+    std::FILE* f = std::fopen(path.c_str(), "r");
+    ASSERT_NE(f, nullptr);
+    std::string text;
+    char buf[4096];
+    for (size_t got; (got = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, got);
+    std::fclose(f);
+    EXPECT_EQ(text.find("\nmembers "), members == 1 ? std::string::npos : text.find("\nmembers 2\ninput_scale"));
+    auto loaded = load_activity_model(path, error);
+    ASSERT_TRUE(loaded) << error;
+    EXPECT_EQ(activity_mlp_members(loaded->view()), static_cast<uint32_t>(members));
+    EXPECT_EQ(loaded->weights, core->weights);
+  }
+  std::remove(path.c_str());
+}
+
+// The method and the iteration count reach OpenCV: each changes the weights.
+TEST(ActivityModelTraining, MlpMethodIterationsAndSeedTakeEffect) {
+  const TrainingSet train = make_set(1200, 1);
+  uint64_t seed = 1;
   const auto weights = [&](MlpMethod method, int iterations) {
     TrainParams p = quick_params();
+    p.seed = seed;
     p.mlp_method = method;
     p.mlp_iterations = iterations;
     return train_model(ModelType::kMlp, train, kClasses, p)->export_model(kLabelText, config())->weights;
@@ -179,15 +257,22 @@ TEST(ActivityModelTraining, MlpMethodAndIterationsTakeEffect) {
   EXPECT_EQ(weights(MlpMethod::kRprop, 60), rprop);  // seeded: a difference below is the setting's
   EXPECT_NE(weights(MlpMethod::kBackprop, 60), rprop);
   EXPECT_NE(weights(MlpMethod::kRprop, 2), rprop);
+  // So does the seed (OpenCV's own generator, advanced: TrainParams::seed),
+  // and the same seed gives the same weights.
+  seed = 2;
+  const std::vector<float> seed2 = weights(MlpMethod::kRprop, 60);
+  EXPECT_NE(seed2, rprop);
+  EXPECT_EQ(weights(MlpMethod::kRprop, 60), seed2);
 }
 
 // A dropped feature (`--drop-features`) changes nothing in the core's
 // predictions whatever value the core computes for it, and the core agrees
 // with OpenCV on the full vector. Features 0 and 5 carry class 0 (make_set),
 // so a model that used them would move when they are scrambled.
-void expect_dropped_feature_ignored(ModelType type) {
+void expect_dropped_feature_ignored(ModelType type, int mlp_members = 1) {
   const TrainingSet train = make_set(1200, 1), test = make_set(600, 2);
   TrainParams p = quick_params();
+  p.mlp_members = mlp_members;
   p.dropped_features = {0, 5};
   auto model = train_model(type, train, kClasses, p);
   auto core = model->export_model(kLabelText, config());
@@ -211,6 +296,8 @@ void expect_dropped_feature_ignored(ModelType type) {
 TEST(ActivityModelDroppedFeatures, RandomTreesIgnoreThem) { expect_dropped_feature_ignored(ModelType::kRTrees); }
 TEST(ActivityModelDroppedFeatures, BoostIgnoresThem) { expect_dropped_feature_ignored(ModelType::kBoost); }
 TEST(ActivityModelDroppedFeatures, MlpIgnoresThem) { expect_dropped_feature_ignored(ModelType::kMlp); }
+// Every member's first layer is widened to the full feature vector.
+TEST(ActivityModelDroppedFeatures, MlpEnsembleIgnoresThem) { expect_dropped_feature_ignored(ModelType::kMlp, 2); }
 
 TEST(ActivityModelFile, RejectsBrokenFiles) {
   const std::string path = testing::TempDir() + "/broken.kam";
