@@ -273,14 +273,20 @@ TEST_F(CliTest, TrainRefusesBadMlpOptions) {
       {"--hidden 32,32,32,32", "--hidden 32,32,32,32: 1-3 hidden layers"},
       {"--mlp-iterations 0", "--mlp-iterations needs a whole number from 1 to 100000, not '0'"},
       {"--mlp-iterations 300x", "--mlp-iterations needs a whole number from 1 to 100000, not '300x'"},
-      {"--mlp-method sgd", "--mlp-method sgd: rprop or backprop"}};
+      {"--mlp-method sgd", "--mlp-method sgd: rprop or backprop"},
+      {"--mlp-members 0", "--mlp-members needs a whole number from 1 to 8, not '0'"},
+      {"--mlp-members 9", "--mlp-members needs a whole number from 1 to 8, not '9'"},
+      {"--seed 0", "--seed needs a whole number from 1 to 10000, not '0'"},
+      {"--seed 1.5", "--seed needs a whole number from 1 to 10000, not '1.5'"},
+      {"--seed 9999 --mlp-members 3", "--seed 9999 with --mlp-members 3: the members' seeds pass 10000"}};
   for (const auto& [bad, why] : cases) {
     const RunResult r = run(base + bad);
     EXPECT_EQ(r.exit_code, kExitUsage) << bad << "\n" << r.err;
     EXPECT_NE(r.err.find(why), std::string::npos) << bad << ": " << r.err;
   }
   // Valid values pass the check: the run then fails on the data (none here), not on usage.
-  const RunResult ok = run(base + "--hidden 64,32 --mlp-iterations 1000 --mlp-method backprop");
+  const RunResult ok =
+      run(base + "--hidden 64,32 --mlp-iterations 1000 --mlp-method backprop --mlp-members 8 --seed 9993");
   EXPECT_EQ(ok.exit_code, kExitBadInput) << ok.err;
   EXPECT_NE(ok.err.find("no recordings"), std::string::npos) << ok.err;
 }

@@ -6,6 +6,7 @@
 // cross-validation of `kinema train activity` (models/README.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -294,6 +295,32 @@ TEST(ActivityTrain, MlpOptionsShapeTheModelWritten) {
   auto shorter = train("2");
   ASSERT_TRUE(shorter);
   EXPECT_NE(shorter->weights, model->weights);
+  std::remove(out.c_str());
+}
+
+// `--mlp-members 2 --seed 3`: the model written averages two nets (seeds 3
+// and 4), its file says so, and its first net is the model of seed 3 alone
+// (a quick run as above).
+TEST(ActivityTrain, MlpMembersMakeAnEnsembleFromTheSeed) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const std::string out = testing::TempDir() + "/train_ensemble.kam";
+  const auto train = [&](const std::string& options) {
+    return train_quick_spsw_phone_model("--hidden 8 --mlp-iterations 10 " + options, out, 2, "--types mlp");
+  };
+  auto ensemble = train("--mlp-members 2 --seed 3");
+  ASSERT_TRUE(ensemble);
+  EXPECT_EQ(ensemble->mlp_members, 2);
+  bool described = false;
+  for (const std::string& c : ensemble->comments) {
+    described |= c == "# mlp: hidden 8, rprop, at most 10 iterations, 2 nets averaged, seed 3 + member";
+  }
+  EXPECT_TRUE(described);
+  // Its first net is the single model of seed 3.
+  auto single = train("--seed 3");
+  ASSERT_TRUE(single);
+  EXPECT_EQ(single->mlp_members, 0);
+  ASSERT_EQ(ensemble->weights.size(), 2 * single->weights.size());
+  EXPECT_TRUE(std::equal(single->weights.begin(), single->weights.end(), ensemble->weights.begin()));
   std::remove(out.c_str());
 }
 
