@@ -108,11 +108,12 @@ std::vector<kinema::eval::StepScore> score_dir(const std::string& dir, float rat
   return out;
 }
 
-/// The Oxford recordings (resampled to rate_hz when > 0) against the floors.
-void expect_oxford_floors(float rate_hz, double min_mean, double min_median, double min_position, double min_f1) {
-  const std::string dir = KINEMA_DATA_DIR "/oxford-steps";
-  const auto scores = score_dir(dir, rate_hz);
-  if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
+constexpr const char* kOxfordDir = KINEMA_DATA_DIR "/oxford-steps";
+
+/// The Oxford recordings' scores against the floors (skips when there are none).
+void expect_oxford_scores(const std::vector<kinema::eval::StepScore>& scores, double min_mean, double min_median,
+                          double min_position, double min_f1) {
+  if (scores.empty()) GTEST_SKIP() << "no recordings in " << kOxfordDir;
   ASSERT_EQ(scores.size(), 48u);
   const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
   EXPECT_GE(s.mean_accuracy, min_mean);
@@ -128,6 +129,11 @@ void expect_oxford_floors(float rate_hz, double min_mean, double min_median, dou
   }
 }
 
+/// The Oxford recordings (resampled to rate_hz when > 0) against the floors.
+void expect_oxford_floors(float rate_hz, double min_mean, double min_median, double min_position, double min_f1) {
+  expect_oxford_scores(score_dir(kOxfordDir, rate_hz), min_mean, min_median, min_position, min_f1);
+}
+
 TEST(OxfordSteps, AccuracyF1AndDelayFloors) {
   expect_oxford_floors(0.0f, kMinMeanAccuracy, kMinMedianAccuracy, kMinPositionAccuracy, kMinStepF1);
 }
@@ -139,28 +145,122 @@ TEST(OxfordSteps, FloorsAtOtherDevicesRates) {
   }
 }
 
-/// The recording at `path` as an accelerometer-only log, in memory: its
-/// metadata (the nominal rate among them), `t` and ax, ay, az as read (float
-/// values printed exactly) and the row's label, every other column dropped.
+/// How in_memory_copy() rewrites a recording.
+struct CopyOptions {
+  /// Keep the gyroscope and magnetometer columns (false: the accelerometer
+  /// alone, as a pedometer-only product records it).
+  bool gyro_and_mag = false;
+  /// > 0: point samples at this rate, Hz, as a device without its own
+  /// low-pass (a low-power accelerometer mode, naive down-sampling) hands
+  /// them over: the first row at or after each 1 / rate grid point is kept,
+  /// nothing filtered, and a dropped row's step mark moves to the next kept
+  /// row; `# rate_hz` says the new rate. 0: every row.
+  double point_rate_hz = 0.0;
+};
+
+/// The recording at `path` as a log in memory: its metadata (the nominal
+/// rate among them), `t`, ax, ay, az (and with opt.gyro_and_mag gx..gz,
+/// mx..mz) as read (float values printed exactly), the row's label and, when
+/// the recording has one, its event column; every other column dropped.
 /// Empty when the file cannot be read.
-std::string accelerometer_only(const std::string& path) {
+std::string in_memory_copy(const std::string& path, const CopyOptions& opt = {}) {
   kinema::log::LabelledLogReader reader;
   if (!reader.open(path)) {
     ADD_FAILURE() << path << ": " << reader.error();
     return {};
   }
+  const bool gyro_and_mag = opt.gyro_and_mag && reader.has_gyro() && reader.has_mag();
+  const bool events = reader.has_column("event");
   std::string out;
-  for (const auto& [key, value] : reader.metadata()) out += "# " + key + ": " + value + "\n";
-  out += "t,ax,ay,az,label\n";
+  char cells[192];
+  for (const auto& [key, value] : reader.metadata()) {
+    if (key == "rate_hz" && opt.point_rate_hz > 0.0) {
+      std::snprintf(cells, sizeof cells, "%g", opt.point_rate_hz);
+      out += "# rate_hz: " + std::string(cells) + "\n";
+    } else {
+      out += "# " + key + ": " + value + "\n";
+    }
+  }
+  out += std::string("t,ax,ay,az") + (gyro_and_mag ? ",gx,gy,gz,mx,my,mz" : "") + ",label" +
+         (events ? ",event" : "") + "\n";
   kinema::log::LogRow row;
-  char cells[96];
+  bool have_grid = false, pending_step = false;
+  double next_t_s = 0.0;
+  constexpr double kGridSlackS = 1e-9;  // a row on a grid point is at it
   while (reader.next(row)) {
     if (!row.has_accel) continue;
-    std::snprintf(cells, sizeof cells, ",%.9g,%.9g,%.9g,", row.accel_mps2.x, row.accel_mps2.y, row.accel_mps2.z);
-    out.append(row.t_text.data(), row.t_text.size()).append(cells).append(row.label.data(), row.label.size()).append("\n");
+    if (opt.point_rate_hz > 0.0) {
+      pending_step = pending_step || row.event == "step";
+      if (!have_grid) next_t_s = row.t_s;
+      have_grid = true;
+      if (row.t_s + kGridSlackS < next_t_s) continue;
+      while (next_t_s <= row.t_s + kGridSlackS) next_t_s += 1.0 / opt.point_rate_hz;
+    }
+    std::snprintf(cells, sizeof cells, ",%.9g,%.9g,%.9g", row.accel_mps2.x, row.accel_mps2.y, row.accel_mps2.z);
+    out.append(row.t_text.data(), row.t_text.size()).append(cells);
+    if (gyro_and_mag) {
+      std::snprintf(cells, sizeof cells, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", row.gyro_rps.x, row.gyro_rps.y,
+                    row.gyro_rps.z, row.mag_ut.x, row.mag_ut.y, row.mag_ut.z);
+      out.append(cells);
+    }
+    out.append(",").append(row.label.data(), row.label.size());
+    if (events) {
+      out.append(",");
+      if (pending_step) {
+        out.append("step");
+      } else {
+        out.append(row.event.data(), row.event.size());
+      }
+      pending_step = false;
+    }
+    out.append("\n");
   }
   return out;
 }
+
+/// The recording at `path` as an accelerometer-only log, in memory (every row).
+std::string accelerometer_only(const std::string& path) { return in_memory_copy(path); }
+
+/// Scores of the recordings in `dir`, each read as in_memory_copy(f, opt) writes it.
+std::vector<kinema::eval::StepScore> score_copies(const std::string& dir, const CopyOptions& opt) {
+  std::vector<kinema::eval::StepScore> out;
+  for (const std::string& f : kinema::eval::list_recordings(dir)) {
+    kinema::log::LabelledLogReader reader;
+    if (!reader.open_memory(in_memory_copy(f, opt), f)) {
+      ADD_FAILURE() << f << ": " << reader.error();
+      continue;
+    }
+    if (!opt.gyro_and_mag) {
+      EXPECT_FALSE(reader.has_gyro()) << f;
+    }
+    kinema::eval::StepRun run = kinema::eval::run_steps(reader, kinema::MotionEngineSettings{});
+    EXPECT_TRUE(run.ok) << f << ": " << run.error;
+    out.push_back(kinema::eval::score_steps(std::move(run)));
+  }
+  return out;
+}
+
+/// Point samples at 12.5 Hz, no anti-alias filter (CopyOptions::point_rate_hz):
+/// a heel strike's impact (~40 ms at 4 g in the Oxford back pockets) is caught
+/// by one sample of 80 ms or missed, so each step's lobe carries it or not,
+/// and its broadband energy folds into the step band (docs/notes/steps.md,
+/// steps17 round). `--rate 12.5` filters first, as a device with a digital
+/// low-pass delivers (kRateFloors). Floors in brackets as above.
+constexpr double kPointRateHz = 12.5;
+/// Oxford mean / median / worst position / F1 [0.9704 / 0.9888 / back_pocket
+/// 0.8770 / 0.9621; with the anti-alias filter 0.9862 / 0.9925 / 0.9280 /
+/// 0.9792].
+constexpr double kMinPointMeanAccuracy = 0.968;
+constexpr double kMinPointMedianAccuracy = 0.987;
+constexpr double kMinPointPositionAccuracy = 0.875;
+constexpr double kMinPointStepF1 = 0.960;
+/// BROAD with its gyroscope, most steps [6, one walk in trial 16, a fast
+/// vertical translation: five even lobes of 10-29 m/s^2 with the vertical
+/// dominant and the tilt steady pass the full gate; the native and filtered
+/// runs hold a sixth, low lobe there that fails the height ratio; 0 with the
+/// anti-alias filter]. A margin of one false walk's 5 steps.
+constexpr int64_t kMaxBroadPointFalseSteps = 11;
+static_assert(kMinPointMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");
 
 /// STEP events and the duration of the rows of each label, over a set of files.
 struct LabelTally {
@@ -287,19 +387,37 @@ TEST(BroadSteps, FalseStepsCeilingAtOtherDevicesRates) {
 
 TEST(BroadSteps, FalseStepsCeilingWithTheAccelerometerAlone) {
   const std::string dir = KINEMA_DATA_DIR "/broad";
-  std::vector<kinema::eval::StepScore> scores;
-  for (const std::string& f : kinema::eval::list_recordings(dir)) {
-    kinema::log::LabelledLogReader reader;
-    ASSERT_TRUE(reader.open_memory(accelerometer_only(f), f)) << reader.error();
-    ASSERT_FALSE(reader.has_gyro());
-    kinema::eval::StepRun run = kinema::eval::run_steps(reader, kinema::MotionEngineSettings{});
-    EXPECT_TRUE(run.ok) << f << ": " << run.error;
-    scores.push_back(kinema::eval::score_steps(std::move(run)));
-  }
+  const auto scores = score_copies(dir, CopyOptions{});
   if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
   const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
   EXPECT_EQ(s.files, 17);
   EXPECT_LE(s.false_steps, kMaxBroadAccelOnlyFalseSteps);
+}
+
+TEST(OxfordSteps, FloorsForPointSamplesWithoutALowPass) {
+  CopyOptions point;
+  point.point_rate_hz = kPointRateHz;
+  const auto scores = score_copies(kOxfordDir, point);
+  expect_oxford_scores(scores, kMinPointMeanAccuracy, kMinPointMedianAccuracy, kMinPointPositionAccuracy,
+                       kMinPointStepF1);
+  const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
+  std::printf("oxford point samples at %.1f Hz: mean %.4f median %.4f worst position %.4f F1 %.4f\n", kPointRateHz,
+              s.mean_accuracy, s.median_accuracy, s.worst_position_accuracy, s.f1);
+}
+
+TEST(BroadSteps, FalseStepsCeilingForPointSamplesWithoutALowPass) {
+  const std::string dir = KINEMA_DATA_DIR "/broad";
+  CopyOptions point;
+  point.gyro_and_mag = true;
+  point.point_rate_hz = kPointRateHz;
+  const auto scores = score_copies(dir, point);
+  if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
+  const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
+  EXPECT_EQ(s.files, 17);
+  EXPECT_EQ(s.files_without_truth, s.files);
+  EXPECT_LE(s.false_steps, kMaxBroadPointFalseSteps);
+  std::printf("broad point samples at %.1f Hz: %lld false steps\n", kPointRateHz,
+              static_cast<long long>(s.false_steps));
 }
 
 TEST(WiimoteSteps, FewFilesWithAnyStep) {
