@@ -6,7 +6,10 @@
 //     acceleration minus its slow mean (accelerometer alone, where the
 //     vertical from the low-passed accelerometer swings with the device).
 //     Low-passed by a 2nd-order Butterworth; the step's time is the peak's
-//     time minus the filter's group delay at low frequency.
+//     time minus the filter's group delay at low frequency. Samples further
+//     apart than a heel strike's impact lasts (point samples below 25 Hz)
+//     are read at a +-2 g full scale first, so that a caught impact does not
+//     outweigh the step.
 //  2. Step candidates: one per positive lobe of the signal (enters above a
 //     threshold that follows the recent peak heights, leaves below a lower
 //     one), with the lobe's peak time and its height above the preceding
@@ -23,6 +26,9 @@
 //     (same foot to same foot; the two steps of a stride may peak unevenly);
 //     one a whole stride after the last step also counts the missed step in
 //     between. Short holes in the samples do not end a walk.
+//     With the fused vertical, no candidate of a confirming run may dip
+//     below free fall (-g): a hand, not a carrier's body, pulls a device
+//     down faster than gravity.
 //     A run confirms only while the device's tilt stays bounded (the fused
 //     gravity, or without a gyroscope the accelerometer's own direction,
 //     averaged over 2 s): a carried device swings about a fixed tilt.
@@ -69,6 +75,22 @@ struct StepDetectorSettings {
   float lowpass_hz = 3.0f;
   /// Time constant of the slow mean removed from the magnitude, s. Default 1.
   float baseline_tau_s = 1.0f;
+  /// Point samples (accelerometer alone): a heel strike's impact lasts about
+  /// impact_duration_s (Oxford back pockets, native 100-200 Hz: ~0.04 s above
+  /// 2 g, up to the phones' 4 g full scale). Samples further apart than that,
+  /// from a device without its own low-pass (a low-power mode, naive
+  /// down-sampling), catch an impact in one sample or miss it, and the filter
+  /// weighs a caught one dt / duration times its area: each step's lobe then
+  /// carries a spike or not, and the lobes between are lost under the slow
+  /// mean it lifts (docs/notes/steps.md, steps17 round). At such intervals
+  /// each axis is clipped at +-point_sample_full_scale_mps2 before the
+  /// magnitude, as a device of the lowest full scale sold (+-2 g) reads it:
+  /// the body's own motion at the step frequency stays within it, the
+  /// impacts do not. A device that low-passes before sampling hands over
+  /// impacts spread over several samples, within the bound. Defaults 0.04 s,
+  /// 19.6 m/s^2 (2 g); <= 0 disables.
+  float impact_duration_s = 0.04f;
+  float point_sample_full_scale_mps2 = 19.6133f;
 
   /// Shortest interval between two steps, s. Default 0.2857 (3.5 Hz).
   float min_step_interval_s = 0.2857f;
@@ -218,6 +240,16 @@ struct StepDetectorSettings {
   /// Largest ratio of the highest to the lowest candidate height in the
   /// confirming run. Default 4.
   float max_height_ratio = 4.0f;
+  /// With the vertical signal (fused attitude): lowest valley before a
+  /// candidate of a confirming run, m/s^2. A carrier's body can push the
+  /// device up but nothing pulls it down faster than gravity: its vertical
+  /// linear acceleration stays above -g (free fall, a runner's flight), and
+  /// the 3 Hz Butterworth's step response overshoots by exp(-pi) = 4.3 %.
+  /// Deeper is a hand driving the device (BROAD trial 16, a fast vertical
+  /// translation: -12.6 and -10.5 in the run that opened a false walk at
+  /// 12.5 Hz point samples). Measured at walking candidates (native, fused):
+  /// spsw -9.06 lowest, HAPT -9.33. Default -10.23 (-1.043 g); < -100 disables.
+  float min_valley_mps2 = -10.23f;
   /// Smallest normalised autocorrelation of the signal at a lag of one stride
   /// (two steps) for a run to confirm walking; -1 disables. Default 0.5.
   float min_stride_correlation = 0.5f;
@@ -391,7 +423,11 @@ class StepDetector final : public Detector {
   struct Candidate {
     int64_t t_us = 0;   ///< step time (peak time minus filter delay)
     float height = 0.0f;
+    float valley = 0.0f;  ///< lowest signal between the previous lobe and this one, m/s^2
   };
+  /// No candidate of the n that would confirm a walk lies below the free-fall
+  /// bound (vertical signal only).
+  bool above_free_fall(const Candidate* c, int n) const;
   void configure_filters(float dt_s);
   void on_candidate(const Candidate& c, int64_t now_us, EventSink& sink);
   bool run_is_regular(int n) const;
@@ -426,6 +462,7 @@ class StepDetector final : public Detector {
   float group_delay_s_ = 0.0f;
   float signal_ = 0.0f;
   bool uses_vertical_ = false;
+  bool clip_axes_ = false;          ///< samples are further apart than an impact lasts
   bool fused_ = false;              ///< the last frame carried a fused attitude
   float energy_k_ = 0.0f;
   float vertical_energy_ = 0.0f;    ///< EMA of the filtered vertical acceleration squared

@@ -247,19 +247,20 @@ std::vector<kinema::eval::StepScore> score_copies(const std::string& dir, const 
 /// steps17 round). `--rate 12.5` filters first, as a device with a digital
 /// low-pass delivers (kRateFloors). Floors in brackets as above.
 constexpr double kPointRateHz = 12.5;
-/// Oxford mean / median / worst position / F1 [0.9704 / 0.9888 / back_pocket
-/// 0.8770 / 0.9621; with the anti-alias filter 0.9862 / 0.9925 / 0.9280 /
-/// 0.9792].
-constexpr double kMinPointMeanAccuracy = 0.968;
-constexpr double kMinPointMedianAccuracy = 0.987;
-constexpr double kMinPointPositionAccuracy = 0.875;
-constexpr double kMinPointStepF1 = 0.960;
-/// BROAD with its gyroscope, most steps [6, one walk in trial 16, a fast
-/// vertical translation: five even lobes of 10-29 m/s^2 with the vertical
-/// dominant and the tilt steady pass the full gate; the native and filtered
-/// runs hold a sixth, low lobe there that fails the height ratio; 0 with the
-/// anti-alias filter]. A margin of one false walk's 5 steps.
-constexpr int64_t kMaxBroadPointFalseSteps = 11;
+/// Oxford mean / median / worst position / F1 [0.9837 / 0.9892 / swinging_arm
+/// 0.9279 / 0.9697 with each axis read at the lowest full scale (2 g); 0.9704
+/// / 0.9888 / back_pocket 0.8770 / 0.9621 before; with the anti-alias filter
+/// 0.9862 / 0.9925 / swinging_arm 0.9280 / 0.9792].
+constexpr double kMinPointMeanAccuracy = 0.982;
+constexpr double kMinPointMedianAccuracy = 0.988;
+constexpr double kMinPointPositionAccuracy = 0.926;
+constexpr double kMinPointStepF1 = 0.968;
+/// BROAD with its gyroscope, most steps [0 with the free-fall bound on the
+/// valleys (min_valley_mps2); 6 before, one walk in trial 16, a fast vertical
+/// translation: five even lobes of 10-29 m/s^2, the vertical dominant and the
+/// tilt steady, passed the full gate; the native and filtered runs hold a
+/// sixth, low lobe there that fails the height ratio]. A false walk's 5 steps.
+constexpr int64_t kMaxBroadPointFalseSteps = kMaxBroadFalseSteps;
 static_assert(kMinPointMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");
 
 /// STEP events and the duration of the rows of each label, over a set of files.

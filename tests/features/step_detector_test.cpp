@@ -54,6 +54,16 @@ struct Gait {
   }
 };
 
+/// A frame carrying `s` at rate_hz; fused: with a gyroscope and an attitude.
+ImuFrame frame_of(ImuSample& s, float rate_hz, bool fused) {
+  s.has_gyro = fused;
+  ImuFrame f;
+  f.sample = &s;
+  f.dt_s = 1.0f / rate_hz;
+  f.fused = fused;
+  return f;
+}
+
 /// Feeds an accelerometer-only stream (no gyroscope: frame.fused = false),
 /// the device tilted and turned about its x axis by angle_rad(t), with the
 /// extra acceleration along gravity.
@@ -105,8 +115,9 @@ struct Swing {
   float rotation_rps = 0.0f;     ///< amplitude about device x
 };
 template <typename F>
-uint32_t run_fused(float rate_hz, float duration_s, F vertical_mps2, float tumble_hz, Swing swing = {}) {
-  StepDetector det;
+uint32_t run_fused(float rate_hz, float duration_s, F vertical_mps2, float tumble_hz, Swing swing = {},
+                   const StepDetectorSettings& settings = {}) {
+  StepDetector det(settings);
   Collect sink;
   const float dt = 1.0f / rate_hz;
   ImuSample s;
@@ -231,11 +242,7 @@ uint32_t run_short_walk_with_turn(float rotation_hz, float rotation_rps, int ste
   StepDetector det(settings);
   Collect sink;
   ImuSample s;
-  s.has_gyro = true;
-  ImuFrame f;
-  f.sample = &s;
-  f.dt_s = 1.0f / rate_hz;
-  f.fused = true;
+  ImuFrame f = frame_of(s, rate_hz, true);
   std::mt19937 rng(7);
   std::normal_distribution<float> noise(0.0f, 0.05f);  // m/s^2, as run()
   for (int i = 0; static_cast<float>(i) < (to_s + 2.0f) * rate_hz; ++i) {
@@ -402,6 +409,57 @@ TEST(StepDetector, CountsAGaitAtEveryRateWithinTheDelayContract) {
     EXPECT_EQ(det.state().unemitted + events.size(), det.state().total);
     EXPECT_EQ(det.state().walks, 1u);
   }
+}
+
+/// The step signal after a device at rest (1 g on its z axis) reads one
+/// sample of `spike_mps2` on z at rate_hz, accelerometer alone.
+float signal_after_one_spike(float rate_hz, float spike_mps2, const StepDetectorSettings& settings = {}) {
+  StepDetector det(settings);
+  Collect sink;
+  ImuSample s;
+  const ImuFrame f = frame_of(s, rate_hz, false);
+  for (int i = 0; i < static_cast<int>(3.0f * rate_hz); ++i) {
+    s.t_us = static_cast<int64_t>(std::llround(static_cast<double>(i) * 1e6 / rate_hz));
+    s.accel_mps2 = Vec3{0.0f, 0.0f, i == static_cast<int>(2.0f * rate_hz) ? spike_mps2 : kG};
+    det.on_imu(f, sink);
+    if (i == static_cast<int>(2.0f * rate_hz)) return det.signal_mps2();
+  }
+  return 0.0f;
+}
+
+TEST(StepDetector, AccelOnlyPointSamplesAreReadAtTheLowestFullScale) {
+  // At 12.5 Hz a sample (0.08 s) spans more than a heel strike's impact
+  // (~0.04 s): a 4 g sample weighs no more than a 2 g one, as a +-2 g device
+  // reads both (Oxford back pockets as point samples: 87.7 -> 97.9 %).
+  EXPECT_FLOAT_EQ(signal_after_one_spike(12.5f, 4.0f * kG), signal_after_one_spike(12.5f, 2.0f * kG));
+  EXPECT_GT(signal_after_one_spike(12.5f, 2.0f * kG), signal_after_one_spike(12.5f, 1.5f * kG));
+  // At 25 Hz and above the samples resolve the impact, read in full.
+  for (float rate_hz : {25.0f, 100.0f}) {
+    SCOPED_TRACE(rate_hz);
+    EXPECT_GT(signal_after_one_spike(rate_hz, 4.0f * kG), signal_after_one_spike(rate_hz, 2.0f * kG));
+  }
+  // And with the bound off at 12.5 Hz too.
+  StepDetectorSettings off;
+  off.point_sample_full_scale_mps2 = 0.0f;
+  EXPECT_GT(signal_after_one_spike(12.5f, 4.0f * kG, off), signal_after_one_spike(12.5f, 2.0f * kG, off));
+}
+
+TEST(StepDetector, FusedBounceDeeperThanFreeFallIsAHandNotAWalk) {
+  // An even up-and-down heave at a step rhythm (1.8 Hz) with the vertical
+  // dominant and the tilt held: each lobe a step to every other test. At
+  // +-14 m/s^2 it pulls the device down faster than gravity, as only a hand
+  // does (BROAD trial 16 at 12.5 Hz point samples).
+  const auto heave = [](float amplitude_mps2) {
+    return [amplitude_mps2](float t) {
+      return t > 2.0f ? amplitude_mps2 * std::cos(2.0f * kPi * 1.8f * t) : 0.0f;
+    };
+  };
+  EXPECT_EQ(run_fused(100.0f, 30.0f, heave(14.0f), 0.0f), 0u);
+  // Without the bound it is a walk; the same rhythm within free fall counts.
+  StepDetectorSettings off;
+  off.min_valley_mps2 = -1000.0f;
+  EXPECT_GT(run_fused(100.0f, 30.0f, heave(14.0f), 0.0f, Swing{}, off), 40u);
+  EXPECT_GT(run_fused(100.0f, 30.0f, heave(8.0f), 0.0f), 40u);
 }
 
 TEST(StepDetector, CadenceAndDistanceFollowTheStrideModel) {
