@@ -261,6 +261,11 @@ constexpr double kMinPointStepF1 = 0.968;
 /// tilt steady, passed the full gate; the native and filtered runs hold a
 /// sixth, low lobe there that fails the height ratio]. A false walk's 5 steps.
 constexpr int64_t kMaxBroadPointFalseSteps = kMaxBroadFalseSteps;
+/// The same with the accelerometer alone [354 in 10 trials: the +-2 g
+/// reading costs 47 (307 before; trial 21, fast combined, 0 -> 22, 16 and 30
+/// +11 and +14: hand motion past 2 g reads smaller and more even); 418
+/// native, kMaxBroadAccelOnlyFalseSteps]. A false walk's 5 steps.
+constexpr int64_t kMaxBroadPointAccelOnlyFalseSteps = 359;
 static_assert(kMinPointMeanAccuracy >= kOxfordMeanAccuracy, "floor looser than the Oxford algorithm");
 
 /// STEP events and the duration of the rows of each label, over a set of files.
@@ -418,6 +423,19 @@ TEST(BroadSteps, FalseStepsCeilingForPointSamplesWithoutALowPass) {
   EXPECT_EQ(s.files_without_truth, s.files);
   EXPECT_LE(s.false_steps, kMaxBroadPointFalseSteps);
   std::printf("broad point samples at %.1f Hz: %lld false steps\n", kPointRateHz,
+              static_cast<long long>(s.false_steps));
+}
+
+TEST(BroadSteps, FalseStepsCeilingForPointSamplesWithTheAccelerometerAlone) {
+  const std::string dir = KINEMA_DATA_DIR "/broad";
+  CopyOptions point;
+  point.point_rate_hz = kPointRateHz;
+  const auto scores = score_copies(dir, point);
+  if (scores.empty()) GTEST_SKIP() << "no recordings in " << dir;
+  const kinema::eval::StepSummary s = kinema::eval::summarise_steps(scores);
+  EXPECT_EQ(s.files, 17);
+  EXPECT_LE(s.false_steps, kMaxBroadPointAccelOnlyFalseSteps);
+  std::printf("broad point samples at %.1f Hz, accelerometer alone: %lld false steps\n", kPointRateHz,
               static_cast<long long>(s.false_steps));
 }
 
