@@ -394,7 +394,6 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   Candidate c;
   c.t_us = lobe_max_t_us_ + micros(shift * mean_dt_s_ - group_delay_s_);
   c.height = top - lobe_valley_;
-  c.valley = lobe_valley_;
   on_candidate(c, now_us, sink);
 }
 
@@ -484,9 +483,8 @@ void StepDetector::on_candidate(const Candidate& c, int64_t now_us, EventSink& s
       if (n == 0) return;
     }
   }
-  const Candidate* steps = run_ + run_len_ - n;
-  if (!above_free_fall(steps, n)) return;
   resume_until_us_ = 0;
+  const Candidate* steps = run_ + run_len_ - n;
   interval_s_ = seconds(steps[n - 1].t_us - steps[0].t_us) / static_cast<float>(n - 1);
   state_.walking = true;
   lever_walk_ = lever;
@@ -534,20 +532,6 @@ bool StepDetector::run_is_regular(int n) const {
   // The candidates are the steps only if the signal does not repeat at half
   // their interval too (then lobes between them merged or missed the threshold).
   if (lag_correlation(0.25f * median_s, 0.5f * median_s) > s.max_half_step_correlation) return false;
-  return true;
-}
-
-bool StepDetector::above_free_fall(const Candidate* c, int n) const {
-#if KINEMA_WITH_ATTITUDE
-  if (!uses_vertical_) return true;
-  for (int i = 0; i < n; ++i) {
-    if (c[i].valley < settings_.min_valley_mps2) return false;
-  }
-#else
-  // Without an attitude filter no frame is fused: there is no world vertical.
-  (void)c;
-  (void)n;
-#endif
   return true;
 }
 

@@ -26,9 +26,6 @@
 //     (same foot to same foot; the two steps of a stride may peak unevenly);
 //     one a whole stride after the last step also counts the missed step in
 //     between. Short holes in the samples do not end a walk.
-//     With the fused vertical, no candidate of a confirming run may dip
-//     below free fall (-g): a hand, not a carrier's body, pulls a device
-//     down faster than gravity.
 //     A run confirms only while the device's tilt stays bounded (the fused
 //     gravity, or without a gyroscope the accelerometer's own direction,
 //     averaged over 2 s): a carried device swings about a fixed tilt.
@@ -240,16 +237,6 @@ struct StepDetectorSettings {
   /// Largest ratio of the highest to the lowest candidate height in the
   /// confirming run. Default 4.
   float max_height_ratio = 4.0f;
-  /// With the vertical signal (fused attitude): lowest valley before a
-  /// candidate of a confirming run, m/s^2. A carrier's body can push the
-  /// device up but nothing pulls it down faster than gravity: its vertical
-  /// linear acceleration stays above -g (free fall, a runner's flight), and
-  /// the 3 Hz Butterworth's step response overshoots by exp(-pi) = 4.3 %.
-  /// Deeper is a hand driving the device (BROAD trial 16, a fast vertical
-  /// translation: -12.6 and -10.5 in the run that opened a false walk at
-  /// 12.5 Hz point samples). Measured at walking candidates (native, fused):
-  /// spsw -9.06 lowest, HAPT -9.33. Default -10.23 (-1.043 g); < -100 disables.
-  float min_valley_mps2 = -10.23f;
   /// Smallest normalised autocorrelation of the signal at a lag of one stride
   /// (two steps) for a run to confirm walking; -1 disables. Default 0.5.
   float min_stride_correlation = 0.5f;
@@ -423,11 +410,7 @@ class StepDetector final : public Detector {
   struct Candidate {
     int64_t t_us = 0;   ///< step time (peak time minus filter delay)
     float height = 0.0f;
-    float valley = 0.0f;  ///< lowest signal between the previous lobe and this one, m/s^2
   };
-  /// No candidate of the n that would confirm a walk lies below the free-fall
-  /// bound (vertical signal only).
-  bool above_free_fall(const Candidate* c, int n) const;
   void configure_filters(float dt_s);
   void on_candidate(const Candidate& c, int64_t now_us, EventSink& sink);
   bool run_is_regular(int n) const;

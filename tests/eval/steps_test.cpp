@@ -255,12 +255,15 @@ constexpr double kMinPointMeanAccuracy = 0.982;
 constexpr double kMinPointMedianAccuracy = 0.988;
 constexpr double kMinPointPositionAccuracy = 0.926;
 constexpr double kMinPointStepF1 = 0.968;
-/// BROAD with its gyroscope, most steps [0 with the free-fall bound on the
-/// valleys (min_valley_mps2); 6 before, one walk in trial 16, a fast vertical
-/// translation: five even lobes of 10-29 m/s^2, the vertical dominant and the
-/// tilt steady, passed the full gate; the native and filtered runs hold a
-/// sixth, low lobe there that fails the height ratio]. A false walk's 5 steps.
-constexpr int64_t kMaxBroadPointFalseSteps = kMaxBroadFalseSteps;
+/// BROAD with its gyroscope, most steps [6: one walk in trial 16, a fast
+/// vertical translation: five even lobes of 10-29 m/s^2, the vertical
+/// dominant and the tilt steady, pass the full gate; the native and filtered
+/// runs hold a sixth, low lobe there that fails the height ratio. A bound on
+/// the valleys at free fall took it (steps17) but was dropped: the 3 Hz
+/// low-pass of a vertical acceleration that never goes below -g dips to
+/// -1.1 g on a runner's flight phase, and a thigh pocket reached -1.11 g in
+/// spsw]. Not raised for that one walk.
+constexpr int64_t kMaxBroadPointFalseSteps = 6;
 /// The same with the accelerometer alone [354 in 10 trials: the +-2 g
 /// reading costs 47 (307 before; trial 21, fast combined, 0 -> 22, 16 and 30
 /// +11 and +14: hand motion past 2 g reads smaller and more even); 418

@@ -444,24 +444,6 @@ TEST(StepDetector, AccelOnlyPointSamplesAreReadAtTheLowestFullScale) {
   EXPECT_GT(signal_after_one_spike(12.5f, 4.0f * kG, off), signal_after_one_spike(12.5f, 2.0f * kG, off));
 }
 
-TEST(StepDetector, FusedBounceDeeperThanFreeFallIsAHandNotAWalk) {
-  // An even up-and-down heave at a step rhythm (1.8 Hz) with the vertical
-  // dominant and the tilt held: each lobe a step to every other test. At
-  // +-14 m/s^2 it pulls the device down faster than gravity, as only a hand
-  // does (BROAD trial 16 at 12.5 Hz point samples).
-  const auto heave = [](float amplitude_mps2) {
-    return [amplitude_mps2](float t) {
-      return t > 2.0f ? amplitude_mps2 * std::cos(2.0f * kPi * 1.8f * t) : 0.0f;
-    };
-  };
-  EXPECT_EQ(run_fused(100.0f, 30.0f, heave(14.0f), 0.0f), 0u);
-  // Without the bound it is a walk; the same rhythm within free fall counts.
-  StepDetectorSettings off;
-  off.min_valley_mps2 = -1000.0f;
-  EXPECT_GT(run_fused(100.0f, 30.0f, heave(14.0f), 0.0f, Swing{}, off), 40u);
-  EXPECT_GT(run_fused(100.0f, 30.0f, heave(8.0f), 0.0f), 40u);
-}
-
 TEST(StepDetector, CadenceAndDistanceFollowTheStrideModel) {
   StepDetectorSettings s;
   s.user_height_m = 1.80f;
