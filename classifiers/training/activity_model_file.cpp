@@ -1,6 +1,8 @@
 #include "classifiers/training/activity_model_file.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -207,6 +209,8 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
       return fail("unknown record '" + key + "'");
     }
   }
+  // A directory opens as a stream and reads nothing; say what it is.
+  if (f.bad()) return fail(std::string("read error (") + std::strerror(errno) + ")");
   if (!magic) return fail("empty file");
   if (!ended || pending_nodes > 0) return fail("truncated (no 'end')");
   if (m->features.version != kActivityFeatureVersion) {

@@ -318,6 +318,9 @@ TEST(ActivityModelFile, RejectsBrokenFiles) {
   EXPECT_FALSE(load_activity_model(path, error));
   EXPECT_NE(error.find("broken.kam:4: bad min_windows"), std::string::npos) << error;
   EXPECT_FALSE(load_activity_model(path + ".missing", error));
+  // A directory opens but reads nothing: the reason, not "empty file".
+  EXPECT_FALSE(load_activity_model(testing::TempDir(), error));
+  EXPECT_NE(error.find("read error (Is a directory)"), std::string::npos) << error;
   std::remove(path.c_str());
 }
 
