@@ -1,34 +1,22 @@
 #include "apps/kinema/replay.hpp"
 
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 namespace kinema::cli {
 
 namespace {
 
-/// The log's `# rate_hz:`, 0 when absent or no rate (1e300 would reach the engine as an infinite float).
-float meta_rate_hz(const log::LabelledLogReader& reader) {
-  const std::string rate = reader.meta("rate_hz");
-  char* end = nullptr;
-  const double rate_hz = std::strtod(rate.c_str(), &end);
-  const bool ok = !rate.empty() && end != nullptr && *end == '\0' && rate_hz > 0.0 &&
-                  std::isfinite(static_cast<float>(rate_hz));
-  return ok ? static_cast<float>(rate_hz) : 0.0f;
-}
-
 /// Says once on stderr when the log's `# rate_hz:` is far from what its IMU
 /// intervals show (source::NominalRateCheck): the engine is told the
-/// metadata's rate, and on 100 Hz data marked 10000 it reports a GAP at every
-/// sample (engine/pipeline does not re-learn a rate it is given), so its
-/// figures are wrong; not silently.
+/// metadata's rate and relearns the samples' own from the stream (on 100 Hz
+/// data marked 10000, after rate_relearn_gaps GAPs), so its first figures
+/// are off; not silently.
 class WarnOnWrongRate {
  public:
-  explicit WarnOnWrongRate(const log::LabelledLogReader& reader) : reader_(reader), check_(meta_rate_hz(reader)) {}
+  explicit WarnOnWrongRate(const log::LabelledLogReader& reader) : reader_(reader), check_(reader.nominal_rate_hz()) {}
   void imu_row(int64_t t_us) {
     if (seen_ && check_.add(t_us - last_us_) && check_.wrong()) {
-      std::fprintf(stderr, "%s: '# rate_hz: %s' but its samples come at %.1f Hz; the engine runs on the metadata's\n",
+      std::fprintf(stderr, "%s: '# rate_hz: %s' but its samples come at %.1f Hz; the engine relearns their rate\n",
                    reader_.name().c_str(), reader_.meta("rate_hz").c_str(), check_.measured_hz());
     }
     seen_ = true;
@@ -45,7 +33,7 @@ class WarnOnWrongRate {
 }  // namespace
 
 PipelineSettings settings_for(const log::LabelledLogReader& reader, PipelineSettings base) {
-  if (base.imu_rate_hz <= 0.0f) base.imu_rate_hz = meta_rate_hz(reader);
+  if (base.imu_rate_hz <= 0.0f) base.imu_rate_hz = reader.nominal_rate_hz();
   return base;
 }
 

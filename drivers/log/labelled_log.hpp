@@ -71,6 +71,10 @@ class LabelledLogReader {
   const std::vector<std::pair<std::string, std::string>>& metadata() const;
   /// Value of a metadata key, or `fallback` when absent.
   std::string meta(const std::string& key, const std::string& fallback = "") const;
+  /// The `# rate_hz:` metadata as a rate, Hz; 0 when absent or no rate (not a
+  /// whole number, <= 0, or beyond a float: 1e300 would reach the engine as
+  /// an infinite float).
+  float nominal_rate_hz() const;
   const std::vector<std::string>& columns() const;
   bool has_column(const std::string& name) const;
   bool has_truth() const;   ///< all of true_qw..true_qz present

@@ -7,6 +7,7 @@
 // order of magnitude in throughput on multi-hundred-MB recordings.
 #include <array>
 #include <charconv>
+#include <cstdlib>
 #include <cstdio>
 #include <cmath>
 #include <cstring>
@@ -527,6 +528,14 @@ std::string LabelledLogReader::meta(const std::string& key, const std::string& f
     if (kv.first == key) return kv.second;
   }
   return fallback;
+}
+
+float LabelledLogReader::nominal_rate_hz() const {
+  const std::string rate = meta("rate_hz");
+  char* end = nullptr;
+  const double hz = std::strtod(rate.c_str(), &end);
+  const bool ok = !rate.empty() && end != nullptr && *end == '\0' && hz > 0.0 && std::isfinite(static_cast<float>(hz));
+  return ok ? static_cast<float>(hz) : 0.0f;
 }
 
 const std::vector<std::string>& LabelledLogReader::columns() const { return impl_->columns; }

@@ -1,6 +1,5 @@
 #include "drivers/source/log_source.hpp"
 
-#include <cmath>
 #include <cstdlib>
 #include <exception>
 
@@ -55,13 +54,8 @@ bool LogSampleSource::open_memory(std::string data, const std::string& name) {
 }
 
 void LogSampleSource::after_open() {
-  const std::string rate = reader_.meta("rate_hz");
-  char* end = nullptr;
-  const double hz = std::strtod(rate.c_str(), &end);
-  // 1e300 is no rate either: it would reach the engine as an infinite float.
-  if (!rate.empty() && end != nullptr && *end == '\0' && hz > 0.0 && std::isfinite(static_cast<float>(hz))) {
-    rate_hz_ = static_cast<float>(hz);
-  }
+  const float hz = reader_.nominal_rate_hz();
+  if (hz > 0.0f) rate_hz_ = hz;
 }
 
 bool LogSampleSource::next(SourceItem& item) {
