@@ -8,6 +8,7 @@
 
 #include "apps/kinema/cli_args.hpp"
 #include "apps/kinema/commands.hpp"
+#include "apps/kinema/json_writer.hpp"
 #include "classifiers/training/activity_model_file.hpp"
 
 namespace kinema::cli {
@@ -55,12 +56,7 @@ int cmd_export_model(int argc, char** argv) {
   const std::string origin = pos[0].substr(pos[0].find_last_of('/') + 1);
   const std::string source =
       training::activity_model_source(*model, ns.empty() ? default_namespace(pos[0]) : ns, origin);
-  std::FILE* f = std::fopen(out_path.c_str(), "w");
-  if (f == nullptr || std::fputs(source.c_str(), f) < 0 || std::fclose(f) != 0) {
-    std::fprintf(stderr, "kinema export-model: cannot write %s\n", out_path.c_str());
-    return kExitBadInput;
-  }
-  return kExitOk;
+  return write_text_file(out_path, source, "kinema export-model") ? kExitOk : kExitBadInput;
 }
 
 }  // namespace kinema::cli
