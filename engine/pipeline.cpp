@@ -27,6 +27,19 @@ bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && 
 
 }  // namespace
 
+bool imu_sample_plausible(const ImuSample& s, const PipelineStreamSettings& settings, ErrorCode& why) {
+  if (!finite(s.accel_mps2) || (s.has_gyro && !finite(s.gyro_rps))) {
+    why = ErrorCode::kNonFinite;
+    return false;
+  }
+  if (s.accel_mps2.norm_sq() > settings.max_accel_mps2 * settings.max_accel_mps2 ||
+      (s.has_gyro && s.gyro_rps.norm_sq() > settings.max_gyro_rps * settings.max_gyro_rps)) {
+    why = ErrorCode::kOutOfRange;
+    return false;
+  }
+  return true;
+}
+
 Pipeline::Pipeline(const PipelineSettings& settings)
     : settings_(settings)
 #if KINEMA_WITH_ATTITUDE
@@ -138,13 +151,9 @@ void Pipeline::track_imu_rate(int64_t interval_us) {
 }
 
 bool Pipeline::push_imu(const ImuSample& s) {
-  if (!finite(s.accel_mps2) || (s.has_gyro && !finite(s.gyro_rps))) {
-    emit_error(s.t_us, SensorId::kImu, ErrorCode::kNonFinite);
-    return false;
-  }
-  if (s.accel_mps2.norm_sq() > settings_.max_accel_mps2 * settings_.max_accel_mps2 ||
-      (s.has_gyro && s.gyro_rps.norm_sq() > settings_.max_gyro_rps * settings_.max_gyro_rps)) {
-    emit_error(s.t_us, SensorId::kImu, ErrorCode::kOutOfRange);
+  ErrorCode why = ErrorCode::kNonFinite;
+  if (!imu_sample_plausible(s, settings_, why)) {
+    emit_error(s.t_us, SensorId::kImu, why);
     return false;
   }
   if (imu_seen_ && s.t_us <= last_imu_.t_us) {

@@ -75,6 +75,13 @@ struct PipelineStats {
   uint64_t events = 0;        ///< events emitted (queued or delivered)
 };
 
+/// Whether the pipeline takes an IMU sample by its values alone (its time is
+/// checked against the stream's): finite, and within max_accel_mps2 and
+/// max_gyro_rps. False sets `why` (kNonFinite, kOutOfRange). A source that
+/// transforms samples before the engine (drivers/source/resampled_source)
+/// passes the ones it would refuse through untouched.
+bool imu_sample_plausible(const ImuSample& s, const PipelineStreamSettings& settings, ErrorCode& why);
+
 class Pipeline final : private EventSink {
  public:
   static constexpr size_t kMaxDetectors = 8;

@@ -102,8 +102,7 @@ StepRun run_steps_resampled(const std::string& path, const MotionEngineSettings&
   src.set_row_hook([&](const log::LogRow& row) { rows.add(run, row); });
   source::ResampleSettings rs;
   rs.rate_hz = rate_hz;
-  rs.max_accel_mps2 = settings.pipeline.max_accel_mps2;  // what the engine refuses passes through
-  rs.max_gyro_rps = settings.pipeline.max_gyro_rps;
+  rs.engine_checks = settings.pipeline;  // what the engine refuses passes through
   source::ResampledSource resampled(src, rs);
   MotionEngineSettings s = settings;
   s.pipeline = cli::settings_for(resampled, settings.pipeline);

@@ -43,13 +43,6 @@ void ResampledSource::release_held_until(int64_t t_us) {
   }
 }
 
-bool ResampledSource::plausible(const ImuSample& s) const {
-  const auto within = [](const Vec3& v, float max) {
-    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && v.norm_sq() <= max * max;
-  };
-  return within(s.accel_mps2, settings_.max_accel_mps2) && (!s.has_gyro || within(s.gyro_rps, settings_.max_gyro_rps));
-}
-
 void ResampledSource::push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro, bool has_gyro) {
   release_held_until(t_us);
   SourceItem item;
@@ -208,9 +201,15 @@ bool ResampledSource::next(SourceItem& item) {
       break;
     }
     switch (in.kind) {
-      case SourceItem::Kind::kImu:
-        if (plausible(in.imu)) add_input(in.imu); else held_.push_back(in);
+      case SourceItem::Kind::kImu: {
+        ErrorCode refused;
+        if (imu_sample_plausible(in.imu, settings_.engine_checks, refused)) {
+          add_input(in.imu);
+        } else {
+          held_.push_back(in);
+        }
         break;
+      }
       case SourceItem::Kind::kBaro: held_.push_back(in); break;
       case SourceItem::Kind::kIssue: out_.push_back(in); break;
     }

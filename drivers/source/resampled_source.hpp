@@ -73,11 +73,11 @@ struct ResampleSettings {
   /// (5), so that what the engine would take as a GAP in the original is one
   /// here, and a 12.5 Hz input's 80 ms intervals are bridged, not each a hole.
   float bridge_periods = PipelineStreamSettings{}.gap_periods;
-  /// IMU samples beyond these magnitudes (or not finite) pass through
-  /// unresampled, for the engine to refuse (above). Defaults: the engine's
-  /// own (PipelineStreamSettings), m/s^2 and rad/s.
-  float max_accel_mps2 = PipelineStreamSettings{}.max_accel_mps2;
-  float max_gyro_rps = PipelineStreamSettings{}.max_gyro_rps;
+  /// The engine's sample checks: IMU samples it would refuse by their values
+  /// (imu_sample_plausible: not finite, beyond max_accel_mps2 or
+  /// max_gyro_rps) pass through unresampled, for it to refuse (above).
+  /// Default: the engine's defaults.
+  PipelineStreamSettings engine_checks;
 };
 
 class ResampledSource final : public SampleSource {
@@ -111,8 +111,6 @@ class ResampledSource final : public SampleSource {
   void flush_spline();
   /// Hands out the held items (barometer samples, refused IMU samples) up to t_us, in order.
   void release_held_until(int64_t t_us);
-  /// Whether the engine would take `s` (finite, within the plausible magnitudes).
-  bool plausible(const ImuSample& s) const;
   void push_output(int64_t t_us, const Vec3& accel, const Vec3& gyro, bool has_gyro);
   /// Designs the anti-alias sections for an input interval; the first design
   /// settles them on `settle_on`.
