@@ -73,7 +73,7 @@ int cmd_events(int argc, char** argv) {
   Args args(argc, argv);
   if (args.help()) {
     std::fputs(kHelp, stdout);
-    std::fputs(kDetectorOptionsHelp, stdout);
+    std::fputs(detector_options_help().c_str(), stdout);
     std::fputs(kDeviceOptionsHelp, stdout);
     return kExitOk;
   }

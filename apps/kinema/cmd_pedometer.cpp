@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "apps/kinema/activity_models.hpp"
 #include "apps/kinema/cli_args.hpp"
 #include "apps/kinema/commands.hpp"
 #include "apps/kinema/detector_options.hpp"
@@ -26,19 +27,24 @@ namespace {
 
 constexpr const char* kHelp =
     "usage: kinema pedometer [FILE|-] [--speed N | --fast] [--plot FILE.png] [--json] [--height-m H]\n"
+    "                        [--model FILE]\n"
     "       kinema pedometer --device SPEC [--baro SPEC] [--drdy CHIP:LINE] [--duration S]\n"
-    "                        [--plot FILE.png] [--json] [--height-m H]\n"
+    "                        [--plot FILE.png] [--json] [--height-m H] [--model FILE]\n"
     "\n"
     "Counts steps in a labelled log (.csv or .csv.gz; '-' or nothing = stdin),\n"
     "replayed at real time (--speed N: N times faster; --fast: as fast as it\n"
     "reads). On a terminal the display (steps, cadence, distance, elapsed time,\n"
-    "walking or not) updates in place; otherwise one line per step:\n"
+    "walking or not, the current activity) updates in place; otherwise one line\n"
+    "per step and one per change of activity:\n"
     "  step N t=SECONDS cadence_spm=C distance_m=D\n"
+    "  activity LABEL t=SECONDS confidence=C\n"
     "At the end a summary (with the true count and accuracy when the file has\n"
     "event=step rows or '# true_steps:'); --json writes it as one JSON object\n"
     "instead of the text (and no per-step lines).\n"
     "\n"
     "  --plot FILE.png  a picture: step signal, detected and true steps, cadence\n"
+    "  --model FILE     activity model (from `kinema train activity`); default: the\n"
+    "                   built-in spsw-phone model (a phone in a pocket)\n"
     "\n"
     "With --device the samples come from a sensor on this machine (live, so\n"
     "--speed and --fast do not apply), until --duration or Ctrl-C; the summary\n"
@@ -115,7 +121,7 @@ int cmd_pedometer(int argc, char** argv) {
   Args args(argc, argv);
   if (args.help()) {
     std::fputs(kHelp, stdout);
-    std::fputs(kDetectorOptionsHelp, stdout);
+    std::fputs(detector_options_help(kOptionHeight).c_str(), stdout);
     std::fputs(kDeviceOptionsHelp, stdout);
     return kExitOk;
   }
@@ -127,10 +133,13 @@ int cmd_pedometer(int argc, char** argv) {
   const bool has_speed = speed > 0.0;
   if (!has_speed) speed = 1.0;
   args.value("plot", plot_path);
+  std::string model_path;
+  args.value("model", model_path);
   MotionEngineSettings settings;
   DeviceArgs device;
   std::string usage_error;
-  take_detector_options(args, settings, usage_error);
+  // The display shows steps and the activity: no gesture, floor or re-report options.
+  take_detector_options(args, settings, usage_error, kOptionHeight);
   if (usage_error.empty()) take_device_args(args, device, usage_error);
   const std::vector<std::string> files = args.positional();
   if (usage_error.empty()) usage_error = args.error();
@@ -145,6 +154,15 @@ int cmd_pedometer(int argc, char** argv) {
     std::fprintf(stderr, "kinema pedometer: %s\n%s", usage_error.c_str(), kHelp);
     return kExitUsage;
   }
+#if KINEMA_WITH_ACTIVITY
+  std::unique_ptr<training::HostActivityModel> model_file;
+  std::string model_error;
+  settings.activity.model = select_activity_model(model_path, model_file, model_error);
+  if (settings.activity.model == nullptr) {
+    std::fprintf(stderr, "kinema pedometer: %s\n", model_error.c_str());
+    return kExitBadInput;
+  }
+#endif
   const std::string path = files.empty() ? "-" : files[0];
   log::LabelledLogReader reader;
   std::unique_ptr<source::SampleSource> dev;
@@ -163,15 +181,17 @@ int cmd_pedometer(int argc, char** argv) {
   double t0_s = 0.0, now_s = 0.0, next_cadence_s = 0.0;
   StepCounterState state;
   const MotionEngine* engine_seen = nullptr;  ///< set at the first row, before any event
+  std::string activity;  ///< the label in force (empty before the first ACTIVITY event)
+  int64_t activity_events = 0;
 
   const auto draw = [&](bool force) {
     if (!tty) return;
     const Clock::time_point wall = Clock::now();
     if (!force && std::chrono::duration<double>(wall - last_draw).count() < kDisplayPeriodS) return;
     last_draw = wall;
-    std::printf("\r\033[K steps %6u   cadence %5.1f spm   distance %7.1f m   elapsed %s   %s", state.total,
-                state.cadence_spm, state.distance_m, clock_text(now_s - t0_s).c_str(),
-                state.walking ? "walking" : "not walking");
+    std::printf("\r\033[K steps %6u   cadence %5.1f spm   distance %7.1f m   elapsed %s   %s   activity %s",
+                state.total, state.cadence_spm, state.distance_m, clock_text(now_s - t0_s).c_str(),
+                state.walking ? "walking" : "not walking", activity.empty() ? "-" : activity.c_str());
     std::fflush(stdout);
   };
   const eval::StepRowHook on_row = [&](const log::LogRow& row, const MotionEngine& engine) {
@@ -199,6 +219,18 @@ int cmd_pedometer(int argc, char** argv) {
     draw(false);
   };
   const eval::StepEventHook on_event = [&](const Event& e) {
+#if KINEMA_WITH_ACTIVITY
+    if (e.cls == EventClass::kActivity && engine_seen != nullptr) {
+      const char* label = engine_seen->activity().label(e.activity.label);
+      activity = label != nullptr ? label : "";
+      ++activity_events;
+      if (plain) {
+        std::printf("activity %s t=%.3f confidence=%.2f\n", activity.c_str(), e.t_us * 1e-6, e.activity.confidence);
+        std::fflush(stdout);
+      }
+      return;
+    }
+#endif
     if (!plain || e.cls != EventClass::kStep) return;
     if (engine_seen != nullptr) state = engine_seen->steps().state();
     std::printf("step %u t=%.3f cadence_spm=%.1f distance_m=%.2f\n", e.step.count, e.t_us * 1e-6,
@@ -227,13 +259,16 @@ int cmd_pedometer(int argc, char** argv) {
     j.str("class", "SUMMARY").integer("steps", state.total).num("distance_m", state.distance_m, 2)
         .num("mean_cadence_spm", mean_cadence, 1).num("duration_s", run.duration_s, 3)
         .integer("walks", state.walks).integer("step_events", static_cast<int64_t>(run.detected.size()))
-        .num("height_m", settings.steps.user_height_m, 2);
+        .num("height_m", settings.steps.user_height_m, 2).integer("activity_events", activity_events);
+    if (!activity.empty()) j.str("activity", activity);
     if (score.has_accuracy) j.integer("true_steps", run.true_steps).num("accuracy", score.accuracy, 4).num("f1", score.f1, 4);
     if (!score.delays_s.empty()) j.num("delay_median_s", score.delay_median_s, 3).num("delay_p95_s", score.delay_p95_s, 3);
     j.write();
   } else {
-    std::printf("summary: %u steps, %.1f m, mean cadence %.1f spm, %u walk(s), %s of recording\n", state.total,
+    std::printf("summary: %u steps, %.1f m, mean cadence %.1f spm, %u walk(s), %s of recording", state.total,
                 state.distance_m, mean_cadence, state.walks, clock_text(run.duration_s).c_str());
+    if (!activity.empty()) std::printf(", last activity %s", activity.c_str());
+    std::fputs("\n", stdout);
     if (score.has_accuracy) {
       std::printf("truth: %lld steps, accuracy %.4f, step F1 %.4f\n", static_cast<long long>(run.true_steps),
                   score.accuracy, score.f1);

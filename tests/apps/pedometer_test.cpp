@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -116,6 +117,61 @@ TEST_F(Pedometer, UsageAndInputErrors) {
   EXPECT_EQ(sh(bin() + " pedometer --bogus " + log_).code, kExitUsage);
   EXPECT_EQ(sh(bin() + " pedometer --fast " + (dir_ / "missing.csv").string()).code, kExitBadInput);
   EXPECT_EQ(sh(bin() + " pedometer --help").code, kExitOk);
+}
+
+TEST_F(Pedometer, ShowsTheCurrentActivityOfTheDefaultModelOrAnother) {
+  // Issue 10: the display carries the current activity when a model gives
+  // one. Without a terminal that is a line per ACTIVITY event, the first
+  // dated to the recording's first sample; --json counts them and names the
+  // last. The labels are the model's own: spsw-phone's by default, HAPT's
+  // with --model models/hapt-waist.kam.
+  const auto activity_lines = [](const std::string& out) {
+    std::vector<std::string> labels;
+    std::istringstream in(out);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("activity ", 0) == 0) labels.push_back(line.substr(9, line.find(' ', 9) - 9));
+    }
+    return labels;
+  };
+  const ShellRun plain = sh(bin() + " pedometer --fast " + log_);
+  ASSERT_EQ(plain.code, kExitOk);
+  const std::vector<std::string> phone = activity_lines(plain.out);
+  ASSERT_FALSE(phone.empty()) << plain.out;
+  EXPECT_NE(plain.out.find("activity " + phone[0] + " t=0.000 "), std::string::npos) << plain.out;
+  for (const std::string& label : phone) {
+    EXPECT_TRUE(label == "seated" || label == "standing_up" || label == "walking" || label == "turning" ||
+                label == "sitting_down")
+        << label;
+  }
+  const ShellRun json = sh(bin() + " pedometer --fast --json " + log_);
+  ASSERT_EQ(json.code, kExitOk);
+  EXPECT_EQ(json_int(json.out, "activity_events"), static_cast<int>(phone.size())) << json.out;
+  EXPECT_NE(json.out.find("\"activity\":\"" + phone.back() + "\""), std::string::npos) << json.out;
+
+  const std::string hapt = std::string(KINEMA_SOURCE_DIR) + "/models/hapt-waist.kam";
+  const ShellRun waist = sh(bin() + " pedometer --fast --model " + hapt + " " + log_);
+  ASSERT_EQ(waist.code, kExitOk);
+  const std::vector<std::string> labels = activity_lines(waist.out);
+  ASSERT_FALSE(labels.empty()) << waist.out;
+  for (const std::string& label : labels) {
+    EXPECT_TRUE(label == "walking" || label == "walking_upstairs" || label == "walking_downstairs" ||
+                label == "sitting" || label == "standing" || label == "lying")
+        << label;
+  }
+  EXPECT_EQ(sh(bin() + " pedometer --fast --model " + (dir_ / "missing.kam").string() + " " + log_).code,
+            kExitBadInput);
+}
+
+TEST_F(Pedometer, TakesOnlyTheSettingsOfWhatItShows) {
+  // It shows no gestures or floors and reports the activity on changes only:
+  // those detectors' options are unknown here, as any other would be.
+  for (const std::string opt : {"--gesture-sensitivity 2", "--floor-height 4", "--activity-every 5"}) {
+    EXPECT_EQ(sh(bin() + " pedometer --fast " + opt + " " + log_).code, kExitUsage) << opt;
+  }
+  const ShellRun help = sh(bin() + " pedometer --help");
+  EXPECT_NE(help.out.find("--height-m H"), std::string::npos);
+  EXPECT_EQ(help.out.find("--gesture-sensitivity"), std::string::npos);
+  EXPECT_EQ(help.out.find("--floor-height"), std::string::npos);
 }
 
 /// `cmd` with its stderr in the output too.
