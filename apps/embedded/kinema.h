@@ -208,7 +208,9 @@ void kinema_set_callback(kinema_engine* engine, kinema_event_callback callback, 
 
 typedef struct kinema_state {
   float attitude_q[4];         /**< device -> ENU, [w, x, y, z] */
-  float gravity_device_mps2[3];/**< reaction to gravity in the device frame */
+  float gravity_device_mps2[3];/**< reaction to gravity in the device frame, in
+                                    the attitude of the latest accelerometer
+                                    sample (accel minus it: linear acceleration) */
   float gyro_bias_rps[3];      /**< learned gyroscope bias */
   float altitude_m;            /**< barometric altitude; valid if has_altitude */
   uint8_t at_rest;

@@ -17,7 +17,9 @@ constexpr const char* kHelp =
     "  t,qw,qx,qy,qz,gravx,gravy,gravz,linx,liny,linz,azimuth,pitch,roll\n"
     "q: device -> East-North-Up quaternion; grav: the reaction to gravity in the\n"
     "device frame (m/s^2; reads +9.81 on z lying flat); lin: linear acceleration\n"
-    "in the device frame (m/s^2); azimuth, pitch, roll: Android getOrientation()\n"
+    "in the device frame (m/s^2), the accelerometer less grav; grav and lin are\n"
+    "taken in the attitude of the accelerometer's own instant, as the detectors\n"
+    "see them (q is carried half a sample ahead); azimuth, pitch, roll: Android getOrientation()\n"
     "angles in degrees (azimuth clockwise from north in [0,360)). A sample the\n"
     "engine refuses (non-finite, implausible, out of order) keeps its row, with\n"
     "the attitude as it stands and empty lin cells.\n"
@@ -55,17 +57,28 @@ int cmd_attitude(int argc, char** argv) {
   std::setvbuf(stdout, out_buf, _IOFBF, sizeof out_buf);
   std::fputs(kHeader, stdout);
   ReplayHooks hooks;
+  Vec3 frame_gravity{};     // of the latest sample the engine took
+  bool have_frame = false;  // a refused first row has none: the reported attitude's
   hooks.on_row = [&](const log::LogRow& row, bool imu_pushed) {
     if (!row.has_accel) return;
     // A refused sample still gets its row (the scorers pair rows one to one)
     // with the attitude as it stands, but no linear acceleration: its
     // accelerometer reading was not believed.
+    // grav and lin are the engine frame's: in the attitude the accelerometer
+    // reading was taken in, as the detectors see them (ImuFrame). The
+    // reported q runs half a sample ahead (aligned to optical truth), and
+    // gravity taken out with it would leave g |w| dt / 2 of false linear
+    // acceleration in a turn (0.4 m/s^2 at 1 rad/s and 12.5 Hz).
     const Quat q = pipeline.attitude();
-    const Vec3 grav = gravity_in_device(q);
+    if (imu_pushed) {
+      frame_gravity = pipeline.last_frame().gravity_device_mps2;
+      have_frame = true;
+    }
+    const Vec3 grav = have_frame ? frame_gravity : gravity_in_device(q);
     const AndroidOrientation o = android_orientation(q);
     char lin[96] = ",,";
     if (imu_pushed) {
-      const Vec3 l = linear_accel_device(q, row.accel_mps2);
+      const Vec3 l = row.accel_mps2 - grav;
       std::snprintf(lin, sizeof lin, "%.5f,%.5f,%.5f", l.x, l.y, l.z);
     }
     std::fprintf(stdout, "%.*s,%.7f,%.7f,%.7f,%.7f,%.5f,%.5f,%.5f,%s,%.3f,%.3f,%.3f\n",

@@ -139,6 +139,12 @@ TEST_P(CapiVsEngine, SameEventsAndState) {
   EXPECT_EQ(st.attitude_q[1], q.x);
   EXPECT_EQ(st.attitude_q[2], q.y);
   EXPECT_EQ(st.attitude_q[3], q.z);
+#if KINEMA_WITH_ATTITUDE
+  // Gravity is the frame's, in the latest sample's own attitude, not q's.
+  EXPECT_EQ(st.gravity_device_mps2[0], p.last_frame().gravity_device_mps2.x);
+  EXPECT_EQ(st.gravity_device_mps2[1], p.last_frame().gravity_device_mps2.y);
+  EXPECT_EQ(st.gravity_device_mps2[2], p.last_frame().gravity_device_mps2.z);
+#endif
   EXPECT_EQ(st.at_rest != 0, p.at_rest());
   EXPECT_EQ(st.has_altitude != 0, p.has_altitude());
   EXPECT_EQ(st.altitude_m, p.altitude_m());
@@ -158,6 +164,52 @@ TEST_P(CapiVsEngine, SameEventsAndState) {
     }
   }
 }
+
+#if KINEMA_WITH_ATTITUDE
+TEST(Capi, AccelLessTheStatesGravityIsNoLinearAccelerationInASteadyTurn) {
+  // Ideal sensors turned at a steady rate, 12.5 Hz: the accelerometer less
+  // the state's gravity must be near zero. With gravity from the reported
+  // attitude (half a sample ahead) it was g |w| dt / 2, about 0.4 m/s^2.
+  constexpr double kRateHz = 12.5;
+  constexpr double kSettleS = 2.0;
+  constexpr double kMeanLinearMaxMps2 = 0.05;
+  sim::SimSettings settings;
+  settings.duration_s = 15.0;
+  settings.imu_rate_hz = kRateHz;
+  settings.ideal = true;
+  kinema_config cfg;
+  kinema_config_init(&cfg);
+  cfg.imu_rate_hz = static_cast<float>(kRateHz);
+  Storage storage(kinema_storage_size());
+  kinema_engine* k = kinema_create(storage.data(), storage.size(), &cfg);
+  ASSERT_NE(k, nullptr);
+  double sum = 0.0;
+  int n = 0;
+  std::string error;
+  const bool ok = sim::simulate("rotate_x", settings, [&](const sim::SimFrame& f) {
+    if (!f.row.has_accel) return;
+    kinema_imu_sample in{};
+    in.t_us = f.row.t_us;
+    test::put3(f.row.accel_mps2, in.accel_mps2);
+    in.has_gyro = f.row.has_gyro ? 1 : 0;
+    if (f.row.has_gyro) test::put3(f.row.gyro_rps, in.gyro_rps);
+    if (kinema_push_imu(k, &in) != 1 || f.row.t_us < static_cast<int64_t>(kSettleS * 1e6)) return;
+    kinema_state st{};
+    kinema_get_state(k, &st);
+    double sq = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double lin = in.accel_mps2[a] - st.gravity_device_mps2[a];
+      sq += lin * lin;
+    }
+    sum += std::sqrt(sq);
+    ++n;
+  }, &error);
+  kinema_destroy(k);
+  ASSERT_TRUE(ok) << error;
+  ASSERT_GT(n, 0);
+  EXPECT_LT(sum / n, kMeanLinearMaxMps2);
+}
+#endif
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, CapiVsEngine,
                          testing::Combine(testing::Values("walk_pocket", "shake", "lift", "still"),

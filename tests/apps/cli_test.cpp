@@ -592,6 +592,52 @@ TEST_F(CliTest, AttitudeOfStillLog) {
   }
 }
 
+TEST_F(CliTest, AttitudeLinearAccelerationInATurnIsNotTheReportedAttitudesLead) {
+  // A device turned at a steady rate by ideal sensors has no linear
+  // acceleration. Gravity taken out with the reported attitude, carried half
+  // a sample ahead, left g |w| dt / 2 of it (mean 0.48 m/s^2 at 12.5 Hz);
+  // grav and lin are the frame's, at the accelerometer's own instant, and
+  // lin + grav is the accelerometer reading.
+  const fs::path log = path("turn.csv");
+  ASSERT_EQ(run("simulate rotate_x --ideal --rate 12.5 --out " + quoted(log)).exit_code, kExitOk);
+  const Table in = parse_csv(read_text(log));
+  const int ax = in.column("ax");
+  ASSERT_GE(ax, 0);
+  const RunResult r = run("attitude " + quoted(log));
+  ASSERT_EQ(r.exit_code, kExitOk) << r.err;
+  const Table out = parse_csv(r.out);
+  const int gx = out.column("gravx"), lx = out.column("linx");
+  ASSERT_GE(gx, 0);
+  ASSERT_GE(lx, 0);
+  std::vector<const std::vector<std::string>*> imu_rows;
+  for (const auto& row : in.rows) {
+    if (!row[static_cast<size_t>(ax)].empty()) imu_rows.push_back(&row);
+  }
+  ASSERT_EQ(out.rows.size(), imu_rows.size());
+  const auto cell = [](const std::vector<std::string>& row, int col) {
+    return std::strtod(row[static_cast<size_t>(col)].c_str(), nullptr);
+  };
+  constexpr double kPrintedTolMps2 = 2e-4;  // two columns printed to 5 decimals
+  constexpr double kMeanLinearMaxMps2 = 0.05;
+  constexpr size_t kSettleRows = 25;         // 2 s for the filter to settle
+  double sum = 0.0;
+  size_t n = 0;
+  for (size_t i = 0; i < out.rows.size(); ++i) {
+    double sq = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double lin = cell(out.rows[i], lx + k);
+      EXPECT_NEAR(lin + cell(out.rows[i], gx + k), cell(*imu_rows[i], ax + k), kPrintedTolMps2) << "row " << i;
+      sq += lin * lin;
+    }
+    if (i >= kSettleRows) {
+      sum += std::sqrt(sq);
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 0u);
+  EXPECT_LT(sum / static_cast<double>(n), kMeanLinearMaxMps2);
+}
+
 // --- eval ---------------------------------------------------------------------
 
 TEST_F(CliTest, EvalAttitudeOnSimulatedDir) {
