@@ -1,5 +1,7 @@
 #include "apps/kinema/activity_models.hpp"
 
+#include <cstdio>
+
 #include "models/spsw-phone.inc"
 
 namespace kinema::cli {
@@ -12,6 +14,21 @@ const ActivityModel* select_activity_model(const std::string& path,
   if (path.empty()) return &default_activity_model();
   holder = training::load_activity_model(path, error);
   return holder ? &holder->view() : nullptr;
+}
+
+bool take_activity_model(const std::string& path, const char* command, MotionEngineSettings& settings,
+                         std::unique_ptr<training::HostActivityModel>& holder) {
+#if KINEMA_WITH_ACTIVITY
+  std::string error;
+  settings.activity.model = select_activity_model(path, holder, error);
+  if (settings.activity.model == nullptr) {
+    std::fprintf(stderr, "%s: %s\n", command, error.c_str());
+    return false;
+  }
+#else
+  (void)path, (void)command, (void)settings, (void)holder;
+#endif
+  return true;
 }
 
 }  // namespace kinema::cli

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "apps/embedded/motion_engine.hpp"
 #include "classifiers/activity_model.hpp"
 #include "classifiers/training/activity_model_file.hpp"
 
@@ -21,5 +22,12 @@ const ActivityModel& default_activity_model();
 const ActivityModel* select_activity_model(const std::string& path,
                                            std::unique_ptr<training::HostActivityModel>& holder,
                                            std::string& error);
+
+/// A command's --model: settings.activity.model from `path` (empty: the
+/// default), the file kept alive by `holder`. False, with the reason on
+/// stderr after "COMMAND: ", when it cannot be loaded. True and nothing set
+/// in a build without the classifier.
+bool take_activity_model(const std::string& path, const char* command, MotionEngineSettings& settings,
+                         std::unique_ptr<training::HostActivityModel>& holder);
 
 }  // namespace kinema::cli

@@ -135,15 +135,8 @@ int cmd_events(int argc, char** argv) {
   PipelineSettings settings = dev ? settings_for(*dev, {}) : settings_for(reader, {});
   settings.attitude.use_magnetometer = !six_axis;
   engine_settings.pipeline = settings;
-#if KINEMA_WITH_ACTIVITY
   std::unique_ptr<training::HostActivityModel> model_file;
-  std::string model_error;
-  engine_settings.activity.model = select_activity_model(model_path, model_file, model_error);
-  if (engine_settings.activity.model == nullptr) {
-    std::fprintf(stderr, "kinema events: %s\n", model_error.c_str());
-    return kExitBadInput;
-  }
-#endif
+  if (!take_activity_model(model_path, "kinema events", engine_settings, model_file)) return kExitBadInput;
   // Detector state can be large for a stack; the host keeps the engine on the heap.
   auto engine = std::make_unique<MotionEngine>(engine_settings);
   Pipeline& pipeline = engine->pipeline();

@@ -154,15 +154,8 @@ int cmd_pedometer(int argc, char** argv) {
     std::fprintf(stderr, "kinema pedometer: %s\n%s", usage_error.c_str(), kHelp);
     return kExitUsage;
   }
-#if KINEMA_WITH_ACTIVITY
   std::unique_ptr<training::HostActivityModel> model_file;
-  std::string model_error;
-  settings.activity.model = select_activity_model(model_path, model_file, model_error);
-  if (settings.activity.model == nullptr) {
-    std::fprintf(stderr, "kinema pedometer: %s\n", model_error.c_str());
-    return kExitBadInput;
-  }
-#endif
+  if (!take_activity_model(model_path, "kinema pedometer", settings, model_file)) return kExitBadInput;
   const std::string path = files.empty() ? "-" : files[0];
   log::LabelledLogReader reader;
   std::unique_ptr<source::SampleSource> dev;
