@@ -53,6 +53,17 @@ if(KINEMA_FUZZ)
   target_compile_options(reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(reader_fuzz PRIVATE drivers engine)
+  # The whole engine (MotionEngine and the C API) on decoded sample streams,
+  # and the writer of its seed corpus (simulated streams).
+  add_executable(pipeline_fuzz fuzz/pipeline_fuzz.cpp)
+  target_include_directories(pipeline_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
+  # -fno-sanitize=vptr: the core is built without RTTI (as under KINEMA_SANITIZE).
+  target_compile_options(pipeline_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize=vptr)
+  target_link_options(pipeline_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(pipeline_fuzz PRIVATE embedded)
+  add_executable(pipeline_fuzz_seeds fuzz/pipeline_fuzz_seeds.cpp)
+  target_include_directories(pipeline_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(pipeline_fuzz_seeds PRIVATE drivers engine)
 endif()
 
 # The installed package is usable from another project (headers, config, kinema::engine).

@@ -1,0 +1,113 @@
+// Writes pipeline_fuzz's seed corpus: short simulated streams (drivers/sim)
+// encoded in pipeline_fuzz_format.hpp, one file each, so that the fuzzer
+// starts from walks, stairs, lifts, shakes and rest that reach the
+// detectors' deeper states (a confirmed walk, a climb, a gesture, an
+// activity) instead of from noise.
+// Usage: pipeline_fuzz_seeds DIR
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "drivers/sim/motion_simulator.hpp"
+#include "tests/fuzz/pipeline_fuzz_format.hpp"
+
+namespace {
+
+using namespace kinema;
+using namespace kinema::fuzz;
+
+struct Seed {
+  const char* scenario;
+  int rate_index;      ///< kRatesHz: the stream's rate (and the simulator's)
+  Op imu_op;           ///< kOpImu6, kOpImu9 or kOpAccel
+  double baro_rate_hz; ///< 0: none
+  double duration_s;
+  ModelChoice model;
+  Delivery delivery;
+  bool c_api;
+  bool nominal_rate;   ///< tell the engine the rate (else it measures it)
+  int start_index;     ///< kStartTimesUs
+};
+
+constexpr Seed kSeeds[] = {
+    {"walk_pocket", 4, kOpImu9, 25.0, 12.0, kModelHaptWaist, kDeliveryPollEach, false, true, 1},
+    {"stairs_up", 4, kOpImu6, 10.0, 20.0, kModelSpswPhone, kDeliveryCallback, true, false, 0},
+    {"shake", 5, kOpImu6, 0.0, 6.0, kModelSpswWatch, kDeliveryPollSmall, false, false, 3},
+    {"lift", 3, kOpImu6, 5.0, 20.0, kModelSpswPhone, kDeliveryPollEach, true, true, 5},
+    {"still", 2, kOpAccel, 1.0, 10.0, kModelNone, kDeliveryPollEach, false, false, 2},
+    {"rotate_x", 6, kOpImu9, 0.0, 3.0, kModelHaptWaist, kDeliveryCallback, false, true, 0},
+    {"walk_pocket", 2, kOpAccel, 1.0, 12.0, kModelNone, kDeliveryPollEach, true, false, 6},
+    {"stairs_down", 4, kOpImu6, 25.0, 12.0, kModelHaptWaist, kDeliveryPollRare, false, true, 7},
+};
+
+void put_i16(std::vector<uint8_t>& out, double value, float lsb) {
+  double q = std::round(value / lsb);
+  q = q > INT16_MAX ? INT16_MAX : (q < INT16_MIN ? INT16_MIN : q);
+  const auto v = static_cast<uint16_t>(static_cast<int16_t>(q));
+  out.push_back(static_cast<uint8_t>(v & 0xFF));
+  out.push_back(static_cast<uint8_t>(v >> 8));
+}
+
+uint8_t op_byte(Op kind, Step step) { return static_cast<uint8_t>(kind | step << kOpStepShift); }
+
+bool encode(const Seed& seed, std::vector<uint8_t>& out, std::string* error) {
+  sim::SimSettings settings;
+  settings.imu_rate_hz = kRatesHz[seed.rate_index];
+  settings.baro_rate_hz = seed.baro_rate_hz;
+  settings.mag = seed.imu_op == kOpImu9;
+  settings.duration_s = seed.duration_s;
+  sim::MotionSimulator simulator;
+  if (!simulator.init(seed.scenario, settings, error)) return false;
+  const bool use_mag = seed.imu_op == kOpImu9;
+  out.push_back(static_cast<uint8_t>((seed.nominal_rate ? seed.rate_index : 0) | (use_mag ? 0x08 : 0) | 0x10 |
+                                     seed.delivery << 5 | (seed.c_api ? 0x80 : 0)));
+  out.push_back(static_cast<uint8_t>(seed.model));
+  out.push_back(static_cast<uint8_t>(seed.rate_index));
+  out.push_back(static_cast<uint8_t>(seed.start_index));
+  sim::SimFrame f;
+  while (simulator.next(f)) {
+    if (f.imu) {
+      out.push_back(op_byte(seed.imu_op, kStepExact));
+      for (int i = 0; i < 3; ++i) put_i16(out, f.row.accel_mps2[i], kLsbAccelMps2);
+      if (seed.imu_op != kOpAccel) {
+        for (int i = 0; i < 3; ++i) put_i16(out, f.row.gyro_rps[i], kLsbGyroRps);
+      }
+      if (seed.imu_op == kOpImu9) {
+        for (int i = 0; i < 3; ++i) put_i16(out, f.row.mag_ut[i], kLsbMagUt);
+      }
+    }
+    if (f.baro) {
+      out.push_back(op_byte(kOpBaro, kStepMicro));
+      put_i16(out, f.row.pressure_hpa - kPressureOffsetHpa, kLsbPressureHpa);
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: %s DIR\n", argv[0]);
+    return 2;
+  }
+  int index = 0;
+  for (const Seed& seed : kSeeds) {
+    std::vector<uint8_t> bytes;
+    std::string error;
+    if (!encode(seed, bytes, &error)) {
+      std::fprintf(stderr, "%s: %s: %s\n", argv[0], seed.scenario, error.c_str());
+      return 1;
+    }
+    const std::string path = std::string(argv[1]) + "/seed" + std::to_string(index++) + "_" + seed.scenario;
+    std::FILE* file = std::fopen(path.c_str(), "wb");
+    if (file == nullptr || std::fwrite(bytes.data(), 1, bytes.size(), file) != bytes.size() ||
+        std::fclose(file) != 0) {
+      std::perror(path.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
