@@ -34,6 +34,24 @@ Quat integrate_rate(const Quat& q, const Vec3& w_rps, float dt_s) {
   return fast::renormalize(q * dq);
 }
 
+/// q carried by the small rotation {1, h} (h: half the rotation vector,
+/// rad), scaled back to unit length. First order would do for the lead of one
+/// period at a sane rate (10 rad/s and 2 ms: 1e-4 deg), but |{1, h}| =
+/// sqrt(1 + |h|^2) grows with the rate and the period (70 rad/s at 1 Hz:
+/// 17.5), and an attitude off unit length scales every vector it rotates.
+/// Normalised, the carry turns by 2 atan |h|: 2 |h| to third order, and less
+/// than a half turn however fast the device spins. Below |h|^2 =
+/// kLeadSeriesLimit (the usual case) 1 / sqrt(1 + x) is its series
+/// 1 - x / 2 + 3 x^2 / 8 (error below 5 x^3 / 16 = 3e-7): no square root or
+/// division per sample.
+constexpr float kLeadSeriesLimit = 0.01f;
+Quat carried(const Quat& q, const Vec3& h) {
+  const Quat p = q * Quat{1.0f, h.x, h.y, h.z};
+  const float x = h.norm_sq();
+  const float k = x < kLeadSeriesLimit ? 1.0f - x * (0.5f - 0.375f * x) : 1.0f / std::sqrt(1.0f + x);
+  return {p.w * k, p.x * k, p.y * k, p.z * k};
+}
+
 /// Rows of the rotation matrix of a unit quaternion (seed, "Quaternion <=>
 /// Rotation Matrix"): R v = q v q^-1.
 struct Rows {
@@ -417,11 +435,9 @@ void AttitudeFilter::update_mag(const Vec3& mag_ut, float gyro_norm_rps) {
 }
 
 Quat AttitudeFilter::quaternion_6d() const {
-  // First order is enough for the lead: at 10 rad/s and 2 ms its error is 1e-4 deg.
   const float half_lead_s = 0.5f * settings_.latency_compensation_periods * dt_s_;
   if (!(half_lead_s > 0.0f)) return q6_;
-  const Vec3 h = rate_rps_ * half_lead_s;
-  return q6_ * Quat{1.0f, h.x, h.y, h.z};
+  return carried(q6_, rate_rps_ * half_lead_s);
 }
 
 Quat AttitudeFilter::with_heading(const Quat& q6) const {
@@ -435,8 +451,7 @@ Quat AttitudeFilter::quaternion_at_sample() const {
   // Only the rate's part above the inclination correction's bandwidth leaves
   // the integration's lead; the correction has taken out the slower part's.
   const Vec3 fast_rps = rate_rps_ - rate_lp_.value();
-  const Vec3 h = fast_rps * (-0.5f * kEndpointLeadPeriods * last_dt_s_);
-  return with_heading(q6_ * Quat{1.0f, h.x, h.y, h.z});
+  return with_heading(carried(q6_, fast_rps * (-0.5f * kEndpointLeadPeriods * last_dt_s_)));
 }
 
 float AttitudeFilter::heading_rad() const { return 2.0f * std::atan2(heading_s_, heading_c_); }

@@ -137,7 +137,9 @@ class AttitudeFilter {
   /// forward by latency_compensation_periods along the present rate, because
   /// the gyroscope's output lags its stamp: this is the attitude to report
   /// (what an optical reference sees at that stamp; README, "Attitude
-  /// accuracy").
+  /// accuracy"). Always a unit quaternion: the carry is a rotation of
+  /// 2 atan(|w| lead / 2), which is |w| lead to third order and stays below a
+  /// half turn when |w| times the period is large (a fast spin at a low rate).
   Quat quaternion() const;
   /// Device -> world attitude without magnetometer heading (game rotation
   /// vector), carried forward as quaternion().
@@ -153,6 +155,7 @@ class AttitudeFilter {
   /// steady rate), so it is carried back by that along the rate's part faster
   /// than the inclination correction (the rate less its low-pass over
   /// tau_accel_s): a device rocked at 1 Hz would read g |w| dt / 2 otherwise.
+  /// A unit quaternion, carried back as quaternion() is carried forward.
   Quat quaternion_at_sample() const;
   Vec3 bias_rps() const { return bias_rps_; }
   /// Standard deviation of the bias estimate (largest axis), rad/s.

@@ -32,8 +32,12 @@ enum class ErrorCode : uint8_t {
 // of microseconds still span 2^55 us, about 1100 years.
 struct GapPayload {
   SensorId sensor : 8;
-  int64_t duration_us : 56;  ///< time between the samples either side of the hole
+  int64_t duration_us : 56;  ///< time between the samples either side of the hole (at most kMaxGapDurationUs)
 };
+/// The longest duration a GAP carries, us: a longer hole (a clock that jumped
+/// to the end of int64 time) is reported as this long; its t is still the
+/// sample before it.
+constexpr int64_t kMaxGapDurationUs = (int64_t{1} << 55) - 1;
 struct ErrorPayload {
   SensorId sensor;
   ErrorCode code;

@@ -23,6 +23,14 @@ float us_to_float(int64_t us) {
   return static_cast<float>(static_cast<int32_t>(us > kMax ? kMax : (us < -kMax ? -kMax : us)));
 }
 
+/// later - earlier for later > earlier, us, saturated at INT64_MAX: stamps
+/// from either end of int64 are more than INT64_MAX apart, and their signed
+/// difference would overflow.
+int64_t elapsed_us(int64_t later, int64_t earlier) {
+  const uint64_t d = static_cast<uint64_t>(later) - static_cast<uint64_t>(earlier);
+  return d > static_cast<uint64_t>(INT64_MAX) ? INT64_MAX : static_cast<int64_t>(d);
+}
+
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 }  // namespace
@@ -102,13 +110,13 @@ void Pipeline::emit_error(int64_t t_us, SensorId sensor, ErrorCode code) {
   emit(e);
 }
 
-void Pipeline::emit_gap(int64_t t_us, SensorId sensor, int64_t duration_us) {
+void Pipeline::emit_gap(int64_t t_us, SensorId sensor, int64_t previous_t_us, int64_t duration_us) {
   ++stats_.gaps;
   Event e;
   e.cls = EventClass::kGap;
-  e.t_us = t_us - duration_us;  // the hole began after the previous sample
+  e.t_us = previous_t_us;  // the hole began after the previous sample
   e.t_emit_us = t_us;
-  e.gap = GapPayload{sensor, duration_us};
+  e.gap = GapPayload{sensor, duration_us < kMaxGapDurationUs ? duration_us : kMaxGapDurationUs};
   emit(e);
   for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->on_gap(t_us);
 }
@@ -166,14 +174,14 @@ bool Pipeline::push_imu(const ImuSample& s) {
 
   float dt_s = imu_period_s();
   if (imu_seen_) {
-    const int64_t interval_us = s.t_us - last_imu_.t_us;
+    const int64_t interval_us = elapsed_us(s.t_us, last_imu_.t_us);
     const float gap_limit_us = settings_.gap_periods * mean_interval_us_;
     // Until the stream has shown its rate, the limit rests on the fallback
     // guess: a stream slower than it would be all gaps and never teach its
     // rate. The first interval teaches it unless it is a hole at any rate.
     const bool learning_rate = !rate_known_ && interval_us < settings_.attitude_reset_gap_us;
     if (!learning_rate && us_to_float(interval_us) > gap_limit_us && !gap_is_the_rate(interval_us)) {
-      emit_gap(s.t_us, SensorId::kImu, interval_us);
+      emit_gap(s.t_us, SensorId::kImu, last_imu_.t_us, interval_us);
       // The motion inside the hole is unknown: integrate one nominal period,
       // and after a long hole start the attitude afresh from this sample.
 #if KINEMA_WITH_ATTITUDE
@@ -251,9 +259,9 @@ bool Pipeline::push_baro(const BaroSample& s) {
   }
   touch_time(s.t_us);
   if (baro_seen_) {
-    const int64_t interval_us = s.t_us - last_baro_t_us_;
+    const int64_t interval_us = elapsed_us(s.t_us, last_baro_t_us_);
     if (us_to_float(interval_us) > settings_.gap_periods * baro_interval_us_) {
-      emit_gap(s.t_us, SensorId::kBaro, interval_us);
+      emit_gap(s.t_us, SensorId::kBaro, last_baro_t_us_, interval_us);
     } else {
       baro_interval_us_ +=
           kBaroIntervalMeanWeight * (us_to_float(interval_us) - baro_interval_us_);

@@ -4,6 +4,11 @@
 // motion, computes barometric altitude, and hands the fused state to the
 // detectors riding on it.
 //
+// Time stamps may lie anywhere in int64 (a wall clock, a counter that
+// starts negative, one that jumps to the end of time): intervals are taken
+// without overflow and saturate at INT64_MAX, and a GAP's duration at
+// kMaxGapDurationUs.
+//
 // Core rules: all memory is inside the object (no heap), nothing throws, and
 // the work per sample is bounded by the number of detectors (at most
 // kMaxDetectors).
@@ -134,7 +139,9 @@ class Pipeline final : private EventSink {
  private:
   void emit(const Event& e) override;
   void emit_error(int64_t t_us, SensorId sensor, ErrorCode code);
-  void emit_gap(int64_t t_us, SensorId sensor, int64_t duration_us);
+  /// A GAP from the previous sample (previous_t_us) to this one (t_us),
+  /// duration_us apart (saturated: see kMaxGapDurationUs).
+  void emit_gap(int64_t t_us, SensorId sensor, int64_t previous_t_us, int64_t duration_us);
   void track_imu_rate(int64_t interval_us);
   /// Counts a gap towards rate_relearn_gaps; true when the rate was relearnt.
   bool gap_is_the_rate(int64_t interval_us);

@@ -157,6 +157,32 @@ TEST(AttitudeFilter, ConstantRateIntegratesToAFullTurn) {
   EXPECT_LT(f.bias_rps().norm(), 1e-4f);
 }
 
+float norm(const Quat& q) { return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
+
+// The latency carry of a fast spin at a low rate (pipeline_fuzz: 40 rad/s at
+// 50 Hz, 2 % long; 60 rad/s at 1 Hz, 15 times) is still a rotation: the
+// attitudes reported and the gravity taken out of the accelerometer keep
+// their lengths.
+TEST(AttitudeFilter, AFastSpinAtALowRateStillReportsUnitQuaternions) {
+  struct Case {
+    float rate_hz, spin_rps;
+  };
+  for (const Case c : {Case{50.0f, 40.0f}, Case{1.0f, 60.0f}, Case{10000.0f, 69.0f}}) {
+    SCOPED_TRACE(testing::Message() << c.rate_hz << " Hz, " << c.spin_rps << " rad/s");
+    AttitudeFilter f;
+    f.set_sample_period(1.0f / c.rate_hz);
+    const Vec3 accel_mps2{0.0f, 0.0f, 9.81f};
+    f.update(Vec3{}, accel_mps2, nullptr, 1.0f / c.rate_hz);
+    for (int i = 0; i < 5; ++i) {
+      f.update(Vec3{c.spin_rps, 0.0f, 0.0f}, accel_mps2, nullptr, 1.0f / c.rate_hz);
+      EXPECT_NEAR(norm(f.quaternion()), 1.0f, 1e-5f);
+      EXPECT_NEAR(norm(f.quaternion_6d()), 1.0f, 1e-5f);
+      EXPECT_NEAR(norm(f.quaternion_at_sample()), 1.0f, 1e-5f);
+      EXPECT_NEAR(gravity_in_device(f.quaternion_at_sample()).norm(), 9.80665f, 1e-3f);
+    }
+  }
+}
+
 /// Rest at a known heading, then a field that is not the Earth's for 10 s,
 /// then the Earth's field again.
 struct Disturbance {

@@ -71,6 +71,32 @@ TEST(Pipeline, ImuHoleIsAGapFromThePreviousSampleToTheNext) {
   EXPECT_EQ(p.stats().gaps, 1u);
 }
 
+// pipeline_fuzz: a clock that jumps to either end of int64. The interval is
+// more than the 56 bits of a GAP's duration (from 2.2 s to INT64_MAX), or
+// more than INT64_MAX (from INT64_MIN + 1: the signed difference overflows);
+// the GAP starts at the sample before and its duration saturates.
+TEST(Pipeline, ClockJumpToTheEndOfTimeIsAGapOfTheLongestDuration) {
+  for (const int64_t t0_us : {int64_t{2231550}, INT64_MIN + 1, int64_t{-1}}) {
+    SCOPED_TRACE(t0_us);
+    Pipeline p(fixed_rate());
+    const int64_t t_next = push_still(p, t0_us, t0_us + to_us(1.0));
+    const int64_t t_before_us = t_next - kPeriod_us;
+    ASSERT_TRUE(p.push_imu(still_sample(INT64_MAX, Quat::identity())));
+    const std::vector<Event> gaps = of_class(drain(p), EventClass::kGap);
+    ASSERT_EQ(gaps.size(), 1u);
+    EXPECT_EQ(gaps[0].gap.duration_us, kMaxGapDurationUs);
+    EXPECT_EQ(gaps[0].t_us, t_before_us);
+    EXPECT_EQ(gaps[0].t_emit_us, INT64_MAX);
+    // Barometer likewise.
+    ASSERT_TRUE(p.push_baro(BaroSample{t0_us, kSeaLevelish_hpa}));
+    ASSERT_TRUE(p.push_baro(BaroSample{INT64_MAX, kSeaLevelish_hpa}));
+    const std::vector<Event> baro_gaps = of_class(drain(p), EventClass::kGap);
+    ASSERT_EQ(baro_gaps.size(), 1u);
+    EXPECT_EQ(baro_gaps[0].gap.duration_us, kMaxGapDurationUs);
+    EXPECT_EQ(baro_gaps[0].t_us, t0_us);
+  }
+}
+
 TEST(Pipeline, IntervalOfFivePeriodsIsNoGap) {
   Pipeline p(fixed_rate());
   const int64_t t_next = push_still(p, 0, to_us(1.0));
