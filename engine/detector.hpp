@@ -1,7 +1,9 @@
 // kinema — the interface a detector (features/, classifiers/) implements to
 // ride on the pipeline. The engine calls it once per accepted sample with the
 // fused state; the detector emits events through the sink. Detectors own
-// fixed-size state only (firmware rules).
+// fixed-size state only (firmware rules). The stamps they see are in time
+// order per sensor and within +-kMaxTimeStampUs (engine/pipeline.hpp), so
+// that their own stamp arithmetic cannot overflow.
 #pragma once
 #include <cstdint>
 

@@ -23,13 +23,7 @@ float us_to_float(int64_t us) {
   return static_cast<float>(static_cast<int32_t>(us > kMax ? kMax : (us < -kMax ? -kMax : us)));
 }
 
-/// later - earlier for later > earlier, us, saturated at INT64_MAX: stamps
-/// from either end of int64 are more than INT64_MAX apart, and their signed
-/// difference would overflow.
-int64_t elapsed_us(int64_t later, int64_t earlier) {
-  const uint64_t d = static_cast<uint64_t>(later) - static_cast<uint64_t>(earlier);
-  return d > static_cast<uint64_t>(INT64_MAX) ? INT64_MAX : static_cast<int64_t>(d);
-}
+bool time_stamp_plausible(int64_t t_us) { return t_us >= -kMaxTimeStampUs && t_us <= kMaxTimeStampUs; }
 
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -41,7 +35,8 @@ bool imu_sample_plausible(const ImuSample& s, const PipelineStreamSettings& sett
     return false;
   }
   if (s.accel_mps2.norm_sq() > settings.max_accel_mps2 * settings.max_accel_mps2 ||
-      (s.has_gyro && s.gyro_rps.norm_sq() > settings.max_gyro_rps * settings.max_gyro_rps)) {
+      (s.has_gyro && s.gyro_rps.norm_sq() > settings.max_gyro_rps * settings.max_gyro_rps) ||
+      !time_stamp_plausible(s.t_us)) {
     why = ErrorCode::kOutOfRange;
     return false;
   }
@@ -105,7 +100,7 @@ void Pipeline::emit_error(int64_t t_us, SensorId sensor, ErrorCode code) {
   e.t_us = t_us;
   // A refused sample is not processed, so its error is emitted "now": at the
   // latest accepted time, keeping t_emit monotonic.
-  e.t_emit_us = last_t_us_ > t_us ? last_t_us_ : t_us;
+  e.t_emit_us = time_seen_ && last_t_us_ > t_us ? last_t_us_ : t_us;
   e.error = ErrorPayload{sensor, code, 1};
   emit(e);
 }
@@ -123,7 +118,9 @@ void Pipeline::emit_gap(int64_t t_us, SensorId sensor, int64_t previous_t_us, in
 
 void Pipeline::touch_time(int64_t t_us) {
   t_emit_us_ = t_us;
-  if (t_us > last_t_us_) last_t_us_ = t_us;
+  // The first stamp sets it whatever its sign (a time base may be negative).
+  if (!time_seen_ || t_us > last_t_us_) last_t_us_ = t_us;
+  time_seen_ = true;
 }
 
 bool Pipeline::gap_is_the_rate(int64_t interval_us) {
@@ -174,7 +171,7 @@ bool Pipeline::push_imu(const ImuSample& s) {
 
   float dt_s = imu_period_s();
   if (imu_seen_) {
-    const int64_t interval_us = elapsed_us(s.t_us, last_imu_.t_us);
+    const int64_t interval_us = s.t_us - last_imu_.t_us;
     const float gap_limit_us = settings_.gap_periods * mean_interval_us_;
     // Until the stream has shown its rate, the limit rests on the fallback
     // guess: a stream slower than it would be all gaps and never teach its
@@ -249,7 +246,8 @@ bool Pipeline::push_baro(const BaroSample& s) {
     emit_error(s.t_us, SensorId::kBaro, ErrorCode::kNonFinite);
     return false;
   }
-  if (s.pressure_hpa < settings_.min_pressure_hpa || s.pressure_hpa > settings_.max_pressure_hpa) {
+  if (s.pressure_hpa < settings_.min_pressure_hpa || s.pressure_hpa > settings_.max_pressure_hpa ||
+      !time_stamp_plausible(s.t_us)) {
     emit_error(s.t_us, SensorId::kBaro, ErrorCode::kOutOfRange);
     return false;
   }
@@ -259,7 +257,7 @@ bool Pipeline::push_baro(const BaroSample& s) {
   }
   touch_time(s.t_us);
   if (baro_seen_) {
-    const int64_t interval_us = elapsed_us(s.t_us, last_baro_t_us_);
+    const int64_t interval_us = s.t_us - last_baro_t_us_;
     if (us_to_float(interval_us) > settings_.gap_periods * baro_interval_us_) {
       emit_gap(s.t_us, SensorId::kBaro, last_baro_t_us_, interval_us);
     } else {
@@ -296,6 +294,7 @@ void Pipeline::reset() {
   baro_seen_ = false;
   rest_reported_ = false;
   last_t_us_ = 0;
+  time_seen_ = false;
   stats_ = PipelineStats{};
   frame_ = ImuFrame{};
 }

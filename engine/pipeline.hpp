@@ -4,10 +4,11 @@
 // motion, computes barometric altitude, and hands the fused state to the
 // detectors riding on it.
 //
-// Time stamps may lie anywhere in int64 (a wall clock, a counter that
-// starts negative, one that jumps to the end of time): intervals are taken
-// without overflow and saturate at INT64_MAX, and a GAP's duration at
-// kMaxGapDurationUs.
+// Time stamps may be any int64 within +-kMaxTimeStampUs (+-146,000 years: a
+// wall clock, a counter that starts negative); beyond, a sample is refused
+// as out of range, so that the difference of any two accepted stamps, and a
+// stamp plus any window or hold-off a detector adds to it, fit in int64. A
+// GAP's duration saturates at kMaxGapDurationUs.
 //
 // Core rules: all memory is inside the object (no heap), nothing throws, and
 // the work per sample is bounded by the number of detectors (at most
@@ -80,9 +81,13 @@ struct PipelineStats {
   uint64_t events = 0;        ///< events emitted (queued or delivered)
 };
 
+/// Time stamps further from 0 than this are refused (kOutOfRange), us: 2^62 - 1.
+constexpr int64_t kMaxTimeStampUs = (int64_t{1} << 62) - 1;
+
 /// Whether the pipeline takes an IMU sample by its values alone (its time is
-/// checked against the stream's): finite, and within max_accel_mps2 and
-/// max_gyro_rps. False sets `why` (kNonFinite, kOutOfRange). A source that
+/// checked against the stream's): finite, within max_accel_mps2 and
+/// max_gyro_rps, and stamped within +-kMaxTimeStampUs. False sets `why`
+/// (kNonFinite, kOutOfRange). A source that
 /// transforms samples before the engine (drivers/source/resampled_source)
 /// passes the ones it would refuse through untouched.
 bool imu_sample_plausible(const ImuSample& s, const PipelineStreamSettings& settings, ErrorCode& why);
@@ -131,6 +136,7 @@ class Pipeline final : private EventSink {
   bool has_altitude() const { return baro_seen_; }
   float altitude_m() const { return altitude_m_; }
   float last_pressure_hpa() const { return last_pressure_hpa_; }
+  /// The latest accepted stamp of any sensor (0 before the first).
   int64_t last_t_us() const { return last_t_us_; }
   const PipelineStats& stats() const { return stats_; }
   /// The settings it was built with (composed: each part is stored once).
@@ -173,7 +179,8 @@ class Pipeline final : private EventSink {
   int64_t last_gap_us_ = 0;        ///< the latest of them
   bool rest_reported_ = false;
   int64_t t_emit_us_ = 0;          ///< time of the sample being processed
-  int64_t last_t_us_ = 0;          ///< latest accepted sample of any sensor
+  int64_t last_t_us_ = 0;          ///< latest accepted sample of any sensor (0 before the first)
+  bool time_seen_ = false;         ///< a sample was accepted: last_t_us_ is its stream's
 
   bool baro_seen_ = false;
   int64_t last_baro_t_us_ = 0;

@@ -71,25 +71,60 @@ TEST(Pipeline, ImuHoleIsAGapFromThePreviousSampleToTheNext) {
   EXPECT_EQ(p.stats().gaps, 1u);
 }
 
-// pipeline_fuzz: a clock that jumps to either end of int64. The interval is
-// more than the 56 bits of a GAP's duration (from 2.2 s to INT64_MAX), or
-// more than INT64_MAX (from INT64_MIN + 1: the signed difference overflows);
-// the GAP starts at the sample before and its duration saturates.
-TEST(Pipeline, ClockJumpToTheEndOfTimeIsAGapOfTheLongestDuration) {
-  for (const int64_t t0_us : {int64_t{2231550}, INT64_MIN + 1, int64_t{-1}}) {
+// pipeline_fuzz: a clock that jumps to either end of int64. Stamps beyond
+// +-kMaxTimeStampUs are refused (else detectors' stamp arithmetic
+// overflows, and the interval from INT64_MIN + 1 to INT64_MAX too); a jump
+// across the whole accepted range is more than the 56 bits of a GAP's
+// duration, which saturates, and the GAP starts at the sample before.
+TEST(Pipeline, StampsBeyondTheTimeRangeAreRefused) {
+  Pipeline p(fixed_rate());
+  for (const int64_t t_us : {INT64_MAX, INT64_MIN, kMaxTimeStampUs + 1, -kMaxTimeStampUs - 1}) {
+    SCOPED_TRACE(t_us);
+    EXPECT_FALSE(p.push_imu(still_sample(t_us, Quat::identity())));
+    EXPECT_FALSE(p.push_baro(BaroSample{t_us, kSeaLevelish_hpa}));
+    const std::vector<Event> errors = of_class(drain(p), EventClass::kError);
+    ASSERT_EQ(errors.size(), 2u);
+    EXPECT_EQ(errors[0].error.code, ErrorCode::kOutOfRange);
+    EXPECT_EQ(errors[1].error.code, ErrorCode::kOutOfRange);
+  }
+  EXPECT_EQ(p.stats().rejected, 8u);
+  EXPECT_TRUE(p.push_imu(still_sample(-kMaxTimeStampUs, Quat::identity())));
+  EXPECT_TRUE(p.push_baro(BaroSample{-kMaxTimeStampUs, kSeaLevelish_hpa}));
+}
+
+// pipeline_fuzz: a time base below zero. The latest accepted time started at
+// 0 and only rose, so a refused sample's ERROR was emitted at 0, in the
+// stream's future, and finish() closed the detectors' episodes at 0.
+TEST(Pipeline, NegativeTimeBaseKeepsTheLatestAcceptedTime) {
+  Pipeline p(fixed_rate());
+  const int64_t t_next = push_still(p, -to_us(10.0), -to_us(9.0));
+  const int64_t t_last_us = t_next - kPeriod_us;
+  EXPECT_EQ(p.last_t_us(), t_last_us);
+  ImuSample bad = still_sample(t_next, Quat::identity());
+  bad.accel_mps2.x = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(p.push_imu(bad));
+  EXPECT_FALSE(p.push_imu(still_sample(t_last_us - kPeriod_us, Quat::identity())));
+  const std::vector<Event> errors = of_class(drain(p), EventClass::kError);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0].t_emit_us, t_next);     // its own time: after the latest
+  EXPECT_EQ(errors[1].t_emit_us, t_last_us);  // the latest accepted: not 0
+}
+
+TEST(Pipeline, ClockJumpAcrossTheTimeRangeIsAGapOfTheLongestDuration) {
+  for (const int64_t t0_us : {int64_t{2231550}, -kMaxTimeStampUs, int64_t{-1}}) {
     SCOPED_TRACE(t0_us);
     Pipeline p(fixed_rate());
     const int64_t t_next = push_still(p, t0_us, t0_us + to_us(1.0));
     const int64_t t_before_us = t_next - kPeriod_us;
-    ASSERT_TRUE(p.push_imu(still_sample(INT64_MAX, Quat::identity())));
+    ASSERT_TRUE(p.push_imu(still_sample(kMaxTimeStampUs, Quat::identity())));
     const std::vector<Event> gaps = of_class(drain(p), EventClass::kGap);
     ASSERT_EQ(gaps.size(), 1u);
     EXPECT_EQ(gaps[0].gap.duration_us, kMaxGapDurationUs);
     EXPECT_EQ(gaps[0].t_us, t_before_us);
-    EXPECT_EQ(gaps[0].t_emit_us, INT64_MAX);
+    EXPECT_EQ(gaps[0].t_emit_us, kMaxTimeStampUs);
     // Barometer likewise.
     ASSERT_TRUE(p.push_baro(BaroSample{t0_us, kSeaLevelish_hpa}));
-    ASSERT_TRUE(p.push_baro(BaroSample{INT64_MAX, kSeaLevelish_hpa}));
+    ASSERT_TRUE(p.push_baro(BaroSample{kMaxTimeStampUs, kSeaLevelish_hpa}));
     const std::vector<Event> baro_gaps = of_class(drain(p), EventClass::kGap);
     ASSERT_EQ(baro_gaps.size(), 1u);
     EXPECT_EQ(baro_gaps[0].gap.duration_us, kMaxGapDurationUs);
