@@ -65,6 +65,7 @@ void VerticalMotion::reset() {
   level_lp_started_ = false;
   level_h_m_ = 0.0f;
   floors_ = 0;
+  owed_floors_ = 0;
   baro_lp_us_ = 0;
   baro_lp_.reset();
   history_head_ = -1;
@@ -79,17 +80,25 @@ void VerticalMotion::reset() {
 void VerticalMotion::on_gap(int64_t /*t_us*/) {
   // Keep the altitude (the barometer re-anchors it) but not the speed, which
   // the hole made unknown; the state machine starts afresh.
-  const int32_t floors = floors_;
+  // (and the floors counted before it, owed ones too)
+  const int32_t floors = floors_, owed = owed_floors_;
   const float h_m = h_m_;
   const bool had = initialised_;
   reset();
   floors_ = floors;
+  owed_floors_ = owed;
   if (had) h_m_ = h_m;
 }
 
 void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
+  if (frame.sample == nullptr) return;
+  update_imu(frame, sink);
+  if (owed_floors_ != 0) pay_floors(frame.sample->t_us, sink);
+}
+
+void VerticalMotion::update_imu(const ImuFrame& frame, EventSink& sink) {
   const float dt_s = frame.dt_s;
-  if (frame.sample == nullptr || !(dt_s > 0.0f)) return;
+  if (!(dt_s > 0.0f)) return;
   if (std::fabs(dt_s - lp_dt_s_) > kRetuneFraction * lp_dt_s_) {
     accel_offset_.configure(settings_.accel_offset_tau_s, dt_s);
     magnitude_lp_.configure(settings_.motion_highpass_tau_s, dt_s);
@@ -131,6 +140,11 @@ void VerticalMotion::on_imu(const ImuFrame& frame, EventSink& sink) {
 }
 
 void VerticalMotion::on_baro(const BaroSample& sample, float altitude_m, EventSink& sink) {
+  update_baro(sample, altitude_m, sink);
+  if (owed_floors_ != 0) pay_floors(sample.t_us, sink);
+}
+
+void VerticalMotion::update_baro(const BaroSample& sample, float altitude_m, EventSink& sink) {
   if (!std::isfinite(altitude_m)) return;
   // (a reading may come at any time stamp, t = 0 too: "none yet" is the
   // flag, never a time)
@@ -413,16 +427,37 @@ bool VerticalMotion::floor_reached(int dir, float altitude_m) const {
   return static_cast<float>(dir) * (altitude_m - floor_ref_m_) >= reach_m;
 }
 
-void VerticalMotion::count_floors(int dir, float altitude_m, float report_m, int64_t t_us, int64_t t_emit_us,
-                                  EventSink& sink) {
-  while (floor_reached(dir, altitude_m)) {
-    floor_ref_m_ += static_cast<float>(dir) * settings_.floor_height_m;
+void VerticalMotion::count_floors(int dir, float altitude_m, float report_m, int64_t t_us) {
+  if (!(settings_.floor_height_m > 0.0f) || !floor_reached(dir, altitude_m)) return;
+  // The floors reached at once, by arithmetic: a fast lift read by a slow
+  // barometer passes tens at a stop, a pressure step hundreds. They are owed
+  // and paid at most max_floor_events_per_sample a sample (the same t,
+  // altitude and means) at the end of on_imu, on_baro and on_end, so that
+  // no sample emits more.
+  const float reach_m = settings_.floor_height_m * (1.0f - settings_.floor_tolerance_floors);
+  const float excess_m = static_cast<float>(dir) * (altitude_m - floor_ref_m_) - reach_m;
+  const auto n = static_cast<int32_t>(std::fmin(std::floor(excess_m / settings_.floor_height_m) + 1.0f,
+                                                static_cast<float>(kMaxOwedFloors)));
+  floor_ref_m_ += static_cast<float>(dir * n) * settings_.floor_height_m;
+  // (floors owed the other way, a few samples old, net out: both are the
+  // readings' word on the same few metres)
+  owed_floors_ += dir * n;
+  owed_t_us_ = t_us;
+  owed_altitude_m_ = report_m;
+  owed_via_ = via_;
+}
+
+void VerticalMotion::pay_floors(int64_t t_emit_us, EventSink& sink) {
+  const int dir = owed_floors_ > 0 ? 1 : -1;
+  const int per_sample = settings_.max_floor_events_per_sample > 0 ? settings_.max_floor_events_per_sample : 1;
+  for (int i = 0; i < per_sample && owed_floors_ != 0; ++i) {
+    owed_floors_ -= dir;
     floors_ += dir;
     Event e;
     e.cls = EventClass::kFloor;
-    e.t_us = t_us;
+    e.t_us = owed_t_us_;
     e.t_emit_us = t_emit_us;
-    e.floor = FloorPayload{static_cast<int8_t>(dir), via_, report_m};
+    e.floor = FloorPayload{static_cast<int8_t>(dir), owed_via_, owed_altitude_m_};
     sink.emit(e);
   }
 }
@@ -431,7 +466,7 @@ void VerticalMotion::end_move(int64_t t_us, int64_t since_us, float end_h_m, Eve
   const int dir = state_ == VerticalState::kAscending ? 1 : -1;
   // The floor the readings over the stop reached (the smoothed one lags).
   // (at the stop's altitude: the filter's may still be coasting past it)
-  count_floors(dir, end_h_m, end_h_m, t_us, t_us, sink);
+  count_floors(dir, end_h_m, end_h_m, t_us);
   last_move_dir_ = static_cast<int8_t>(dir);
   last_move_end_us_ = t_us;
   state_ = VerticalState::kLevel;
@@ -489,6 +524,11 @@ void VerticalMotion::end_move_at_hold(int64_t t_us, EventSink& sink) {
 }
 
 void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
+  end_stream(t_us, sink);
+  if (owed_floors_ != 0) pay_floors(t_us, sink);
+}
+
+void VerticalMotion::end_stream(int64_t t_us, EventSink& sink) {
   if (!initialised_) return;
   if (state_ == VerticalState::kLevel) {
     // A move whose change was there but had not yet held confirm_hold_s
@@ -509,7 +549,7 @@ void VerticalMotion::on_end(int64_t t_us, EventSink& sink) {
   // left where it got to: the readings lag it.)
   if (stop_baro_count_ > 0 && seconds_between(t_us, stop_ref_us_) >= level_hold_s_) {
     const float reached_m = stop_baro_sum_m_ / static_cast<float>(stop_baro_count_);
-    count_floors(state_ == VerticalState::kAscending ? 1 : -1, reached_m, reached_m, t_us, t_us, sink);
+    count_floors(state_ == VerticalState::kAscending ? 1 : -1, reached_m, reached_m, t_us);
   }
 }
 
@@ -618,7 +658,7 @@ void VerticalMotion::update_state(int64_t t_us, EventSink& sink) {
     int64_t floor_t_us = t_us;
     float floor_m = h_m_;
     window_mean(stop_ref_us_ - lag_us, &floor_t_us, &floor_m);
-    count_floors(dir, stop_ref_m_, floor_m, floor_t_us, t_us, sink);
+    count_floors(dir, stop_ref_m_, floor_m, floor_t_us);
   }
   // A lift stopped: the readings have not gone on by a fraction of a floor
   // for the hold, while the filter's speed may still be coasting on past the

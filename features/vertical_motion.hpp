@@ -133,8 +133,15 @@ struct VerticalMotionSettings {
   /// of the last one's end keeps counting floors from where it left off (a
   /// landing, a pause on the stairs), s. Default 60.
   float floor_continue_s = 60.0f;
-  /// Height of one floor, m. Default 3.
+  /// Height of one floor, m; <= 0 counts no floors. Default 3.
   float floor_height_m = 3.0f;
+  /// Most FLOOR events one sample emits. Floors reached at once beyond it
+  /// (a 20 m/s lift read by a 1 Hz barometer passes 27 at its stop; a
+  /// pressure step the filter re-anchored to, hundreds) are owed and paid
+  /// this many a sample, with their own t, altitude and means; floors()
+  /// counts them as they are paid, so that it is always the sum of the FLOOR
+  /// deltas emitted. Default 4.
+  int max_floor_events_per_sample = 4;
   /// A change short of a whole floor by at most this fraction of it counts
   /// as the floor (the next one is still a whole floor_height_m on), so that
   /// the noise of the readings does not decide a ride that stops exactly a
@@ -170,6 +177,9 @@ class VerticalMotion final : public Detector {
   const VerticalMotionSettings& settings() const { return settings_; }
 
  private:
+  void update_imu(const ImuFrame& frame, EventSink& sink);
+  void update_baro(const BaroSample& sample, float altitude_m, EventSink& sink);
+  void end_stream(int64_t t_us, EventSink& sink);
   void update_state(int64_t t_us, EventSink& sink);
   VerticalVia classify() const;
   /// Altitude at the first reading from the line through the first start_fit_s.
@@ -190,9 +200,14 @@ class VerticalMotion final : public Detector {
   void emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m);
   /// altitude_m is past the next floor's line from floor_ref_m_.
   bool floor_reached(int dir, float altitude_m) const;
-  /// FLOOR events, reported at report_m and t_us (emitted at t_emit_us),
-  /// for every floor_height_m that altitude_m is past floor_ref_m_.
-  void count_floors(int dir, float altitude_m, float report_m, int64_t t_us, int64_t t_emit_us, EventSink& sink);
+  /// Owes a FLOOR event, reported at report_m and t_us, for every
+  /// floor_height_m that altitude_m is past floor_ref_m_.
+  void count_floors(int dir, float altitude_m, float report_m, int64_t t_us);
+  /// Emits up to max_floor_events_per_sample of the owed floors (at the end
+  /// of each on_imu, on_baro and on_end: their bodies are below).
+  void pay_floors(int64_t t_emit_us, EventSink& sink);
+  /// Most floors owed (a change of 30 km: beyond any barometer's range).
+  static constexpr int32_t kMaxOwedFloors = 10000;
   /// The history_ entry of a slot number (a ring).
   static int slot_index(int32_t slot);
   /// An accepted barometric altitude into the readings' history.
@@ -291,6 +306,10 @@ class VerticalMotion final : public Detector {
   int8_t last_move_dir_ = 0;       ///< direction of the last move (0: none since the start)
   int64_t last_move_end_us_ = 0;
   int32_t floors_ = 0;
+  int32_t owed_floors_ = 0;        ///< floors counted, not yet emitted (signed: up positive)
+  int64_t owed_t_us_ = 0;          ///< their t, altitude and means
+  float owed_altitude_m_ = 0.0f;
+  VerticalVia owed_via_ = VerticalVia::kUnknown;
   int64_t last_t_us_ = 0;          ///< the state machine's last sample (when clock_started_)
   bool clock_started_ = false;
   float baro_period_s_ = 0.0f;     ///< mean interval of the accepted readings (0: none yet)

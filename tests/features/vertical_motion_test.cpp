@@ -3,6 +3,7 @@
 // and level again; barometer noise and held (repeated) values raise no alarm.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -285,6 +286,40 @@ TEST(VerticalMotion, ReadingsLeftBehindByAFastStartReanchorWithItsSpeed) {
   EXPECT_EQ(d.floors(), 16);
   EXPECT_EQ(d.state(), VerticalState::kLevel);
   EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 49.5f, 1.0f);
+}
+
+/// The most FLOOR events that left with one sample (one t_emit).
+int most_floors_per_sample(const std::vector<Event>& ev) {
+  int most = 0, run = 0;
+  int64_t t_emit_us = 0;
+  for (const Event& e : ev) {
+    if (e.cls != EventClass::kFloor) continue;
+    run = run > 0 && e.t_emit_us == t_emit_us ? run + 1 : 1;
+    t_emit_us = e.t_emit_us;
+    most = std::max(most, run);
+  }
+  return most;
+}
+
+int floor_sum(const std::vector<Event>& ev) {
+  int sum = 0;
+  for (const Event& e : ev) sum += e.cls == EventClass::kFloor ? e.floor.delta : 0;
+  return sum;
+}
+
+TEST(VerticalMotion, PressureStepOfAMountainGivesBoundedFloorEvents) {
+  // pipeline_fuzz: the readings step by 100 hPa (850 m) and stay. The
+  // filter re-anchors after outlier_reset_s; the floors of that change came
+  // out of one sample, hundreds of events at once.
+  for (const float rise_m : {850.0f, -850.0f, 40.0f}) {
+    SCOPED_TRACE(rise_m);
+    VerticalMotion d;
+    const auto ev = run(d, ride(10.0f, rise_m, 1e4f), 60.0f, 0.03f);
+    // (run() gives the IMU and the barometer sample of a stamp the same t:
+    // two calls)
+    EXPECT_LE(most_floors_per_sample(ev), 2 * d.settings().max_floor_events_per_sample);
+    EXPECT_EQ(floor_sum(ev), d.floors());
+  }
 }
 
 TEST(VerticalMotion, AFirstReadingOffByItsNoiseIsNoMove) {
