@@ -7,7 +7,8 @@
 // ASan/UBSan reports, it aborts when the engine breaks its own contracts:
 //   - every event's t_emit >= t, payload values finite and in their ranges
 //     (cadence >= 0, confidence in [0, 1], labels below the class count,
-//     enums valid, floor deltas +-1, gap durations > 0);
+//     enums valid, floor deltas +-1, gap durations > 0), and t_emit no later
+//     than the latest stamp pushed;
 //   - per stream (since a reset), STEP counts rise by at least one from
 //     event to event, and STEP, GESTURE, VERTICAL, FLOOR and ACTIVITY events
 //     come in time order per class;
@@ -117,7 +118,12 @@ class Checker {
     last_total_ = 0;
     last_distance_m_ = 0.0f;
   }
-  void begin_call() { events_ = 0; }
+  /// Starts counting the events of one call (or one drain of the queue: at
+  /// most its capacity and the overflow's ERROR).
+  void begin_call(int limit = kMaxEventsPerCall) {
+    events_ = 0;
+    limit_ = limit;
+  }
   /// With PIPELINE_FUZZ_STATS set: events per class on stderr (to see what a seed reaches).
   void print_stats() const {
     if (std::getenv("PIPELINE_FUZZ_STATS") == nullptr) return;
@@ -127,11 +133,21 @@ class Checker {
     }
   }
   void set_class_count(int n) { class_count_ = n; }
+  /// A sample stamped t_us is being pushed (accepted or not).
+  void pushing(int64_t t_us) {
+    if (!pushed_ || t_us > latest_pushed_us_) latest_pushed_us_ = t_us;
+    pushed_ = true;
+  }
 
   void on_event(const Event& e) {
+    if (trace_) {
+      std::fprintf(stderr, "  -> %s t %lld t_emit %lld\n", event_class_name(e.cls), static_cast<long long>(e.t_us),
+                   static_cast<long long>(e.t_emit_us));
+    }
     ++per_class_[static_cast<int>(e.cls) % kClasses];
-    if (++events_ > kMaxEventsPerCall) fail("too many events in one call", e);
+    if (++events_ > limit_) fail("too many events in one call", e);
     if (e.t_emit_us < e.t_us) fail("t_emit before t", e);
+    if (!pushed_ || e.t_emit_us > latest_pushed_us_) fail("t_emit after every stamp pushed", e);
     switch (e.cls) {
       case EventClass::kGap:
         if (e.gap.duration_us <= 0) fail("gap of no duration", e);
@@ -200,7 +216,11 @@ class Checker {
   uint32_t last_step_count_ = 0;
   uint32_t last_total_ = 0;
   float last_distance_m_ = 0.0f;
+  bool trace_ = std::getenv("PIPELINE_FUZZ_TRACE") != nullptr;
+  bool pushed_ = false;
+  int64_t latest_pushed_us_ = 0;
   int events_ = 0;
+  int limit_ = kMaxEventsPerCall;
   int class_count_ = 0;
 };
 
@@ -279,6 +299,7 @@ class Harness {
                    s.gyro_rps.y, s.gyro_rps.z, s.mag_ut.x, s.mag_ut.y, s.mag_ut.z, s.has_gyro, s.has_mag);
     }
     checker_.begin_call();
+    checker_.pushing(s.t_us);
     if (c_api_) {
       kinema_imu_sample c{};
       c.t_us = s.t_us;
@@ -297,6 +318,7 @@ class Harness {
   void push_baro(const BaroSample& s) {
     if (trace_) std::fprintf(stderr, "baro t %lld p %g\n", static_cast<long long>(s.t_us), s.pressure_hpa);
     checker_.begin_call();
+    checker_.pushing(s.t_us);
     if (c_api_) {
       const int accepted = kinema_push_baro(c_, s.t_us, s.pressure_hpa);
       require(accepted == 0 || accepted == 1, "kinema_push_baro returned neither 0 nor 1");
@@ -352,11 +374,8 @@ class Harness {
     if (delivery_ == kDeliveryPollEach || delivery_ == kDeliveryPollSmall) {
       poll();
     } else if (delivery_ == kDeliveryPollRare && ++calls_ % kRarePollCalls == 0) {
-      checker_.begin_call();  // a queue's worth at most, and its overflow
-      for (int i = 0; i < 8; ++i) {
-        checker_.begin_call();
-        poll();
-      }
+      checker_.begin_call(static_cast<int>(Pipeline::kQueueCapacity) + 1);
+      poll();
     }
     check_state();
   }

@@ -90,8 +90,10 @@ constexpr int64_t kStartTimesUs[] = {
     INT64_MAX - 10000000,  // 10 s before the end of time
     INT64_MIN + 1,
     1700000000000000,      // a wall clock (2023)
-    INT64_MAX / 2,
+    (int64_t{1} << 62) - 10000001,  // 10 s before the engine's latest stamp (kMaxTimeStampUs)
     -1,
+    -(int64_t{1} << 62) + 1,        // the engine's earliest stamp
+    INT64_MAX / 2,
 };
 constexpr int kStartTimeCount = sizeof(kStartTimesUs) / sizeof(kStartTimesUs[0]);
 
