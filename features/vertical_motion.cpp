@@ -66,6 +66,7 @@ void VerticalMotion::reset() {
   level_h_m_ = 0.0f;
   floors_ = 0;
   owed_floors_ = 0;
+  vertical_emitted_ = false;
   baro_lp_us_ = 0;
   baro_lp_.reset();
   history_head_ = -1;
@@ -83,10 +84,11 @@ void VerticalMotion::on_gap(int64_t /*t_us*/) {
   // (and the floors counted before it, owed ones too)
   const int32_t floors = floors_, owed = owed_floors_;
   const float h_m = h_m_;
-  const bool had = initialised_;
+  const bool had = initialised_, emitted = vertical_emitted_;
   reset();
   floors_ = floors;
   owed_floors_ = owed;
+  vertical_emitted_ = emitted;  // (and the time order)
   if (had) h_m_ = h_m;
 }
 
@@ -285,6 +287,13 @@ VerticalVia VerticalMotion::classify() const {
 }
 
 void VerticalMotion::emit_vertical(EventSink& sink, int64_t t_us, int64_t t_emit_us, float altitude_m) {
+  // In time order: a stop dated where the readings last went on can lie
+  // before a change of means reported since (pipeline_fuzz: a move whose
+  // readings never went on after its start); the level then begins at that
+  // report.
+  if (vertical_emitted_ && t_us < last_vertical_t_us_) t_us = last_vertical_t_us_;
+  vertical_emitted_ = true;
+  last_vertical_t_us_ = t_us;
   Event e;
   e.cls = EventClass::kVertical;
   e.t_us = t_us;

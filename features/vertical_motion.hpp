@@ -31,6 +31,9 @@
 //     high-passed acceleration magnitude, step rhythm) and the mean vertical
 //     rate is a human one; elevator for a smooth ride or one faster than
 //     people climb.
+//     VERTICAL events come in time order: none is dated before the one
+//     before it (a stop dated where the readings last went on, when a change
+//     of means was reported since, is dated at that report).
 //  5. FLOOR events each `floor_height_m` of altitude changed while moving:
 //     on the way as the smoothed readings go on past a floor's line, at the
 //     mean time and altitude of the readings around when the device passed
@@ -310,6 +313,8 @@ class VerticalMotion final : public Detector {
   int64_t owed_t_us_ = 0;          ///< their t, altitude and means
   float owed_altitude_m_ = 0.0f;
   VerticalVia owed_via_ = VerticalVia::kUnknown;
+  bool vertical_emitted_ = false;  ///< a VERTICAL event since the reset: last_vertical_t_us_ is its t
+  int64_t last_vertical_t_us_ = 0;
   int64_t last_t_us_ = 0;          ///< the state machine's last sample (when clock_started_)
   bool clock_started_ = false;
   float baro_period_s_ = 0.0f;     ///< mean interval of the accepted readings (0: none yet)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/altitude.hpp"
+#include "engine/pipeline.hpp"
 #include "features/vertical_motion.hpp"
 
 namespace kinema {
@@ -320,6 +321,98 @@ TEST(VerticalMotion, PressureStepOfAMountainGivesBoundedFloorEvents) {
     EXPECT_LE(most_floors_per_sample(ev), 2 * d.settings().max_floor_events_per_sample);
     EXPECT_EQ(floor_sum(ev), d.floors());
   }
+}
+
+TEST(VerticalMotion, VerticalEventsStayInTimeOrderAcrossAStreamEnd) {
+  // pipeline_fuzz's stream (after a reset of the engine): a 2 Hz IMU, a
+  // reading 110 hPa off between level ones, the readings ~28 m up, the
+  // stream ends (the pipeline's finish(): the detectors' on_end) and goes on
+  // with the readings back at the level. The descent was dated at an onset
+  // before the level the climb had ended in.
+  struct Row {
+    char kind;  // 'i' IMU, 'b' barometer (pressure in the first value), 'f' finish()
+    int64_t t_us;
+    Vec3 a, g;
+    bool has_gyro;
+  };
+  const Row rows[] = {
+      {'i', 0, {-0.02f, 5.68f, 7.97f}, {-0.0025f, 0.005f, -0.01f}, true},
+      {'i', 500000, {-0.03f, 5.7f, 7.98f}, {-0.005f, 0.005f, -0.01f}, true},
+      {'i', 1000000, {-0.04f, 5.69f, 7.97f}, {-0.0025f, 0.0025f, -0.0075f}, true},
+      {'b', 1000001, {999.37f, 0.0f, 0.0f}, {}, false},
+      {'i', 1500001, {-0.04f, 5.69f, 7.94f}, {-0.0025f, 0.005f, -0.005f}, true},
+      {'i', 2000001, {0.02f, 5.67f, 7.98f}, {-0.0025f, 0.005f, -0.0075f}, true},
+      {'i', 2500001, {-0.01f, 5.65f, 8.0f}, {-0.0025f, 0.0025f, -0.0125f}, true},
+      {'i', 3000001, {0.0f, 5.66f, 7.98f}, {1.275f, 62.08f, 0.56f}, true},
+      {'i', 3400001, {87.38f, 5.65f, 7.98f}, {-0.005f, 0.005f, -0.005f}, true},
+      {'i', 3900001, {0.0f, 5.7f, 7.98f}, {0.0f, 0.0075f, -0.0075f}, true},
+      {'b', 3900002, {999.24f, 0.0f, 0.0f}, {}, false},
+      {'i', 4400002, {-0.01f, 5.7f, 7.97f}, {-0.0025f, 0.005f, -0.0075f}, true},
+      {'i', 4900002, {-0.02f, 5.67f, 7.97f}, {-0.0025f, 0.0025f, -0.0075f}, true},
+      {'i', 5400002, {-0.05f, 5.68f, 7.98f}, {-0.0025f, 0.005f, -0.005f}, true},
+      {'i', 5900002, {-0.01f, 5.66f, 7.98f}, {-0.005f, 0.005f, -0.0075f}, true},
+      {'i', 6400002, {0.01f, 5.72f, 8.0f}, {0.0f, 0.0025f, -0.005f}, true},
+      {'b', 6400003, {999.38f, 0.0f, 0.0f}, {}, false},
+      {'i', 6900003, {0.02f, 5.68f, 8.0f}, {-0.0025f, 0.005f, -0.005f}, true},
+      {'i', 7400003, {-0.02f, 5.69f, 7.99f}, {-0.0025f, 0.0025f, -0.0075f}, true},
+      {'i', 7900003, {0.0f, 5.68f, 7.95f}, {-0.0025f, 0.005f, -0.0075f}, true},
+      {'i', 8400003, {0.03f, 5.69f, 7.94f}, {-0.01f, 0.0f, -0.0075f}, true},
+      {'b', 8800003, {890.37f, 0.0f, 0.0f}, {}, false},
+      {'b', 9200003, {995.99f, 0.0f, 0.0f}, {}, false},
+      {'i', 9700003, {0.03f, 5.69f, 7.94f}, {-0.01f, 0.0f, -0.0075f}, true},
+      {'f', 0, {}, {}, false},
+      {'i', 10200003, {-0.06f, 0.04f, 9.75f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 10700003, {-0.1f, 0.03f, 9.74f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 11200003, {-0.09f, 0.04f, 9.78f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 11700003, {-0.07f, 0.03f, 9.74f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 12200003, {-0.07f, 0.02f, 9.76f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 12700003, {-0.09f, -0.01f, 9.76f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 13200003, {-0.09f, 0.05f, 9.77f}, {0.0f, 0.0f, 0.0f}, false},
+      {'b', 13200004, {999.97f, 0.0f, 0.0f}, {}, false},
+      {'i', 13700004, {-0.09f, 0.04f, 9.77f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 14200004, {-0.09f, 0.07f, 9.75f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 14700004, {-0.08f, 0.04f, 9.72f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 15200004, {-0.07f, 0.06f, 9.74f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 15700004, {-0.09f, 0.03f, 9.79f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 16200004, {-0.05f, 0.03f, 9.8f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 16700004, {-0.08f, 0.04f, 9.75f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 17200004, {-0.11f, 0.04f, 9.75f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 17700004, {-0.06f, 0.05f, 9.77f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 18200004, {-0.1f, 0.03f, 9.77f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 18700004, {-0.09f, 0.05f, 9.77f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 19200004, {-0.07f, 0.04f, 9.74f}, {0.0f, 0.0f, 0.0f}, false},
+      {'i', 19700004, {-0.06f, 0.01f, 9.75f}, {0.0f, 0.0f, 0.0f}, false},
+      {'b', 19700005, {999.95f, 0.0f, 0.0f}, {}, false},
+      {'i', 20200005, {-0.1f, 0.05f, 9.74f}, {0.0f, 0.0f, 0.0f}, false},
+  };
+  Pipeline p;
+  VerticalMotion d;
+  p.add_detector(&d);
+  Collect sink;
+  p.set_callback([](const Event& e, void* c) { static_cast<Collect*>(c)->emit(e); }, &sink);
+  for (const Row& r : rows) {
+    if (r.kind == 'f') {
+      p.finish();
+    } else if (r.kind == 'b') {
+      p.push_baro(BaroSample{r.t_us, r.a.x});
+    } else {
+      ImuSample s;
+      s.t_us = r.t_us;
+      s.accel_mps2 = r.a;
+      s.gyro_rps = r.g;
+      s.has_gyro = r.has_gyro;
+      p.push_imu(s);
+    }
+  }
+  int64_t last_us = INT64_MIN;
+  int vertical = 0;
+  for (const Event& e : sink.events) {
+    if (e.cls != EventClass::kVertical) continue;
+    ++vertical;
+    EXPECT_GE(e.t_us, last_us) << "VERTICAL " << vertical;
+    last_us = e.t_us;
+  }
+  EXPECT_GE(vertical, 2);
 }
 
 TEST(VerticalMotion, AFirstReadingOffByItsNoiseIsNoMove) {
