@@ -34,7 +34,8 @@ void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
   model_ = nullptr;
   const ActivityModel* m = settings.model;
   if (m != nullptr && m->features.version == kActivityFeatureVersion &&
-      activity_model_valid(*m, ActivityFeatures::kFeatureCount)) {
+      activity_model_valid(*m, ActivityFeatures::kFeatureCount) &&
+      ActivityFeatures::fits(m->features.rate_hz, m->features.window_s, m->features.hop_s)) {
     model_ = m;
     ActivityFeatureSettings fs;
     fs.rate_hz = m->features.rate_hz;

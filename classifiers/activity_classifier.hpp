@@ -37,7 +37,9 @@
 namespace kinema {
 
 struct ActivityClassifierSettings {
-  /// The model; nullptr (or a model that does not fit the features) = no events.
+  /// The model; nullptr (or a model that does not fit the features: another
+  /// feature version or count, an index out of its arrays, or a rate, window
+  /// and hop ActivityFeatures::fits does not take as they are) = no events.
   /// Default nullptr.
   const ActivityModel* model = nullptr;
   /// Windows in a row a new activity must win before it is reported; 0 = the

@@ -204,18 +204,33 @@ int ActivityFeatures::feature_index(const char* name) {
 
 ActivityFeatures::ActivityFeatures(const ActivityFeatureSettings& settings) { configure(settings); }
 
+namespace {
+/// x rounded and held to [1, most] (not finite, or below 1: 1).
+int whole_count(float x, int most) {
+  const float n = std::round(x);
+  if (!(n >= 1.0f)) return 1;
+  return n < static_cast<float>(most) ? static_cast<int>(n) : most;
+}
+}  // namespace
+
+bool ActivityFeatures::fits(float rate_hz, float window_s, float hop_s) {
+  if (!(rate_hz >= kMinRateHz && rate_hz <= kMaxRateHz)) return false;
+  const float hop_ticks = std::round(hop_s * rate_hz);
+  if (!(hop_ticks >= 1.0f && hop_ticks <= static_cast<float>(kMaxWindowTicks))) return false;
+  const float blocks = std::round(window_s * rate_hz / hop_ticks);
+  return blocks >= 1.0f && blocks <= static_cast<float>(kMaxBlocks) &&
+         blocks * hop_ticks <= static_cast<float>(kMaxWindowTicks);
+}
+
 void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   settings_ = settings;
-  const float rate_hz = settings.rate_hz > 0.0f ? settings.rate_hz : ActivityFeatureSettings{}.rate_hz;
+  float rate_hz = std::isfinite(settings.rate_hz) ? settings.rate_hz : ActivityFeatureSettings{}.rate_hz;
+  rate_hz = std::fmin(std::fmax(rate_hz, kMinRateHz), kMaxRateHz);
   settings_.rate_hz = rate_hz;
   tick_period_s_ = 1.0f / rate_hz;
   tick_period_us_ = static_cast<int64_t>(std::lround(kUsPerS / rate_hz));
-  block_ticks_ = static_cast<int>(std::lround(settings.hop_s * rate_hz));
-  if (block_ticks_ < 1) block_ticks_ = 1;
-  if (block_ticks_ > kMaxWindowTicks) block_ticks_ = kMaxWindowTicks;
-  blocks_per_window_ = static_cast<int>(std::lround(settings.window_s * rate_hz / block_ticks_));
-  if (blocks_per_window_ < 1) blocks_per_window_ = 1;
-  if (blocks_per_window_ > kMaxBlocks) blocks_per_window_ = kMaxBlocks;
+  block_ticks_ = whole_count(settings.hop_s * rate_hz, kMaxWindowTicks);
+  blocks_per_window_ = whole_count(settings.window_s * rate_hz / static_cast<float>(block_ticks_), kMaxBlocks);
   while (blocks_per_window_ > 1 && blocks_per_window_ * block_ticks_ > kMaxWindowTicks) --blocks_per_window_;
   if (settings_.window_stride_hops < 1) settings_.window_stride_hops = 1;
   const float hop_s = static_cast<float>(block_ticks_) / rate_hz;

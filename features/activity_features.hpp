@@ -201,7 +201,24 @@ class ActivityFeatures {
   static constexpr int kMaxWindowTicks = 128;  ///< longest window, ticks
   static constexpr int kMaxBlocks = 16;        ///< most hops per window
 
+  /// Internal rates the features run at, Hz (configure clamps to them).
+  /// At least kMinRateHz: the spectra's gait band (up to 3.5 Hz) lies below
+  /// the Nyquist frequency. At most kMaxRateHz: a tick of 1 ms at least, and
+  /// at most max_interval_s x kMaxRateHz ticks per frame (bounded work per
+  /// sample; pipeline_fuzz: a model at 1e9 Hz had ticks of 0 us, a loop
+  /// without end; at 1e-3 Hz the gait bins ran past the spectrum).
+  static constexpr float kMinRateHz = 8.0f;
+  static constexpr float kMaxRateHz = 1000.0f;
+  /// Whether configure() computes the features at exactly this rate, window
+  /// and hop (as a model was trained on them), instead of clamping: the
+  /// rate within [kMinRateHz, kMaxRateHz], a hop of at least one tick, a
+  /// window of 1 to kMaxBlocks hops and at most kMaxWindowTicks ticks.
+  static bool fits(float rate_hz, float window_s, float hop_s);
+
   explicit ActivityFeatures(const ActivityFeatureSettings& settings = {});
+  /// Rates outside [kMinRateHz, kMaxRateHz] are clamped (not finite: the
+  /// default), hops to 1..kMaxWindowTicks ticks, windows to whole hops within
+  /// kMaxBlocks and kMaxWindowTicks.
   void configure(const ActivityFeatureSettings& settings);
 
   /// Feeds one fused IMU frame; true when a window was completed, then

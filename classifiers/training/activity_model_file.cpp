@@ -218,6 +218,11 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
                 std::to_string(kActivityFeatureVersion));
   }
   if (!activity_model_valid(m->view(), ActivityFeatures::kFeatureCount)) return fail("inconsistent model (indexes, sizes)");
+  if (!ActivityFeatures::fits(m->features.rate_hz, m->features.window_s, m->features.hop_s)) {
+    return fail("features at " + std::to_string(m->features.rate_hz) + " Hz, window " +
+                std::to_string(m->features.window_s) + " s, hop " + std::to_string(m->features.hop_s) +
+                " s: not what the features compute");
+  }
   return m;
 }
 

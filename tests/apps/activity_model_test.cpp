@@ -146,6 +146,12 @@ void expect_same_predictions(ModelType type, const TrainParams& p = quick_params
   const std::string held_src = activity_model_source(*held, "test_ns", "x.kam");
   EXPECT_NE(held_src.find("    nullptr,\n    kMinWindows,\n" + members_only + "};"), std::string::npos);
   EXPECT_NE(held_src.find("inline constexpr uint8_t kMinWindows[] = {0, 3, 10, 255};"), std::string::npos);
+  // Features the core cannot compute as the model says (pipeline_fuzz: a
+  // rate of 1e9 Hz hung the features) are refused with the reason.
+  held->features.rate_hz = 1e9f;
+  ASSERT_TRUE(save_activity_model(*held, path, error)) << error;
+  EXPECT_FALSE(load_activity_model(path, error));
+  EXPECT_NE(error.find("not what the features compute"), std::string::npos) << error;
   std::remove(path.c_str());
 }
 

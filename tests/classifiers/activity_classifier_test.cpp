@@ -360,5 +360,34 @@ TEST(ActivityClassifier, ATransitionModelThatIsNoProbabilityIsRefused) {
   EXPECT_FALSE(activity_model_valid(m, ActivityFeatures::kFeatureCount));
 }
 
+// pipeline_fuzz: a model whose features the features cannot compute as it
+// was trained on them (a rate of 1e9 Hz had ticks of 0 us, a loop without
+// end; 1e-3 Hz read past the spectrum; a window of 1e6 s was clamped to
+// 16 hops, other features than the model's) is refused: no events.
+TEST(ActivityClassifier, AModelWhoseFeaturesDoNotFitIsRefused) {
+  struct Misfit {
+    float rate_hz, window_s, hop_s;
+  };
+  const float nan = std::nanf("");
+  for (const Misfit f : {Misfit{1e9f, 1.0f, 0.1f}, Misfit{1e-3f, 1.0f, 0.1f}, Misfit{0.0f, 1.0f, 0.1f},
+                         Misfit{nan, 1.0f, 0.1f}, Misfit{50.0f, 1e6f, 0.1f}, Misfit{50.0f, nan, 0.1f},
+                         Misfit{50.0f, 0.0f, 0.1f}, Misfit{50.0f, 1.0f, 0.0f}, Misfit{50.0f, 1.0f, -0.32f},
+                         Misfit{50.0f, 1.0f, 1e6f}}) {
+    SCOPED_TRACE(testing::Message() << f.rate_hz << " Hz, window " << f.window_s << " s, hop " << f.hop_s << " s");
+    ActivityModel m = stump_model();
+    m.features.rate_hz = f.rate_hz;
+    m.features.window_s = f.window_s;
+    m.features.hop_s = f.hop_s;
+    ActivityClassifierSettings s;
+    s.model = &m;
+    ActivityClassifier c(s);
+    EXPECT_FALSE(c.enabled());
+    EXPECT_TRUE(run(s, 1.0, 4.0).empty());
+  }
+  // The stump itself (50 Hz, 1 s, 0.1 s) fits.
+  const ActivityModel m = stump_model();
+  EXPECT_TRUE(ActivityFeatures::fits(m.features.rate_hz, m.features.window_s, m.features.hop_s));
+}
+
 }  // namespace
 }  // namespace kinema

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "features/activity_features.hpp"
@@ -264,6 +265,28 @@ TEST(ActivityFeatures, WindowTimingAndHop) {
   }
   EXPECT_EQ(first_end, 49 * 20000);  // the first full window ends on its 50th tick
   EXPECT_EQ(windows, 1 + (199 * 10000 - 49 * 20000) / 100000);
+}
+
+// Rates beyond the features' range are clamped to it (pipeline_fuzz: 1e9 Hz
+// gave ticks of 0 us and a loop without end, 1e-3 Hz gait bins past the
+// spectrum), so that the ticks per frame stay bounded.
+TEST(ActivityFeatures, RatesBeyondTheRangeAreClamped) {
+  const float nan = std::nanf("");
+  for (const float rate_hz : {1e9f, 1e5f, 1e-3f, 0.0f, -50.0f, nan, std::numeric_limits<float>::infinity()}) {
+    SCOPED_TRACE(rate_hz);
+    ActivityFeatureSettings s;
+    s.rate_hz = rate_hz;
+    ActivityFeatures f(s);
+    EXPECT_GE(f.settings().rate_hz, ActivityFeatures::kMinRateHz);
+    EXPECT_LE(f.settings().rate_hz, ActivityFeatures::kMaxRateHz);
+    EXPECT_FALSE(ActivityFeatures::fits(rate_hz, s.window_s, s.hop_s));
+    Synth syn;
+    for (int i = 0; i < 300; ++i) {  // 3 s at 100 Hz: ends
+      syn.at(i / 100.0, 1.0, 1.0);
+      f.on_imu(syn.frame);
+    }
+  }
+  EXPECT_TRUE(ActivityFeatures::fits(50.0f, 2.56f, 0.32f));
 }
 
 // A stride of 2 evaluates every second window of stride 1, the first full

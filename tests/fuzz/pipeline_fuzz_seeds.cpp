@@ -29,17 +29,20 @@ struct Seed {
   bool c_api;
   bool nominal_rate;   ///< tell the engine the rate (else it measures it)
   int start_index;     ///< kStartTimesUs
+  Misfit misfit;       ///< how the model is made not to fit
 };
 
 constexpr Seed kSeeds[] = {
-    {"walk_pocket", 4, kOpImu9, 25.0, 12.0, kModelHaptWaist, kDeliveryPollEach, false, true, 1},
-    {"stairs_up", 4, kOpImu6, 10.0, 20.0, kModelSpswPhone, kDeliveryCallback, true, false, 0},
-    {"shake", 5, kOpImu6, 0.0, 6.0, kModelSpswWatch, kDeliveryPollSmall, false, false, 3},
-    {"lift", 3, kOpImu6, 5.0, 20.0, kModelSpswPhone, kDeliveryPollEach, true, true, 5},
-    {"still", 2, kOpAccel, 1.0, 10.0, kModelNone, kDeliveryPollEach, false, false, 2},
-    {"rotate_x", 6, kOpImu9, 0.0, 3.0, kModelHaptWaist, kDeliveryCallback, false, true, 0},
-    {"walk_pocket", 2, kOpAccel, 1.0, 12.0, kModelNone, kDeliveryPollEach, true, false, 6},
-    {"stairs_down", 4, kOpImu6, 25.0, 12.0, kModelHaptWaist, kDeliveryPollRare, false, true, 7},
+    {"walk_pocket", 4, kOpImu9, 25.0, 12.0, kModelHaptWaist, kDeliveryPollEach, false, true, 1, kMisfitNone},
+    {"stairs_up", 4, kOpImu6, 10.0, 20.0, kModelSpswPhone, kDeliveryCallback, true, false, 0, kMisfitNone},
+    {"shake", 5, kOpImu6, 0.0, 6.0, kModelSpswWatch, kDeliveryPollSmall, false, false, 3, kMisfitNone},
+    {"lift", 3, kOpImu6, 5.0, 20.0, kModelSpswPhone, kDeliveryPollEach, true, true, 5, kMisfitNone},
+    {"still", 2, kOpAccel, 1.0, 10.0, kModelNone, kDeliveryPollEach, false, false, 2, kMisfitNone},
+    {"rotate_x", 6, kOpImu9, 0.0, 3.0, kModelHaptWaist, kDeliveryCallback, false, true, 0, kMisfitNone},
+    {"walk_pocket", 2, kOpAccel, 1.0, 12.0, kModelNone, kDeliveryPollEach, true, false, 6, kMisfitNone},
+    {"stairs_down", 4, kOpImu6, 25.0, 12.0, kModelHaptWaist, kDeliveryPollRare, false, true, 7, kMisfitNone},
+    {"walk_pocket", 3, kOpImu6, 0.0, 6.0, kModelSpswPhone, kDeliveryPollEach, false, true, 0, kMisfitRateHuge},
+    {"walk_pocket", 3, kOpImu6, 0.0, 6.0, kModelHaptWaist, kDeliveryCallback, true, false, 1, kMisfitWindowHuge},
 };
 
 void put_i16(std::vector<uint8_t>& out, double value, float lsb) {
@@ -63,7 +66,7 @@ bool encode(const Seed& seed, std::vector<uint8_t>& out, std::string* error) {
   const bool use_mag = seed.imu_op == kOpImu9;
   out.push_back(static_cast<uint8_t>((seed.nominal_rate ? seed.rate_index : 0) | (use_mag ? 0x08 : 0) | 0x10 |
                                      seed.delivery << 5 | (seed.c_api ? 0x80 : 0)));
-  out.push_back(static_cast<uint8_t>(seed.model));
+  out.push_back(static_cast<uint8_t>(seed.model | seed.misfit << 2));
   out.push_back(static_cast<uint8_t>(seed.rate_index));
   out.push_back(static_cast<uint8_t>(seed.start_index));
   sim::SimFrame f;
