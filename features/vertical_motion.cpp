@@ -66,7 +66,7 @@ void VerticalMotion::reset() {
   level_h_m_ = 0.0f;
   floors_ = 0;
   owed_floors_ = 0;
-  vertical_emitted_ = false;
+  vertical_emitted_ = floor_emitted_ = false;
   baro_lp_us_ = 0;
   baro_lp_.reset();
   history_head_ = -1;
@@ -84,11 +84,12 @@ void VerticalMotion::on_gap(int64_t /*t_us*/) {
   // (and the floors counted before it, owed ones too)
   const int32_t floors = floors_, owed = owed_floors_;
   const float h_m = h_m_;
-  const bool had = initialised_, emitted = vertical_emitted_;
+  const bool had = initialised_, vertical_emitted = vertical_emitted_, floor_emitted = floor_emitted_;
   reset();
   floors_ = floors;
   owed_floors_ = owed;
-  vertical_emitted_ = emitted;  // (and the time order)
+  vertical_emitted_ = vertical_emitted;  // (and the time order)
+  floor_emitted_ = floor_emitted;
   if (had) h_m_ = h_m;
 }
 
@@ -459,6 +460,11 @@ void VerticalMotion::count_floors(int dir, float altitude_m, float report_m, int
 void VerticalMotion::pay_floors(int64_t t_emit_us, EventSink& sink) {
   const int dir = owed_floors_ > 0 ? 1 : -1;
   const int per_sample = settings_.max_floor_events_per_sample > 0 ? settings_.max_floor_events_per_sample : 1;
+  // In time order, as VERTICAL events: a floor counted at a stop, on the
+  // stop's mean, can be dated before one counted on the way (pipeline_fuzz).
+  if (floor_emitted_ && owed_t_us_ < last_floor_t_us_) owed_t_us_ = last_floor_t_us_;
+  floor_emitted_ = true;
+  last_floor_t_us_ = owed_t_us_;
   for (int i = 0; i < per_sample && owed_floors_ != 0; ++i) {
     owed_floors_ -= dir;
     floors_ += dir;

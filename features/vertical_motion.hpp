@@ -33,7 +33,9 @@
 //     people climb.
 //     VERTICAL events come in time order: none is dated before the one
 //     before it (a stop dated where the readings last went on, when a change
-//     of means was reported since, is dated at that report).
+//     of means was reported since, is dated at that report). So do FLOOR
+//     events (one counted at a stop, on its mean, may otherwise come before
+//     one counted on the way).
 //  5. FLOOR events each `floor_height_m` of altitude changed while moving:
 //     on the way as the smoothed readings go on past a floor's line, at the
 //     mean time and altitude of the readings around when the device passed
@@ -315,6 +317,8 @@ class VerticalMotion final : public Detector {
   VerticalVia owed_via_ = VerticalVia::kUnknown;
   bool vertical_emitted_ = false;  ///< a VERTICAL event since the reset: last_vertical_t_us_ is its t
   int64_t last_vertical_t_us_ = 0;
+  bool floor_emitted_ = false;     ///< likewise for FLOOR events
+  int64_t last_floor_t_us_ = 0;
   int64_t last_t_us_ = 0;          ///< the state machine's last sample (when clock_started_)
   bool clock_started_ = false;
   float baro_period_s_ = 0.0f;     ///< mean interval of the accepted readings (0: none yet)

@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine/altitude.hpp"
@@ -323,96 +326,73 @@ TEST(VerticalMotion, PressureStepOfAMountainGivesBoundedFloorEvents) {
   }
 }
 
-TEST(VerticalMotion, VerticalEventsStayInTimeOrderAcrossAStreamEnd) {
-  // pipeline_fuzz's stream (after a reset of the engine): a 2 Hz IMU, a
-  // reading 110 hPa off between level ones, the readings ~28 m up, the
-  // stream ends (the pipeline's finish(): the detectors' on_end) and goes on
-  // with the readings back at the level. The descent was dated at an onset
-  // before the level the climb had ended in.
-  struct Row {
-    char kind;  // 'i' IMU, 'b' barometer (pressure in the first value), 'f' finish()
-    int64_t t_us;
-    Vec3 a, g;
-    bool has_gyro;
-  };
-  const Row rows[] = {
-      {'i', 0, {-0.02f, 5.68f, 7.97f}, {-0.0025f, 0.005f, -0.01f}, true},
-      {'i', 500000, {-0.03f, 5.7f, 7.98f}, {-0.005f, 0.005f, -0.01f}, true},
-      {'i', 1000000, {-0.04f, 5.69f, 7.97f}, {-0.0025f, 0.0025f, -0.0075f}, true},
-      {'b', 1000001, {999.37f, 0.0f, 0.0f}, {}, false},
-      {'i', 1500001, {-0.04f, 5.69f, 7.94f}, {-0.0025f, 0.005f, -0.005f}, true},
-      {'i', 2000001, {0.02f, 5.67f, 7.98f}, {-0.0025f, 0.005f, -0.0075f}, true},
-      {'i', 2500001, {-0.01f, 5.65f, 8.0f}, {-0.0025f, 0.0025f, -0.0125f}, true},
-      {'i', 3000001, {0.0f, 5.66f, 7.98f}, {1.275f, 62.08f, 0.56f}, true},
-      {'i', 3400001, {87.38f, 5.65f, 7.98f}, {-0.005f, 0.005f, -0.005f}, true},
-      {'i', 3900001, {0.0f, 5.7f, 7.98f}, {0.0f, 0.0075f, -0.0075f}, true},
-      {'b', 3900002, {999.24f, 0.0f, 0.0f}, {}, false},
-      {'i', 4400002, {-0.01f, 5.7f, 7.97f}, {-0.0025f, 0.005f, -0.0075f}, true},
-      {'i', 4900002, {-0.02f, 5.67f, 7.97f}, {-0.0025f, 0.0025f, -0.0075f}, true},
-      {'i', 5400002, {-0.05f, 5.68f, 7.98f}, {-0.0025f, 0.005f, -0.005f}, true},
-      {'i', 5900002, {-0.01f, 5.66f, 7.98f}, {-0.005f, 0.005f, -0.0075f}, true},
-      {'i', 6400002, {0.01f, 5.72f, 8.0f}, {0.0f, 0.0025f, -0.005f}, true},
-      {'b', 6400003, {999.38f, 0.0f, 0.0f}, {}, false},
-      {'i', 6900003, {0.02f, 5.68f, 8.0f}, {-0.0025f, 0.005f, -0.005f}, true},
-      {'i', 7400003, {-0.02f, 5.69f, 7.99f}, {-0.0025f, 0.0025f, -0.0075f}, true},
-      {'i', 7900003, {0.0f, 5.68f, 7.95f}, {-0.0025f, 0.005f, -0.0075f}, true},
-      {'i', 8400003, {0.03f, 5.69f, 7.94f}, {-0.01f, 0.0f, -0.0075f}, true},
-      {'b', 8800003, {890.37f, 0.0f, 0.0f}, {}, false},
-      {'b', 9200003, {995.99f, 0.0f, 0.0f}, {}, false},
-      {'i', 9700003, {0.03f, 5.69f, 7.94f}, {-0.01f, 0.0f, -0.0075f}, true},
-      {'f', 0, {}, {}, false},
-      {'i', 10200003, {-0.06f, 0.04f, 9.75f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 10700003, {-0.1f, 0.03f, 9.74f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 11200003, {-0.09f, 0.04f, 9.78f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 11700003, {-0.07f, 0.03f, 9.74f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 12200003, {-0.07f, 0.02f, 9.76f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 12700003, {-0.09f, -0.01f, 9.76f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 13200003, {-0.09f, 0.05f, 9.77f}, {0.0f, 0.0f, 0.0f}, false},
-      {'b', 13200004, {999.97f, 0.0f, 0.0f}, {}, false},
-      {'i', 13700004, {-0.09f, 0.04f, 9.77f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 14200004, {-0.09f, 0.07f, 9.75f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 14700004, {-0.08f, 0.04f, 9.72f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 15200004, {-0.07f, 0.06f, 9.74f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 15700004, {-0.09f, 0.03f, 9.79f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 16200004, {-0.05f, 0.03f, 9.8f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 16700004, {-0.08f, 0.04f, 9.75f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 17200004, {-0.11f, 0.04f, 9.75f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 17700004, {-0.06f, 0.05f, 9.77f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 18200004, {-0.1f, 0.03f, 9.77f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 18700004, {-0.09f, 0.05f, 9.77f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 19200004, {-0.07f, 0.04f, 9.74f}, {0.0f, 0.0f, 0.0f}, false},
-      {'i', 19700004, {-0.06f, 0.01f, 9.75f}, {0.0f, 0.0f, 0.0f}, false},
-      {'b', 19700005, {999.95f, 0.0f, 0.0f}, {}, false},
-      {'i', 20200005, {-0.1f, 0.05f, 9.74f}, {0.0f, 0.0f, 0.0f}, false},
-  };
-  Pipeline p;
-  VerticalMotion d;
+/// Replays a pipeline_fuzz trace (tests/data/fuzz_*_trace.txt: the lines
+/// PIPELINE_FUZZ_TRACE=1 prints, "imu t T a X Y Z g X Y Z m X Y Z gyro G mag M",
+/// "baro t T p P", "finish") through a pipeline with a VerticalMotion; returns
+/// the events.
+std::vector<Event> replay_trace(const char* name, float imu_rate_hz, VerticalMotion& d) {
+  PipelineSettings settings;
+  settings.imu_rate_hz = imu_rate_hz;
+  settings.attitude.use_magnetometer = false;
+  Pipeline p(settings);
   p.add_detector(&d);
   Collect sink;
   p.set_callback([](const Event& e, void* c) { static_cast<Collect*>(c)->emit(e); }, &sink);
-  for (const Row& r : rows) {
-    if (r.kind == 'f') {
-      p.finish();
-    } else if (r.kind == 'b') {
-      p.push_baro(BaroSample{r.t_us, r.a.x});
-    } else {
-      ImuSample s;
-      s.t_us = r.t_us;
-      s.accel_mps2 = r.a;
-      s.gyro_rps = r.g;
-      s.has_gyro = r.has_gyro;
+  const std::string path = std::string(KINEMA_SOURCE_DIR) + "/tests/data/" + name;
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << path;
+  std::string line;
+  while (std::getline(in, line)) {
+    long long t_us = 0;
+    ImuSample s;
+    int gyro = 0, mag = 0;
+    float pressure_hpa = 0.0f;
+    if (std::sscanf(line.c_str(), "imu t %lld a %f %f %f g %f %f %f m %f %f %f gyro %d mag %d", &t_us,
+                    &s.accel_mps2.x, &s.accel_mps2.y, &s.accel_mps2.z, &s.gyro_rps.x, &s.gyro_rps.y, &s.gyro_rps.z,
+                    &s.mag_ut.x, &s.mag_ut.y, &s.mag_ut.z, &gyro, &mag) == 12) {
+      s.t_us = t_us;
+      s.has_gyro = gyro != 0;
+      s.has_mag = mag != 0;
       p.push_imu(s);
+    } else if (std::sscanf(line.c_str(), "baro t %lld p %f", &t_us, &pressure_hpa) == 2) {
+      p.push_baro(BaroSample{t_us, pressure_hpa});
+    } else if (line == "finish") {
+      p.finish();
     }
   }
+  return sink.events;
+}
+
+/// Whether the events of class cls come in time order (and how many).
+int in_time_order(const std::vector<Event>& ev, EventClass cls) {
   int64_t last_us = INT64_MIN;
-  int vertical = 0;
-  for (const Event& e : sink.events) {
-    if (e.cls != EventClass::kVertical) continue;
-    ++vertical;
-    EXPECT_GE(e.t_us, last_us) << "VERTICAL " << vertical;
+  int n = 0;
+  for (const Event& e : ev) {
+    if (e.cls != cls) continue;
+    ++n;
+    EXPECT_GE(e.t_us, last_us) << event_class_name(cls) << " " << n;
     last_us = e.t_us;
   }
-  EXPECT_GE(vertical, 2);
+  return n;
+}
+
+TEST(VerticalMotion, VerticalEventsStayInTimeOrderAcrossAStreamEnd) {
+  // pipeline_fuzz: a 2 Hz IMU, a reading 110 hPa off between level ones, the
+  // readings ~28 m up, the stream ends (the detectors' on_end) and goes on
+  // with the readings back at the level. The level was dated where the
+  // readings last went on, before a change of means reported since.
+  VerticalMotion d;
+  const std::vector<Event> ev = replay_trace("fuzz_vertical_order_trace.txt", 0.0f, d);
+  EXPECT_GE(in_time_order(ev, EventClass::kVertical), 3);
+}
+
+TEST(VerticalMotion, FloorEventsStayInTimeOrder) {
+  // pipeline_fuzz: readings that jump about (25 Hz IMU); a floor counted at
+  // a stop, on its mean, was dated before one counted on the way.
+  VerticalMotion d;
+  const std::vector<Event> ev = replay_trace("fuzz_floor_order_trace.txt", 25.0f, d);
+  EXPECT_GE(in_time_order(ev, EventClass::kFloor), 2);
+  EXPECT_EQ(floor_sum(ev), d.floors());
 }
 
 TEST(VerticalMotion, AFirstReadingOffByItsNoiseIsNoMove) {
