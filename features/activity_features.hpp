@@ -216,9 +216,9 @@ class ActivityFeatures {
   static bool fits(float rate_hz, float window_s, float hop_s);
 
   explicit ActivityFeatures(const ActivityFeatureSettings& settings = {});
-  /// Rates outside [kMinRateHz, kMaxRateHz] are clamped (not finite: the
-  /// default), hops to 1..kMaxWindowTicks ticks, windows to whole hops within
-  /// kMaxBlocks and kMaxWindowTicks.
+  /// Rates outside [kMinRateHz, kMaxRateHz] are clamped (not positive or not
+  /// finite: the default), hops to 1..kMaxWindowTicks ticks, windows to whole
+  /// hops within kMaxBlocks and kMaxWindowTicks.
   void configure(const ActivityFeatureSettings& settings);
 
   /// Feeds one fused IMU frame; true when a window was completed, then
