@@ -137,8 +137,8 @@ typedef struct kinema_imu_sample {
 } kinema_imu_sample;
 
 /** Feeds one IMU sample. Returns 1 when accepted, 0 when refused (non-finite,
- *  implausible, or not after the previous IMU sample: an ERROR event says
- *  which). */
+ *  implausible, stamped further than 2^62 us from 0, or not after the
+ *  previous IMU sample: an ERROR event says which). */
 int kinema_push_imu(kinema_engine* engine, const kinema_imu_sample* sample);
 
 /** Feeds one barometer sample; 1 accepted, 0 refused (or a build without
