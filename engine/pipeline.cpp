@@ -23,6 +23,8 @@ float us_to_float(int64_t us) {
   return static_cast<float>(static_cast<int32_t>(us > kMax ? kMax : (us < -kMax ? -kMax : us)));
 }
 
+bool time_stamp_plausible(int64_t t_us) { return t_us >= -kMaxTimeStampUs && t_us <= kMaxTimeStampUs; }
+
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 }  // namespace
@@ -33,7 +35,8 @@ bool imu_sample_plausible(const ImuSample& s, const PipelineStreamSettings& sett
     return false;
   }
   if (s.accel_mps2.norm_sq() > settings.max_accel_mps2 * settings.max_accel_mps2 ||
-      (s.has_gyro && s.gyro_rps.norm_sq() > settings.max_gyro_rps * settings.max_gyro_rps)) {
+      (s.has_gyro && s.gyro_rps.norm_sq() > settings.max_gyro_rps * settings.max_gyro_rps) ||
+      !time_stamp_plausible(s.t_us)) {
     why = ErrorCode::kOutOfRange;
     return false;
   }
@@ -97,25 +100,27 @@ void Pipeline::emit_error(int64_t t_us, SensorId sensor, ErrorCode code) {
   e.t_us = t_us;
   // A refused sample is not processed, so its error is emitted "now": at the
   // latest accepted time, keeping t_emit monotonic.
-  e.t_emit_us = last_t_us_ > t_us ? last_t_us_ : t_us;
+  e.t_emit_us = time_seen_ && last_t_us_ > t_us ? last_t_us_ : t_us;
   e.error = ErrorPayload{sensor, code, 1};
   emit(e);
 }
 
-void Pipeline::emit_gap(int64_t t_us, SensorId sensor, int64_t duration_us) {
+void Pipeline::emit_gap(int64_t t_us, SensorId sensor, int64_t previous_t_us, int64_t duration_us) {
   ++stats_.gaps;
   Event e;
   e.cls = EventClass::kGap;
-  e.t_us = t_us - duration_us;  // the hole began after the previous sample
+  e.t_us = previous_t_us;  // the hole began after the previous sample
   e.t_emit_us = t_us;
-  e.gap = GapPayload{sensor, duration_us};
+  e.gap = GapPayload{sensor, duration_us < kMaxGapDurationUs ? duration_us : kMaxGapDurationUs};
   emit(e);
   for (size_t i = 0; i < detector_count_; ++i) detectors_[i]->on_gap(t_us);
 }
 
 void Pipeline::touch_time(int64_t t_us) {
   t_emit_us_ = t_us;
-  if (t_us > last_t_us_) last_t_us_ = t_us;
+  // The first stamp sets it whatever its sign (a time base may be negative).
+  if (!time_seen_ || t_us > last_t_us_) last_t_us_ = t_us;
+  time_seen_ = true;
 }
 
 bool Pipeline::gap_is_the_rate(int64_t interval_us) {
@@ -173,7 +178,7 @@ bool Pipeline::push_imu(const ImuSample& s) {
     // rate. The first interval teaches it unless it is a hole at any rate.
     const bool learning_rate = !rate_known_ && interval_us < settings_.attitude_reset_gap_us;
     if (!learning_rate && us_to_float(interval_us) > gap_limit_us && !gap_is_the_rate(interval_us)) {
-      emit_gap(s.t_us, SensorId::kImu, interval_us);
+      emit_gap(s.t_us, SensorId::kImu, last_imu_.t_us, interval_us);
       // The motion inside the hole is unknown: integrate one nominal period,
       // and after a long hole start the attitude afresh from this sample.
 #if KINEMA_WITH_ATTITUDE
@@ -241,7 +246,8 @@ bool Pipeline::push_baro(const BaroSample& s) {
     emit_error(s.t_us, SensorId::kBaro, ErrorCode::kNonFinite);
     return false;
   }
-  if (s.pressure_hpa < settings_.min_pressure_hpa || s.pressure_hpa > settings_.max_pressure_hpa) {
+  if (s.pressure_hpa < settings_.min_pressure_hpa || s.pressure_hpa > settings_.max_pressure_hpa ||
+      !time_stamp_plausible(s.t_us)) {
     emit_error(s.t_us, SensorId::kBaro, ErrorCode::kOutOfRange);
     return false;
   }
@@ -253,7 +259,7 @@ bool Pipeline::push_baro(const BaroSample& s) {
   if (baro_seen_) {
     const int64_t interval_us = s.t_us - last_baro_t_us_;
     if (us_to_float(interval_us) > settings_.gap_periods * baro_interval_us_) {
-      emit_gap(s.t_us, SensorId::kBaro, interval_us);
+      emit_gap(s.t_us, SensorId::kBaro, last_baro_t_us_, interval_us);
     } else {
       baro_interval_us_ +=
           kBaroIntervalMeanWeight * (us_to_float(interval_us) - baro_interval_us_);
@@ -288,6 +294,7 @@ void Pipeline::reset() {
   baro_seen_ = false;
   rest_reported_ = false;
   last_t_us_ = 0;
+  time_seen_ = false;
   stats_ = PipelineStats{};
   frame_ = ImuFrame{};
 }

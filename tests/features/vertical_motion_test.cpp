@@ -3,11 +3,16 @@
 // and level again; barometer noise and held (repeated) values raise no alarm.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine/altitude.hpp"
+#include "engine/pipeline.hpp"
 #include "features/vertical_motion.hpp"
 
 namespace kinema {
@@ -285,6 +290,109 @@ TEST(VerticalMotion, ReadingsLeftBehindByAFastStartReanchorWithItsSpeed) {
   EXPECT_EQ(d.floors(), 16);
   EXPECT_EQ(d.state(), VerticalState::kLevel);
   EXPECT_NEAR(d.altitude_m() - pressure_altitude_m(kP0_hpa), 49.5f, 1.0f);
+}
+
+/// The most FLOOR events that left with one sample (one t_emit).
+int most_floors_per_sample(const std::vector<Event>& ev) {
+  int most = 0, run = 0;
+  int64_t t_emit_us = 0;
+  for (const Event& e : ev) {
+    if (e.cls != EventClass::kFloor) continue;
+    run = run > 0 && e.t_emit_us == t_emit_us ? run + 1 : 1;
+    t_emit_us = e.t_emit_us;
+    most = std::max(most, run);
+  }
+  return most;
+}
+
+int floor_sum(const std::vector<Event>& ev) {
+  int sum = 0;
+  for (const Event& e : ev) sum += e.cls == EventClass::kFloor ? e.floor.delta : 0;
+  return sum;
+}
+
+TEST(VerticalMotion, PressureStepOfAMountainGivesBoundedFloorEvents) {
+  // pipeline_fuzz: the readings step by 100 hPa (850 m) and stay. The
+  // filter re-anchors after outlier_reset_s; the floors of that change came
+  // out of one sample, hundreds of events at once.
+  for (const float rise_m : {850.0f, -850.0f, 40.0f}) {
+    SCOPED_TRACE(rise_m);
+    VerticalMotion d;
+    const auto ev = run(d, ride(10.0f, rise_m, 1e4f), 60.0f, 0.03f);
+    // (run() gives the IMU and the barometer sample of a stamp the same t:
+    // two calls)
+    EXPECT_LE(most_floors_per_sample(ev), 2 * d.settings().max_floor_events_per_sample);
+    EXPECT_EQ(floor_sum(ev), d.floors());
+  }
+}
+
+/// Replays a pipeline_fuzz trace (tests/data/fuzz_*_trace.txt: the lines
+/// PIPELINE_FUZZ_TRACE=1 prints, "imu t T a X Y Z g X Y Z m X Y Z gyro G mag M",
+/// "baro t T p P", "finish") through a pipeline with a VerticalMotion; returns
+/// the events.
+std::vector<Event> replay_trace(const char* name, float imu_rate_hz, VerticalMotion& d) {
+  PipelineSettings settings;
+  settings.imu_rate_hz = imu_rate_hz;
+  settings.attitude.use_magnetometer = false;
+  Pipeline p(settings);
+  p.add_detector(&d);
+  Collect sink;
+  p.set_callback([](const Event& e, void* c) { static_cast<Collect*>(c)->emit(e); }, &sink);
+  const std::string path = std::string(KINEMA_SOURCE_DIR) + "/tests/data/" + name;
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << path;
+  std::string line;
+  while (std::getline(in, line)) {
+    long long t_us = 0;
+    ImuSample s;
+    int gyro = 0, mag = 0;
+    float pressure_hpa = 0.0f;
+    if (std::sscanf(line.c_str(), "imu t %lld a %f %f %f g %f %f %f m %f %f %f gyro %d mag %d", &t_us,
+                    &s.accel_mps2.x, &s.accel_mps2.y, &s.accel_mps2.z, &s.gyro_rps.x, &s.gyro_rps.y, &s.gyro_rps.z,
+                    &s.mag_ut.x, &s.mag_ut.y, &s.mag_ut.z, &gyro, &mag) == 12) {
+      s.t_us = t_us;
+      s.has_gyro = gyro != 0;
+      s.has_mag = mag != 0;
+      p.push_imu(s);
+    } else if (std::sscanf(line.c_str(), "baro t %lld p %f", &t_us, &pressure_hpa) == 2) {
+      p.push_baro(BaroSample{t_us, pressure_hpa});
+    } else if (line == "finish") {
+      p.finish();
+    }
+  }
+  return sink.events;
+}
+
+/// Whether the events of class cls come in time order (and how many).
+int in_time_order(const std::vector<Event>& ev, EventClass cls) {
+  int64_t last_us = INT64_MIN;
+  int n = 0;
+  for (const Event& e : ev) {
+    if (e.cls != cls) continue;
+    ++n;
+    EXPECT_GE(e.t_us, last_us) << event_class_name(cls) << " " << n;
+    last_us = e.t_us;
+  }
+  return n;
+}
+
+TEST(VerticalMotion, VerticalEventsStayInTimeOrderAcrossAStreamEnd) {
+  // pipeline_fuzz: a 2 Hz IMU, a reading 110 hPa off between level ones, the
+  // readings ~28 m up, the stream ends (the detectors' on_end) and goes on
+  // with the readings back at the level. The level was dated where the
+  // readings last went on, before a change of means reported since.
+  VerticalMotion d;
+  const std::vector<Event> ev = replay_trace("fuzz_vertical_order_trace.txt", 0.0f, d);
+  EXPECT_GE(in_time_order(ev, EventClass::kVertical), 3);
+}
+
+TEST(VerticalMotion, FloorEventsStayInTimeOrder) {
+  // pipeline_fuzz: readings that jump about (25 Hz IMU); a floor counted at
+  // a stop, on its mean, was dated before one counted on the way.
+  VerticalMotion d;
+  const std::vector<Event> ev = replay_trace("fuzz_floor_order_trace.txt", 25.0f, d);
+  EXPECT_GE(in_time_order(ev, EventClass::kFloor), 2);
+  EXPECT_EQ(floor_sum(ev), d.floors());
 }
 
 TEST(VerticalMotion, AFirstReadingOffByItsNoiseIsNoMove) {
