@@ -25,6 +25,30 @@ float ActivityClassifier::crossing_fraction(const float* previous, const float* 
   return f > 1.0f ? 1.0f : f;
 }
 
+void MlpMemberStagger::configure(int members, int class_count) {
+  members_ = members < 1 ? 1 : (members > kMaxMlpMembers ? kMaxMlpMembers : members);
+  class_count_ = class_count < 0 ? 0 : (class_count > kMaxActivityClasses ? kMaxActivityClasses : class_count);
+  reset();
+}
+
+void MlpMemberStagger::reset() {
+  next_ = 0;
+  seen_ = 0;
+}
+
+void MlpMemberStagger::put(const float* member_probs, float* mean) {
+  for (int c = 0; c < class_count_; ++c) latest_[next_][c] = member_probs[c];
+  // Round robin from member 0: the members seen are 0 .. seen_ - 1.
+  if (seen_ < members_) ++seen_;
+  next_ = (next_ + 1) % members_;
+  const float inv = 1.0f / static_cast<float>(seen_);
+  for (int c = 0; c < class_count_; ++c) {
+    float sum = 0.0f;
+    for (int e = 0; e < seen_; ++e) sum += latest_[e][c];
+    mean[c] = sum * inv;
+  }
+}
+
 ActivityClassifier::ActivityClassifier(const ActivityClassifierSettings& settings) { configure(settings); }
 
 void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
@@ -48,7 +72,10 @@ void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
     filter_ = settings_.use_transitions && m->transitions != nullptr;
     class_weights_ = settings_.class_weights != nullptr ? settings_.class_weights : m->class_weights;
     min_windows_ = settings_.min_windows != nullptr ? settings_.min_windows : m->min_windows;
+    stagger_ = settings_.stagger_mlp_members && m->kind == ActivityModelKind::kMlp && activity_mlp_members(*m) > 1;
+    stagger_state_.configure(static_cast<int>(activity_mlp_members(*m)), m->class_count);
   } else {
+    stagger_ = false;
     filter_ = false;
     class_weights_ = nullptr;
     min_windows_ = nullptr;
@@ -90,6 +117,7 @@ void ActivityClassifier::restart_decision() {
   run_start_us_ = 0;
   last_report_us_ = 0;
   windows_ = 0;
+  stagger_state_.reset();
 }
 
 // The pipeline reports holes of 5 sample periods, which bursty phones (spsw)
@@ -113,7 +141,14 @@ void ActivityClassifier::on_imu(const ImuFrame& frame, EventSink& sink) {
   }
   if (completed) {
     const ActivityWindow& w = features_.window();
-    activity_model_predict(*model_, w.features, history_[history_head_]);
+    if (stagger_) {
+      float member_probs[kMaxActivityClasses];
+      activity_mlp_member_predict(*model_, static_cast<uint32_t>(stagger_state_.next_member()), w.features,
+                                  member_probs);
+      stagger_state_.put(member_probs, history_[history_head_]);
+    } else {
+      activity_model_predict(*model_, w.features, history_[history_head_]);
+    }
     decide_slot(w.t_centre_us, frame.sample->t_us, sink);
   }
 }

@@ -36,6 +36,35 @@
 
 namespace kinema {
 
+/// An MLP ensemble evaluated one member per classified window (act14): the
+/// member whose turn it is (windows since the stream start, mod K) is
+/// evaluated and its output kept, and the window's probabilities are the mean
+/// of every member's latest output — over the members evaluated since the
+/// stream start while fewer than K have been. One net per window, the cost of
+/// a single net, and still the ensemble's variance reduction, over outputs at
+/// most K - 1 windows old. Fixed size: kMaxMlpMembers x kMaxActivityClasses
+/// floats.
+class MlpMemberStagger {
+ public:
+  /// members: 1 to kMaxMlpMembers; class_count: 1 to kMaxActivityClasses.
+  void configure(int members, int class_count);
+  /// A new stream: no member evaluated yet, member 0's turn.
+  void reset();
+  /// The member to evaluate for the next window.
+  int next_member() const { return next_; }
+  /// Keeps next_member()'s probabilities for this window (class_count
+  /// values), passes the turn on and writes the mean of the latest outputs
+  /// into `mean` (class_count values).
+  void put(const float* member_probs, float* mean);
+
+ private:
+  float latest_[kMaxMlpMembers][kMaxActivityClasses] = {};
+  int members_ = 1;
+  int class_count_ = 0;
+  int next_ = 0;
+  int seen_ = 0;  ///< members evaluated since the stream start (0..members_)
+};
+
 struct ActivityClassifierSettings {
   /// The model; nullptr (or a model that does not fit the features) = no events.
   /// Default nullptr.
@@ -73,6 +102,13 @@ struct ActivityClassifierSettings {
   /// model's ActivityModel::min_windows; nullptr = the model's (none when it
   /// has none). Not owned. Default nullptr.
   const uint8_t* min_windows = nullptr;
+  /// An MLP ensemble (ActivityModel::mlp_members > 1) evaluates one member
+  /// per classified window, in turn, and decides on the mean of every
+  /// member's latest output (MlpMemberStagger: the cost of one net per
+  /// window); false: every member at every window. The trainer's
+  /// cross-validation scores both (`mlp xK staggered` and `mlp xK`).
+  /// Default true.
+  bool stagger_mlp_members = true;
 };
 
 class ActivityClassifier final : public Detector {
@@ -134,6 +170,8 @@ class ActivityClassifier final : public Detector {
   const float* class_weights_ = nullptr;  ///< the settings' or the model's; nullptr = none
   const uint8_t* min_windows_ = nullptr;  ///< the settings' or the model's; nullptr = none
   ActivityFeatures features_;
+  bool stagger_ = false;  ///< one MLP member per window (stagger_mlp_members, an ensemble)
+  MlpMemberStagger stagger_state_;
   int64_t hop_us_ = 0;
   int64_t smoothing_delay_us_ = 0;
 

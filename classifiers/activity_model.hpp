@@ -309,20 +309,28 @@ inline uint16_t mlp_member_predict(const ActivityModel& m, const float* x, const
 
 }  // namespace detail
 
+/// Normalised outputs (class_count values into `probs`) of net `member` (below
+/// activity_mlp_members) of a valid kMlp model for the feature vector x;
+/// returns its class.
+inline uint16_t activity_mlp_member_predict(const ActivityModel& m, uint32_t member, const float* x, float* probs) {
+  const uint32_t member_weights = m.weight_count / activity_mlp_members(m);
+  return detail::mlp_member_predict(m, x, m.input_scale + 2u * m.layer_sizes[0] * member,
+                                    m.weights + member_weights * member, m.output_scale + 2u * m.class_count * member,
+                                    probs);
+}
+
 /// Class probabilities (class_count values into `probs`) of a valid model for
-/// the feature vector x; returns the most probable class.
+/// the feature vector x (an MLP ensemble: the mean of every member's); returns
+/// the most probable class.
 inline uint16_t activity_model_predict(const ActivityModel& m, const float* x, float* probs) {
   const uint16_t k = m.class_count;
   for (uint16_t c = 0; c < k; ++c) probs[c] = 0.0f;
   if (m.kind == ActivityModelKind::kMlp) {
     const uint32_t members = activity_mlp_members(m);
     if (members == 1) return detail::mlp_member_predict(m, x, m.input_scale, m.weights, m.output_scale, probs);
-    const uint32_t member_weights = m.weight_count / members;
-    const uint16_t n_in = m.layer_sizes[0];
     float member_probs[kMaxActivityClasses];
     for (uint32_t e = 0; e < members; ++e) {
-      detail::mlp_member_predict(m, x, m.input_scale + 2u * n_in * e, m.weights + member_weights * e,
-                                 m.output_scale + 2u * k * e, member_probs);
+      activity_mlp_member_predict(m, e, x, member_probs);
       for (uint16_t c = 0; c < k; ++c) probs[c] += member_probs[c];
     }
     const float inv = 1.0f / static_cast<float>(members);

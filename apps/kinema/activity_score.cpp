@@ -130,7 +130,7 @@ namespace {
 void add_activity_mark(const ActivityClassifier& classifier, const Event& e, std::vector<ActivityMark>& marks) {
   if (e.cls != EventClass::kActivity) return;
   const char* label = classifier.label(e.activity.label);
-  marks.push_back(ActivityMark{e.t_us, e.t_emit_us, label != nullptr ? label : ""});
+  marks.push_back(ActivityMark{e.t_us, e.t_emit_us, label != nullptr ? label : "", e.activity.confidence});
 }
 
 }  // namespace
@@ -196,6 +196,18 @@ std::vector<ActivityMark> replay_decisions(const ActivityClassifierSettings& set
     classifier->decide(probs + i * k, w.t_centre_us, w.t_emit_us, w.stream_start_us, sink);
   }
   return std::move(sink.events);
+}
+
+void stagger_members(const std::vector<RecordedWindow>& windows, const std::vector<const float*>& member_probs,
+                     size_t class_count, float* out) {
+  MlpMemberStagger stagger;
+  stagger.configure(static_cast<int>(member_probs.size()), static_cast<int>(class_count));
+  for (size_t w = 0; w < windows.size(); ++w) {
+    // A new stream restarts the turns, as it restarts the classifier's decision.
+    if (w == 0 || windows[w].stream_start_us != windows[w - 1].stream_start_us) stagger.reset();
+    const float* member = member_probs[static_cast<size_t>(stagger.next_member())];
+    stagger.put(member + w * class_count, out + w * class_count);
+  }
 }
 
 int ActivityScore::class_index(const std::string& label) const {

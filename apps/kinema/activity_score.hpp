@@ -31,6 +31,7 @@ bool read_truth_rows(const std::string& path, TruthRows& out, std::string& error
 struct ActivityMark {
   int64_t t_us = 0, t_emit_us = 0;
   std::string label;
+  float confidence = 0.0f;  ///< the event's
 };
 
 /// Runs the pipeline with an activity classifier over a recording; the
@@ -57,6 +58,15 @@ bool record_windows(const std::string& path, const ActivityFeatureSettings& sett
 /// run_activity gives, without recomputing the features.
 std::vector<ActivityMark> replay_decisions(const ActivityClassifierSettings& settings,
                                            const std::vector<RecordedWindow>& windows, const float* probs);
+
+/// An MLP ensemble's probabilities for a recording's classified windows as
+/// the core classifier evaluates it, one member per window
+/// (ActivityClassifierSettings::stagger_mlp_members, MlpMemberStagger, from
+/// each stream start): member_probs[m], member m's probabilities for every
+/// window (class_count per window, in order), the members 0..size-1; what the
+/// classifier decides on, class_count per window, into `out`.
+void stagger_members(const std::vector<RecordedWindow>& windows, const std::vector<const float*>& member_probs,
+                     size_t class_count, float* out);
 
 /// Pooled row-by-row score over files.
 class ActivityScore {

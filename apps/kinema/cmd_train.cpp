@@ -73,8 +73,10 @@ constexpr const char* kHelp =
     "  --mlp-method M    MLP: rprop or backprop (default rprop)\n"
     "  --mlp-members K   MLP: an ensemble of K nets, 1-8 (default 1), each its own\n"
     "                    initialisation (seeds N..N+K-1), their normalised outputs\n"
-    "                    averaged; the CV also prints each member alone and the\n"
-    "                    mean of the first 2..K-1 (the same fits), for comparison\n"
+    "                    averaged, one net evaluated per window in turn (the core\n"
+    "                    classifier's stagger: the mean of each net's latest output);\n"
+    "                    the CV also prints each member alone and the mean of the\n"
+    "                    first 2..K, plain and staggered (the same fits), for comparison\n"
     "  --seed N          MLP: which initial weights and back-propagation sample\n"
     "                    order, 1-10000 (default 1: OpenCV's own; the CV of a seed\n"
     "                    reproduces to the last digit)\n"
@@ -202,6 +204,9 @@ struct CvResult {
   /// kMlp: nets averaged (TrainParams::mlp_members); `seed` > 0: one net of
   /// that seed scored alone (a member of the ensemble, for its spread).
   int members = 1;
+  /// members > 1: one member per classified window, in turn (MlpMemberStagger,
+  /// what the core classifier does), instead of all of them.
+  bool staggered = false;
   uint64_t seed = 0;
   float evidence = 0.0f;  ///< the decoding (decoding_name)
   const char* tuned = nullptr;  ///< scored with this TuningSearch's choice, nested; nullptr = none
@@ -218,7 +223,7 @@ struct CvResult {
 std::string candidate_name(const CvResult& r) {
   std::string name = training::model_type_name(r.type);
   if (r.seed > 0) return name + " seed " + std::to_string(r.seed);
-  if (r.members > 1) name += " x" + std::to_string(r.members);
+  if (r.members > 1) name += " x" + std::to_string(r.members) + (r.staggered ? " staggered" : "");
   return name;
 }
 
@@ -704,11 +709,68 @@ std::vector<float> mean_of(const std::vector<const std::vector<float>*>& members
   return mean;
 }
 
+/// The first `k` members' out-of-fold probabilities staggered as the core
+/// classifier evaluates an ensemble (eval::stagger_members).
+Probabilities staggered_of(const TrainingData& d, const std::vector<Probabilities>& member_oof, size_t k) {
+  Probabilities out(d.files.size());
+  for (size_t f = 0; f < d.files.size(); ++f) {
+    if (member_oof[0][f].empty()) continue;
+    std::vector<const float*> members;
+    for (size_t m = 0; m < k; ++m) members.push_back(member_oof[m][f].data());
+    out[f].resize(member_oof[0][f].size());
+    eval::stagger_members(d.classified[f], members, d.class_count(), out[f].data());
+  }
+  return out;
+}
+
+/// What staggering does to the classified windows (labelled with a class):
+/// the argmax accuracy of the plain mean and of the staggered one, over all
+/// of them and over the first k - 1 of each stream (fewer than k members
+/// seen; also how often the two pick the same class there, labelled or not);
+/// returns the staggered one's over all.
+double print_stagger_windows(const TrainingData& d, const Probabilities& plain, const Probabilities& staggered,
+                           size_t k) {
+  const size_t class_count = d.class_count();
+  size_t n[2] = {0, 0}, plain_ok[2] = {0, 0}, staggered_ok[2] = {0, 0}, early_windows = 0, early_agree = 0;
+  const auto argmax = [class_count](const float* p) {
+    return static_cast<size_t>(std::max_element(p, p + class_count) - p);
+  };
+  for (size_t f = 0; f < d.files.size(); ++f) {
+    if (plain[f].empty()) continue;
+    size_t in_stream = 0;
+    for (size_t w = 0; w < d.classified[f].size(); ++w) {
+      if (w > 0 && d.classified[f][w].stream_start_us != d.classified[f][w - 1].stream_start_us) in_stream = 0;
+      const bool early = in_stream++ + 1 < k;
+      if (early) {
+        ++early_windows;
+        early_agree += argmax(plain[f].data() + w * class_count) == argmax(staggered[f].data() + w * class_count);
+      }
+      const auto c = std::find(d.labels.begin(), d.labels.end(), d.classified[f][w].label);
+      if (c == d.labels.end()) continue;
+      const size_t truth = static_cast<size_t>(c - d.labels.begin());
+      for (int part = 0; part < (early ? 2 : 1); ++part) {
+        ++n[part];
+        plain_ok[part] += argmax(plain[f].data() + w * class_count) == truth;
+        staggered_ok[part] += argmax(staggered[f].data() + w * class_count) == truth;
+      }
+    }
+  }
+  const auto share = [](size_t a, size_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; };
+  std::printf("# mlp x%zu staggered: classified windows %zu, accuracy mean %.4f staggered %.4f; the first %zu of "
+              "each stream %zu (%zu labelled), the same class %.4f, mean %.4f staggered %.4f\n",
+              k, n[0], share(plain_ok[0], n[0]), share(staggered_ok[0], n[0]), k - 1, early_windows, n[1],
+              share(early_agree, early_windows), share(plain_ok[1], n[1]), share(staggered_ok[1], n[1]));
+  std::fflush(stdout);
+  return share(staggered_ok[0], n[0]);
+}
+
 /// Step 2, an MLP ensemble of K: member 0 alone (the plain row, as without
 /// --mlp-members), each other member alone (seed + m: the spread of one fit),
-/// the mean of the first 2..K-1 (printed only) and of all K (a candidate).
-/// Windows for another member or a mean: the argmax of the (mean) core
-/// probabilities.
+/// the mean of the first 2..K (printed only), and the same first 2..K
+/// staggered (one member per classified window, as the core classifier
+/// evaluates an ensemble: all K staggered is the candidate). Windows for
+/// another member or a plain mean: the argmax of the (mean) core
+/// probabilities; for a staggered mean: of its classified windows.
 void score_ensemble(const TrainOptions& o, const TrainingData& d, TypeFolds& t, std::vector<CvResult>& results) {
   const size_t members = t.member_oof.size(), class_count = d.class_count();
   std::vector<CvResult> printed_only;
@@ -745,6 +807,11 @@ void score_ensemble(const TrainOptions& o, const TrainingData& d, TypeFolds& t, 
     t.base.members = static_cast<int>(k);
     t.base.model_bytes = base.model_bytes + static_cast<uint32_t>(k - 1) * t.member_bytes;
     t.base.window_accuracy = window_accuracy(mean_of(windows));
+    run(printed_only);
+    const Probabilities plain = t.oof;
+    t.oof = staggered_of(d, t.member_oof, k);
+    t.base.window_accuracy = print_stagger_windows(d, plain, t.oof, k);
+    t.base.staggered = true;
     run(k == members ? results : printed_only);
   }
 }

@@ -8,6 +8,8 @@
 #include <random>
 #include <vector>
 
+#include "apps/kinema/activity_score.hpp"
+#include "classifiers/activity_classifier.hpp"
 #include "classifiers/activity_model.hpp"
 #include "classifiers/training/activity_trainer.hpp"
 #include "features/activity_features.hpp"
@@ -215,6 +217,88 @@ TEST(ActivityModelVsOpenCV, MlpEnsembleAveragesItsNets) {
   EXPECT_FALSE(activity_model_valid(ensemble->view(), kF));
   ensemble->mlp_members = 3;
   EXPECT_TRUE(activity_model_valid(ensemble->view(), kF));
+  // Each member alone (what the classifier's stagger evaluates) is the net
+  // of its seed, as OpenCV gives it.
+  const TrainingSet test = make_set(200, 2);
+  const ActivityModel& view = ensemble->view();
+  for (uint32_t member = 0; member < 3; ++member) {
+    p.seed = 1 + member;
+    auto net = train_model(ModelType::kMlp, train, kClasses, p);
+    std::vector<double> theirs;
+    float ours[kMaxActivityClasses];
+    for (size_t i = 0; i < test.rows(); ++i) {
+      theirs.clear();
+      ASSERT_TRUE(net->probabilities(test.row(i), theirs));
+      activity_mlp_member_predict(view, member, test.row(i), ours);
+      for (int c = 0; c < kClasses; ++c) {
+        ASSERT_NEAR(ours[c], theirs[static_cast<size_t>(c)], 2e-5) << member << " " << i;
+      }
+    }
+  }
+}
+
+// The classifier on a recording, its ensemble staggered (one member per
+// window), decides on what the trainer's cross-validation replays for the
+// same windows: eval::stagger_members over each member's probabilities,
+// then the decision replay. A report at every window carries that window's
+// probability of the reported class, so every window is compared; the plain
+// mean of the members gives other figures (the stagger is in effect).
+TEST(ActivityModelStagger, TheClassifierOnARecordingIsTheTrainersReplay) {
+  const std::string path = std::string(KINEMA_SOURCE_DIR) + "/tests/data/sample_walk_pocket.csv.gz";
+  ActivityFeatureSettings fs;
+  fs.rate_hz = 50.0f;
+  fs.window_s = 2.56f;
+  fs.hop_s = 0.32f;
+  std::vector<eval::RecordedWindow> windows;
+  std::string error;
+  ASSERT_TRUE(eval::record_windows(path, fs, windows, error)) << error;
+  // Three small nets trained on the recording's own windows: still / walking.
+  const std::vector<std::string> labels = {"still", "walking"};
+  TrainingSet set;
+  set.feature_count = kF;
+  for (const eval::RecordedWindow& w : windows) {
+    const auto c = std::find(labels.begin(), labels.end(), w.label);
+    if (c == labels.end()) continue;
+    set.x.insert(set.x.end(), w.features, w.features + kF);
+    set.y.push_back(static_cast<int>(c - labels.begin()));
+  }
+  ASSERT_GT(set.rows(), 50u);
+  TrainParams p = quick_params();
+  p.mlp_hidden = {8};
+  p.mlp_method = MlpMethod::kBackprop;
+  p.mlp_members = 3;
+  auto core = train_model(ModelType::kMlp, set, 2, p)->export_model(labels, config());
+  const ActivityModel& m = core->view();
+  ASSERT_TRUE(activity_model_valid(m, kF));
+
+  const size_t k = 2;
+  std::vector<std::vector<float>> member(3, std::vector<float>(windows.size() * k));
+  std::vector<float> plain(windows.size() * k), staggered(windows.size() * k);
+  for (size_t w = 0; w < windows.size(); ++w) {
+    for (uint32_t e = 0; e < 3; ++e) activity_mlp_member_predict(m, e, windows[w].features, member[e].data() + w * k);
+    activity_model_predict(m, windows[w].features, plain.data() + w * k);
+  }
+  eval::stagger_members(windows, {member[0].data(), member[1].data(), member[2].data()}, k, staggered.data());
+
+  ActivityClassifierSettings cs;
+  cs.model = &m;
+  cs.confirm_windows = 1;
+  cs.report_interval_s = 0.01f;  // with confirm 1: an event at every window
+  std::vector<eval::ActivityMark> live;
+  ASSERT_TRUE(eval::run_activity(path, cs, live, error)) << error;
+  const std::vector<eval::ActivityMark> replay = eval::replay_decisions(cs, windows, staggered.data());
+  const std::vector<eval::ActivityMark> unstaggered = eval::replay_decisions(cs, windows, plain.data());
+  ASSERT_EQ(live.size(), windows.size());
+  ASSERT_EQ(replay.size(), live.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < live.size(); ++i) {
+    EXPECT_EQ(replay[i].t_us, live[i].t_us) << i;
+    EXPECT_EQ(replay[i].t_emit_us, live[i].t_emit_us) << i;
+    EXPECT_EQ(replay[i].label, live[i].label) << i;
+    EXPECT_EQ(replay[i].confidence, live[i].confidence) << i;
+    differ += i < unstaggered.size() && unstaggered[i].confidence != live[i].confidence;
+  }
+  EXPECT_GT(differ, live.size() / 2);
 }
 
 // A file of one net has no `members` record and loads as one (the files

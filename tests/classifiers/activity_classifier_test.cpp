@@ -360,5 +360,108 @@ TEST(ActivityClassifier, ATransitionModelThatIsNoProbabilityIsRefused) {
   EXPECT_FALSE(activity_model_valid(m, ActivityFeatures::kFeatureCount));
 }
 
+// The stagger's turns and means from a stream start: member 0's output alone,
+// then the mean over the members seen so far, then over every member's
+// latest; a reset starts over from member 0 with nothing seen.
+TEST(MlpMemberStagger, AveragesTheLatestOfTheMembersSeenSinceTheStart) {
+  MlpMemberStagger s;
+  s.configure(3, 2);
+  const float out[][2] = {{0.9f, 0.1f}, {0.6f, 0.4f}, {0.3f, 0.7f}, {0.0f, 1.0f}};
+  float mean[2];
+  EXPECT_EQ(s.next_member(), 0);
+  s.put(out[0], mean);  // member 0
+  EXPECT_FLOAT_EQ(mean[0], 0.9f);
+  EXPECT_FLOAT_EQ(mean[1], 0.1f);
+  EXPECT_EQ(s.next_member(), 1);
+  s.put(out[1], mean);  // members 0, 1
+  EXPECT_FLOAT_EQ(mean[0], 0.75f);
+  s.put(out[2], mean);  // members 0, 1, 2
+  EXPECT_FLOAT_EQ(mean[0], 0.6f);
+  EXPECT_EQ(s.next_member(), 0);
+  s.put(out[3], mean);  // member 0's new output replaces its old one
+  EXPECT_FLOAT_EQ(mean[0], 0.3f);
+  EXPECT_FLOAT_EQ(mean[1], 0.7f);
+  EXPECT_EQ(s.next_member(), 1);
+  s.reset();
+  EXPECT_EQ(s.next_member(), 0);
+  s.put(out[1], mean);  // nothing from before the reset
+  EXPECT_FLOAT_EQ(mean[0], 0.6f);
+  EXPECT_FLOAT_EQ(mean[1], 0.4f);
+}
+
+/// A 105-2 "MLP" of two members that ignore their input: each outputs its
+/// bias, member 0 (0.8, 0.2) and member 1 (0.3, 0.7) once normalised.
+struct TwoConstantNets {
+  static constexpr int kIn = ActivityFeatures::kFeatureCount;
+  const uint16_t layer_sizes[2] = {kIn, 2};
+  std::vector<float> weights = std::vector<float>(2 * (kIn + 1) * 2, 0.0f);
+  std::vector<float> input_scale = std::vector<float>(2 * 2 * kIn, 0.0f);
+  const float output_scale[8] = {1, 0, 1, 0, 1, 0, 1, 0};
+  ActivityModel m;
+  TwoConstantNets() {
+    // alpha 2, beta 1: each output is tanh(bias).
+    const float bias[2][2] = {{std::atanh(0.8f), std::atanh(0.2f)}, {std::atanh(0.3f), std::atanh(0.7f)}};
+    for (int e = 0; e < 2; ++e) {
+      for (int c = 0; c < 2; ++c) weights[static_cast<size_t>(e * (kIn + 1) * 2 + kIn * 2 + c)] = bias[e][c];
+    }
+    m.kind = ActivityModelKind::kMlp;
+    m.features = {kActivityFeatureVersion, ActivityFeatures::kFeatureCount, 50.0f, 1.0f, 0.1f};
+    m.class_count = 2;
+    m.labels = kLabels;
+    m.layer_count = 1;
+    m.layer_sizes = layer_sizes;
+    m.weights = weights.data();
+    m.weight_count = static_cast<uint32_t>(weights.size());
+    m.input_scale = input_scale.data();
+    m.output_scale = output_scale;
+    m.activation_alpha = 2.0f;
+    m.activation_beta = 1.0f;
+    m.mlp_members = 2;
+  }
+};
+
+/// probabilities()[0] after each classified window of 3 s of frames, a 2 s
+/// hole (longer than the features bridge), then 3 s more.
+std::vector<float> first_class_per_window(const ActivityClassifierSettings& s) {
+  ActivityClassifier c(s);
+  Collect sink;
+  std::vector<float> p;
+  uint32_t windows = 0;
+  for (double offset_s : {0.0, 5.0}) {
+    for_each_frame(10.0, 3.0, [&](ImuFrame frame) {
+      ImuSample moved = *frame.sample;
+      moved.t_us += static_cast<int64_t>(offset_s * 1e6);
+      frame.sample = &moved;
+      c.on_imu(frame, sink);
+      // windows() counts from 0 again at the restart, before its first window.
+      if (c.windows() != windows && c.windows() > 0) p.push_back(c.probabilities()[0]);
+      windows = c.windows();
+    });
+  }
+  return p;
+}
+
+// An ensemble's classifier evaluates one member per window, in turn from
+// each stream start: the first window after a start decides on member 0
+// alone, every later one on both members' latest outputs; with the stagger
+// off, on both members' outputs from the first window.
+TEST(ActivityClassifier, AnMlpEnsembleTakesOneMemberPerWindowFromEachStreamStart) {
+  const TwoConstantNets nets;
+  ASSERT_TRUE(activity_model_valid(nets.m, ActivityFeatures::kFeatureCount));
+  ActivityClassifierSettings s;
+  s.model = &nets.m;
+  const std::vector<float> staggered = first_class_per_window(s);
+  s.stagger_mlp_members = false;
+  const std::vector<float> plain = first_class_per_window(s);
+  // 1 s windows every 0.1 s: 21 in each 3 s stream.
+  ASSERT_EQ(staggered.size(), 42u);
+  ASSERT_EQ(plain.size(), staggered.size());
+  for (size_t w = 0; w < staggered.size(); ++w) {
+    const bool stream_start = w == 0 || w == 21;
+    EXPECT_NEAR(staggered[w], stream_start ? 0.8f : 0.55f, 1e-5f) << w;
+    EXPECT_NEAR(plain[w], 0.55f, 1e-5f) << w;
+  }
+}
+
 }  // namespace
 }  // namespace kinema
