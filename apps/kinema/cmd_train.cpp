@@ -870,7 +870,7 @@ void add_comments(const TrainOptions& o, const TrainingData& d, const std::vecto
     if (o.params.mlp_members > 1 || o.params.seed != 1) {
       std::snprintf(line, sizeof line, ", %d net%s averaged, seed %llu%s", o.params.mlp_members,
                     o.params.mlp_members == 1 ? "" : "s", static_cast<unsigned long long>(o.params.seed),
-                    o.params.mlp_members == 1 ? "" : " + member");
+                    o.params.mlp_members == 1 ? "" : " + member (one per window in turn: staggered)");
       text += line;
     }
     core.comments.push_back(text);

@@ -19,12 +19,19 @@ const ActivityTreeNode kNodes[] = {{kStdFeature, 2, 0.5f}, {ActivityTreeNode::kL
                                    {ActivityTreeNode::kLeaf, 0, 1.0f}};
 const uint32_t kOffsets[] = {0};
 
-ActivityModel stump_model() {
+/// A still / moving model of `kind` on 1 s windows every 0.1 s at 50 Hz, its
+/// parameters still to fill in.
+ActivityModel still_moving_model(ActivityModelKind kind) {
   ActivityModel m;
-  m.kind = ActivityModelKind::kForest;
+  m.kind = kind;
   m.features = {kActivityFeatureVersion, ActivityFeatures::kFeatureCount, 50.0f, 1.0f, 0.1f};
   m.class_count = 2;
   m.labels = kLabels;
+  return m;
+}
+
+ActivityModel stump_model() {
+  ActivityModel m = still_moving_model(ActivityModelKind::kForest);
   m.tree_count = 1;
   m.tree_offsets = kOffsets;
   m.nodes = kNodes;
@@ -397,17 +404,13 @@ struct TwoConstantNets {
   std::vector<float> weights = std::vector<float>(2 * (kIn + 1) * 2, 0.0f);
   std::vector<float> input_scale = std::vector<float>(2 * 2 * kIn, 0.0f);
   const float output_scale[8] = {1, 0, 1, 0, 1, 0, 1, 0};
-  ActivityModel m;
+  ActivityModel m = still_moving_model(ActivityModelKind::kMlp);
   TwoConstantNets() {
     // alpha 2, beta 1: each output is tanh(bias).
     const float bias[2][2] = {{std::atanh(0.8f), std::atanh(0.2f)}, {std::atanh(0.3f), std::atanh(0.7f)}};
     for (int e = 0; e < 2; ++e) {
       for (int c = 0; c < 2; ++c) weights[static_cast<size_t>(e * (kIn + 1) * 2 + kIn * 2 + c)] = bias[e][c];
     }
-    m.kind = ActivityModelKind::kMlp;
-    m.features = {kActivityFeatureVersion, ActivityFeatures::kFeatureCount, 50.0f, 1.0f, 0.1f};
-    m.class_count = 2;
-    m.labels = kLabels;
     m.layer_count = 1;
     m.layer_sizes = layer_sizes;
     m.weights = weights.data();

@@ -70,7 +70,9 @@ bool have(const std::string& data) {
 
 // The budget: the classifier's whole state (features, decision)
 // under 8 KiB, each shipped model under 256 KiB. Measured (sizeof on the host,
-// -O3): 7 344 B, 7 280 B before the rise feature; 26 239 / 219 076 / 243 444 B
+// -O3): 7 888 B with the MLP members' stagger (act14: 544 B, a member's
+// latest output per member and class), 7 344 B before it, 7 280 B before the
+// rise feature; 26 239 / 219 076 / 243 444 B
 // (hapt-waist / spsw-phone / spsw-watch; hapt-waist 29 231 B before the
 // rise feature).
 TEST(ActivityEval, StateAndShippedModelsFitTheBudget) {
