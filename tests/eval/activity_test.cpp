@@ -25,7 +25,10 @@ namespace kinema::eval {
 namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
-// Measured: HAPT 0.9998 / 0.9998 with the MLP of act12 (training subjects;
+// Measured: HAPT 0.9978 / 0.9980 with act14's four staggered MLP members
+// (training subjects; 1 033 sitting rows read as standing), latency 1.80 s
+// (a change reaches the mean of the members' latest outputs one member a
+// window); 0.9998 / 0.9998 with the single MLP of act12 (training subjects;
 // the boosted trees before it 0.9995 / 0.9996, 225 of 472 111 rows wrong
 // with the rise feature, 16 before it, 0.9999 / 0.9999 before the
 // step-shape features), latency 1.36 s (the MLP's probabilities move more
@@ -33,12 +36,12 @@ namespace {
 // trees, 1.14 s before the rise, 1.24 s without the sway features; the
 // forward filter waits for evidence; it was 0.94 s with confirm 2 alone);
 // spsw phone 0.9730 / F1 0.9636, latency 0.50 s; watch 0.9710 / F1 0.9618, 0.49 s.
-constexpr double kHaptMinAccuracy = 0.999;
-constexpr double kHaptMinMacroF1 = 0.999;
+constexpr double kHaptMinAccuracy = 0.997;
+constexpr double kHaptMinMacroF1 = 0.997;
 constexpr double kSpswPhoneMinMacroF1 = 0.962;
 constexpr double kSpswWatchMinMacroF1 = 0.960;
 constexpr double kSpswMinAccuracy = 0.970;
-constexpr double kMaxMedianLatency_s = 1.4;
+constexpr double kMaxMedianLatency_s = 1.9;
 constexpr double kSpswMaxMedianLatency_s = 0.6;
 constexpr double kHaptSettle_s = 2.0;   // the settling times
 constexpr double kSpswSettle_s = 0.25;
