@@ -317,7 +317,8 @@ TEST(ActivityTrain, MlpMembersMakeAnEnsembleFromTheSeed) {
   EXPECT_EQ(ensemble->mlp_members, 2);
   bool described = false;
   for (const std::string& c : ensemble->comments) {
-    described |= c == "# mlp: hidden 8, rprop, at most 10 iterations, 2 nets averaged, seed 3 + member";
+    described |= c == "# mlp: hidden 8, rprop, at most 10 iterations, 2 nets averaged, seed 3 + member (one per window in "
+                 "turn: staggered)";
   }
   EXPECT_TRUE(described);
   // Its first net is the single model of seed 3.
