@@ -70,9 +70,13 @@ Rows rotation_rows(const Quat& q) {
 Quat rotation_to_up(const Vec3& a) {
   const float one_plus_z = 1.0f + a.z;
   if (one_plus_z < kMinVectorNorm) return {0.0f, 1.0f, 0.0f, 0.0f};  // upside down: half turn about x
-  const float w = std::sqrt(0.5f * one_plus_z);
-  const float k = 0.5f / w;  // = 1 / sqrt(2 (1 + a_z))
-  return {w, a.y * k, -a.x * k, 0.0f};
+  // {1 + a_z, a_y, -a_x, 0} normalised; for a unit a its norm is
+  // sqrt(2 (1 + a_z)), so this is the half-angle form w = sqrt((1 + a_z) / 2),
+  // k = 1 / (2 w). That form is unit only when |a| = 1 exactly: within a few
+  // hundred ulps of a = -z, float's 1 + a_z has lost the digits that make it so
+  // (pipeline_fuzz: |q| = 1.005 from an upside-down start at 150 m/s^2).
+  const float k = 1.0f / std::sqrt(one_plus_z * one_plus_z + a.x * a.x + a.y * a.y);
+  return {one_plus_z * k, a.y * k, -a.x * k, 0.0f};
 }
 
 /// How far, in sampling intervals, integrating each rate over the interval

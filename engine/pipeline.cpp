@@ -86,6 +86,8 @@ void Pipeline::set_callback(Callback cb, void* context) {
 
 void Pipeline::emit(const Event& e) {
   ++stats_.events;
+  if (!emitted_ || e.t_emit_us > last_emit_us_) last_emit_us_ = e.t_emit_us;
+  emitted_ = true;
   if (callback_ != nullptr) {
     callback_(e, callback_context_);
   } else {
@@ -275,7 +277,10 @@ bool Pipeline::push_baro(const BaroSample& s) {
 }
 
 size_t Pipeline::poll(Event* out, size_t max_events) {
-  return queue_.drain(out, max_events, last_t_us_);
+  // An overflow is reported at the newest emission's time: the last accepted
+  // sample's, or a refused sample's when none was accepted (pipeline_fuzz:
+  // every stamp out of range, the overflow's ERROR came at t = 0, after them).
+  return queue_.drain(out, max_events, emitted_ ? last_emit_us_ : last_t_us_);
 }
 
 void Pipeline::finish() {
@@ -297,6 +302,8 @@ void Pipeline::reset() {
   time_seen_ = false;
   stats_ = PipelineStats{};
   frame_ = ImuFrame{};
+  emitted_ = false;
+  last_emit_us_ = 0;
 }
 
 }  // namespace kinema

@@ -181,6 +181,8 @@ class Pipeline final : private EventSink {
   int64_t t_emit_us_ = 0;          ///< time of the sample being processed
   int64_t last_t_us_ = 0;          ///< latest accepted sample of any sensor (0 before the first)
   bool time_seen_ = false;         ///< a sample was accepted: last_t_us_ is its stream's
+  int64_t last_emit_us_ = 0;       ///< latest t_emit of any event emitted (queue overflow's time)
+  bool emitted_ = false;           ///< an event was emitted since the start or reset
 
   bool baro_seen_ = false;
   int64_t last_baro_t_us_ = 0;

@@ -183,6 +183,22 @@ TEST(AttitudeFilter, AFastSpinAtALowRateStillReportsUnitQuaternions) {
   }
 }
 
+// pipeline_fuzz: a device that starts upside down, within a few hundred
+// float ulps of -z, had its inclination built from 1 + a_z with its digits
+// gone: |q| = 1.005, and 0.9987 after the first rotation.
+TEST(AttitudeFilter, AnUpsideDownStartIsAUnitQuaternion) {
+  for (const float ay_mps2 : {0.0f, 0.01f, 0.1f, 0.24f, 1.0f}) {
+    SCOPED_TRACE(ay_mps2);
+    AttitudeFilter f;
+    f.set_sample_period(0.01f);
+    f.update(Vec3{}, Vec3{0.0f, ay_mps2, -150.97f}, nullptr, 0.01f);
+    EXPECT_NEAR(norm(f.quaternion()), 1.0f, 1e-5f);
+    EXPECT_NEAR(norm(f.quaternion_at_sample()), 1.0f, 1e-5f);
+    // It reads the reaction to gravity along -z: the device's z is down.
+    EXPECT_LT(gravity_in_device(f.quaternion()).z, -9.7f);
+  }
+}
+
 /// Rest at a known heading, then a field that is not the Earth's for 10 s,
 /// then the Earth's field again.
 struct Disturbance {

@@ -92,6 +92,28 @@ TEST(Pipeline, StampsBeyondTheTimeRangeAreRefused) {
   EXPECT_TRUE(p.push_baro(BaroSample{-kMaxTimeStampUs, kSeaLevelish_hpa}));
 }
 
+// pipeline_fuzz: a queue that overflows on refused samples alone (every stamp
+// out of range, never drained) reports the overflow (first, as always) at
+// the newest refusal's time, "now"; it came at the last accepted time, 0
+// before any, after every stamp pushed.
+TEST(Pipeline, AQueueOverflowOnRefusalsAloneIsReportedAtTheNewest) {
+  Pipeline p(fixed_rate());
+  const int64_t t0_us = -kMaxTimeStampUs - to_us(100.0);
+  const int refused = static_cast<int>(Pipeline::kQueueCapacity) + 5;
+  int64_t t_us = t0_us;
+  for (int i = 0; i < refused; ++i, t_us += kPeriod_us) {
+    EXPECT_FALSE(p.push_imu(still_sample(t_us, Quat::identity())));
+  }
+  const int64_t newest_us = t_us - kPeriod_us;
+  const std::vector<Event> errors = of_class(drain(p), EventClass::kError);
+  ASSERT_FALSE(errors.empty());
+  const Event& overflow = errors.front();
+  EXPECT_EQ(overflow.error.code, ErrorCode::kQueueOverflow);
+  EXPECT_EQ(overflow.t_emit_us, newest_us);
+  EXPECT_EQ(overflow.t_us, newest_us);
+  for (const Event& e : errors) EXPECT_LE(e.t_emit_us, overflow.t_emit_us);
+}
+
 // pipeline_fuzz: a time base below zero. The latest accepted time started at
 // 0 and only rose, so a refused sample's ERROR was emitted at 0, in the
 // stream's future, and finish() closed the detectors' episodes at 0.
