@@ -1,10 +1,10 @@
 #!/bin/sh
 # Runs reader_fuzz for a bounded time (tests/fuzz/run_fuzz.sh) on a scratch
 # copy of the hand-written seed corpus tests/fuzz/corpus/reader/.
-# Usage: tests/fuzz/run_reader_fuzz.sh BUILD_DIR SECONDS
+# Usage: tests/fuzz/run_reader_fuzz.sh BUILD_DIR SECONDS [LIBFUZZER_FLAGS...]
 set -eu
-if [ $# -ne 2 ]; then
-  echo "usage: $0 BUILD_DIR SECONDS" >&2
+if [ $# -lt 2 ]; then
+  echo "usage: $0 BUILD_DIR SECONDS [LIBFUZZER_FLAGS...]" >&2
   exit 2
 fi
-exec sh "$(dirname "$0")/run_fuzz.sh" reader_fuzz "$1" "$2"
+exec sh "$(dirname "$0")/run_fuzz.sh" reader_fuzz "$@"
