@@ -2,10 +2,12 @@
 // every exportable model type; the model file and C++ export round trips.
 // (Here in tests/apps because it needs OpenCV, which only the host links.)
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "apps/kinema/activity_score.hpp"
@@ -49,6 +51,14 @@ TrainParams quick_params() {
   return p;
 }
 
+/// A scratch file of this test and process: ctest runs these tests side by
+/// side, and a name they shared let one test load the model another had just
+/// written (a CI run's MlpTwoHiddenLayersByBackprop read the ensemble's).
+std::string temp_path(const std::string& name) {
+  return testing::TempDir() + "/" + testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+         std::to_string(getpid()) + "_" + name;
+}
+
 void expect_same_predictions(ModelType type, const TrainParams& p = quick_params()) {
   const TrainingSet train = make_set(1200, 1), test = make_set(600, 2);
   auto model = train_model(type, train, kClasses, p);
@@ -79,7 +89,7 @@ void expect_same_predictions(ModelType type, const TrainParams& p = quick_params
   EXPECT_GT(correct, static_cast<int>(test.rows()) / 2) << model_type_name(type) << " learnt nothing";
 
   // File round trip: the same model, the same predictions.
-  const std::string path = testing::TempDir() + "/model_" + model_type_name(type) + ".kam";
+  const std::string path = temp_path(std::string("model_") + model_type_name(type) + ".kam");
   std::string error;
   core->comments.push_back("# test model");
   core->confirm_windows = 3;  // the decision settings travel with the model
@@ -311,7 +321,7 @@ TEST(ActivityModelStagger, TheClassifierOnARecordingIsTheTrainersReplay) {
 // written before ensembles); an ensemble's carries its count.
 TEST(ActivityModelFile, MlpMembersRecordOnlyForAnEnsemble) {
   TrainParams p = quick_params();
-  const std::string path = testing::TempDir() + "/model_members.kam";
+  const std::string path = temp_path("model_members.kam");
   std::string error;
   for (int members : {1, 2}) {
     p.mlp_members = members;
@@ -390,7 +400,7 @@ TEST(ActivityModelDroppedFeatures, MlpIgnoresThem) { expect_dropped_feature_igno
 TEST(ActivityModelDroppedFeatures, MlpEnsembleIgnoresThem) { expect_dropped_feature_ignored(ModelType::kMlp, 2); }
 
 TEST(ActivityModelFile, RejectsBrokenFiles) {
-  const std::string path = testing::TempDir() + "/broken.kam";
+  const std::string path = temp_path("broken.kam");
   std::FILE* f = std::fopen(path.c_str(), "w");
   std::fputs("kinema-activity-model 1\nkind forest\nlabels 2 a b\ntrees 1 3\noffsets 0\nnode 0 9 1\n", f);
   std::fclose(f);
