@@ -85,9 +85,8 @@ void Pipeline::set_callback(Callback cb, void* context) {
 }
 
 void Pipeline::emit(const Event& e) {
+  if (stats_.events == 0 || e.t_emit_us > last_emit_us_) last_emit_us_ = e.t_emit_us;
   ++stats_.events;
-  if (!emitted_ || e.t_emit_us > last_emit_us_) last_emit_us_ = e.t_emit_us;
-  emitted_ = true;
   if (callback_ != nullptr) {
     callback_(e, callback_context_);
   } else {
@@ -276,11 +275,18 @@ bool Pipeline::push_baro(const BaroSample& s) {
   return true;
 }
 
+Vec3 Pipeline::gravity_device_mps2() const {
+#if KINEMA_WITH_ATTITUDE
+  if (frame_.sample != nullptr) return frame_.gravity_device_mps2;
+#endif
+  return gravity_in_device(attitude());
+}
+
 size_t Pipeline::poll(Event* out, size_t max_events) {
   // An overflow is reported at the newest emission's time: the last accepted
   // sample's, or a refused sample's when none was accepted (pipeline_fuzz:
   // every stamp out of range, the overflow's ERROR came at t = 0, after them).
-  return queue_.drain(out, max_events, emitted_ ? last_emit_us_ : last_t_us_);
+  return queue_.drain(out, max_events, stats_.events > 0 ? last_emit_us_ : last_t_us_);
 }
 
 void Pipeline::finish() {
@@ -302,7 +308,6 @@ void Pipeline::reset() {
   time_seen_ = false;
   stats_ = PipelineStats{};
   frame_ = ImuFrame{};
-  emitted_ = false;
   last_emit_us_ = 0;
 }
 

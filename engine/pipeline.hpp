@@ -133,6 +133,10 @@ class Pipeline final : private EventSink {
   float imu_period_s() const { return period_s_; }
 #endif
   const ImuFrame& last_frame() const { return frame_; }
+  /// The reaction to gravity in the device frame, m/s^2: the latest frame's,
+  /// in the attitude of its accelerometer reading (what the detectors take out
+  /// of it), or the reported attitude's before any sample was taken.
+  Vec3 gravity_device_mps2() const;
   bool has_altitude() const { return baro_seen_; }
   float altitude_m() const { return altitude_m_; }
   float last_pressure_hpa() const { return last_pressure_hpa_; }
@@ -182,7 +186,6 @@ class Pipeline final : private EventSink {
   int64_t last_t_us_ = 0;          ///< latest accepted sample of any sensor (0 before the first)
   bool time_seen_ = false;         ///< a sample was accepted: last_t_us_ is its stream's
   int64_t last_emit_us_ = 0;       ///< latest t_emit of any event emitted (queue overflow's time)
-  bool emitted_ = false;           ///< an event was emitted since the start or reset
 
   bool baro_seen_ = false;
   int64_t last_baro_t_us_ = 0;

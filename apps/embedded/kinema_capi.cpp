@@ -229,17 +229,13 @@ void kinema_get_state(const kinema_engine* engine, kinema_state* state) {
   state->attitude_q[1] = q.x;
   state->attitude_q[2] = q.y;
   state->attitude_q[3] = q.z;
-#if KINEMA_WITH_ATTITUDE
   // The frame's gravity, at the latest accelerometer sample's own attitude:
   // accel minus it is the linear acceleration the detectors see. The reported
   // q runs half a sample ahead and would leave g |w| dt / 2 of it in a turn.
-  const kinema::ImuFrame& frame = p.last_frame();
-  kinema::put(frame.sample != nullptr ? frame.gravity_device_mps2 : kinema::gravity_in_device(q),
-              state->gravity_device_mps2);
+  kinema::put(p.gravity_device_mps2(), state->gravity_device_mps2);
+#if KINEMA_WITH_ATTITUDE
   kinema::put(p.attitude_filter().bias_rps(), state->gyro_bias_rps);
   state->mag_disturbed = p.attitude_filter().mag_disturbed() ? 1 : 0;
-#else
-  kinema::put(kinema::gravity_in_device(q), state->gravity_device_mps2);
 #endif
   state->has_altitude = p.has_altitude() ? 1 : 0;
   state->altitude_m = p.has_altitude() ? p.altitude_m() : 0.0f;

@@ -57,8 +57,6 @@ int cmd_attitude(int argc, char** argv) {
   std::setvbuf(stdout, out_buf, _IOFBF, sizeof out_buf);
   std::fputs(kHeader, stdout);
   ReplayHooks hooks;
-  Vec3 frame_gravity{};     // of the latest sample the engine took
-  bool have_frame = false;  // a refused first row has none: the reported attitude's
   hooks.on_row = [&](const log::LogRow& row, bool imu_pushed) {
     if (!row.has_accel) return;
     // A refused sample still gets its row (the scorers pair rows one to one)
@@ -70,11 +68,7 @@ int cmd_attitude(int argc, char** argv) {
     // gravity taken out with it would leave g |w| dt / 2 of false linear
     // acceleration in a turn (0.4 m/s^2 at 1 rad/s and 12.5 Hz).
     const Quat q = pipeline.attitude();
-    if (imu_pushed) {
-      frame_gravity = pipeline.last_frame().gravity_device_mps2;
-      have_frame = true;
-    }
-    const Vec3 grav = have_frame ? frame_gravity : gravity_in_device(q);
+    const Vec3 grav = pipeline.gravity_device_mps2();
     const AndroidOrientation o = android_orientation(q);
     char lin[96] = ",,";
     if (imu_pushed) {

@@ -31,7 +31,7 @@ qemu_timeout_s=120
 # < 16 KiB RAM (static; the stack is reported on its own).
 full_flash_limit=$((64 * 1024))
 full_ram_limit=$((16 * 1024))
-# Pedometer only: goals < 16 KiB flash, < 2 KiB RAM; reached 11,232 / 1,648
+# Pedometer only: goals < 16 KiB flash, < 2 KiB RAM; reached 11,216 / 1,648
 # since session 8's pipeline_fuzz fixes (the time range, saturated gaps, the
 # latest emission's time for a queue overflow), 11,168 / 1,616 since the
 # steps17 round's point-sample rules (10,736 / 1,600 before;
