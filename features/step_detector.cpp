@@ -270,11 +270,16 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
     x = lin.z;
     vertical_energy_ += energy_k_ * (lin.z * lin.z - vertical_energy_);
     horizontal_energy_ += energy_k_ * (lin.x * lin.x + lin.y * lin.y - horizontal_energy_);
-    const Vec3& w = frame.sample->gyro_rps;
-    rotation_energy_ += energy_k_ * (w.x * w.x + w.y * w.y + w.z * w.z - rotation_energy_);
+    // A sample without a gyroscope (the vertical signal forced on an
+    // accelerometer-only one) carries no rate: its gyro_rps is nobody's
+    // reading and adds nothing to the rotation or the swing.
+    if (frame.sample->has_gyro) {
+      const Vec3& w = frame.sample->gyro_rps;
+      rotation_energy_ += energy_k_ * (w.x * w.x + w.y * w.y + w.z * w.z - rotation_energy_);
 #if KINEMA_WITH_ATTITUDE
-    swing_.add(w);
+      swing_.add(w);
 #endif
+    }
   } else {
     Vec3 a = frame.sample->accel_mps2;
     if (clip_axes_) {

@@ -114,9 +114,11 @@ struct Swing {
   float horizontal_mps2 = 0.0f;  ///< amplitude along world x
   float rotation_rps = 0.0f;     ///< amplitude about device x
 };
+/// gyroless_sample >= 0: that sample comes without a gyroscope (has_gyro
+/// false, not fused), its unused gyro_rps field NaN.
 template <typename F>
 uint32_t run_fused(float rate_hz, float duration_s, F vertical_mps2, float tumble_hz, Swing swing = {},
-                   const StepDetectorSettings& settings = {}) {
+                   const StepDetectorSettings& settings = {}, int gyroless_sample = -1) {
   StepDetector det(settings);
   Collect sink;
   const float dt = 1.0f / rate_hz;
@@ -138,6 +140,8 @@ uint32_t run_fused(float rate_hz, float duration_s, F vertical_mps2, float tumbl
     f.gravity_device_mps2 = up * kG;
     s.accel_mps2 = up * (kG + a) + Vec3{h, 0.0f, 0.0f};
     f.linear_accel_world_mps2 = Vec3{h, 0.0f, a};
+    s.has_gyro = f.fused = i != gyroless_sample;
+    if (!s.has_gyro) s.gyro_rps = Vec3{std::nanf(""), 0.0f, 0.0f};
     det.on_imu(f, sink);
   }
   return det.state().total;
@@ -210,6 +214,25 @@ TEST(StepDetector, FusedLimbSwingStillCountsButHandMotionDoesNot) {
   // ... and with a fast rotation (6 rad/s, a device turned in the hand) the
   // bounce is too small for it.
   EXPECT_EQ(run_swinging(5.0f, 6.0f), 0u);
+}
+
+// review9 (pipeline_fuzz, the step signal forced to kVertical): a sample
+// without a gyroscope in a 6-axis stream had its gyro_rps, which nobody
+// sets, read into the rotation energy and the swing ring. A NaN there kept
+// every later walk from being confirmed (the limb-swing gate compares with a
+// NaN energy: 0 of 60 steps) and went into an int16 (undefined behaviour).
+TEST(StepDetector, VerticalSignalReadsNoGyroscopeASampleDoesNotHave) {
+  Gait g;
+  StepDetectorSettings settings;
+  settings.signal = StepSignal::kVertical;
+  const auto walk = [&](int gyroless_sample) {
+    return run_fused(100.0f, 40.0f, [&](float t) { return g.extra(t); }, 0.0f, Swing{0.5f * g.step_hz, 5.0f, 3.0f},
+                     settings, gyroless_sample);
+  };
+  const uint32_t all_with_gyro = walk(-1);
+  EXPECT_NEAR(static_cast<int>(all_with_gyro), g.steps, 2);
+  // One accelerometer-only sample 1 s in, before the first step.
+  EXPECT_NEAR(static_cast<int>(walk(100)), static_cast<int>(all_with_gyro), 1);
 }
 
 /// Two legs of a Timed-Up-and-Go walk, fused: 4 uneven steps (a pocket's

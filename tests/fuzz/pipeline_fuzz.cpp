@@ -3,7 +3,10 @@
 // rate changes, resets and ends of stream with time steps sane and hostile
 // and values up to NaN, Inf, FLT_MAX and denormals, fed to the whole engine
 // (MotionEngine, or the C API over it) with every detector and a shipped
-// activity model (or one made not to fit). Besides crashes, hangs and
+// activity model (or one made not to fit), the settings a user or a firmware
+// integrator chooses (the CLI's detector options, kinema_config, the
+// settings structs' switches and gates) at their defaults or at the ends of
+// their documented ranges (pipeline_fuzz_format.hpp). Besides crashes, hangs and
 // ASan/UBSan reports, it aborts when the engine breaks its own contracts:
 //   - every event's t_emit >= t, payload values finite and in their ranges
 //     (cadence >= 0, confidence in [0, 1], labels below the class count,
@@ -269,6 +272,7 @@ class Harness {
       config.imu_rate_hz = settings.pipeline.imu_rate_hz;
       config.emit_rest_motion = settings.pipeline.emit_rest_motion ? 1 : 0;
       config.use_magnetometer = use_mag ? 1 : 0;
+      config.reference_pressure_hpa = settings.pipeline.altitude.reference_pressure_hpa;
       config.activity_model = model != nullptr ? kinema_activity_model_of(*model) : nullptr;
       static_assert(sizeof(c_storage_) >= sizeof(kinema_engine), "storage");
       c_ = kinema_create(c_storage_, sizeof c_storage_, &config);
@@ -468,10 +472,72 @@ int64_t step_us(int step, int64_t period) {
   }
 }
 
+/// The CLI's detector options from header[4] (pipeline_fuzz_format.hpp).
+void apply_cli_options(uint8_t h4, MotionEngineSettings& settings) {
+  settings.steps.user_height_m = kUserHeightsM[h4 & 0x03];
+  settings.gestures.sensitivity = kGestureSensitivities[h4 >> 2 & 0x03];
+  settings.vertical.floor_height_m = kFloorHeightsM[h4 >> 4 & 0x03];
+  settings.activity.report_interval_s = kActivityEveryS[h4 >> 6 & 0x03];
+}
+
+/// A firmware integrator's settings from header[5].
+void apply_integrator_settings(uint8_t h5, MotionEngineSettings& settings) {
+  settings.pipeline.altitude.reference_pressure_hpa = kReferencePressuresHpa[h5 & 0x03];
+  StepDetectorSettings& steps = settings.steps;
+  constexpr auto kLongestRun = static_cast<uint8_t>(StepDetector::kMaxRun - 1);
+  switch (h5 >> 2 & 0x03) {
+    case kStepGateShortest:
+      steps.min_regular_steps = steps.resume_regular_steps = 2;
+      steps.signal = StepSignal::kVertical;
+      break;
+    case kStepGateLongest:
+      steps.min_regular_steps = steps.resume_regular_steps = kLongestRun;
+      steps.signal = StepSignal::kMagnitude;
+      break;
+    case kStepGateWide:
+      steps.min_regular_steps = kLongestRun;
+      steps.resume_regular_steps = 2;
+      break;
+    default: break;
+  }
+  ActivityClassifierSettings& activity = settings.activity;
+  switch (h5 >> 4 & 0x03) {
+    case kDecisionQuickest:
+      activity.confirm_windows = 1;
+      activity.smoothing_windows = 1;
+      activity.window_stride_hops = 1;
+      activity.use_transitions = false;
+      activity.stagger_mlp_members = false;
+      break;
+    case kDecisionSlowest:
+      activity.confirm_windows = 255;
+      activity.smoothing_windows = ActivityClassifier::kMaxSmoothingWindows;
+      activity.window_stride_hops = 255;
+      break;
+    case kDecisionSmoothed: activity.smoothing_windows = ActivityClassifier::kMaxSmoothingWindows; break;
+    default: break;
+  }
+  if ((h5 & kAttitudeEverySampleBit) != 0) {
+    settings.pipeline.attitude.slow_loop_rate_hz = 0.0f;
+    settings.pipeline.attitude.latency_compensation_periods = 0.0f;
+  }
+  if ((h5 & kStreamEndsBit) != 0) {
+    settings.pipeline.rate_relearn_gaps = 0;
+    settings.vertical.max_floor_events_per_sample = 1;
+    settings.pipeline.attitude.motion_bias_estimation = false;
+    settings.pipeline.attitude.rest_bias_estimation = false;
+    // > 1 turns them off (StepDetectorSettings).
+    steps.early_min_step_correlation = 2.0f;
+    steps.swing_min_stride_correlation = 2.0f;
+  }
+}
+
 void run(const uint8_t* data, size_t size) {
   Bytes in(data, size);
-  const uint8_t h0 = in.u8(), h1 = in.u8(), h2 = in.u8(), h3 = in.u8();
+  const uint8_t h0 = in.u8(), h1 = in.u8(), h2 = in.u8(), h3 = in.u8(), h4 = in.u8(), h5 = in.u8();
   MotionEngineSettings settings;
+  apply_cli_options(h4, settings);
+  apply_integrator_settings(h5, settings);
   settings.pipeline.imu_rate_hz = kRatesHz[h0 & 0x07];
   const bool use_mag = (h0 & 0x08) != 0;
   settings.pipeline.attitude.use_magnetometer = use_mag;
@@ -493,6 +559,12 @@ void run(const uint8_t* data, size_t size) {
     std::fprintf(stderr, "imu_rate_hz %g mag %d rest_motion %d delivery %d c_api %d model %d misfit %d period_us %lld\n",
                  settings.pipeline.imu_rate_hz, use_mag, settings.pipeline.emit_rest_motion, delivery, c_api, h1 & 3,
                  h1 >> 2 & 0x0F, static_cast<long long>(period));
+    std::fprintf(stderr,
+                 "height_m %g sensitivity %g floor_m %g activity_every_s %g reference_hpa %g step_gate %d decision %d "
+                 "attitude_every_sample %d stream_ends %d\n",
+                 settings.steps.user_height_m, settings.gestures.sensitivity, settings.vertical.floor_height_m,
+                 settings.activity.report_interval_s, settings.pipeline.altitude.reference_pressure_hpa, h5 >> 2 & 3,
+                 h5 >> 4 & 3, (h5 & kAttitudeEverySampleBit) != 0, (h5 & kStreamEndsBit) != 0);
   }
   ImuSample last;
   last.accel_mps2 = {0.0f, 0.0f, 9.81f};

@@ -2,7 +2,7 @@
 // with the seed writer (pipeline_fuzz_seeds.cpp) so that the seeds and the
 // decoder cannot drift apart.
 //
-// Input: a 4-byte header, then records until the bytes run out.
+// Input: a 6-byte header, then records until the bytes run out.
 //   header[0]: bits 0-2 PipelineSettings::imu_rate_hz (kRatesHz index; 0 =
 //              measure it), bit 3 use the magnetometer, bit 4 emit REST and
 //              MOTION, bits 5-6 delivery (kDelivery*), bit 7 through the C API
@@ -11,6 +11,27 @@
 //              made not to fit (kMisfit*: 0 = it fits).
 //   header[2]: the stream's sample period (kRatesHz index, modulo).
 //   header[3]: the first time stamp (kStartTimesUs index, modulo).
+//   header[4]: the CLI's detector options (`kinema events`,
+//              apps/kinema/detector_options.cpp), each an index into a table
+//              whose entry 0 is the default and whose others are both ends of
+//              the option's range: bits 0-1 --height-m (kUserHeightsM),
+//              bits 2-3 --gesture-sensitivity (kGestureSensitivities),
+//              bits 4-5 --floor-height (kFloorHeightsM), bits 6-7
+//              --activity-every (kActivityEveryS).
+//   header[5]: a firmware integrator's settings (motion_engine.hpp), at the
+//              ends of their documented ranges: bits 0-1 the reference
+//              pressure (kReferencePressuresHpa; the C API's too), bits 2-3
+//              the step detector's walking gate (kStepGate*), bits 4-5 the
+//              activity decision (kDecision*), bit 6 the attitude filter's
+//              slow loop on every sample without latency compensation
+//              (slow_loop_rate_hz 0, latency_compensation_periods 0), bit 7
+//              the other ends (rate_relearn_gaps 0 = never,
+//              max_floor_events_per_sample 1, no gyroscope bias estimation,
+//              the step detector's early and swing starts off).
+//   The C API path (header[0] bit 7) takes what kinema_config has: the rate,
+//   the magnetometer, REST / MOTION, the model and the reference pressure;
+//   the other settings stay at their defaults there.
+//   A header of zeros past header[3] is every setting at its default.
 // Record: one op byte, then its payload.
 //   op bits 0-2 kind (kOp*), bit 3 one value is replaced by a hostile one
 //   (a following byte: bits 0-3 which value, bits 4-7 kHostile index),
@@ -96,6 +117,34 @@ constexpr int64_t kStartTimesUs[] = {
     INT64_MAX / 2,
 };
 constexpr int kStartTimeCount = sizeof(kStartTimesUs) / sizeof(kStartTimesUs[0]);
+
+// header[4]: the CLI options' tables (entry 0 the default; then the ends of
+// the ranges detector_options.cpp takes).
+constexpr float kUserHeightsM[] = {1.70f, 0.5f, 2.5f, 1.0f};
+constexpr float kGestureSensitivities[] = {1.0f, 0.25f, 4.0f, 2.0f};
+/// 0: VerticalMotionSettings' "<= 0 counts no floors".
+constexpr float kFloorHeightsM[] = {3.0f, 2.0f, 10.0f, 0.0f};
+/// 0: only on changes (the default); the option's range is 0.1-3600 s.
+constexpr float kActivityEveryS[] = {0.0f, 0.1f, 3600.0f, 1.0f};
+
+// header[5]: the integrator's settings.
+/// AltitudeSettings::reference_pressure_hpa: ISA, the ends of its range
+/// (the pipeline's plausible readings), a deep low.
+constexpr float kReferencePressuresHpa[] = {1013.25f, 100.0f, 1200.0f, 950.0f};
+enum StepGate : uint8_t {
+  kStepGateDefault,
+  kStepGateShortest,  ///< min_regular_steps = resume_regular_steps = 2, signal kVertical
+  kStepGateLongest,   ///< min_regular_steps = resume_regular_steps = kMaxRun - 1, signal kMagnitude
+  kStepGateWide,      ///< min_regular_steps kMaxRun - 1, resume_regular_steps 2, signal kAuto
+};
+enum Decision : uint8_t {
+  kDecisionDefault,
+  kDecisionQuickest,  ///< confirm 1, no smoothing, every hop, no transitions, every MLP member
+  kDecisionSlowest,   ///< confirm 255, kMaxSmoothingWindows, every 255 hops
+  kDecisionSmoothed,  ///< the model's confirm and stride, kMaxSmoothingWindows
+};
+constexpr uint8_t kAttitudeEverySampleBit = 0x40;
+constexpr uint8_t kStreamEndsBit = 0x80;
 
 constexpr float kLsbAccelMps2 = 0.01f;   ///< +-327 m/s^2
 constexpr float kLsbGyroRps = 0.0025f;   ///< +-82 rad/s

@@ -30,19 +30,48 @@ struct Seed {
   bool nominal_rate;   ///< tell the engine the rate (else it measures it)
   int start_index;     ///< kStartTimesUs
   Misfit misfit;       ///< how the model is made not to fit
+  uint8_t cli_options; ///< header[4]: the CLI's detector options (0: defaults)
+  uint8_t integrator;  ///< header[5]: the integrator's settings (0: defaults)
 };
 
+/// header[4] from the tables' indices (pipeline_fuzz_format.hpp).
+constexpr uint8_t cli(int height, int sensitivity, int floor, int activity_every) {
+  return static_cast<uint8_t>(height | sensitivity << 2 | floor << 4 | activity_every << 6);
+}
+/// header[5] from its fields.
+constexpr uint8_t integrator(int reference, StepGate gate, Decision decision, bool attitude_every_sample,
+                             bool stream_ends) {
+  return static_cast<uint8_t>(reference | gate << 2 | decision << 4 |
+                              (attitude_every_sample ? kAttitudeEverySampleBit : 0) |
+                              (stream_ends ? kStreamEndsBit : 0));
+}
+
+// The first ten run at the defaults; the rest put the settings at the ends
+// of their ranges on the streams that reach them (a walk for the height and
+// the gates, stairs and a lift for the floors, a shake for the sensitivity).
 constexpr Seed kSeeds[] = {
-    {"walk_pocket", 4, kOpImu9, 25.0, 12.0, kModelHaptWaist, kDeliveryPollEach, false, true, 1, kMisfitNone},
-    {"stairs_up", 4, kOpImu6, 10.0, 20.0, kModelSpswPhone, kDeliveryCallback, true, false, 0, kMisfitNone},
-    {"shake", 5, kOpImu6, 0.0, 6.0, kModelSpswWatch, kDeliveryPollSmall, false, false, 3, kMisfitNone},
-    {"lift", 3, kOpImu6, 5.0, 20.0, kModelSpswPhone, kDeliveryPollEach, true, true, 5, kMisfitNone},
-    {"still", 2, kOpAccel, 1.0, 10.0, kModelNone, kDeliveryPollEach, false, false, 2, kMisfitNone},
-    {"rotate_x", 6, kOpImu9, 0.0, 3.0, kModelHaptWaist, kDeliveryCallback, false, true, 0, kMisfitNone},
-    {"walk_pocket", 2, kOpAccel, 1.0, 12.0, kModelNone, kDeliveryPollEach, true, false, 6, kMisfitNone},
-    {"stairs_down", 4, kOpImu6, 25.0, 12.0, kModelHaptWaist, kDeliveryPollRare, false, true, 7, kMisfitNone},
-    {"walk_pocket", 3, kOpImu6, 0.0, 6.0, kModelSpswPhone, kDeliveryPollEach, false, true, 0, kMisfitRateHuge},
-    {"walk_pocket", 3, kOpImu6, 0.0, 6.0, kModelHaptWaist, kDeliveryCallback, true, false, 1, kMisfitWindowHuge},
+    {"walk_pocket", 4, kOpImu9, 25.0, 12.0, kModelHaptWaist, kDeliveryPollEach, false, true, 1, kMisfitNone, 0, 0},
+    {"stairs_up", 4, kOpImu6, 10.0, 20.0, kModelSpswPhone, kDeliveryCallback, true, false, 0, kMisfitNone, 0, 0},
+    {"shake", 5, kOpImu6, 0.0, 6.0, kModelSpswWatch, kDeliveryPollSmall, false, false, 3, kMisfitNone, 0, 0},
+    {"lift", 3, kOpImu6, 5.0, 20.0, kModelSpswPhone, kDeliveryPollEach, true, true, 5, kMisfitNone, 0, 0},
+    {"still", 2, kOpAccel, 1.0, 10.0, kModelNone, kDeliveryPollEach, false, false, 2, kMisfitNone, 0, 0},
+    {"rotate_x", 6, kOpImu9, 0.0, 3.0, kModelHaptWaist, kDeliveryCallback, false, true, 0, kMisfitNone, 0, 0},
+    {"walk_pocket", 2, kOpAccel, 1.0, 12.0, kModelNone, kDeliveryPollEach, true, false, 6, kMisfitNone, 0, 0},
+    {"stairs_down", 4, kOpImu6, 25.0, 12.0, kModelHaptWaist, kDeliveryPollRare, false, true, 7, kMisfitNone, 0, 0},
+    {"walk_pocket", 3, kOpImu6, 0.0, 6.0, kModelSpswPhone, kDeliveryPollEach, false, true, 0, kMisfitRateHuge, 0, 0},
+    {"walk_pocket", 3, kOpImu6, 0.0, 6.0, kModelHaptWaist, kDeliveryCallback, true, false, 1, kMisfitWindowHuge, 0, 0},
+    {"walk_pocket", 4, kOpImu6, 10.0, 12.0, kModelSpswPhone, kDeliveryPollEach, false, true, 1, kMisfitNone,
+     cli(1, 2, 1, 1), integrator(1, kStepGateShortest, kDecisionQuickest, true, false)},
+    {"walk_pocket", 5, kOpImu9, 0.0, 8.0, kModelHaptWaist, kDeliveryCallback, false, false, 0, kMisfitNone,
+     cli(2, 1, 2, 2), integrator(2, kStepGateLongest, kDecisionSlowest, false, true)},
+    {"stairs_up", 4, kOpImu6, 25.0, 20.0, kModelSpswPhone, kDeliveryPollSmall, false, true, 5, kMisfitNone,
+     cli(1, 0, 1, 3), integrator(3, kStepGateWide, kDecisionSmoothed, true, true)},
+    {"lift", 3, kOpImu6, 5.0, 20.0, kModelSpswWatch, kDeliveryPollEach, false, true, 0, kMisfitNone,
+     cli(0, 0, 1, 1), integrator(2, kStepGateDefault, kDecisionQuickest, false, true)},
+    {"shake", 6, kOpImu6, 0.0, 6.0, kModelNone, kDeliveryPollEach, false, true, 1, kMisfitNone,
+     cli(0, 2, 0, 0), integrator(0, kStepGateShortest, kDecisionDefault, true, false)},
+    {"stairs_down", 4, kOpImu6, 10.0, 12.0, kModelHaptWaist, kDeliveryCallback, true, true, 1, kMisfitNone,
+     cli(2, 1, 1, 1), integrator(1, kStepGateDefault, kDecisionDefault, false, false)},
 };
 
 void put_i16(std::vector<uint8_t>& out, double value, float lsb) {
@@ -69,6 +98,8 @@ bool encode(const Seed& seed, std::vector<uint8_t>& out, std::string* error) {
   out.push_back(static_cast<uint8_t>(seed.model | seed.misfit << 2));
   out.push_back(static_cast<uint8_t>(seed.rate_index));
   out.push_back(static_cast<uint8_t>(seed.start_index));
+  out.push_back(seed.cli_options);
+  out.push_back(seed.integrator);
   sim::SimFrame f;
   while (simulator.next(f)) {
     if (f.imu) {
