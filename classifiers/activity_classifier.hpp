@@ -73,17 +73,19 @@ struct ActivityClassifierSettings {
   const ActivityModel* model = nullptr;
   /// Windows in a row a new activity must win before it is reported; 0 = the
   /// model's choice (ActivityModel::confirm_windows), kDefaultConfirmWindows
-  /// when the model gives none. Default 0.
+  /// when the model gives none; otherwise 1-255 (a model's uint8). Default 0.
   int confirm_windows = 0;
   /// Windows whose class probabilities are averaged (1 = none), at most
   /// kMaxSmoothingWindows. Default 1.
   int smoothing_windows = 1;
   /// A window is classified every this many hops; 0 = the model's choice
-  /// (ActivityModel::window_stride_hops), 1 when the model gives none.
-  /// Default 0.
+  /// (ActivityModel::window_stride_hops), 1 when the model gives none;
+  /// otherwise 1-255 (a model's uint8). Default 0.
   int window_stride_hops = 0;
   /// Also emit the current activity every this many seconds (0 = only on
-  /// changes), s. Default 0.
+  /// changes), s: 0.1-3600 (the range `kinema events --activity-every`
+  /// takes; a report comes with a classified window, so it is at least one
+  /// window stride apart). Default 0.
   float report_interval_s = 0.0f;
   /// Decide on the forward filter's belief when the model has a transition
   /// matrix (false: on the window probabilities alone). Default true.

@@ -31,6 +31,10 @@ struct AltitudeSettings {
   /// Pressure at which the altitude is zero, hPa. Default: ISA sea level, so
   /// the result is the standard "pressure altitude"; set it to the local QNH
   /// (or to a reading taken at a known point) for altitude above that datum.
+  /// Positive and finite: a QNH (870-1085 hPa on record) or any reading the
+  /// pipeline takes (PipelineStreamSettings::min_pressure_hpa ..
+  /// max_pressure_hpa, 100-1200); the pipeline keeps the default for any
+  /// other value, where every altitude would be NaN.
   float reference_pressure_hpa = kStandardSeaLevelPressure_hpa;
 };
 

@@ -49,6 +49,15 @@ Pipeline::Pipeline(const PipelineSettings& settings)
       , filter_(settings.attitude)
 #endif
 {
+  // Values that are no rate or no pressure (PipelineStreamSettings,
+  // AltitudeSettings): an infinite rate would make the nominal interval 0 us
+  // (every interval a gap), a reference that is not a positive pressure every
+  // altitude NaN.
+  if (!(settings_.imu_rate_hz > 0.0f && std::isfinite(settings_.imu_rate_hz))) settings_.imu_rate_hz = 0.0f;
+  const float reference_hpa = settings_.altitude.reference_pressure_hpa;
+  if (!(reference_hpa > 0.0f && std::isfinite(reference_hpa))) {
+    settings_.altitude.reference_pressure_hpa = kStandardSeaLevelPressure_hpa;
+  }
   const float rate_hz = settings_.imu_rate_hz > 0.0f ? settings_.imu_rate_hz : settings_.fallback_rate_hz;
   rate_known_ = settings_.imu_rate_hz > 0.0f;
   set_imu_period(1.0f / rate_hz);

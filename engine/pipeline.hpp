@@ -31,7 +31,9 @@ namespace kinema {
 /// stores these, the attitude filter stores its own.
 struct PipelineStreamSettings {
   AltitudeSettings altitude;
-  /// Nominal IMU rate, Hz; 0 = measure it from the stream. Default 0.
+  /// Nominal IMU rate, Hz: a positive finite rate, or 0 = measure it from
+  /// the stream (as any value that is no rate: negative, NaN, infinite).
+  /// A wrong one is relearnt (rate_relearn_gaps). Default 0.
   float imu_rate_hz = 0.0f;
   /// Rate assumed until the stream has shown its own, Hz. Default 100.
   float fallback_rate_hz = 100.0f;

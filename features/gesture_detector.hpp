@@ -59,7 +59,10 @@ namespace kinema {
 
 struct GestureDetectorSettings {
   /// Scales every acceleration threshold by 1 / sensitivity: 2 fires on
-  /// gestures half as strong, 0.5 needs twice the strength. Default 1.
+  /// gestures half as strong, 0.5 needs twice the strength. 0.25-4 (the range
+  /// `kinema events --gesture-sensitivity` takes: 4 brings the 3 m/s^2
+  /// trigger down to ordinary handling, 1/4 raises a shake's lobes to 5 g);
+  /// not positive = 1. Default 1.
   float sensitivity = 1.0f;
   /// Cut-off of the high-pass that removes gravity and slow handling, Hz.
   /// Default 1 (hand gestures are above it, tilting below).

@@ -153,7 +153,11 @@ float StepSwingRing::correlation(float lag_s, float window_s) const {
 }
 #endif
 
-StepDetector::StepDetector(const StepDetectorSettings& settings) : settings_(settings) { reset(); }
+StepDetector::StepDetector(const StepDetectorSettings& settings) : settings_(settings) {
+  settings_.user_height_m = StepDetectorSettings{}.user_height_m;
+  set_user_height_m(settings.user_height_m);
+  reset();
+}
 
 void StepDetector::reset() {
   state_ = StepCounterState{};
@@ -187,7 +191,9 @@ void StepDetector::reset() {
 }
 
 void StepDetector::set_user_height_m(float height_m) {
-  if (height_m > 0.0f) settings_.user_height_m = height_m;
+  // A height that is no person's would make the distance go back or stop
+  // being a number.
+  if (height_m > 0.0f && std::isfinite(height_m)) settings_.user_height_m = height_m;
 }
 
 void StepDetector::configure_filters(float dt_s) {

@@ -321,7 +321,9 @@ struct StepDetectorSettings {
 
   /// Cadence: exponential average of step intervals over this many steps. Default 4.
   float cadence_tau_steps = 4.0f;
-  /// User height for the stride model, m. Default 1.70.
+  /// User height for the stride model, m: positive and finite (people are
+  /// 0.5-2.5 m tall, the range `kinema events --height-m` takes); any other
+  /// value keeps the default. Default 1.70.
   float user_height_m = 1.70f;
   /// Step length as a fraction of height at the reference cadence. Default 0.415.
   float step_length_per_height = 0.415f;
@@ -401,7 +403,8 @@ class StepDetector final : public Detector {
 
   const StepCounterState& state() const { return state_; }
   const StepDetectorSettings& settings() const { return settings_; }
-  /// Changes the stride model's height from the next step on, m.
+  /// Changes the stride model's height from the next step on, m (ignored
+  /// unless positive and finite).
   void set_user_height_m(float height_m);
   /// Current step signal (after filtering), m/s^2: for plots and tests.
   float signal_mps2() const { return signal_; }

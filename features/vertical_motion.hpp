@@ -138,14 +138,15 @@ struct VerticalMotionSettings {
   /// of the last one's end keeps counting floors from where it left off (a
   /// landing, a pause on the stairs), s. Default 60.
   float floor_continue_s = 60.0f;
-  /// Height of one floor, m; <= 0 counts no floors. Default 3.
+  /// Height of one floor, m: 2-10 (storeys; the range `kinema events
+  /// --floor-height` takes); <= 0 (or NaN) counts no floors. Default 3.
   float floor_height_m = 3.0f;
   /// Most FLOOR events one sample emits. Floors reached at once beyond it
   /// (a 20 m/s lift read by a 1 Hz barometer passes 27 at its stop; a
   /// pressure step the filter re-anchored to, hundreds) are owed and paid
   /// this many a sample, with their own t, altitude and means; floors()
   /// counts them as they are paid, so that it is always the sum of the FLOOR
-  /// deltas emitted. Default 4.
+  /// deltas emitted. At least 1 (less is 1). Default 4.
   int max_floor_events_per_sample = 4;
   /// A change short of a whole floor by at most this fraction of it counts
   /// as the floor (the next one is still a whole floor_height_m on), so that

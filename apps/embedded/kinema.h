@@ -88,9 +88,12 @@ typedef struct kinema_config {
   /** KINEMA_API_VERSION of the header the caller was compiled with; set by
    *  kinema_config_init. */
   uint32_t api_version;
-  /** Nominal IMU rate, Hz; 0 = measure it from the stream. Default 0. */
+  /** Nominal IMU rate, Hz; 0 (or any value that is not a positive finite
+   *  rate) = measure it from the stream. Default 0. */
   float imu_rate_hz;
-  /** Pressure at which the altitude is zero, hPa. Default 1013.25 (ISA). */
+  /** Pressure at which the altitude is zero, hPa: positive and finite (a
+   *  QNH, or a reading at a known point, 100-1200); any other value is the
+   *  default. Default 1013.25 (ISA). */
   float reference_pressure_hpa;
   /** Use magnetometer readings (9-axis attitude); 0 = heading free (6-axis).
    *  Ignored in a build without KINEMA_FEATURE_MAG. Default 1. */

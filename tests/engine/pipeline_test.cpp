@@ -352,6 +352,20 @@ TEST(Pipeline, AltitudeUsesTheReferencePressure) {
   EXPECT_NEAR(p.altitude_m(), 0.0f, 1e-3f);
 }
 
+// review9: a reference that is no pressure gave every barometer reading a
+// NaN altitude, handed to the detectors as a measurement.
+TEST(Pipeline, AReferenceThatIsNoPressureIsTheStandardOne) {
+  for (const float reference_hpa : {0.0f, -1013.25f, std::numeric_limits<float>::quiet_NaN(),
+                                    std::numeric_limits<float>::infinity()}) {
+    PipelineSettings s = fixed_rate();
+    s.altitude.reference_pressure_hpa = reference_hpa;
+    Pipeline p(s);
+    EXPECT_EQ(p.settings().altitude.reference_pressure_hpa, kStandardSeaLevelPressure_hpa) << reference_hpa;
+    ASSERT_TRUE(p.push_baro({0, kSeaLevelish_hpa}));
+    EXPECT_FLOAT_EQ(p.altitude_m(), pressure_altitude_m(kSeaLevelish_hpa)) << reference_hpa;
+  }
+}
+
 TEST(Pipeline, BarometerHoleIsAGap) {
   constexpr int64_t kBaroPeriod1Hz_us = 1000000;  // baro_nominal_period_us default
   constexpr int64_t kHole_us = 6 * kBaroPeriod1Hz_us;
@@ -528,6 +542,23 @@ TEST(Pipeline, WrongNominalRateIsRelearntFromSteadyIntervals) {
   push_still(p, 0, kSamples * kPeriod_us);
   EXPECT_EQ(p.stats().gaps, static_cast<uint64_t>(s.rate_relearn_gaps - 1));
   EXPECT_NEAR(p.imu_period_s() * kRate_hz, 1.0, kTolerance);
+}
+
+// review9: an infinite nominal rate passed the "> 0 = given" test and set a
+// nominal interval of 0 us, so that every interval of a steady stream was a
+// gap until the rate was relearnt; any rate that is not a positive finite
+// number now means "measure it", as 0 does.
+TEST(Pipeline, ANominalRateThatIsNoRateIsMeasured) {
+  for (const float rate_hz : {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
+                              -100.0f}) {
+    PipelineSettings s;
+    s.imu_rate_hz = rate_hz;
+    Pipeline p(s);
+    EXPECT_EQ(p.settings().imu_rate_hz, 0.0f) << rate_hz;
+    push_still(p, 0, 500 * kPeriod_us);
+    EXPECT_EQ(p.stats().gaps, 0u) << rate_hz;
+    EXPECT_NEAR(p.imu_period_s() * kRate_hz, 1.0, 0.01) << rate_hz;
+  }
 }
 
 TEST(Pipeline, RepeatedHolesBetweenRegularSamplesStayGaps) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -484,6 +485,27 @@ TEST(StepDetector, CadenceAndDistanceFollowTheStrideModel) {
   tall.set_user_height_m(2.0f);
   run(tall, 100.0f, 40.0f, [&](float t) { return g.extra(t); });
   EXPECT_GT(tall.state().distance_m, st.distance_m * 1.05f);
+}
+
+// review9: the settings took any height, and one that is not positive or
+// not finite made the distance run backwards or stop being a number
+// (set_user_height_m refused such heights; the constructor did not).
+TEST(StepDetector, AHeightThatIsNoPersonsIsTheDefault) {
+  Gait g;
+  StepDetector reference;
+  run_gait(reference, g, 40.0f);
+  ASSERT_GT(reference.state().distance_m, 0.0f);
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const float height_m : {-1.7f, 0.0f, std::nanf(""), inf}) {
+    StepDetectorSettings s;
+    s.user_height_m = height_m;
+    StepDetector det(s);
+    EXPECT_EQ(det.settings().user_height_m, StepDetectorSettings{}.user_height_m) << height_m;
+    run_gait(det, g, 40.0f);
+    EXPECT_EQ(det.state().distance_m, reference.state().distance_m) << height_m;
+    det.set_user_height_m(inf);
+    EXPECT_EQ(det.settings().user_height_m, StepDetectorSettings{}.user_height_m);
+  }
 }
 
 TEST(StepDetector, CadenceWhileWalking) {
