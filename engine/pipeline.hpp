@@ -35,9 +35,11 @@ struct PipelineStreamSettings {
   /// the stream (as any value that is no rate: negative, NaN, infinite).
   /// A wrong one is relearnt (rate_relearn_gaps). Default 0.
   float imu_rate_hz = 0.0f;
-  /// Rate assumed until the stream has shown its own, Hz. Default 100.
+  /// Rate assumed until the stream has shown its own, Hz: positive and
+  /// finite (any other value is the default). Default 100.
   float fallback_rate_hz = 100.0f;
-  /// A sample interval longer than this many nominal periods is a gap. Default 5.
+  /// A sample interval longer than this many nominal periods is a gap: above
+  /// 1 plus the stream's jitter (at 1 or less every interval is one). Default 5.
   float gap_periods = 5.0f;
   /// This many "gaps" in a row, each within 10 % of the one before and all
   /// shorter than attitude_reset_gap_us, are the stream's own rate, not holes:

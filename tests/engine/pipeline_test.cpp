@@ -561,6 +561,23 @@ TEST(Pipeline, ANominalRateThatIsNoRateIsMeasured) {
   }
 }
 
+// review9: the rate assumed before the stream shows its own took any value;
+// 0 or a negative one made the first period infinite or negative.
+TEST(Pipeline, AFallbackRateThatIsNoRateIsTheDefault) {
+  for (const float rate_hz : {0.0f, -100.0f, std::numeric_limits<float>::quiet_NaN(),
+                              std::numeric_limits<float>::infinity()}) {
+    PipelineSettings s;
+    s.fallback_rate_hz = rate_hz;
+    Pipeline p(s);
+    EXPECT_EQ(p.settings().fallback_rate_hz, PipelineSettings{}.fallback_rate_hz) << rate_hz;
+    EXPECT_NEAR(p.imu_period_s(), 1.0f / PipelineSettings{}.fallback_rate_hz, 1e-6f) << rate_hz;
+    push_still(p, 0, 300 * kPeriod_us);
+    const Quat q = p.attitude();
+    EXPECT_TRUE(std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) << rate_hz;
+    EXPECT_EQ(p.stats().gaps, 0u) << rate_hz;
+  }
+}
+
 TEST(Pipeline, RepeatedHolesBetweenRegularSamplesStayGaps) {
   // Holes of the same length, each followed by regular samples, are holes:
   // only gaps in a row teach a new rate.

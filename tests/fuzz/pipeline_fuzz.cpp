@@ -197,11 +197,23 @@ class Checker {
     }
   }
 
-  /// The step counter's state: it never goes back within a stream.
-  void steps(uint32_t total, float distance_m, float cadence_spm) {
+  /// The step counter's state: it never goes back within a stream, and each
+  /// step adds a step length within the stride model's bounds for the
+  /// user's height (StepDetectorSettings: min_ and max_step_length_per_height).
+  void steps(uint32_t total, float distance_m, float cadence_spm, const StepDetectorSettings& s) {
     require(total >= last_total_, "step total went back");
     require(std::isfinite(distance_m) && distance_m >= last_distance_m_, "distance went back or not finite");
     require(std::isfinite(cadence_spm) && cadence_spm >= 0.0f, "cadence not finite");
+    const double steps = static_cast<double>(total - last_total_);
+    const double added_m = static_cast<double>(distance_m) - last_distance_m_;
+    // Float sums: each step rounds by half an ulp of the distance.
+    const float ulp_m = std::nextafter(distance_m, std::numeric_limits<float>::infinity()) - distance_m;
+    const double slack_m = steps * ulp_m + 1e-5;
+    if (added_m > steps * s.max_step_length_per_height * s.user_height_m * (1.0 + 1e-5) + slack_m ||
+        added_m < steps * s.min_step_length_per_height * s.user_height_m * (1.0 - 1e-5) - slack_m) {
+      std::fprintf(stderr, "%g steps added %g m (height %g m)\n", steps, added_m, s.user_height_m);
+      fail("step length outside the stride model's bounds");
+    }
     last_total_ = total;
     last_distance_m_ = distance_m;
   }
@@ -296,7 +308,11 @@ class Harness {
   Harness(const Harness&) = delete;
   Harness& operator=(const Harness&) = delete;
 
+  /// Samples pushed so far (IMU and barometer).
+  int pushes() const { return pushes_; }
+
   void push_imu(const ImuSample& s) {
+    ++pushes_;
     if (trace_) {
       std::fprintf(stderr, "imu t %lld a %g %g %g g %g %g %g m %g %g %g gyro %d mag %d\n",
                    static_cast<long long>(s.t_us), s.accel_mps2.x, s.accel_mps2.y, s.accel_mps2.z, s.gyro_rps.x,
@@ -320,6 +336,7 @@ class Harness {
     after_call();
   }
   void push_baro(const BaroSample& s) {
+    ++pushes_;
     if (trace_) std::fprintf(stderr, "baro t %lld p %g\n", static_cast<long long>(s.t_us), s.pressure_hpa);
     checker_.begin_call();
     checker_.pushing(s.t_us);
@@ -413,7 +430,7 @@ class Harness {
       require(std::fabs(sum - 1.0f) < 1e-2f, "activity probabilities do not sum to 1");
     }
     const StepCounterState& s = engine_->steps().state();
-    checker_.steps(s.total, s.distance_m, s.cadence_spm);
+    checker_.steps(s.total, s.distance_m, s.cadence_spm, engine_->steps().settings());
     if (c_api_) {
       kinema_state st;
       kinema_get_state(c_, &st);
@@ -435,6 +452,7 @@ class Harness {
   alignas(KINEMA_STORAGE_ALIGN) unsigned char c_storage_[sizeof(kinema_engine)];
   alignas(MotionEngine) unsigned char cpp_storage_[sizeof(MotionEngine)];
   unsigned calls_ = 0;
+  int pushes_ = 0;
   /// PIPELINE_FUZZ_TRACE set: every call on stderr (to turn a finding into a test).
   bool trace_ = std::getenv("PIPELINE_FUZZ_TRACE") != nullptr;
 };
@@ -568,7 +586,7 @@ void run(const uint8_t* data, size_t size) {
   }
   ImuSample last;
   last.accel_mps2 = {0.0f, 0.0f, 9.81f};
-  while (!in.empty()) {
+  while (!in.empty() && harness.pushes() < kMaxPushes) {
     const uint8_t op = in.u8();
     const int kind = op & kOpKindMask;
     const int step = op >> kOpStepShift;
@@ -624,7 +642,7 @@ void run(const uint8_t* data, size_t size) {
         break;
       case kOpRepeat: {
         const int n = in.u8() + 1;
-        for (int i = 0; i < n; ++i) {
+        for (int i = 0; i < n && harness.pushes() < kMaxPushes; ++i) {
           t = add_wrapping(t, period);
           last.t_us = t;
           harness.push_imu(last);

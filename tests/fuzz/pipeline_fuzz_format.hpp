@@ -43,6 +43,11 @@
 //   kOpReset, kOpFinish: none; kOpRepeat one byte n: the last IMU sample
 //   again n + 1 times, one period apart.
 //   kStepAbsolute is followed by 8 bytes: the new time stamp, int64.
+// An input pushes at most kMaxPushes samples (the rest is ignored): the
+// engine's work is bounded per sample, not per stream, and a few repeat ops
+// would otherwise make hours of stream from a few bytes (review9: 11,683
+// samples, 1.6 h at 2 Hz, every window through all 4 MLP members, took 9 s
+// under the sanitizers, the run's timeout).
 #pragma once
 #include <cstdint>
 
@@ -145,6 +150,8 @@ enum Decision : uint8_t {
 };
 constexpr uint8_t kAttitudeEverySampleBit = 0x40;
 constexpr uint8_t kStreamEndsBit = 0x80;
+
+constexpr int kMaxPushes = 2048;
 
 constexpr float kLsbAccelMps2 = 0.01f;   ///< +-327 m/s^2
 constexpr float kLsbGyroRps = 0.0025f;   ///< +-82 rad/s
