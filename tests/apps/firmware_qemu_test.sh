@@ -31,14 +31,16 @@ qemu_timeout_s=120
 # < 16 KiB RAM (static; the stack is reported on its own).
 full_flash_limit=$((64 * 1024))
 full_ram_limit=$((16 * 1024))
-# Pedometer only: goals < 16 KiB flash, < 2 KiB RAM; reached 11,216 / 1,648
-# since session 8's pipeline_fuzz fixes (the time range, saturated gaps, the
+# Pedometer only: goals < 16 KiB flash, < 2 KiB RAM; reached 11,336 / 1,648
+# since review9's settings checks (a rate, a reference pressure, a height that
+# is no value fall back to the defaults; a sample's own gyroscope only),
+# 11,216 / 1,648 since session 8's pipeline_fuzz fixes (the time range, saturated gaps, the
 # latest emission's time for a queue overflow), 11,168 / 1,616 since the
 # steps17 round's point-sample rules (10,736 / 1,600 before;
 # README, "Firmware"; 10,560 / 1,576 before the steps13 round's sampling-rate
 # mends and the steps14 round's wrist-lever settings, 10,448 / 1,560 before
 # the steps11 round's accelerometer-only tilt check): the floors sit just past that.
-ped_flash_limit=11300
+ped_flash_limit=11400
 ped_ram_limit=1664
 # The pedometer must count the walk: within this share of the log's true_steps.
 ped_step_tolerance=0.2
