@@ -53,11 +53,12 @@ Pipeline::Pipeline(const PipelineSettings& settings)
   // AltitudeSettings): an infinite rate would make the nominal interval 0 us
   // (every interval a gap), a fallback rate of 0 the first period infinite,
   // a reference that is not a positive pressure every altitude NaN.
-  const auto is_rate = [](float hz) { return hz > 0.0f && std::isfinite(hz); };
-  if (!is_rate(settings_.imu_rate_hz)) settings_.imu_rate_hz = 0.0f;
-  if (!is_rate(settings_.fallback_rate_hz)) settings_.fallback_rate_hz = PipelineStreamSettings{}.fallback_rate_hz;
-  const float reference_hpa = settings_.altitude.reference_pressure_hpa;
-  if (!(reference_hpa > 0.0f && std::isfinite(reference_hpa))) {
+  const auto positive_finite = [](float x) { return x > 0.0f && std::isfinite(x); };
+  if (!positive_finite(settings_.imu_rate_hz)) settings_.imu_rate_hz = 0.0f;
+  if (!positive_finite(settings_.fallback_rate_hz)) {
+    settings_.fallback_rate_hz = PipelineStreamSettings{}.fallback_rate_hz;
+  }
+  if (!positive_finite(settings_.altitude.reference_pressure_hpa)) {
     settings_.altitude.reference_pressure_hpa = kStandardSeaLevelPressure_hpa;
   }
   const float rate_hz = settings_.imu_rate_hz > 0.0f ? settings_.imu_rate_hz : settings_.fallback_rate_hz;
