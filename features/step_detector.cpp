@@ -153,7 +153,11 @@ float StepSwingRing::correlation(float lag_s, float window_s) const {
 }
 #endif
 
-StepDetector::StepDetector(const StepDetectorSettings& settings) : settings_(settings) { reset(); }
+StepDetector::StepDetector(const StepDetectorSettings& settings) : settings_(settings) {
+  settings_.user_height_m = StepDetectorSettings{}.user_height_m;
+  set_user_height_m(settings.user_height_m);
+  reset();
+}
 
 void StepDetector::reset() {
   state_ = StepCounterState{};
@@ -187,7 +191,9 @@ void StepDetector::reset() {
 }
 
 void StepDetector::set_user_height_m(float height_m) {
-  if (height_m > 0.0f) settings_.user_height_m = height_m;
+  // A height that is no person's would make the distance go back or stop
+  // being a number.
+  if (height_m > 0.0f && std::isfinite(height_m)) settings_.user_height_m = height_m;
 }
 
 void StepDetector::configure_filters(float dt_s) {
@@ -270,11 +276,16 @@ void StepDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
     x = lin.z;
     vertical_energy_ += energy_k_ * (lin.z * lin.z - vertical_energy_);
     horizontal_energy_ += energy_k_ * (lin.x * lin.x + lin.y * lin.y - horizontal_energy_);
-    const Vec3& w = frame.sample->gyro_rps;
-    rotation_energy_ += energy_k_ * (w.x * w.x + w.y * w.y + w.z * w.z - rotation_energy_);
+    // A sample without a gyroscope (the vertical signal forced on an
+    // accelerometer-only one) carries no rate: its gyro_rps is nobody's
+    // reading and adds nothing to the rotation or the swing.
+    if (frame.sample->has_gyro) {
+      const Vec3& w = frame.sample->gyro_rps;
+      rotation_energy_ += energy_k_ * (w.x * w.x + w.y * w.y + w.z * w.z - rotation_energy_);
 #if KINEMA_WITH_ATTITUDE
-    swing_.add(w);
+      swing_.add(w);
 #endif
+    }
   } else {
     Vec3 a = frame.sample->accel_mps2;
     if (clip_axes_) {
