@@ -42,6 +42,10 @@ void top_eigenvalues(float a, float b, float c, float d, float e, float f, float
   l2 = 3.0f * q - l1 - l3;
 }
 
+float median_of_three(float a, float b, float c) {
+  return std::fmax(std::fmin(a, b), std::fmin(std::fmax(a, b), c));
+}
+
 }  // namespace
 
 const GestureDetector::Lobe& GestureDetector::AxisTrack::kept_lobe(int i) const {
@@ -60,6 +64,7 @@ void GestureDetector::reset() {
   background_still_sq_ = background_before_sq_ = 0.0f;
   lp_dt_s_ = 0.0f;
   stream_s_ = 0.0f;
+  held_ = 0;
   for (AxisTrack& a : axes_) a = AxisTrack{};
   active_ = spent_ = false;
   episode_s_ = loud_s_ = quiet_s_ = idle_s_ = 0.0f;
@@ -292,6 +297,24 @@ void GestureDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   // one the high-pass alone removes it.
   Vec3 a = frame.sample->accel_mps2;
   if (frame.fused) a -= frame.gravity_device_mps2;
+  if (held_ < kStartSamples - 1) {
+    held_accel_mps2_[held_++] = a;
+    return;
+  }
+  if (held_ == kStartSamples - 1) {
+    // The high-pass starts from the median of the stream's first samples, so
+    // that one bad sample cannot set its level (a first reading several
+    // m/s^2 off the next ones would otherwise ring through the first time
+    // constant as a burst of its own); the held samples only set that level.
+    // The background starts still, as the high-pass's output does.
+    for (int i = 0; i < 3; ++i) {
+      lp_[i].y = median_of_three(held_accel_mps2_[0][i], held_accel_mps2_[1][i], a[i]);
+      lp_[i].started = true;
+    }
+    background_.y = 0.0f;
+    background_.started = true;
+    held_ = kStartSamples;
+  }
   const float lin[3] = {a.x - lp_[0].update(a.x), a.y - lp_[1].update(a.y), a.z - lp_[2].update(a.z)};
   if (stream_s_ < highpass_tau_s()) stream_s_ += dt_s;  // only its settling matters
   const float magnitude_sq = lin[0] * lin[0] + lin[1] * lin[1] + lin[2] * lin[2];

@@ -8,7 +8,8 @@
 //     device is not a gesture), then a first-order 1 Hz high-pass on every
 //     axis (it removes gravity without a gyroscope and any residual tilt error
 //     with one). A hand gesture lives above 1 Hz; holding, tilting and the
-//     slow sway of handling below it.
+//     slow sway of handling below it. It starts from the median of the
+//     stream's first three samples, which no single bad reading can move.
 //  2. Every axis is cut into lobes: runs of one sign outside a dead band, each
 //     with its area (the velocity change it gives, m/s), its peak and length.
 //     A move is an acceleration lobe followed by an equal and opposite braking
@@ -219,6 +220,11 @@ class GestureDetector final : public Detector {
   float background_still_sq_ = 0.0f;   ///< background_ at the last sample inside the dead band, m^2/s^4
   float background_before_sq_ = 0.0f;  ///< background_still_sq_ as the episode began, m^2/s^4
   float lp_dt_s_ = 0.0f;
+  /// Samples that start the high-pass from their median: the fewest whose
+  /// median no single sample can move.
+  static constexpr int kStartSamples = 3;
+  Vec3 held_accel_mps2_[kStartSamples - 1];  ///< the stream's first samples, until the median is taken
+  int held_ = 0;  ///< of them seen since the stream (re)started (kStartSamples once started)
   float stream_s_ = 0.0f;  ///< time since the stream (re)started, counted up to the high-pass's time constant
   AxisTrack axes_[3];
   bool active_ = false;

@@ -20,13 +20,15 @@ namespace {
 constexpr double kMinShakeInShakeFilesPct = 98.0;
 /// % of the other files with a shake [0.6] (goal <= 2).
 constexpr double kMaxShakeInOtherFilesPct = 1.5;
-/// Worst single move: % of files whose first flick has the class's direction [90.6] (goal >= 95).
-constexpr double kMinWorstMovePct = 90.0;
-/// % of pick_up files with a flick [8.2] (goal <= 10). Was 19.0 [18.4]:
+/// Worst single move: % of files whose first flick has the class's direction [92.1] (goal >= 95).
+/// Was 90.0 [90.6]: the high-pass's median start finds move_away-z0930 (93.8).
+constexpr double kMinWorstMovePct = 92.0;
+/// % of pick_up files with a flick [6.1] (goal <= 10). Was 19.0 [18.4]:
 /// flick_outer_lobe_fraction takes the five pick-ups whose lobes reverse the
-/// velocity twice (lobes both before the push and after the brake); one
-/// file more is 10.2.
-constexpr double kMaxPickUpFlickPct = 9.0;
+/// velocity twice (lobes both before the push and after the brake); then 9.0
+/// [8.2]: the high-pass's median start takes pick_up-z0316. One file more
+/// is 8.2.
+constexpr double kMaxPickUpFlickPct = 7.0;
 /// % of circle files with a flick [10.3] (goal <= 10).
 constexpr double kMaxCircleFlickPct = 11.0;
 /// False gestures per 10 minutes of Oxford walking [0.71] (goal <= 1).

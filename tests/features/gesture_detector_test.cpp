@@ -310,8 +310,8 @@ int count(const std::vector<Event>& ev, GestureKind kind) {
 TEST(GestureDetector, RecordingThatBeginsMidShakeIsAShake) {
   // 0.4 s of a 5 Hz, 25 m/s^2 shake along z, the recording starting an
   // eighth of a cycle in and stopping mid-swing (as wiimote-gestures'
-  // shortest shake). The high-pass starts from the first sample, so the
-  // first half-cycle keeps a fifth of its area; with the last one cut too,
+  // shortest shake). The high-pass starts from the first samples' level, so
+  // the first half-cycle keeps a fifth of its area; with the last one cut too,
   // only two whole half-cycles remain. Cut lobes count on their peaks.
   const auto ev = run_recording([](float t) {
     return Vec3{0.0f, 0.0f, kG + 25.0f * std::sin(2.0f * kPi * 5.0f * t + kPi / 4.0f)};
@@ -330,6 +330,29 @@ TEST(GestureDetector, RecordingThatBeginsMidMoveIsStillAFlick) {
   }, 1.5f);
   EXPECT_EQ(count(ev, GestureKind::kShake), 0);
   EXPECT_EQ(count(ev, GestureKind::kFlick), 1);
+}
+
+TEST(GestureDetector, OneBadFirstSampleIsNoBurst) {
+  // The first reading 7 m/s^2 short on z, the ones after at rest (as
+  // move_away_from_screen-z0930 opens: 3.4, then 10-12 m/s^2), and a move
+  // along +y right after. Started from that sample, the high-pass reads a
+  // 7 m/s^2 step decaying over its time constant: a burst of its own, just
+  // before the move, which the move then does not stand out from (and the
+  // move is lost). From the median of the first three samples the stream is
+  // still until the move, found alone and along +y.
+  const auto still_then_move = [](float t) {
+    Vec3 a = kGravityHeld + move(t, 1, 1.0f, 12.0f, 0.5f);
+    if (t == 0.0f) a.z -= 7.0f;
+    return a;
+  };
+  const auto ev = run_recording(still_then_move, 2.0f);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].gesture.kind, GestureKind::kFlick);
+  EXPECT_EQ(ev[0].gesture.direction, Direction::kPosY);
+  EXPECT_NEAR(ev[0].t_us * 1e-6, 0.5, 0.1);
+  // Still throughout but for that sample: nothing at all.
+  EXPECT_TRUE(run_recording([](float t) { return t == 0.0f ? kGravityHeld - Vec3{0.0f, 0.0f, 7.0f} : kGravityHeld; },
+                            2.0f).empty());
 }
 
 TEST(GestureDetector, PushBrakeWithDecayingRingingIsOneFlickNoShake) {
