@@ -221,6 +221,9 @@ bool GestureDetector::flick_direction(Direction& out) const {
     if (axis.lobes[i].area_mps > axis.lobes[largest].area_mps) largest = i;
   }
   const Lobe& main = axis.lobes[largest];
+  if (main.area_mps < settings_.flick_min_velocity_over_background_s * std::sqrt(background_before_sq_)) {
+    return false;  // no more than the background's own jitter would give
+  }
   if (!(main.length_s > 0.0f) ||
       main.area_mps / (main.length_s * main.length_s) < settings_.flick_min_quickness_mps3 * scale_) {
     return false;

@@ -30,7 +30,8 @@
 //       settling after the stream began, or still open when it ended) counts
 //       on its peak alone: the recording took its area, not the hand;
 //     - flick: a single push-brake pair dominated by one axis: after a quiet
-//       spell (walking and handling never give one), at most
+//       spell (walking and handling never give one), standing out from the
+//       background before it (its velocity change against that RMS), at most
 //       `flick_max_lobes` significant lobes on the dominant axis, at most
 //       `flick_max_cross_lobes` as large on any other axis (a circle draws a
 //       full cycle on two axes in quadrature), quick (the largest lobe's
@@ -90,12 +91,25 @@ struct GestureDetectorSettings {
   /// a step's burst does not from the last step's). Default 0.5.
   float flick_standout_ratio = 0.5f;
   /// Flick: largest RMS |linear acceleration| between episodes before it,
-  /// m/s^2: a flick starts from a hand holding the device fairly still; a
-  /// walking body keeps shaking it below the trigger. Taken as it was at the
-  /// last sample inside the lobe dead band before the trigger: a move's
-  /// smooth start (up to a few tenths of a second just under the trigger) is
-  /// the move, not its background. Default 1.
-  float flick_max_background_mps2 = 1.0f;
+  /// m/s^2, a hard ceiling: a flick starts from a hand holding the device
+  /// fairly still; a walking body keeps shaking it below the trigger. Taken
+  /// as it was at the last sample inside the lobe dead band before the
+  /// trigger: a move's smooth start (up to a few tenths of a second just
+  /// under the trigger) is the move, not its background. Below it the move
+  /// must also stand out from that background
+  /// (flick_min_velocity_over_background_s). Default 1.1 (1.0 before that
+  /// test; at 1.25 BROAD's tapping trial, 1.24, gives a flick).
+  float flick_max_background_mps2 = 1.1f;
+  /// Flick: smallest velocity change of the largest lobe on the dominant
+  /// axis (m/s) per m/s^2 of that background RMS, s. The jitter of a walking
+  /// or handled device (RMS b, about sqrt(2) b in each half-cycle of a step
+  /// of 0.25-0.5 s) changes the velocity by 0.2-0.45 b s in a lobe, and a
+  /// burst of it above the trigger by not much more; a deliberate move
+  /// changes it by several times that. 0 turns the test off. Default 0.8 (on
+  /// wiimote-gestures every class's first flicks are at 1.22 s or more but
+  /// move_away-z0942, 0.88; the walking and BROAD flicks below the ceiling
+  /// at 0.07-0.70 but two, 1.17 and 10.4).
+  float flick_min_velocity_over_background_s = 0.8f;
   /// Flick: averaging time of that background, s. Default 1.
   float flick_background_tau_s = 1.0f;
   /// Flick: longest episode (above the trigger), s. Default 1.5.

@@ -31,8 +31,10 @@ constexpr double kMinWorstMovePct = 92.0;
 constexpr double kMaxPickUpFlickPct = 7.0;
 /// % of circle files with a flick [10.3] (goal <= 10).
 constexpr double kMaxCircleFlickPct = 11.0;
-/// False gestures per 10 minutes of Oxford walking [0.71] (goal <= 1).
-constexpr double kMaxWalkFalsePer10Min = 0.9;
+/// False gestures per 10 minutes of Oxford walking [0.16] (goal <= 1). Was
+/// 0.9 [0.71]: flick_min_velocity_over_background_s takes 7 of the 9; one
+/// more is 0.24.
+constexpr double kMaxWalkFalsePer10Min = 0.2;
 
 const std::string kGestures = KINEMA_DATA_DIR "/wiimote-gestures";
 const std::string kWalks = KINEMA_DATA_DIR "/oxford-steps";

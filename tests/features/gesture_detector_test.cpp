@@ -177,7 +177,7 @@ TEST(GestureDetector, SmoothStartUnderTheTriggerIsNotTheBackground) {
     return 2.5f * std::fmax(0.0f, 1.0f - (t - 1.9f) / 0.2f);
   };
   GestureDetector d;
-  const auto ev = run(d, highpassed_y(lin), 3.5f);
+  const auto ev = run(d, highpassed_y(lin), 5.5f);
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_EQ(ev[0].gesture.kind, GestureKind::kFlick);
   EXPECT_EQ(ev[0].gesture.direction, Direction::kPosY);
@@ -189,7 +189,7 @@ TEST(GestureDetector, SmoothStartUnderTheTriggerIsNotTheBackground) {
   const auto tremble = [&](float t) {
     return smooth(t) + Vec3{t < 1.6f ? 2.5f * std::sin(2.0f * kPi * 3.0f * t) : 0.0f, 0.0f, 0.0f};
   };
-  EXPECT_TRUE(run(shaky, tremble, 3.5f).empty());
+  EXPECT_TRUE(run(shaky, tremble, 5.5f).empty());
 }
 
 /// Consecutive half-sine lobes of alternating sign starting at t0 (the first
@@ -201,6 +201,41 @@ float lobes(float t, float t0, const std::vector<float>& peaks, const std::vecto
     start += lengths[i];
   }
   return 0.0f;
+}
+
+TEST(GestureDetector, FlickStandsOutFromTheBackground) {
+  // A device jittering in a hand or a pocket: 5 Hz circles in the x-z plane
+  // of RMS `rms` (inside the lobe dead band, so no lobes of their own), and a
+  // burst along +y at 4 s. A sharp tap (10 m/s^2 for 0.05 s, a 4 m/s^2
+  // rebound) changes the velocity by 0.32 m/s: a flick from a still hand,
+  // none from 0.9 m/s^2 of jitter (0.35 s of it), where the move of a whole
+  // arm (15 m/s^2 over 0.3 s, 1.4 m/s) still is one, up to the background's
+  // ceiling of 1.1 m/s^2.
+  const auto burst_in_jitter = [](float rms, bool tap) {
+    return [=](float t) {
+      const float w = 2.0f * kPi * 5.0f;
+      // (0.98: the 1 Hz high-pass's gain at 5 Hz)
+      Vec3 a = Vec3{rms * std::sin(w * t), 0.0f, rms * std::cos(w * t)} / 0.98f;
+      if (!tap) return a + move(t, 1, 1.0f, 15.0f, 4.0f, 0.3f);
+      const float u = t - 4.0f;
+      if (u >= 0.0f && u < 0.05f) a.y = 10.0f * std::sin(kPi * u / 0.05f);
+      if (u >= 0.05f && u < 0.1f) a.y = -4.0f * std::sin(kPi * (u - 0.05f) / 0.05f);
+      return a;
+    };
+  };
+  const auto flicks_plus_y = [](const std::vector<Event>& ev) {
+    return ev.size() == 1 && ev[0].gesture.kind == GestureKind::kFlick && ev[0].gesture.direction == Direction::kPosY;
+  };
+  GestureDetector still_tap, jitter_tap, still_move, jitter_move, more_jitter_move, loud_move;
+  EXPECT_TRUE(flicks_plus_y(run(still_tap, burst_in_jitter(0.0f, true), 5.5f)));
+  EXPECT_TRUE(run(jitter_tap, burst_in_jitter(0.9f, true), 5.5f).empty());
+  EXPECT_TRUE(flicks_plus_y(run(jitter_move, burst_in_jitter(0.9f, false), 5.5f)));
+  EXPECT_TRUE(flicks_plus_y(run(more_jitter_move, burst_in_jitter(1.05f, false), 5.5f)));
+  EXPECT_TRUE(run(loud_move, burst_in_jitter(1.2f, false), 5.5f).empty());  // past the ceiling
+  GestureDetectorSettings off;
+  off.flick_min_velocity_over_background_s = 0.0f;
+  GestureDetector no_test(off);
+  EXPECT_TRUE(flicks_plus_y(run(no_test, burst_in_jitter(0.9f, true), 5.5f)));
 }
 
 TEST(GestureDetector, LobesBothBeforeThePushAndAfterTheBrakeAreNoFlick) {
