@@ -288,6 +288,26 @@ void GestureDetector::finish_episode(EventSink& sink, int64_t t_emit_us) {
   }
 }
 
+bool GestureDetector::start_from_median(const Vec3& a) {
+  if (held_ < kStartSamples - 1) {
+    held_accel_mps2_[held_++] = a;
+    return false;
+  }
+  // The high-pass starts from the median of the stream's first samples, so
+  // that one bad sample cannot set its level (a first reading several m/s^2
+  // off the next ones would otherwise ring through the first time constant
+  // as a burst of its own); the held samples only set that level. The
+  // background starts still, as the high-pass's output does.
+  for (int i = 0; i < 3; ++i) {
+    lp_[i].y = median_of_three(held_accel_mps2_[0][i], held_accel_mps2_[1][i], a[i]);
+    lp_[i].started = true;
+  }
+  background_.y = 0.0f;
+  background_.started = true;
+  held_ = kStartSamples;
+  return true;
+}
+
 void GestureDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   const float dt_s = frame.dt_s;
   if (!(dt_s > 0.0f) || frame.sample == nullptr) return;
@@ -300,24 +320,7 @@ void GestureDetector::on_imu(const ImuFrame& frame, EventSink& sink) {
   // one the high-pass alone removes it.
   Vec3 a = frame.sample->accel_mps2;
   if (frame.fused) a -= frame.gravity_device_mps2;
-  if (held_ < kStartSamples - 1) {
-    held_accel_mps2_[held_++] = a;
-    return;
-  }
-  if (held_ == kStartSamples - 1) {
-    // The high-pass starts from the median of the stream's first samples, so
-    // that one bad sample cannot set its level (a first reading several
-    // m/s^2 off the next ones would otherwise ring through the first time
-    // constant as a burst of its own); the held samples only set that level.
-    // The background starts still, as the high-pass's output does.
-    for (int i = 0; i < 3; ++i) {
-      lp_[i].y = median_of_three(held_accel_mps2_[0][i], held_accel_mps2_[1][i], a[i]);
-      lp_[i].started = true;
-    }
-    background_.y = 0.0f;
-    background_.started = true;
-    held_ = kStartSamples;
-  }
+  if (held_ != kStartSamples && !start_from_median(a)) return;
   const float lin[3] = {a.x - lp_[0].update(a.x), a.y - lp_[1].update(a.y), a.z - lp_[2].update(a.z)};
   if (stream_s_ < highpass_tau_s()) stream_s_ += dt_s;  // only its settling matters
   const float magnitude_sq = lin[0] * lin[0] + lin[1] * lin[1] + lin[2] * lin[2];

@@ -208,6 +208,9 @@ class GestureDetector final : public Detector {
     int kept() const { return count < kMaxLobes ? count : kMaxLobes; }
   };
 
+  /// Holds the stream's first samples; at the kStartSamples-th starts the
+  /// high-pass from their median and returns true (false while holding).
+  bool start_from_median(const Vec3& a);
   void track_lobe(AxisTrack& axis, float a_mps2, float dt_s);
   void close_lobe(AxisTrack& axis);
   void start_episode(int64_t t_us);
