@@ -8,7 +8,8 @@
 //     device is not a gesture), then a first-order 1 Hz high-pass on every
 //     axis (it removes gravity without a gyroscope and any residual tilt error
 //     with one). A hand gesture lives above 1 Hz; holding, tilting and the
-//     slow sway of handling below it.
+//     slow sway of handling below it. It starts from the median of the
+//     stream's first three samples, which no single bad reading can move.
 //  2. Every axis is cut into lobes: runs of one sign outside a dead band, each
 //     with its area (the velocity change it gives, m/s), its peak and length.
 //     A move is an acceleration lobe followed by an equal and opposite braking
@@ -29,7 +30,8 @@
 //       settling after the stream began, or still open when it ended) counts
 //       on its peak alone: the recording took its area, not the hand;
 //     - flick: a single push-brake pair dominated by one axis: after a quiet
-//       spell (walking and handling never give one), at most
+//       spell (walking and handling never give one), standing out from the
+//       background before it (its velocity change against that RMS), at most
 //       `flick_max_lobes` significant lobes on the dominant axis, at most
 //       `flick_max_cross_lobes` as large on any other axis (a circle draws a
 //       full cycle on two axes in quadrature), quick (the largest lobe's
@@ -92,12 +94,25 @@ struct GestureDetectorSettings {
   /// a step's burst does not from the last step's). Default 0.5.
   float flick_standout_ratio = 0.5f;
   /// Flick: largest RMS |linear acceleration| between episodes before it,
-  /// m/s^2: a flick starts from a hand holding the device fairly still; a
-  /// walking body keeps shaking it below the trigger. Taken as it was at the
-  /// last sample inside the lobe dead band before the trigger: a move's
-  /// smooth start (up to a few tenths of a second just under the trigger) is
-  /// the move, not its background. Default 1.
-  float flick_max_background_mps2 = 1.0f;
+  /// m/s^2, a hard ceiling: a flick starts from a hand holding the device
+  /// fairly still; a walking body keeps shaking it below the trigger. Taken
+  /// as it was at the last sample inside the lobe dead band before the
+  /// trigger: a move's smooth start (up to a few tenths of a second just
+  /// under the trigger) is the move, not its background. Below it the move
+  /// must also stand out from that background
+  /// (flick_min_velocity_over_background_s). Default 1.1 (1.0 before that
+  /// test; at 1.25 BROAD's tapping trial, 1.24, gives a flick).
+  float flick_max_background_mps2 = 1.1f;
+  /// Flick: smallest velocity change of the largest lobe on the dominant
+  /// axis (m/s) per m/s^2 of that background RMS, s. The jitter of a walking
+  /// or handled device (RMS b, about sqrt(2) b in each half-cycle of a step
+  /// of 0.25-0.5 s) changes the velocity by 0.2-0.45 b s in a lobe, and a
+  /// burst of it above the trigger by not much more; a deliberate move
+  /// changes it by several times that. 0 turns the test off. Default 0.8 (on
+  /// wiimote-gestures every class's first flicks are at 1.22 s or more but
+  /// move_away-z0942, 0.88; the walking and BROAD flicks below the ceiling
+  /// at 0.07-0.70 but two, 1.17 and 10.4).
+  float flick_min_velocity_over_background_s = 0.8f;
   /// Flick: averaging time of that background, s. Default 1.
   float flick_background_tau_s = 1.0f;
   /// Flick: longest episode (above the trigger), s. Default 1.5.
@@ -196,6 +211,9 @@ class GestureDetector final : public Detector {
     int kept() const { return count < kMaxLobes ? count : kMaxLobes; }
   };
 
+  /// Holds the stream's first samples; at the kStartSamples-th starts the
+  /// high-pass from their median and returns true (false while holding).
+  bool start_from_median(const Vec3& a);
   void track_lobe(AxisTrack& axis, float a_mps2, float dt_s);
   void close_lobe(AxisTrack& axis);
   void start_episode(int64_t t_us);
@@ -222,6 +240,11 @@ class GestureDetector final : public Detector {
   float background_still_sq_ = 0.0f;   ///< background_ at the last sample inside the dead band, m^2/s^4
   float background_before_sq_ = 0.0f;  ///< background_still_sq_ as the episode began, m^2/s^4
   float lp_dt_s_ = 0.0f;
+  /// Samples that start the high-pass from their median: the fewest whose
+  /// median no single sample can move.
+  static constexpr int kStartSamples = 3;
+  Vec3 held_accel_mps2_[kStartSamples - 1];  ///< the stream's first samples, until the median is taken
+  int held_ = 0;  ///< of them seen since the stream (re)started (kStartSamples once started)
   float stream_s_ = 0.0f;  ///< time since the stream (re)started, counted up to the high-pass's time constant
   AxisTrack axes_[3];
   bool active_ = false;
