@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "engine/positive_finite.hpp"
+
 namespace kinema {
 namespace {
 constexpr float kUsPerS = 1e6f;
@@ -293,7 +295,7 @@ void ActivityClassifier::filter_step() {
     belief_[j] = predicted[j] * likelihood;
     sum += belief_[j];
   }
-  if (!(sum > 0.0f) || !std::isfinite(sum)) {
+  if (!positive_finite(sum)) {
     // Only a zero floor with a zero-probability row can get here: start over.
     for (int j = 0; j < k; ++j) belief_[j] = model_->class_prior[j];
     return;

@@ -24,6 +24,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "engine/positive_finite.hpp"
+
 namespace kinema {
 
 constexpr int kMaxActivityClasses = 16;
@@ -159,7 +161,7 @@ inline bool activity_model_valid(const ActivityModel& m, uint16_t feature_count)
   if (m.class_weights != nullptr) {
     // Positive and finite: they scale probabilities that are then renormalised.
     for (uint16_t i = 0; i < m.class_count; ++i) {
-      if (!(m.class_weights[i] > 0.0f && std::isfinite(m.class_weights[i]))) return false;
+      if (!positive_finite(m.class_weights[i])) return false;
     }
   }
   if (m.transitions != nullptr) {

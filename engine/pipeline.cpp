@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/attitude.hpp"
+#include "engine/positive_finite.hpp"
 
 namespace kinema {
 namespace {
@@ -53,7 +54,6 @@ Pipeline::Pipeline(const PipelineSettings& settings)
   // AltitudeSettings): an infinite rate would make the nominal interval 0 us
   // (every interval a gap), a fallback rate of 0 the first period infinite,
   // a reference that is not a positive pressure every altitude NaN.
-  const auto positive_finite = [](float x) { return x > 0.0f && std::isfinite(x); };
   if (!positive_finite(settings_.imu_rate_hz)) settings_.imu_rate_hz = 0.0f;
   if (!positive_finite(settings_.fallback_rate_hz)) {
     settings_.fallback_rate_hz = PipelineStreamSettings{}.fallback_rate_hz;

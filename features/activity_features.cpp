@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "engine/positive_finite.hpp"
+
 namespace kinema {
 namespace {
 
@@ -224,7 +226,7 @@ bool ActivityFeatures::fits(float rate_hz, float window_s, float hop_s) {
 
 void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   settings_ = settings;
-  float rate_hz = settings.rate_hz > 0.0f && std::isfinite(settings.rate_hz) ? settings.rate_hz
+  float rate_hz = positive_finite(settings.rate_hz) ? settings.rate_hz
                                                                               : ActivityFeatureSettings{}.rate_hz;
   rate_hz = std::fmin(std::fmax(rate_hz, kMinRateHz), kMaxRateHz);
   settings_.rate_hz = rate_hz;

@@ -5,6 +5,7 @@
 
 #include "engine/attitude.hpp"
 #include "engine/fast_math.hpp"
+#include "engine/positive_finite.hpp"
 
 namespace kinema {
 namespace {
@@ -193,7 +194,7 @@ void StepDetector::reset() {
 void StepDetector::set_user_height_m(float height_m) {
   // A height that is no person's would make the distance go back or stop
   // being a number.
-  if (height_m > 0.0f && std::isfinite(height_m)) settings_.user_height_m = height_m;
+  if (positive_finite(height_m)) settings_.user_height_m = height_m;
 }
 
 void StepDetector::configure_filters(float dt_s) {
