@@ -75,6 +75,7 @@ void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
     filter_ = settings_.use_transitions && m->transitions != nullptr;
     class_weights_ = settings_.class_weights != nullptr ? settings_.class_weights : m->class_weights;
     min_windows_ = settings_.min_windows != nullptr ? settings_.min_windows : m->min_windows;
+    lead_in_ = settings_.use_lead_in ? m->lead_in : nullptr;
     stagger_ = settings_.stagger_mlp_members && m->kind == ActivityModelKind::kMlp && activity_mlp_members(*m) > 1;
     stagger_state_.configure(static_cast<int>(activity_mlp_members(*m)), m->class_count);
   } else {
@@ -82,6 +83,7 @@ void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
     filter_ = false;
     class_weights_ = nullptr;
     min_windows_ = nullptr;
+    lead_in_ = nullptr;
   }
   evidence_exponent_ = settings_.evidence_exponent > 0.0f ? settings_.evidence_exponent
                        : model_ != nullptr && model_->evidence_exponent > 0.0f ? model_->evidence_exponent
@@ -118,6 +120,7 @@ void ActivityClassifier::restart_decision() {
   run_ = 0;
   run_confidence_sum_ = 0.0f;
   run_start_us_ = 0;
+  run_centre_us_ = 0;
   last_report_us_ = 0;
   windows_ = 0;
   stagger_state_.reset();
@@ -259,11 +262,19 @@ void ActivityClassifier::decide_slot(int64_t t_centre_us, int64_t t_emit_us, Eve
     // though not before the last event (events stay in time order).
     if (best == window_best_ && window_run_start_us_ < run_start_us_) run_start_us_ = window_run_start_us_;
     if (run_start_us_ < last_event_t_us_) run_start_us_ = last_event_t_us_;
+    run_centre_us_ = t_centre_us - smoothing_delay_us_;
   }
   ++run_;
   run_confidence_sum_ += decided[best];
   const bool held = min_windows_ != nullptr && current_ != kNone && windows_in_force_ < min_windows_[current_];
   if (run_ >= settings_.confirm_windows && !held) {
+    const int lead_in = current_ == kNone && lead_in_ != nullptr ? lead_in_[best] : ActivityModel::kNoLeadIn;
+    if (lead_in != ActivityModel::kNoLeadIn) {
+      // The stream's first activity is a transition: the stream began in the
+      // state it leaves, up to where the windows saw the transition.
+      emit(run_start_us_, t_emit_us, lead_in, decided[lead_in], sink);
+      if (run_centre_us_ > run_start_us_) run_start_us_ = run_centre_us_;
+    }
     current_ = best;
     windows_in_force_ = 0;
     current_confidence_ = run_confidence_sum_ / static_cast<float>(run_);

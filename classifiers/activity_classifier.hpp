@@ -22,7 +22,11 @@
 // for evidence to pile up), from the first window of that run; never before
 // the previous event; the very first
 // activity after a start or a hole the features cannot bridge is dated to the first sample, since its
-// windows cover the stream from there. `t_emit` is the sample that completed
+// windows cover the stream from there — unless the model gives that class a
+// lead-in (ActivityModel::lead_in: the class is a transition, and the stream
+// began in the state it leaves): then the lead-in is reported from the first
+// sample and the class from the centre of the first window of its run (with
+// confirm_windows 1, the deciding window). `t_emit` is the sample that completed
 // the deciding window, so t_emit - t is the decision latency.
 //
 // Core rules: fixed-size state, no heap; the model is not owned (flash data
@@ -113,6 +117,15 @@ struct ActivityClassifierSettings {
   /// cross-validation scores both (`mlp xK staggered` and `mlp xK`).
   /// Default true.
   bool stagger_mlp_members = true;
+  /// When the first activity after a stream start (or a hole the features
+  /// cannot bridge) is a class the model gives a lead-in
+  /// (ActivityModel::lead_in), report the lead-in from the first sample
+  /// (confidence: its probability in the deciding window, mostly low: that
+  /// window already holds the transition) and then the class from the centre
+  /// of the first window of its run, both with the deciding sample's t_emit;
+  /// false: the class from the first sample, as for a model without
+  /// lead-ins. Default true.
+  bool use_lead_in = true;
 };
 
 class ActivityClassifier final : public Detector {
@@ -173,6 +186,7 @@ class ActivityClassifier final : public Detector {
   const ActivityModel* model_ = nullptr;
   const float* class_weights_ = nullptr;  ///< the settings' or the model's; nullptr = none
   const uint8_t* min_windows_ = nullptr;  ///< the settings' or the model's; nullptr = none
+  const int8_t* lead_in_ = nullptr;       ///< the model's when use_lead_in; nullptr = none
   ActivityFeatures features_;
   bool stagger_ = false;  ///< one MLP member per window (stagger_mlp_members, an ensemble)
   MlpMemberStagger stagger_state_;
@@ -199,6 +213,7 @@ class ActivityClassifier final : public Detector {
   int run_ = 0;
   float run_confidence_sum_ = 0.0f;
   int64_t run_start_us_ = 0;
+  int64_t run_centre_us_ = 0;  ///< centre of the run's first window, less the smoothing delay
   int64_t last_report_us_ = 0;
   uint32_t windows_ = 0;
   int64_t stream_start_us_ = INT64_MIN;  ///< features' stream start seen last

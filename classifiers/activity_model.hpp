@@ -118,8 +118,20 @@ struct ActivityModel {
   const uint8_t* min_windows = nullptr;
 
   /// kMlp: nets averaged (1 to kMaxMlpMembers), all with layer_sizes; 0 = 1.
-  /// Last, so that the C++ source of a model without it stays as it was.
+  /// After the fields above, so that the C++ source of a model without it
+  /// stays as it was.
   uint8_t mlp_members = 0;
+
+  /// class_count lead-in classes, learned from the training labels: a class
+  /// c that is a transition out of one state (standing_up: from seated) gets
+  /// that state p as lead_in[c]; when the first activity a stream reports
+  /// (after its start or a hole the features cannot bridge) is c, the stream
+  /// began in p, so the classifier reports p from the first sample and c
+  /// from the centre of the window that began c's run, instead of c from the
+  /// first sample. kNoLeadIn (-1) = none for that class; nullptr = none at
+  /// all (a model file without the record). Last, for the same reason.
+  const int8_t* lead_in = nullptr;
+  static constexpr int8_t kNoLeadIn = -1;
 };
 
 /// Nets an MLP model averages (ActivityModel::mlp_members, 0 read as 1).
@@ -139,6 +151,7 @@ inline uint32_t activity_model_bytes(const ActivityModel& m) {
   if (m.transitions != nullptr) bytes += (m.class_count + 1u) * m.class_count * static_cast<uint32_t>(sizeof(float));
   if (m.class_weights != nullptr) bytes += m.class_count * static_cast<uint32_t>(sizeof(float));
   if (m.min_windows != nullptr) bytes += m.class_count;
+  if (m.lead_in != nullptr) bytes += m.class_count;
   if (m.kind == ActivityModelKind::kMlp && m.layer_sizes != nullptr) {
     bytes += (m.layer_count + 1u) * static_cast<uint32_t>(sizeof(uint16_t));
     bytes += m.weight_count * static_cast<uint32_t>(sizeof(float));
@@ -158,6 +171,13 @@ inline bool activity_model_valid(const ActivityModel& m, uint16_t feature_count)
     if (m.labels[i] == nullptr) return false;
   }
   if ((m.transitions == nullptr) != (m.class_prior == nullptr)) return false;
+  if (m.lead_in != nullptr) {
+    // Another class of the model, or none.
+    for (uint16_t c = 0; c < m.class_count; ++c) {
+      const int p = m.lead_in[c];
+      if (p != ActivityModel::kNoLeadIn && (p < 0 || p >= m.class_count || p == c)) return false;
+    }
+  }
   if (m.class_weights != nullptr) {
     // Positive and finite: they scale probabilities that are then renormalised.
     for (uint16_t i = 0; i < m.class_count; ++i) {

@@ -44,7 +44,7 @@ constexpr const char* kHelp =
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
     "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--stride N]\n"
     "         [--evidence LIST] [--class-weights] [--min-windows]\n"
-    "         [--fully-nested]\n"
+    "         [--fully-nested] [--no-lead-in]\n"
     "         [--hidden N[,N]] [--mlp-iterations N] [--mlp-method rprop|backprop]\n"
     "         [--mlp-members K] [--seed N]\n"
     "         [--drop-features NAMES] [--max-files N]\n"
@@ -101,6 +101,14 @@ constexpr const char* kHelp =
     "                    it has been in force that long (reported late, dated as before)\n"
     "  --fully-nested    with those: fold k's choice is made on out-of-fold rows of\n"
     "                    models trained without fold k too (K-1 more models per fold)\n"
+    "  --no-lead-in      derive no lead-in classes (ActivityModel::lead_in): by default\n"
+    "                    a class that no training recording starts in and whose\n"
+    "                    segments follow one other class's (at least 95 % of those\n"
+    "                    that follow another class's) gets that class as its lead-in,\n"
+    "                    derived from the training folds' labels in the CV and from\n"
+    "                    all of them for the model; the classifier then reports a\n"
+    "                    stream that opens in the class as the lead-in up to the\n"
+    "                    first window's centre\n"
     "  --drop-features NAMES  features (names as in the core, e.g.\n"
     "                    sway.yaw_rate_log_std) the model leaves out: trained on the\n"
     "                    others, it never reads them (features of another\n"
@@ -114,6 +122,7 @@ struct FileData {
   eval::TruthRows truth;
   training::TrainingSet windows;  ///< labelled windows only
   std::vector<int> sequence;      ///< class index of every window in time order, -1: none
+  std::vector<int> rows;          ///< class index of every row in time order, -1: none
 };
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -238,6 +247,7 @@ struct TrainOptions {
   std::vector<float> decodings;            ///< --evidence: exponents, 0 = off
   std::vector<std::string> dropped;        ///< --drop-features, split
   bool class_weights = false, min_windows = false, fully_nested = false;
+  bool lead_in = true;  ///< derive lead-in classes (not --no-lead-in)
   const char* nesting = " (nested)";  ///< how the tuned figures are labelled
   int folds = 5;
   size_t max_files = 0;  ///< 0: every file
@@ -256,6 +266,7 @@ int parse_options(Args& args, TrainOptions& o) {
   o.class_weights = args.flag("class-weights");
   o.min_windows = args.flag("min-windows");
   o.fully_nested = args.flag("fully-nested");
+  o.lead_in = !args.flag("no-lead-in");
   o.nesting = o.fully_nested ? " (fully nested)" : " (nested)";
   args.value("evidence", evidence_arg);
   args.value("out", o.out_path);
@@ -369,7 +380,34 @@ struct TrainingData {
     }
     return training::estimate_temporal_model(seqs, static_cast<int>(labels.size()), stride_hops);
   }
+
+  /// The lead-in classes the labels of every fold but `fold` give.
+  training::LeadIns lead_ins_of(int fold) const {
+    std::vector<const std::vector<int>*> rows;
+    for (const FileData& f : files) {
+      if (f.fold != fold) rows.push_back(&f.rows);
+    }
+    return training::derive_lead_ins(rows, static_cast<int>(labels.size()));
+  }
 };
+
+/// What derive_lead_ins found, one line: each class with a lead-in, with its
+/// counts, and the classes without.
+std::string lead_ins_text(const training::LeadIns& l, const std::vector<std::string>& labels) {
+  std::string with, without;
+  char buf[200];
+  for (size_t c = 0; c < labels.size(); ++c) {
+    if (l.lead_in[c] == ActivityModel::kNoLeadIn) {
+      without += (without.empty() ? "" : " ") + labels[c];
+      continue;
+    }
+    std::snprintf(buf, sizeof buf, "%s%s after %s (%d of %d segments after another class)", with.empty() ? "" : "; ",
+                  labels[c].c_str(), labels[static_cast<size_t>(l.lead_in[c])].c_str(), l.from_predecessor[c],
+                  l.followers[c]);
+    with += buf;
+  }
+  return (with.empty() ? std::string("none") : with) + (without.empty() ? "" : "; none for " + without);
+}
 
 /// Step 1: the windows of every file, from the core's features, labelled and
 /// dealt into folds by subject; prints the data summary. kExitOk or the exit
@@ -430,6 +468,10 @@ int load_windows(const TrainOptions& o, TrainingData& d) {
     FileData& f = d.files[i];
     f.fold = subject_fold[f.subject];
     f.windows.feature_count = ActivityFeatures::kFeatureCount;
+    for (const std::string& label : f.truth.label) {
+      const auto it = label_index.find(label);
+      f.rows.push_back(it == label_index.end() ? -1 : it->second);
+    }
     for (const auto& w : raw[i]) {
       const auto it = label_index.find(w.label);
       f.sequence.push_back(it == label_index.end() ? -1 : it->second);
@@ -559,6 +601,12 @@ TypeFolds train_folds(const TrainOptions& o, const TrainingData& d, training::Mo
                                                       : 0u)) *
                        static_cast<uint32_t>(sizeof(float));
       predict_fold(d, view, fold, t.oof);
+      if (o.lead_in) {
+        // From the training folds' labels, as the model's own from all of them.
+        const training::LeadIns lead_ins = d.lead_ins_of(fold);
+        if (lead_ins.any()) core->lead_in = lead_ins.lead_in;
+        std::printf("# fold %d lead-ins: %s\n", fold, lead_ins_text(lead_ins, d.labels).c_str());
+      }
       t.fold_models[static_cast<size_t>(fold)] = std::move(core);
       rows_scored = true;
     }
@@ -919,6 +967,15 @@ int train_and_write(const TrainOptions& o, const TrainingData& d, const std::vec
   core->class_weights = best.tuning.class_weights;
   core->min_windows = best.tuning.min_windows;
   add_comments(o, d, results, best, all.rows(), *core);
+  if (o.lead_in) {
+    const training::LeadIns lead_ins = d.lead_ins_of(-1);
+    if (lead_ins.any()) core->lead_in = lead_ins.lead_in;
+    const std::string text = lead_ins_text(lead_ins, d.labels);
+    std::printf("# lead-ins (every file's labels): %s\n", text.c_str());
+    core->comments.push_back("# lead-ins (every file's labels): " + text);
+  } else {
+    core->comments.push_back("# lead-ins: not derived (--no-lead-in)");
+  }
   std::string error;
   if (!training::save_activity_model(*core, o.out_path, error)) {
     std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());

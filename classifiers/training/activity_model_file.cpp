@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "features/activity_features.hpp"
 
@@ -82,6 +83,7 @@ const ActivityModel& HostActivityModel::view() {
   view_.class_weights = class_weights.empty() ? nullptr : class_weights.data();
   view_.min_windows = min_windows.empty() ? nullptr : min_windows.data();
   view_.mlp_members = mlp_members;
+  view_.lead_in = lead_in.empty() ? nullptr : lead_in.data();
   return view_;
 }
 
@@ -168,6 +170,15 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
       for (int h : holds) {
         if (h < 0 || h > UINT8_MAX) return fail("bad min_windows (0..255 windows)");
         m->min_windows.push_back(static_cast<uint8_t>(h));
+      }
+    } else if (key == "lead_in") {
+      std::vector<int> classes;
+      if (m->labels.empty() || !read_n(in, m->labels.size(), classes)) return fail("bad lead_in (after labels)");
+      for (int p : classes) {
+        if (p < ActivityModel::kNoLeadIn || p >= static_cast<int>(m->labels.size())) {
+          return fail("bad lead_in (a label index or -1)");
+        }
+        m->lead_in.push_back(static_cast<int8_t>(p));
       }
     } else if (key == "trees") {
       size_t trees = 0;
@@ -258,6 +269,11 @@ bool save_activity_model(HostActivityModel& m, const std::string& path, std::str
     for (uint8_t h : m.min_windows) out << ' ' << static_cast<int>(h);
     out << '\n';
   }
+  if (!m.lead_in.empty()) {
+    out << "lead_in";
+    for (int8_t p : m.lead_in) out << ' ' << static_cast<int>(p);
+    out << '\n';
+  }
   if (m.kind == ActivityModelKind::kMlp) {
     out << "mlp " << (m.layer_sizes.size() - 1);
     for (uint16_t s : m.layer_sizes) out << ' ' << s;
@@ -313,31 +329,40 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
   const auto num = [&](auto x) { o << x; };
   const auto flt = [&](float x) { o << cfloat(x); };
   std::string trees = "nullptr", offsets = "nullptr", classes = "nullptr", sizes = "nullptr", weights = "nullptr",
-              in_scale = "nullptr", out_scale = "nullptr", prior = "nullptr", transitions = "nullptr",
-              optional_fields;  // the fields after the temporal model, when the model has them
+              in_scale = "nullptr", out_scale = "nullptr", prior = "nullptr", transitions = "nullptr";
   if (!m.transitions.empty()) {
     array("float", "kClassPrior", m.class_prior, flt);
     array("float", "kTransitions", m.transitions, flt);
     prior = "kClassPrior";
     transitions = "kTransitions";
   }
+  // The fields after the temporal model, in ActivityModel's order, each its
+  // value or its default: only those up to the last one a model has are
+  // written, so that the source of a model without them stays as it was
+  // before they existed.
+  std::vector<std::pair<std::string, bool>> optional = {
+      {"nullptr", false}, {"nullptr", false}, {"0", false}, {"nullptr", false}};
+  const auto small_ints = [&](const char* type, const char* name, const auto& values) {
+    o << "inline constexpr " << type << ' ' << name << "[] = {";
+    for (size_t i = 0; i < values.size(); ++i) o << (i ? ", " : "") << static_cast<int>(values[i]);
+    o << "};\n";
+  };
   if (!m.class_weights.empty()) {
-    // Only a model with weights (or holds) names them: the source of one
-    // without stays as it was before the fields existed.
     array("float", "kClassWeights", m.class_weights, flt);
-    optional_fields = "    kClassWeights,\n";
+    optional[0] = {"kClassWeights", true};
   }
   if (!m.min_windows.empty()) {
-    o << "inline constexpr uint8_t kMinWindows[] = {";
-    for (size_t i = 0; i < m.min_windows.size(); ++i) o << (i ? ", " : "") << static_cast<int>(m.min_windows[i]);
-    o << "};\n";
-    optional_fields = (optional_fields.empty() ? std::string("    nullptr,\n") : optional_fields) + "    kMinWindows,\n";
+    small_ints("uint8_t", "kMinWindows", m.min_windows);
+    optional[1] = {"kMinWindows", true};
   }
-  if (m.mlp_members > 1) {
-    if (optional_fields.empty()) optional_fields = "    nullptr,\n";
-    if (m.min_windows.empty()) optional_fields += "    nullptr,\n";
-    optional_fields += "    " + std::to_string(m.mlp_members) + ",\n";
+  if (m.mlp_members > 1) optional[2] = {std::to_string(m.mlp_members), true};
+  if (!m.lead_in.empty()) {
+    small_ints("int8_t", "kLeadIn", m.lead_in);
+    optional[3] = {"kLeadIn", true};
   }
+  while (!optional.empty() && !optional.back().second) optional.pop_back();
+  std::string optional_fields;
+  for (const auto& field : optional) optional_fields += "    " + field.first + ",\n";
   if (m.kind == ActivityModelKind::kMlp) {
     array("uint16_t", "kLayerSizes", m.layer_sizes, num);
     array("float", "kWeights", m.weights, flt);

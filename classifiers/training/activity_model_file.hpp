@@ -19,6 +19,9 @@
 //                            probabilities (ActivityModel::class_weights)
 //   min_windows N...         (optional) one hold per label, classified windows
 //                            (ActivityModel::min_windows)
+//   lead_in P...             (optional) one per label: the index of its
+//                            lead-in class, -1 none (ActivityModel::lead_in);
+//                            a file without it: none
 //   trees T NODES            (forest, boost) then `offsets O...`, for boost
 //                            `classes C...`, then NODES lines `node F R V`
 //   mlp L SIZE...            (mlp) then `activation ALPHA BETA`, optionally
@@ -61,6 +64,7 @@ class HostActivityModel {
   std::vector<float> class_weights;  ///< ActivityModel::class_weights (empty: none)
   std::vector<uint8_t> min_windows;  ///< ActivityModel::min_windows (empty: none)
   uint8_t mlp_members = 0;  ///< ActivityModel::mlp_members (0: one net)
+  std::vector<int8_t> lead_in;  ///< ActivityModel::lead_in (empty: none)
   std::vector<std::string> comments;  ///< '#' lines: provenance, CV figures
 
   /// The core view of the arrays above; valid while this object lives and

@@ -439,6 +439,45 @@ TemporalModel estimate_temporal_model(const std::vector<const std::vector<int>*>
   return t;
 }
 
+bool LeadIns::any() const {
+  return std::any_of(lead_in.begin(), lead_in.end(), [](int8_t p) { return p != ActivityModel::kNoLeadIn; });
+}
+
+LeadIns derive_lead_ins(const std::vector<const std::vector<int>*>& rows, int class_count, double min_share) {
+  const size_t k = class_count < 0 ? 0 : static_cast<size_t>(class_count);
+  std::vector<int> after(k * k, 0);  // after[c * k + p]: c's segments that follow p's
+  LeadIns d;
+  d.first_segments.assign(k, 0);
+  for (const std::vector<int>* seq : rows) {
+    int last = -1;
+    for (int c : *seq) {
+      if (c < 0 || c >= class_count || c == last) continue;
+      if (last < 0) ++d.first_segments[static_cast<size_t>(c)];
+      else ++after[static_cast<size_t>(c) * k + static_cast<size_t>(last)];
+      last = c;
+    }
+  }
+  d.lead_in.assign(k, ActivityModel::kNoLeadIn);
+  d.followers.assign(k, 0);
+  d.predecessor.assign(k, -1);
+  d.from_predecessor.assign(k, 0);
+  for (size_t c = 0; c < k; ++c) {
+    const int* from = after.data() + c * k;
+    for (size_t p = 0; p < k; ++p) {
+      d.followers[c] += from[p];
+      if (from[p] > d.from_predecessor[c]) {
+        d.from_predecessor[c] = from[p];
+        d.predecessor[c] = static_cast<int>(p);
+      }
+    }
+    if (d.first_segments[c] == 0 && d.followers[c] > 0 &&
+        d.from_predecessor[c] >= min_share * static_cast<double>(d.followers[c])) {
+      d.lead_in[c] = static_cast<int8_t>(d.predecessor[c]);
+    }
+  }
+  return d;
+}
+
 std::unique_ptr<TrainedModel> train_model(ModelType type, const TrainingSet& data, int class_count,
                                           const TrainParams& params) {
   if (data.rows() == 0) throw std::runtime_error("no training windows");

@@ -109,6 +109,35 @@ struct TemporalModel {
 TemporalModel estimate_temporal_model(const std::vector<const std::vector<int>*>& sequences, int class_count,
                                       int stride);
 
+/// Share of a class's segments that must follow one other class for that
+/// class to be its lead-in (derive_lead_ins): "nearly always", leaving room
+/// for a few labelling slips without taking a mere majority for a rule.
+constexpr double kLeadInMinShare = 0.95;
+
+/// What derive_lead_ins found, per class.
+struct LeadIns {
+  std::vector<int8_t> lead_in;      ///< ActivityModel::lead_in: the class's lead-in, or kNoLeadIn
+  std::vector<int> first_segments;  ///< recordings whose first segment is the class
+  std::vector<int> followers;       ///< the class's segments that follow another class's
+  std::vector<int> predecessor;     ///< the class most of those follow (-1: none)
+  std::vector<int> from_predecessor;  ///< how many of them follow it
+  bool any() const;                 ///< whether some class has a lead-in
+};
+
+/// Lead-in classes (ActivityModel::lead_in) from the label rows of training
+/// recordings: `rows`, the class index of every labelled row of each
+/// recording in time order (-1: a label outside the model's classes). Rows
+/// of other labels are skipped over: the model never reports them, so a
+/// segment's predecessor is the last segment of a model class before it, and
+/// a recording's first segment its first of a model class. A segment is a
+/// run of one class. Class c gets lead-in p when
+///   (a) no recording's first segment is c (a stream can begin in it), and
+///   (b) at least kLeadInMinShare of c's segments that follow another
+///       segment follow p's (and at least one does);
+/// that is, c is entered from p and only from p: a transition out of p.
+LeadIns derive_lead_ins(const std::vector<const std::vector<int>*>& rows, int class_count,
+                        double min_share = kLeadInMinShare);
+
 std::unique_ptr<TrainedModel> train_model(ModelType type, const TrainingSet& data, int class_count,
                                           const TrainParams& params);
 

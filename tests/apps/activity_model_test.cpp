@@ -158,6 +158,26 @@ void expect_same_predictions(ModelType type, const TrainParams& p = quick_params
   const std::string held_src = activity_model_source(*held, "test_ns", "x.kam");
   EXPECT_NE(held_src.find("    nullptr,\n    kMinWindows,\n" + members_only + "};"), std::string::npos);
   EXPECT_NE(held_src.find("inline constexpr uint8_t kMinWindows[] = {0, 3, 10, 255};"), std::string::npos);
+  // Lead-ins likewise, last (the fields before them at their defaults when
+  // the model has none); a file without the record reads none.
+  EXPECT_TRUE(held->lead_in.empty());
+  EXPECT_EQ(held->view().lead_in, nullptr);
+  held->lead_in = {ActivityModel::kNoLeadIn, 0, ActivityModel::kNoLeadIn, 1};
+  ASSERT_TRUE(save_activity_model(*held, path, error)) << error;
+  auto led = load_activity_model(path, error);
+  ASSERT_TRUE(led) << error;
+  EXPECT_EQ(led->lead_in, held->lead_in);
+  ASSERT_NE(led->view().lead_in, nullptr);
+  EXPECT_EQ(led->view().lead_in[3], 1);
+  held->lead_in.clear();
+  EXPECT_EQ(activity_model_bytes(led->view()), activity_model_bytes(held->view()) + kClasses);
+  const std::string led_src = activity_model_source(*led, "test_ns", "x.kam");
+  EXPECT_NE(led_src.find("    nullptr,\n    kMinWindows,\n" + (members_only.empty() ? "    0,\n" : members_only) +
+                         "    kLeadIn,\n};"),
+            std::string::npos);
+  EXPECT_NE(led_src.find("inline constexpr int8_t kLeadIn[] = {-1, 0, -1, 1};"), std::string::npos);
+  led->lead_in[1] = 1;  // a class cannot lead into itself
+  EXPECT_FALSE(activity_model_valid(led->view(), kF));
   // Features the core cannot compute as the model says (pipeline_fuzz: a
   // rate of 1e9 Hz hung the features) are refused with the reason.
   held->features.rate_hz = 1e9f;
@@ -319,6 +339,41 @@ TEST(ActivityModelStagger, TheClassifierOnARecordingIsTheTrainersReplay) {
 
 // A file of one net has no `members` record and loads as one (the files
 // written before ensembles); an ensemble's carries its count.
+// The lead-in rule on label rows (classes 0-2, -1 a label outside them): a
+// class no recording starts in, whose segments nearly always follow one
+// other class's, gets that class.
+TEST(LeadIns, AClassEnteredOnlyFromOneOtherGetsIt) {
+  // 0 -> 2 -> 1 in every recording, 2 always after 0 (across rows of other
+  // labels, which are skipped), 1 after 2 or 0.
+  const std::vector<int> a = {0, 0, 2, 2, 1, 1, 0, 2, 1}, b = {-1, 0, -1, -1, 2, 1, 1, 0, 1};
+  LeadIns l = derive_lead_ins({&a, &b}, 3);
+  ASSERT_EQ(l.lead_in.size(), 3u);
+  EXPECT_EQ(l.lead_in[0], ActivityModel::kNoLeadIn);  // (a): recordings start in it
+  EXPECT_EQ(l.first_segments[0], 2);
+  EXPECT_EQ(l.lead_in[1], ActivityModel::kNoLeadIn);  // (b): after 2 three times, after 0 once
+  EXPECT_EQ(l.followers[1], 4);
+  EXPECT_EQ(l.lead_in[2], 0);  // after 0 all three times
+  EXPECT_EQ(l.from_predecessor[2], 3);
+  EXPECT_TRUE(l.any());
+  // (a) alone: a recording that opens in class 2 takes its lead-in away.
+  const std::vector<int> c = {2, 1};
+  EXPECT_EQ(derive_lead_ins({&a, &b, &c}, 3).lead_in[2], ActivityModel::kNoLeadIn);
+  // (b)'s edge: 19 of 20 segments after class 0 is 95 %, 18 of 20 is not.
+  std::vector<int> many;
+  for (int i = 0; i < 20; ++i) many.insert(many.end(), {1, i == 0 ? 1 : 0, 2});
+  // Each repeat: 1, then 0 (or 1 again, merged, in the first), then 2: 2 follows 0 19 times, 1 once.
+  EXPECT_EQ(derive_lead_ins({&many}, 3).lead_in[2], 0);
+  many[3 * 1 + 1] = 1;  // the second repeat's 2 now follows 1 as well
+  LeadIns edge = derive_lead_ins({&many}, 3);
+  EXPECT_EQ(edge.from_predecessor[2], 18);
+  EXPECT_EQ(edge.followers[2], 20);
+  EXPECT_EQ(edge.lead_in[2], ActivityModel::kNoLeadIn);
+  EXPECT_EQ(derive_lead_ins({&many}, 3, 0.9).lead_in[2], 0);
+  // A class never seen after another (or not at all) gets none.
+  const std::vector<int> only = {0, 0, 0};
+  EXPECT_FALSE(derive_lead_ins({&only}, 3).any());
+}
+
 TEST(ActivityModelFile, MlpMembersRecordOnlyForAnEnsemble) {
   TrainParams p = quick_params();
   const std::string path = temp_path("model_members.kam");
@@ -417,6 +472,11 @@ TEST(ActivityModelFile, RejectsBrokenFiles) {
   std::fclose(f);
   EXPECT_FALSE(load_activity_model(path, error));
   EXPECT_NE(error.find("broken.kam:4: bad min_windows"), std::string::npos) << error;
+  f = std::fopen(path.c_str(), "w");  // a lead-in past the labels
+  std::fputs("kinema-activity-model 1\nkind forest\nlabels 2 a b\nlead_in -1 2\n", f);
+  std::fclose(f);
+  EXPECT_FALSE(load_activity_model(path, error));
+  EXPECT_NE(error.find("broken.kam:4: bad lead_in"), std::string::npos) << error;
   EXPECT_FALSE(load_activity_model(path + ".missing", error));
   // A directory opens but reads nothing: the reason, not "empty file".
   EXPECT_FALSE(load_activity_model(testing::TempDir(), error));

@@ -317,6 +317,101 @@ TEST(ActivityClassifier, AMinimumDurationHoldsTheClassButNotTheDating) {
   EXPECT_EQ(run(held_settings, 1.5, 8.0, 2.5).size(), 1u);
 }
 
+// A stream that opens in a transition began in the state it leaves: with
+// "moving" given the lead-in "still", a stream whose first window is
+// already moving reports still from its first sample (confidence: that
+// window's probability of still, here 0) and moving from the first window's
+// centre, both when that window decides; without the lead-in, or with it
+// switched off, moving from the first sample. A later change is dated as
+// before; after a hole the features cannot bridge, the rule applies again.
+TEST(ActivityClassifier, AStreamOpeningInATransitionBeganInItsLeadIn) {
+  ActivityModel m = stump_model();
+  m.confirm_windows = 1;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  // Moving from the start, still after 3 s, a 1 s hole (the features bridge
+  // 0.5 s), then moving again.
+  const auto run_with_hole = [](const ActivityClassifierSettings& settings) {
+    ActivityClassifier c(settings);
+    Collect sink;
+    for_each_frame(0.0, 8.0, [&](const ImuFrame& frame) {
+      const int64_t t_us = frame.sample->t_us;  // the stream's time + 1 s
+      if (t_us >= 5000000 && t_us < 6000000) return;
+      if (t_us < 4000000 || t_us >= 6000000) return c.on_imu(frame, sink);
+      ImuSample still_sample = *frame.sample;
+      ImuFrame still = frame;
+      still.sample = &still_sample;
+      still_sample.accel_mps2 = Vec3{0, 0, 9.81f};
+      still.linear_accel_world_mps2 = Vec3{0, 0, 0};
+      c.on_imu(still, sink);
+    });
+    return sink.events;
+  };
+  const std::vector<Event> plain = run_with_hole(s);
+  ASSERT_EQ(plain.size(), 3u);
+  EXPECT_EQ(plain[0].activity.label, 1);
+  EXPECT_EQ(plain[0].t_us, 1000000);
+  EXPECT_EQ(plain[1].activity.label, 0);
+  EXPECT_EQ(plain[2].activity.label, 1);
+  EXPECT_EQ(plain[2].t_us, 6000000);  // the first sample after the hole
+
+  const int8_t lead_in[] = {ActivityModel::kNoLeadIn, 0};
+  m.lead_in = lead_in;
+  const std::vector<Event> led = run_with_hole(s);
+  ASSERT_EQ(led.size(), 5u);
+  for (size_t i : {size_t{0}, size_t{3}}) {
+    const Event& still = led[i];
+    const Event& moving = led[i + 1];
+    const int64_t start_us = i == 0 ? 1000000 : 6000000;
+    EXPECT_EQ(still.activity.label, 0) << i;
+    EXPECT_EQ(still.t_us, start_us) << i;
+    EXPECT_EQ(still.activity.confidence, 0.0f) << i;
+    EXPECT_EQ(moving.activity.label, 1) << i;
+    EXPECT_NEAR((moving.t_us - start_us) * 1e-6, 0.5, 0.02) << i;  // the first 1 s window's centre
+    EXPECT_EQ(still.t_emit_us, moving.t_emit_us) << i;
+    EXPECT_EQ(moving.t_emit_us, (i == 0 ? plain[0] : plain[2]).t_emit_us) << i;
+  }
+  // The change to still in between: the same event as without the lead-in.
+  EXPECT_EQ(led[2].activity.label, 0);
+  EXPECT_EQ(led[2].t_us, plain[1].t_us);
+  EXPECT_EQ(led[2].t_emit_us, plain[1].t_emit_us);
+  for (size_t i = 1; i < led.size(); ++i) EXPECT_GE(led[i].t_us, led[i - 1].t_us) << i;
+
+  // Confirmed over two windows: the class still from its run's first window.
+  m.confirm_windows = 2;
+  const std::vector<Event> confirmed = run_with_hole(s);
+  ASSERT_GE(confirmed.size(), 2u);
+  EXPECT_EQ(confirmed[1].t_us, led[1].t_us);
+  EXPECT_EQ(confirmed[1].t_emit_us, led[1].t_emit_us + 100000);  // one 0.1 s hop later
+  m.confirm_windows = 1;
+
+  // Switched off: as without the lead-in.
+  s.use_lead_in = false;
+  const std::vector<Event> off = run_with_hole(s);
+  ASSERT_EQ(off.size(), plain.size());
+  for (size_t i = 0; i < off.size(); ++i) {
+    EXPECT_EQ(off[i].t_us, plain[i].t_us) << i;
+    EXPECT_EQ(off[i].activity.label, plain[i].activity.label) << i;
+  }
+  // A stream that opens still reports no lead-in, and its later change to
+  // moving is dated as without one.
+  s.use_lead_in = true;
+  const std::vector<Event> opens_still = run(s, 2.0, 5.0);
+  m.lead_in = nullptr;
+  const std::vector<Event> opens_still_plain = run(s, 2.0, 5.0);
+  ASSERT_EQ(opens_still.size(), 2u);
+  ASSERT_EQ(opens_still_plain.size(), 2u);
+  EXPECT_EQ(opens_still[1].t_us, opens_still_plain[1].t_us);
+  EXPECT_EQ(opens_still[1].t_emit_us, opens_still_plain[1].t_emit_us);
+
+  const int8_t itself[] = {ActivityModel::kNoLeadIn, 1};  // a class is no lead-in of itself
+  m.lead_in = itself;
+  EXPECT_FALSE(activity_model_valid(m, ActivityFeatures::kFeatureCount));
+  const int8_t beyond[] = {ActivityModel::kNoLeadIn, 2};
+  m.lead_in = beyond;
+  EXPECT_FALSE(activity_model_valid(m, ActivityFeatures::kFeatureCount));
+}
+
 // decide() on the model's probabilities of the same windows replays what
 // on_imu decides (the trainer scores its folds that way): the same events,
 // here with a change, a filter and periodic reports.
