@@ -35,12 +35,15 @@ namespace {
 // gradually through a change than the trees' votes: 1.12 s with the boosted
 // trees, 1.14 s before the rise, 1.24 s without the sway features; the
 // forward filter waits for evidence; it was 0.94 s with confirm 2 alone);
-// spsw phone 0.9730 / F1 0.9636, latency 0.50 s; watch 0.9710 / F1 0.9618, 0.49 s.
+// spsw phone 0.9799 / F1 0.9765, latency 0.50 s; watch 0.9776 / F1 0.9749,
+// 0.49 s, with the lead-ins of act18 (the same trees: a recording that opens
+// in standing_up is seated up to the first window's centre; before them
+// 0.9730 / 0.9636 and 0.9710 / 0.9618).
 constexpr double kHaptMinAccuracy = 0.997;
 constexpr double kHaptMinMacroF1 = 0.997;
-constexpr double kSpswPhoneMinMacroF1 = 0.962;
-constexpr double kSpswWatchMinMacroF1 = 0.960;
-constexpr double kSpswMinAccuracy = 0.970;
+constexpr double kSpswPhoneMinMacroF1 = 0.976;
+constexpr double kSpswWatchMinMacroF1 = 0.974;
+constexpr double kSpswMinAccuracy = 0.977;
 constexpr double kMaxMedianLatency_s = 1.9;
 constexpr double kSpswMaxMedianLatency_s = 0.6;
 constexpr double kHaptSettle_s = 2.0;   // the settling times
@@ -77,7 +80,9 @@ bool have(const std::string& data) {
 // latest output per member and class), 7 344 B before it, 7 280 B before the
 // rise feature; 26 239 / 219 076 / 243 444 B
 // (hapt-waist / spsw-phone / spsw-watch; hapt-waist 29 231 B before the
-// rise feature).
+// rise feature); since act18 (a pointer more in ActivityModel, the spsw
+// models' 5 lead-in bytes) 118 817 / 219 097 / 243 465 B, hapt-waist's four
+// MLPs since act14.
 TEST(ActivityEval, StateAndShippedModelsFitTheBudget) {
   EXPECT_LT(sizeof(ActivityClassifier), 8u * 1024u);
   for (const char* name : {"hapt-waist", "spsw-phone", "spsw-watch"}) {
