@@ -213,6 +213,27 @@ TEST(ActivityTrain, WritesTheTransitionsItLearntWithAFilterDecoding) {
   std::remove(out.c_str());
 }
 
+// `kinema train` derives the lead-ins from the labels of the files it trains
+// on and writes them: every spsw recording opens seated and stands up, so
+// standing_up's lead-in is seated; `--no-lead-in` writes none.
+TEST(ActivityTrain, WritesTheLeadInsTheLabelsGive) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  const std::string out = testing::TempDir() + "/train_lead_in.kam";
+  auto model = train_quick_spsw_phone_model("", out);
+  ASSERT_TRUE(model);
+  const auto index = [&](const std::string& label) {
+    return static_cast<int>(std::find(model->labels.begin(), model->labels.end(), label) - model->labels.begin());
+  };
+  ASSERT_EQ(model->lead_in.size(), model->labels.size());
+  EXPECT_EQ(model->lead_in[static_cast<size_t>(index("standing_up"))], index("seated"));
+  EXPECT_EQ(model->lead_in[static_cast<size_t>(index("seated"))], ActivityModel::kNoLeadIn);
+  EXPECT_EQ(model->lead_in[static_cast<size_t>(index("walking"))], ActivityModel::kNoLeadIn);
+  model = train_quick_spsw_phone_model("--no-lead-in", out);
+  ASSERT_TRUE(model);
+  EXPECT_TRUE(model->lead_in.empty());
+  std::remove(out.c_str());
+}
+
 // `--class-weights`: the CV also scores per-class weights chosen nested (each
 // fold's on the other folds' rows), and a model chosen with them carries the
 // weights chosen on every fold's rows (a quick run as above; with 8 files,
