@@ -401,7 +401,7 @@ std::string lead_ins_text(const training::LeadIns& l, const std::vector<std::str
       without += (without.empty() ? "" : " ") + labels[c];
       continue;
     }
-    std::snprintf(buf, sizeof buf, "%s%s after %s (%d of %d segments after another class)", with.empty() ? "" : "; ",
+    std::snprintf(buf, sizeof buf, "%s%s after %s (%d of %d segments that follow a recording's first)", with.empty() ? "" : "; ",
                   labels[c].c_str(), labels[static_cast<size_t>(l.lead_in[c])].c_str(), l.from_predecessor[c],
                   l.followers[c]);
     with += buf;

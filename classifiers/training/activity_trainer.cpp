@@ -448,23 +448,31 @@ LeadIns derive_lead_ins(const std::vector<const std::vector<int>*>& rows, int cl
   std::vector<int> after(k * k, 0);  // after[c * k + p]: c's segments that follow p's
   LeadIns d;
   d.first_segments.assign(k, 0);
+  d.followers.assign(k, 0);
   for (const std::vector<int>* seq : rows) {
-    int last = -1;
+    int previous = -1;    // the previous row's class (-1: another label, or none yet)
+    bool opened = false;  // a row of a model class seen in this recording
     for (int c : *seq) {
-      if (c < 0 || c >= class_count || c == last) continue;
-      if (last < 0) ++d.first_segments[static_cast<size_t>(c)];
-      else ++after[static_cast<size_t>(c) * k + static_cast<size_t>(last)];
-      last = c;
+      const bool in_classes = c >= 0 && c < class_count;
+      if (in_classes && c != previous) {
+        const size_t ci = static_cast<size_t>(c);
+        if (!opened) {
+          ++d.first_segments[ci];
+        } else {
+          ++d.followers[ci];
+          if (previous >= 0) ++after[ci * k + static_cast<size_t>(previous)];
+        }
+        opened = true;
+      }
+      previous = in_classes ? c : -1;
     }
   }
   d.lead_in.assign(k, ActivityModel::kNoLeadIn);
-  d.followers.assign(k, 0);
   d.predecessor.assign(k, -1);
   d.from_predecessor.assign(k, 0);
   for (size_t c = 0; c < k; ++c) {
     const int* from = after.data() + c * k;
     for (size_t p = 0; p < k; ++p) {
-      d.followers[c] += from[p];
       if (from[p] > d.from_predecessor[c]) {
         d.from_predecessor[c] = from[p];
         d.predecessor[c] = static_cast<int>(p);

@@ -118,7 +118,7 @@ constexpr double kLeadInMinShare = 0.95;
 struct LeadIns {
   std::vector<int8_t> lead_in;      ///< ActivityModel::lead_in: the class's lead-in, or kNoLeadIn
   std::vector<int> first_segments;  ///< recordings whose first segment is the class
-  std::vector<int> followers;       ///< the class's segments that follow another class's
+  std::vector<int> followers;       ///< the class's segments after a recording's first
   std::vector<int> predecessor;     ///< the class most of those follow (-1: none)
   std::vector<int> from_predecessor;  ///< how many of them follow it
   bool any() const;                 ///< whether some class has a lead-in
@@ -126,15 +126,20 @@ struct LeadIns {
 
 /// Lead-in classes (ActivityModel::lead_in) from the label rows of training
 /// recordings: `rows`, the class index of every labelled row of each
-/// recording in time order (-1: a label outside the model's classes). Rows
-/// of other labels are skipped over: the model never reports them, so a
-/// segment's predecessor is the last segment of a model class before it, and
-/// a recording's first segment its first of a model class. A segment is a
-/// run of one class. Class c gets lead-in p when
+/// recording in time order (-1: a label outside the model's classes, or
+/// none). A segment is a run of one class; a recording's first segment is
+/// its first of a model class. A segment follows p's only when its first row
+/// comes right after p's last: one entered from rows of another label (an
+/// unlabelled gap, a posture transition the model leaves out, as between
+/// HAPT's activities) was not seen entered from any class, and counts
+/// against every p. Class c gets lead-in p when
 ///   (a) no recording's first segment is c (a stream can begin in it), and
-///   (b) at least kLeadInMinShare of c's segments that follow another
-///       segment follow p's (and at least one does);
+///   (b) at least kLeadInMinShare of c's segments after the first follow
+///       p's directly (and at least one does);
 /// that is, c is entered from p and only from p: a transition out of p.
+/// (Skipping the other labels instead gave HAPT "walking after lying" and
+/// "upstairs after downstairs": its protocol's order across the gaps, not a
+/// transition.)
 LeadIns derive_lead_ins(const std::vector<const std::vector<int>*>& rows, int class_count,
                         double min_share = kLeadInMinShare);
 

@@ -339,13 +339,13 @@ TEST(ActivityModelStagger, TheClassifierOnARecordingIsTheTrainersReplay) {
 
 // A file of one net has no `members` record and loads as one (the files
 // written before ensembles); an ensemble's carries its count.
-// The lead-in rule on label rows (classes 0-2, -1 a label outside them): a
-// class no recording starts in, whose segments nearly always follow one
-// other class's, gets that class.
+// The lead-in rule on label rows (classes 0-2, -1 a label outside them or
+// none): a class no recording starts in, whose segments nearly always begin
+// right where one other class's end, gets that class.
 TEST(LeadIns, AClassEnteredOnlyFromOneOtherGetsIt) {
-  // 0 -> 2 -> 1 in every recording, 2 always after 0 (across rows of other
-  // labels, which are skipped), 1 after 2 or 0.
-  const std::vector<int> a = {0, 0, 2, 2, 1, 1, 0, 2, 1}, b = {-1, 0, -1, -1, 2, 1, 1, 0, 1};
+  // 0 -> 2 -> 1 in every recording, 2 always straight after 0, 1 after 2 or 0;
+  // b opens on rows of another label, which do not make a first segment.
+  const std::vector<int> a = {0, 0, 2, 2, 1, 1, 0, 2, 1}, b = {-1, 0, 0, 2, 1, 1, 0, 1};
   LeadIns l = derive_lead_ins({&a, &b}, 3);
   ASSERT_EQ(l.lead_in.size(), 3u);
   EXPECT_EQ(l.lead_in[0], ActivityModel::kNoLeadIn);  // (a): recordings start in it
@@ -355,6 +355,16 @@ TEST(LeadIns, AClassEnteredOnlyFromOneOtherGetsIt) {
   EXPECT_EQ(l.lead_in[2], 0);  // after 0 all three times
   EXPECT_EQ(l.from_predecessor[2], 3);
   EXPECT_TRUE(l.any());
+  // A segment entered across rows of another label (a gap, a transition the
+  // model leaves out) was not seen entered from 0: it counts against it.
+  const std::vector<int> gap = {0, -1, -1, 2, 1};
+  LeadIns across = derive_lead_ins({&a, &b, &gap}, 3);
+  EXPECT_EQ(across.followers[2], 4);
+  EXPECT_EQ(across.from_predecessor[2], 3);
+  EXPECT_EQ(across.lead_in[2], ActivityModel::kNoLeadIn);
+  // The same class again after a gap is a new segment, entered from no class.
+  const std::vector<int> again = {0, 2, -1, 2, 1};
+  EXPECT_EQ(derive_lead_ins({&again}, 3).followers[2], 2);
   // (a) alone: a recording that opens in class 2 takes its lead-in away.
   const std::vector<int> c = {2, 1};
   EXPECT_EQ(derive_lead_ins({&a, &b, &c}, 3).lead_in[2], ActivityModel::kNoLeadIn);
