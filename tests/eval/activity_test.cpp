@@ -161,6 +161,30 @@ TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
   EXPECT_GE(share, kDefaultModelMinPocketWalkingShare);
 }
 
+// The same share for model files that are not shipped (models/README.md,
+// "The default model's draw": a retrained forest's share is a draw of its
+// seed, so each candidate is measured, not assumed): KINEMA_POCKET_MODELS,
+// a comma-separated list of .kam files, each loaded and measured as the
+// default model is above. Skipped when the variable is not set.
+TEST(ActivityEval, PocketWalkingShareOfModelFiles) {
+  const char* list = std::getenv("KINEMA_POCKET_MODELS");
+  if (list == nullptr || *list == '\0') GTEST_SKIP() << "KINEMA_POCKET_MODELS not set";
+  if (!have("oxford-steps")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/oxford-steps";
+  const std::string files(list);
+  for (size_t begin = 0; begin <= files.size();) {
+    size_t end = files.find(',', begin);
+    if (end == std::string::npos) end = files.size();
+    const std::string path = files.substr(begin, end - begin);
+    begin = end + 1;
+    if (path.empty()) continue;
+    std::string error;
+    auto model = training::load_activity_model(path, error);
+    ASSERT_TRUE(model) << path << ": " << error;
+    std::printf("%s: walking in %.4f of the pocket rows\n", path.c_str(),
+                walking_share("oxford-steps", "Pocket", model->view()));
+  }
+}
+
 /// A quick `kinema train activity` run on 8 spsw phone files (`folds` folds,
 /// `types`, by default a forest of 5; the spsw models' windows, stride and
 /// confirm count) with `options`, written to `out`; the model read back, or
