@@ -149,9 +149,12 @@ double walking_share(const std::string& data, const std::string& part, const Act
 // The default model of `kinema events` must know a walking phone in a
 // trouser pocket, whatever its orientation there (oxford-steps: other
 // people, phones and pockets than any model was trained on; every recording
-// is a walk). Measured: spsw-phone (the default) 0.9384 (0.67 when it
-// decoded with the spsw transition filter: see models/README.md); hapt-waist
-// 0 (its device-frame posture features, fitted to one waist mount, read "lying").
+// is a walk; no gyroscope, so every gyroscope-fed feature reads 0: the
+// default model on accelerometer-only input). Measured: spsw-phone (the
+// default, act11's trees) 0.9384 (0.67 when it decoded with the spsw
+// transition filter; forests the spsw-phone command writes today 0.64-0.93
+// by seed: models/README.md, "The default model's draw"); hapt-waist 0 (its
+// device-frame posture features, fitted to one waist mount, read "lying").
 constexpr double kDefaultModelMinPocketWalkingShare = 0.93;
 
 TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
