@@ -149,9 +149,12 @@ double walking_share(const std::string& data, const std::string& part, const Act
 // The default model of `kinema events` must know a walking phone in a
 // trouser pocket, whatever its orientation there (oxford-steps: other
 // people, phones and pockets than any model was trained on; every recording
-// is a walk). Measured: spsw-phone (the default) 0.9384 (0.67 when it
-// decoded with the spsw transition filter: see models/README.md); hapt-waist
-// 0 (its device-frame posture features, fitted to one waist mount, read "lying").
+// is a walk; no gyroscope, so every gyroscope-fed feature reads 0: the
+// default model on accelerometer-only input). Measured: spsw-phone (the
+// default, act11's trees) 0.9384 (0.67 when it decoded with the spsw
+// transition filter; forests the spsw-phone command writes today 0.64-0.93
+// by seed: models/README.md, "The default model's draw"); hapt-waist 0 (its
+// device-frame posture features, fitted to one waist mount, read "lying").
 constexpr double kDefaultModelMinPocketWalkingShare = 0.93;
 
 TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
@@ -159,6 +162,30 @@ TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
   const double share = walking_share("oxford-steps", "Pocket", cli::default_activity_model());
   std::printf("default model: walking in %.4f of the pocket rows\n", share);
   EXPECT_GE(share, kDefaultModelMinPocketWalkingShare);
+}
+
+// The same share for model files that are not shipped (models/README.md,
+// "The default model's draw": a retrained forest's share is a draw of its
+// seed, so each candidate is measured, not assumed): KINEMA_POCKET_MODELS,
+// a comma-separated list of .kam files, each loaded and measured as the
+// default model is above. Skipped when the variable is not set.
+TEST(ActivityEval, PocketWalkingShareOfModelFiles) {
+  const char* list = std::getenv("KINEMA_POCKET_MODELS");
+  if (list == nullptr || *list == '\0') GTEST_SKIP() << "KINEMA_POCKET_MODELS not set";
+  if (!have("oxford-steps")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/oxford-steps";
+  const std::string files(list);
+  for (size_t begin = 0; begin <= files.size();) {
+    size_t end = files.find(',', begin);
+    if (end == std::string::npos) end = files.size();
+    const std::string path = files.substr(begin, end - begin);
+    begin = end + 1;
+    if (path.empty()) continue;
+    std::string error;
+    auto model = training::load_activity_model(path, error);
+    ASSERT_TRUE(model) << path << ": " << error;
+    std::printf("%s: walking in %.4f of the pocket rows\n", path.c_str(),
+                walking_share("oxford-steps", "Pocket", model->view()));
+  }
 }
 
 /// A quick `kinema train activity` run on 8 spsw phone files (`folds` folds,
