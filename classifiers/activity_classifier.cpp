@@ -59,12 +59,14 @@ void ActivityClassifier::configure(const ActivityClassifierSettings& settings) {
   const ActivityModel* m = settings.model;
   if (m != nullptr && m->features.version == kActivityFeatureVersion &&
       activity_model_valid(*m, ActivityFeatures::kFeatureCount) &&
-      ActivityFeatures::fits(m->features.rate_hz, m->features.window_s, m->features.hop_s)) {
+      ActivityFeatures::fits(m->features.rate_hz, m->features.window_s, m->features.hop_s,
+                             activity_spectrum_decimation(m->features))) {
     model_ = m;
     ActivityFeatureSettings fs;
     fs.rate_hz = m->features.rate_hz;
     fs.window_s = m->features.window_s;
     fs.hop_s = m->features.hop_s;
+    fs.spectrum_decimation = activity_spectrum_decimation(m->features);
     if (settings_.window_stride_hops <= 0) settings_.window_stride_hops = m->window_stride_hops;
     if (settings_.window_stride_hops <= 0) settings_.window_stride_hops = 1;
     fs.window_stride_hops = settings_.window_stride_hops;

@@ -42,7 +42,15 @@ struct ActivityFeatureConfig {
   float rate_hz = 0.0f;        ///< internal rate, Hz
   float window_s = 0.0f;       ///< window length, s
   float hop_s = 0.0f;          ///< hop, s
+  /// ActivityFeatureSettings::spectrum_decimation; 0 = not given (1). Last,
+  /// so that the C++ source of a model without it stays as it was.
+  uint8_t spectrum_decimation = 0;
 };
+
+/// The spectrum decimation a model's features were computed with.
+inline int activity_spectrum_decimation(const ActivityFeatureConfig& c) {
+  return c.spectrum_decimation > 0 ? c.spectrum_decimation : 1;
+}
 
 struct ActivityTreeNode {
   int16_t feature;  ///< feature index compared; kLeaf for a leaf

@@ -211,12 +211,26 @@ int whole_count(float x, int most) {
   if (!(n >= 1.0f)) return 1;
   return n < static_cast<float>(most) ? static_cast<int>(n) : most;
 }
+/// The spectrum decimation configure() uses: 1 out of range.
+int valid_decimation(int d) { return d >= 1 && d <= ActivityFeatures::kMaxSpectrumDecimation ? d : 1; }
+/// `ticks` rounded to the nearest multiple of d, at least d and at most
+/// ActivityFeatures::kMaxWindowTicks (d <= kMaxSpectrumDecimation).
+int whole_points(int ticks, int d) {
+  int n = (ticks + d / 2) / d * d;
+  if (n < d) n = d;
+  while (n > ActivityFeatures::kMaxWindowTicks) n -= d;
+  return n;
+}
+static_assert(ActivityFeatures::kMaxSpectrumDecimation <= ActivityFeatures::kMaxWindowTicks,
+              "a hop of one decimated point fits the longest window");
 }  // namespace
 
-bool ActivityFeatures::fits(float rate_hz, float window_s, float hop_s) {
+bool ActivityFeatures::fits(float rate_hz, float window_s, float hop_s, int spectrum_decimation) {
   if (!(rate_hz >= kMinRateHz && rate_hz <= kMaxRateHz)) return false;
+  if (spectrum_decimation != valid_decimation(spectrum_decimation)) return false;
   const float hop_ticks = std::round(hop_s * rate_hz);
   if (!(hop_ticks >= 1.0f && hop_ticks <= static_cast<float>(kMaxWindowTicks))) return false;
+  if (static_cast<int>(hop_ticks) % spectrum_decimation != 0) return false;
   const float blocks = std::round(window_s * rate_hz / hop_ticks);
   return blocks >= 1.0f && blocks <= static_cast<float>(kMaxBlocks) &&
          blocks * hop_ticks <= static_cast<float>(kMaxWindowTicks);
@@ -230,7 +244,10 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   settings_.rate_hz = rate_hz;
   tick_period_s_ = 1.0f / rate_hz;
   tick_period_us_ = static_cast<int64_t>(std::lround(kUsPerS / rate_hz));
-  block_ticks_ = whole_count(settings.hop_s * rate_hz, kMaxWindowTicks);
+  const int decimation = valid_decimation(settings.spectrum_decimation);
+  settings_.spectrum_decimation = decimation;
+  inv_decimation_ = 1.0f / static_cast<float>(decimation);
+  block_ticks_ = whole_points(whole_count(settings.hop_s * rate_hz, kMaxWindowTicks), decimation);
   blocks_per_window_ = whole_count(settings.window_s * rate_hz / static_cast<float>(block_ticks_), kMaxBlocks);
   while (blocks_per_window_ > 1 && blocks_per_window_ * block_ticks_ > kMaxWindowTicks) --blocks_per_window_;
   if (settings_.window_stride_hops < 1) settings_.window_stride_hops = 1;
@@ -240,18 +257,22 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
     sway_level_.k = hop_s / (tau_s + hop_s);
   }
   inv_block_ticks_ = 1.0f / static_cast<float>(block_ticks_);
-  const int window = window_ticks();
-  fft_span_ticks_ = window < kFftSize ? window : kFftSize;
-  inv_fft_span_ = 1.0f / static_cast<float>(fft_span_ticks_);
+  const int window_points = window_ticks() / decimation;  // hops are whole points
+  fft_span_ = window_points < kFftSize ? window_points : kFftSize;
+  inv_fft_span_ = 1.0f / static_cast<float>(fft_span_);
   hann_power_ = 0.0f;
   for (int i = 0; i < kFftSize; ++i) {
     // Periodic Hann over the span; zero beyond it (zero padding).
-    hann_[i] = i < fft_span_ticks_
-                   ? 0.5f * (1.0f - std::cos(2.0f * kPi * (i + 0.5f) / fft_span_ticks_))
+    hann_[i] = i < fft_span_
+                   ? 0.5f * (1.0f - std::cos(2.0f * kPi * (i + 0.5f) / fft_span_))
                    : 0.0f;
     hann_power_ += hann_[i] * hann_[i];
   }
-  const float bin_hz = rate_hz / kFftSize;
+  // The points' rate over kFftSize (for decimation 1 the very expression the
+  // shipped models' features were computed with).
+  const float point_rate_hz = decimation == 1 ? rate_hz : rate_hz * inv_decimation_;
+  bin_hz_ = point_rate_hz / kFftSize;
+  const float bin_hz = bin_hz_;
   // Band b starts at its first bin (k >= 1) at or above its lower edge.
   for (int b = 0; b <= kBandCount; ++b) {
     int k = 1;
@@ -292,6 +313,7 @@ void ActivityFeatures::reset() {
   rise_still_run_ = 0;
   rise_candidate_valid_ = false;
   ring_head_ = 0;
+  point_fill_ = 0;
   for (auto& ring : spectral_ring_) {
     for (float& v : ring) v = 0.0f;
   }
@@ -423,9 +445,21 @@ void ActivityFeatures::push_tick(const float* ch) {
       b.max[c] = x > b.max[c] ? x : b.max[c];
     }
   }
-  spectral_ring_[0][ring_head_] = ch[kLinVertical];
-  spectral_ring_[1][ring_head_] = ch[kLinHorizontal];
-  ring_head_ = ring_head_ + 1 == kRingTicks ? 0 : ring_head_ + 1;
+  // A point is the mean of spectrum_decimation ticks (the tick itself at 1: the
+  // first tick is assigned, not added to 0, and times 1 exactly).
+  if (point_fill_ == 0) {
+    point_sum_[0] = ch[kLinVertical];
+    point_sum_[1] = ch[kLinHorizontal];
+  } else {
+    point_sum_[0] += ch[kLinVertical];
+    point_sum_[1] += ch[kLinHorizontal];
+  }
+  if (++point_fill_ == settings_.spectrum_decimation) {
+    point_fill_ = 0;
+    spectral_ring_[0][ring_head_] = point_sum_[0] * inv_decimation_;
+    spectral_ring_[1][ring_head_] = point_sum_[1] * inv_decimation_;
+    ring_head_ = ring_head_ + 1 == kRingPoints ? 0 : ring_head_ + 1;
+  }
   if (n == block_ticks_) {
     update_sway(b);
     update_rise(b);
@@ -604,7 +638,7 @@ void ActivityFeatures::compute_window() {
 void ActivityFeatures::power_spectra(const float* a, const float* b, float* power_a, float* power_b) const {
   float re[kFftSize], im[kFftSize];
   float mean_a = 0.0f, mean_b = 0.0f;
-  for (int i = 0; i < fft_span_ticks_; ++i) {
+  for (int i = 0; i < fft_span_; ++i) {
     mean_a += a[i];
     mean_b += b[i];
   }
@@ -616,7 +650,7 @@ void ActivityFeatures::power_spectra(const float* a, const float* b, float* powe
   // operations on the same operands as a separate pass). Past the span the
   // signal is zero-padded.
   constexpr int kHalf = kFftSize / 2;
-  const int span = fft_span_ticks_;
+  const int span = fft_span_;
   const int both = span > kHalf ? span - kHalf : 0;  // i and i + kHalf in the span
   const int single = span < kHalf ? span : kHalf;    // i in the span
   int i = 0;
@@ -672,25 +706,26 @@ void ActivityFeatures::power_spectra(const float* a, const float* b, float* powe
 }
 
 void ActivityFeatures::compute_spectrum(float* out, float* power_out) {
-  // The span is centred on the window's centre.
-  const int window = window_ticks();
-  const int start_offset = (window - fft_span_ticks_) / 2;
+  // The span is centred on the window's centre. The window ends on a hop,
+  // a whole number of points: the ring's newest point is its last.
+  const int window = window_ticks() / settings_.spectrum_decimation;
+  const int start_offset = (window - fft_span_) / 2;
   int start = ring_head_ - (window - start_offset);
-  if (start < 0) start += kRingTicks;
+  if (start < 0) start += kRingPoints;
   float a[kFftSize], b[kFftSize];
   // The span in at most two contiguous runs of the ring.
-  const int first_run = kRingTicks - start < fft_span_ticks_ ? kRingTicks - start : fft_span_ticks_;
+  const int first_run = kRingPoints - start < fft_span_ ? kRingPoints - start : fft_span_;
   for (int i = 0; i < first_run; ++i) {
     a[i] = spectral_ring_[0][start + i];
     b[i] = spectral_ring_[1][start + i];
   }
-  for (int i = first_run; i < fft_span_ticks_; ++i) {
+  for (int i = first_run; i < fft_span_; ++i) {
     a[i] = spectral_ring_[0][i - first_run];
     b[i] = spectral_ring_[1][i - first_run];
   }
   float power[kSpectralChannels][kFftSize / 2 + 1];
   power_spectra(a, b, power[0], power[1]);
-  const float bin_hz = settings_.rate_hz / kFftSize;
+  const float bin_hz = bin_hz_;
   for (int s = 0; s < kSpectralChannels; ++s) {
     // The total in bin order, each band's sum over its own bins.
     const float* p = power[s];

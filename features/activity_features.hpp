@@ -13,7 +13,9 @@
 //     changes, standing up vs sitting down);
 //   * spectra of the vertical and horizontal linear acceleration from one
 //     64-point complex FFT (the two real signals packed as re + i im), Hann
-//     window centred on the window's centre: band power fractions, dominant
+//     window centred on the window's centre (on its ticks, or on the means
+//     of spectrum_decimation ticks: a longer span, finer bins): band power
+//     fractions, dominant
 //     frequency (gait cadence), log total power, the share of the power at
 //     the dominant frequency (gait regularity), and the vertical share of the
 //     two channels' power;
@@ -126,6 +128,22 @@ struct ActivityFeatureSettings {
   /// An IMU interval longer than this restarts the windows (as on_gap), s.
   /// Default 0.5: interpolating across a longer hole would invent motion.
   float max_interval_s = 0.5f;
+  /// Ticks averaged into one point of the spectra (1 to
+  /// ActivityFeatures::kMaxSpectrumDecimation; anything else: 1). Default 1:
+  /// the FFT takes the ticks themselves, kFftSize of them at most (1.28 s of
+  /// a 2.56 s window at 50 Hz, 0.78 Hz bins). With d > 1 each point is the
+  /// mean of d consecutive ticks — a d-tap box low-pass, gain
+  /// |sin(pi f d / rate) / (d sin(pi f / rate))| (d = 2: cos(pi f / rate),
+  /// 0.92 at 5 Hz and 0.73 at 12 Hz at 50 Hz; the gait bands lie below
+  /// 5 Hz), then d:1 decimation — and the FFT spans
+  /// min(window ticks / d, kFftSize) points centred on the window, its bins
+  /// rate / (kFftSize d) wide: d = 2 spans a 128-tick window whole, 0.39 Hz
+  /// bins. The box leaves part of what lies between rate / 2d and rate / d
+  /// to fold below rate / 2d (d = 2 at 50 Hz: 12.5-25 Hz, gain 0.71 to 0),
+  /// in the top band (5-12 Hz) and the total power. The points are aligned
+  /// with the hops: configure rounds the hop to a whole number of d ticks
+  /// (the nearest, at least d; at most kMaxWindowTicks).
+  int spectrum_decimation = 1;
 };
 
 /// One evaluated window.
@@ -200,6 +218,8 @@ class ActivityFeatures {
   static constexpr int kFftSize = 64;          ///< points of the FFT (power of two)
   static constexpr int kMaxWindowTicks = 128;  ///< longest window, ticks
   static constexpr int kMaxBlocks = 16;        ///< most hops per window
+  /// Largest ActivityFeatureSettings::spectrum_decimation.
+  static constexpr int kMaxSpectrumDecimation = 4;
 
   /// Internal rates the features run at, Hz (configure clamps to them).
   /// At least kMinRateHz: the spectra's gait band (up to 3.5 Hz) lies below
@@ -209,16 +229,19 @@ class ActivityFeatures {
   /// without end; at 1e-3 Hz the gait bins ran past the spectrum).
   static constexpr float kMinRateHz = 8.0f;
   static constexpr float kMaxRateHz = 1000.0f;
-  /// Whether configure() computes the features at exactly this rate, window
-  /// and hop (as a model was trained on them), instead of clamping: the
-  /// rate within [kMinRateHz, kMaxRateHz], a hop of at least one tick, a
-  /// window of 1 to kMaxBlocks hops and at most kMaxWindowTicks ticks.
-  static bool fits(float rate_hz, float window_s, float hop_s);
+  /// Whether configure() computes the features at exactly this rate, window,
+  /// hop and spectrum decimation (as a model was trained on them), instead of
+  /// clamping: the rate within [kMinRateHz, kMaxRateHz], a hop of at least
+  /// one tick and a whole number of decimation ticks, a window of 1 to
+  /// kMaxBlocks hops and at most kMaxWindowTicks ticks, the decimation within
+  /// [1, kMaxSpectrumDecimation].
+  static bool fits(float rate_hz, float window_s, float hop_s, int spectrum_decimation = 1);
 
   explicit ActivityFeatures(const ActivityFeatureSettings& settings = {});
   /// Rates outside [kMinRateHz, kMaxRateHz] are clamped (not positive or not
-  /// finite: the default), hops to 1..kMaxWindowTicks ticks, windows to whole
-  /// hops within kMaxBlocks and kMaxWindowTicks.
+  /// finite: the default), hops to 1..kMaxWindowTicks ticks (whole
+  /// spectrum_decimation ticks), windows to whole hops within kMaxBlocks and
+  /// kMaxWindowTicks; a spectrum_decimation out of range is 1.
   void configure(const ActivityFeatureSettings& settings);
 
   /// Feeds one fused IMU frame; true when a window was completed, then
@@ -234,6 +257,10 @@ class ActivityFeatures {
   int window_ticks() const { return block_ticks_ * blocks_per_window_; }
   int hop_ticks() const { return block_ticks_; }
   float tick_period_s() const { return tick_period_s_; }
+  /// Points of the FFT span (ticks / spectrum_decimation), at most kFftSize.
+  int fft_span_points() const { return fft_span_; }
+  /// Width of a spectral bin, Hz: rate / (kFftSize x spectrum_decimation).
+  float bin_hz() const { return bin_hz_; }
   /// Time of the first frame since the last reset, us.
   int64_t stream_start_us() const { return stream_start_us_; }
 
@@ -243,8 +270,9 @@ class ActivityFeatures {
   /// Index of the feature named `name` (as feature_name gives it); -1 if none.
   static int feature_index(const char* name);
 
-  /// Power spectra (bins 0..kFftSize/2) of two real kFftSize-point signals,
-  /// Hann-windowed, from one packed complex FFT: what the spectral features
+  /// Power spectra (bins 0..kFftSize/2) of two real signals of
+  /// fft_span_points() points, mean removed, Hann-windowed and zero-padded
+  /// to kFftSize, from one packed complex FFT: what the spectral features
   /// are made of (exposed for the reference test).
   void power_spectra(const float* a, const float* b, float* power_a, float* power_b) const;
 
@@ -294,12 +322,17 @@ class ActivityFeatures {
   int block_fill_ = 0;         ///< ticks in it so far
   int blocks_done_ = 0;        ///< completed blocks since reset (saturates)
   int hops_to_window_ = 0;     ///< full windows to skip before the next evaluated one
-  /// The spectral channels' newest ticks: the FFT span is centred on the
-  /// window, so the ring holds it and the half of the rest after it, never
-  /// the window's oldest ticks.
-  static constexpr int kRingTicks = kFftSize + (kMaxWindowTicks - kFftSize) / 2;
-  float spectral_ring_[kSpectralChannels][kRingTicks];
+  /// The spectral channels' newest points (ticks, or means of
+  /// spectrum_decimation ticks): the FFT span is centred on the window, so
+  /// the ring holds it and the half of the rest after it, never the window's
+  /// oldest points. Decimated, a kMaxWindowTicks window has at most kFftSize
+  /// points, all in the span.
+  static constexpr int kRingPoints = kFftSize + (kMaxWindowTicks - kFftSize) / 2;
+  float spectral_ring_[kSpectralChannels][kRingPoints];
   int ring_head_ = 0;          ///< next write position
+  float inv_decimation_ = 1.0f;  ///< 1 / settings_.spectrum_decimation (validated)
+  float point_sum_[kSpectralChannels] = {};  ///< the point being averaged: sum of its ticks so far
+  int point_fill_ = 0;         ///< ticks in it
   int64_t last_tick_us_ = 0;
 
   // Jerk: the previous frame's linear acceleration.
@@ -339,12 +372,13 @@ class ActivityFeatures {
   float baro_speed_mps_ = 0.0f;
 
   // FFT window (the twiddles and the load order are constant tables in the
-  // .cpp). The FFT spans min(window, kFftSize) ticks centred on the window's
-  // centre, Hann-weighted and zero-padded to kFftSize.
+  // .cpp). The FFT spans min(window points, kFftSize) points centred on the
+  // window's centre, Hann-weighted and zero-padded to kFftSize.
   float hann_[kFftSize];
   float hann_power_ = 1.0f;    ///< sum of squared window weights
-  int fft_span_ticks_ = kFftSize;
-  float inv_fft_span_ = 1.0f;  ///< 1 / fft_span_ticks_
+  int fft_span_ = kFftSize;    ///< points
+  float inv_fft_span_ = 1.0f;  ///< 1 / fft_span_
+  float bin_hz_ = 1.0f;        ///< rate / (kFftSize x decimation)
   /// Band b's bins are band_first_bin_[b] .. band_first_bin_[b + 1] - 1 (the
   /// bands are contiguous); bins outside them count in the total only.
   uint8_t band_first_bin_[kBandCount + 1];

@@ -42,7 +42,8 @@ constexpr int kMaxMlpIterations = 100000;
 constexpr const char* kHelp =
     "usage: kinema train activity DIR --out FILE [--device NAME] [--classes A,B,...]\n"
     "         [--types rtrees,boost,mlp,svm] [--folds K] [--window S] [--hop S]\n"
-    "         [--rate HZ] [--settle S] [--trees N] [--weak N] [--depth N] [--stride N]\n"
+    "         [--rate HZ] [--spectrum-decimation N] [--settle S] [--trees N] [--weak N]\n"
+    "         [--depth N] [--stride N]\n"
     "         [--evidence LIST] [--class-weights] [--min-windows]\n"
     "         [--fully-nested]\n"
     "         [--hidden N[,N]] [--mlp-iterations N] [--mlp-method rprop|backprop]\n"
@@ -62,6 +63,10 @@ constexpr const char* kHelp =
     "                    2.56 s at 50 Hz)\n"
     "  --hop S           hop, s (default 0.32)\n"
     "  --rate HZ         internal feature rate, Hz (default 50)\n"
+    "  --spectrum-decimation N  ticks averaged into one point of the spectra, 1-4\n"
+    "                    (default 1): the FFT spans N times as long, bins N times\n"
+    "                    finer; the hop is rounded to whole N ticks. The model\n"
+    "                    records it\n"
     "  --settle S        scoring: seconds left out after a true change (default 2)\n"
     "  --trees N         random trees: forest size (default 40)\n"
     "  --weak N          boosting: trees per class (default 60)\n"
@@ -282,6 +287,8 @@ int parse_options(Args& args, TrainOptions& o) {
   args.number("window", {0.02, 60.0, "s"}, o.fs.window_s);
   args.number("hop", {0.02, 60.0, "s"}, o.fs.hop_s);
   args.number("rate", {1.0, 1000.0, "Hz"}, o.fs.rate_hz);
+  args.number("spectrum-decimation", {1, ActivityFeatures::kMaxSpectrumDecimation, "", true},
+              o.fs.spectrum_decimation);
   std::string why;
   for (const std::string& e : split_list(evidence_arg)) {
     float v = 0.0f;
@@ -328,6 +335,7 @@ int parse_options(Args& args, TrainOptions& o) {
   o.config.rate_hz = probe.settings().rate_hz;
   o.config.hop_s = probe.hop_ticks() * probe.tick_period_s();
   o.config.window_s = probe.window_ticks() * probe.tick_period_s();
+  o.config.spectrum_decimation = static_cast<uint8_t>(probe.settings().spectrum_decimation);
   if (o.config.window_s < o.fs.window_s - 0.5f * o.config.hop_s) {
     std::fprintf(stderr,
                  "kinema train activity: --window %g s is longer than the features hold (%d hops, %d ticks at "
@@ -443,6 +451,13 @@ int load_windows(const TrainOptions& o, TrainingData& d) {
               "%d folds by subject; settle %.2f s\n",
               d.files.size(), d.subject_count, total_windows, o.config.window_s, o.config.hop_s, o.config.rate_hz,
               d.labels.size(), o.folds, o.settle_s);
+  if (o.config.spectrum_decimation > 1) {
+    const ActivityFeatures probe(o.fs);
+    std::printf("# spectra on means of %d ticks: %d points (%.2f s), bins %.3f Hz\n",
+                static_cast<int>(o.config.spectrum_decimation), probe.fft_span_points(),
+                probe.fft_span_points() * o.config.spectrum_decimation * probe.tick_period_s(),
+                static_cast<double>(probe.bin_hz()));
+  }
   std::fflush(stdout);
   return kExitOk;
 }

@@ -134,6 +134,15 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
     } else if (key == "features") {
       ActivityFeatureConfig& c = m->features;
       if (!(in >> c.version >> c.feature_count >> c.rate_hz >> c.window_s >> c.hop_s)) return fail("bad features line");
+      // Optional sixth field: the spectrum decimation (files before it: 1).
+      int decimation = 0;
+      if (in >> decimation) {
+        if (decimation < 1 || decimation > ActivityFeatures::kMaxSpectrumDecimation) {
+          return fail("bad features line (spectrum decimation 1.." +
+                      std::to_string(ActivityFeatures::kMaxSpectrumDecimation) + ")");
+        }
+        c.spectrum_decimation = static_cast<uint8_t>(decimation);
+      }
     } else if (key == "labels") {
       size_t n = 0;
       if (!(in >> n) || n == 0 || n > static_cast<size_t>(kMaxActivityClasses)) return fail("bad label count");
@@ -218,10 +227,12 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
                 std::to_string(kActivityFeatureVersion));
   }
   if (!activity_model_valid(m->view(), ActivityFeatures::kFeatureCount)) return fail("inconsistent model (indexes, sizes)");
-  if (!ActivityFeatures::fits(m->features.rate_hz, m->features.window_s, m->features.hop_s)) {
+  if (!ActivityFeatures::fits(m->features.rate_hz, m->features.window_s, m->features.hop_s,
+                             activity_spectrum_decimation(m->features))) {
     return fail("features at " + std::to_string(m->features.rate_hz) + " Hz, window " +
                 std::to_string(m->features.window_s) + " s, hop " + std::to_string(m->features.hop_s) +
-                " s: not what the features compute");
+                " s, spectrum decimation " + std::to_string(activity_spectrum_decimation(m->features)) +
+                ": not what the features compute");
   }
   return m;
 }
@@ -233,7 +244,9 @@ bool save_activity_model(HostActivityModel& m, const std::string& path, std::str
   out << "kind " << kind_name(m.kind) << '\n';
   const ActivityFeatureConfig& c = m.features;
   out << "features " << c.version << ' ' << c.feature_count << ' ' << fmt(c.rate_hz) << ' ' << fmt(c.window_s)
-      << ' ' << fmt(c.hop_s) << '\n';
+      << ' ' << fmt(c.hop_s);
+  if (c.spectrum_decimation > 1) out << ' ' << static_cast<int>(c.spectrum_decimation);
+  out << '\n';
   out << "labels " << m.labels.size();
   for (const std::string& l : m.labels) out << ' ' << l;
   out << '\n';
@@ -363,7 +376,9 @@ std::string activity_model_source(HostActivityModel& m, const std::string& ns, c
   o << "\ninline constexpr kinema::ActivityModel kModel = {\n"
     << "    kinema::ActivityModelKind::" << kKindNames[static_cast<int>(m.kind)] << ",\n"
     << "    {" << v.features.version << ", " << v.features.feature_count << ", " << cfloat(v.features.rate_hz) << ", "
-    << cfloat(v.features.window_s) << ", " << cfloat(v.features.hop_s) << "},\n"
+    << cfloat(v.features.window_s) << ", " << cfloat(v.features.hop_s)
+    << (v.features.spectrum_decimation > 1 ? ", " + std::to_string(v.features.spectrum_decimation) : std::string())
+    << "},\n"
     << "    " << v.class_count << ", kLabels,\n"
     << "    " << v.tree_count << ", " << offsets << ", " << trees << ", " << v.node_count << ", " << classes << ",\n"
     << "    " << static_cast<int>(v.layer_count) << ", " << sizes << ", " << weights << ", " << v.weight_count << ", "

@@ -317,6 +317,66 @@ TEST(ActivityModelStagger, TheClassifierOnARecordingIsTheTrainersReplay) {
   EXPECT_GT(differ, live.size() / 2);
 }
 
+/// The whole text of a file ("" if it cannot be read).
+std::string read_text(const std::string& path) {
+  std::string text;
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) return text;
+  char buf[4096];
+  for (size_t got; (got = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, got);
+  std::fclose(f);
+  return text;
+}
+
+// The spectrum decimation is part of the feature configuration: a model of
+// decimation 1 writes the features line as before it existed (and such a
+// file reads as 1), one of 2 records it in the file and the C++ source, and
+// the classifier computes its features with it; a decimation the features
+// cannot compute as recorded (out of range, or a hop of an odd number of
+// ticks for 2) is refused with the line.
+TEST(ActivityModelFile, SpectrumDecimationRoundTripsAndOldFilesReadOne) {
+  const std::string path = temp_path("decimation.kam");
+  std::string error;
+  auto core = train_model(ModelType::kRTrees, make_set(400, 1), kClasses, quick_params())
+                  ->export_model(kLabelText, config());
+  ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
+  EXPECT_NE(read_text(path).find("\nfeatures 5 105 50 2.55999994 0.319999993\n"), std::string::npos);
+  auto old = load_activity_model(path, error);
+  ASSERT_TRUE(old) << error;
+  EXPECT_EQ(activity_spectrum_decimation(old->features), 1);
+  ActivityClassifierSettings cs;
+  cs.model = &old->view();
+  EXPECT_EQ(ActivityClassifier(cs).features().settings().spectrum_decimation, 1);
+  EXPECT_NE(activity_model_source(*old, "test_ns", "x.kam").find("{5, 105, 50.0f, 2.55999994f, 0.319999993f},"),
+            std::string::npos);
+
+  core->features.spectrum_decimation = 2;
+  ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
+  EXPECT_NE(read_text(path).find("\nfeatures 5 105 50 2.55999994 0.319999993 2\n"), std::string::npos);
+  auto loaded = load_activity_model(path, error);
+  ASSERT_TRUE(loaded) << error;
+  EXPECT_EQ(activity_spectrum_decimation(loaded->features), 2);
+  EXPECT_NE(activity_model_source(*loaded, "test_ns", "x.kam").find("{5, 105, 50.0f, 2.55999994f, 0.319999993f, 2},"),
+            std::string::npos);
+  cs.model = &loaded->view();
+  const ActivityClassifier classifier(cs);
+  ASSERT_TRUE(classifier.enabled());
+  EXPECT_EQ(classifier.features().settings().spectrum_decimation, 2);
+  EXPECT_EQ(classifier.features().fft_span_points(), ActivityFeatures::kFftSize);
+  EXPECT_FLOAT_EQ(classifier.features().bin_hz(), 25.0f / ActivityFeatures::kFftSize);
+
+  core->features.hop_s = 0.3f;  // 15 ticks: not whole pairs
+  ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
+  EXPECT_FALSE(load_activity_model(path, error));
+  EXPECT_NE(error.find("spectrum decimation 2: not what the features compute"), std::string::npos) << error;
+  core->features.hop_s = 0.32f;
+  core->features.spectrum_decimation = ActivityFeatures::kMaxSpectrumDecimation + 1;
+  ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
+  EXPECT_FALSE(load_activity_model(path, error));
+  EXPECT_NE(error.find(":3: bad features line (spectrum decimation 1..4)"), std::string::npos) << error;
+  std::remove(path.c_str());
+}
+
 // A file of one net has no `members` record and loads as one (the files
 // written before ensembles); an ensemble's carries its count.
 TEST(ActivityModelFile, MlpMembersRecordOnlyForAnEnsemble) {
@@ -327,12 +387,7 @@ TEST(ActivityModelFile, MlpMembersRecordOnlyForAnEnsemble) {
     p.mlp_members = members;
     auto core = train_model(ModelType::kMlp, make_set(400, 1), kClasses, p)->export_model(kLabelText, config());
     ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
-    std::FILE* f = std::fopen(path.c_str(), "r");
-    ASSERT_NE(f, nullptr);
-    std::string text;
-    char buf[4096];
-    for (size_t got; (got = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, got);
-    std::fclose(f);
+    const std::string text = read_text(path);
     EXPECT_EQ(text.find("\nmembers "), members == 1 ? std::string::npos : text.find("\nmembers 2\ninput_scale"));
     auto loaded = load_activity_model(path, error);
     ASSERT_TRUE(loaded) << error;

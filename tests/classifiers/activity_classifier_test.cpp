@@ -396,6 +396,33 @@ TEST(ActivityClassifier, AModelWhoseFeaturesDoNotFitIsRefused) {
   EXPECT_TRUE(ActivityFeatures::fits(m.features.rate_hz, m.features.window_s, m.features.hop_s));
 }
 
+// A model's spectrum decimation configures its features: the stump at
+// decimation 2 on hops of 6 ticks (0.12 s) reports as it does at 1 — its
+// feature (lin_vertical.std) does not depend on the spectra — while hops of
+// 5 ticks (0.1 s), which the features would round to 6, and a decimation
+// beyond kMaxSpectrumDecimation are refused.
+TEST(ActivityClassifier, TheModelsSpectrumDecimationConfiguresTheFeatures) {
+  ActivityModel m = stump_model();
+  m.features.hop_s = 0.12f;
+  ActivityClassifierSettings s;
+  s.model = &m;
+  const std::vector<Event> plain = run(s, 2.0, 4.0);
+  ASSERT_FALSE(plain.empty());
+  m.features.spectrum_decimation = 2;
+  EXPECT_EQ(ActivityClassifier(s).features().settings().spectrum_decimation, 2);
+  const std::vector<Event> decimated = run(s, 2.0, 4.0);
+  ASSERT_EQ(decimated.size(), plain.size());
+  for (size_t i = 0; i < plain.size(); ++i) {
+    EXPECT_EQ(decimated[i].t_us, plain[i].t_us) << i;
+    EXPECT_EQ(decimated[i].activity.label, plain[i].activity.label) << i;
+  }
+  m.features.hop_s = 0.1f;
+  EXPECT_FALSE(ActivityClassifier(s).enabled());
+  m.features.hop_s = 0.12f;
+  m.features.spectrum_decimation = ActivityFeatures::kMaxSpectrumDecimation + 1;
+  EXPECT_FALSE(ActivityClassifier(s).enabled());
+}
+
 // The stagger's turns and means from a stream start: member 0's output alone,
 // then the mean over the members seen so far, then over every member's
 // latest; a reset starts over from member 0 with nothing seen.

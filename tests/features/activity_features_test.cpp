@@ -1,10 +1,13 @@
 // ActivityFeatures: the packed 64-point FFT against a direct DFT in double
-// precision, window statistics against direct computation, window timing,
-// and independence from the input rate (internal resampling).
+// precision (of the ticks, and of the means of tick pairs with spectrum
+// decimation 2), window statistics against direct computation, window
+// timing, and independence from the input rate (internal resampling).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "features/activity_features.hpp"
@@ -71,13 +74,14 @@ struct Synth {
   }
 };
 
-std::vector<float> last_window(double rate_hz, double duration_s, int64_t* centre_us = nullptr) {
-  ActivityFeatures f;
+std::vector<float> last_window(double rate_hz, double duration_s, int64_t* centre_us = nullptr,
+                               const ActivityFeatureSettings& settings = {}, double f_hz = 1.8) {
+  ActivityFeatures f(settings);
   Synth s;
   std::vector<float> out;
   const int n = static_cast<int>(duration_s * rate_hz);
   for (int i = 0; i < n; ++i) {
-    s.at(i / rate_hz, 1.8, 2.0);
+    s.at(i / rate_hz, f_hz, 2.0);
     s.frame.dt_s = static_cast<float>(1.0 / rate_hz);
     if (f.on_imu(s.frame)) {
       out.assign(f.window().features, f.window().features + ActivityFeatures::kFeatureCount);
@@ -231,6 +235,143 @@ TEST(ActivityFeatures, UpChangeIsTheTurnBetweenTheWindowHalves) {
   EXPECT_NEAR(w[index_of("posture.up_change")], kTurn_rps * 1.28, 1e-3);
   EXPECT_NEAR(w[index_of("gait.vertical_share")], 0.0, 1e-3);  // all the motion horizontal
   EXPECT_NEAR(w[index_of("tilt_rate.mean")], kTurn_rps, 1e-4);
+}
+
+ActivityFeatureSettings decimated(int d) {
+  ActivityFeatureSettings s;
+  s.spectrum_decimation = d;
+  return s;
+}
+
+// Decimation 2: the spectral features of a window are those of a direct DFT
+// of the means of its tick pairs — all 64 of a 2.56 s window at 50 Hz, bins
+// of 25 / 64 Hz — with the bands, the gait search and the total as the
+// features define them.
+TEST(ActivityFeatures, DecimatedSpectraAreTheDftOfThePairMeans) {
+  constexpr double kRate = 50.0;
+  ActivityFeatures f(decimated(2));
+  ASSERT_EQ(f.window_ticks(), 128);
+  ASSERT_EQ(f.fft_span_points(), kN);
+  ASSERT_FLOAT_EQ(f.bin_hz(), 25.0f / kN);
+  Synth syn;
+  std::vector<float> vertical, horizontal, features;
+  int64_t start_us = 0;
+  for (int i = 0; i < 500; ++i) {  // 10 s; samples on the ticks
+    const double t = i / kRate;
+    syn.at(t, 1.8, 0.0);
+    const float v = static_cast<float>(std::sin(2 * kPi * 1.9 * t) + 0.3 * std::cos(2 * kPi * 7.0 * t) +
+                                       0.4 * std::sin(2 * kPi * 0.7 * t));
+    const float h = static_cast<float>(1.2 + 0.5 * std::sin(2 * kPi * 3.3 * t + 0.4) + 0.2 * std::sin(2 * kPi * 9.1 * t));
+    syn.frame.linear_accel_world_mps2 = Vec3{h, 0.0f, v};
+    syn.sample.accel_mps2 = Vec3{h, 0.0f, 9.81f + v};
+    syn.frame.dt_s = static_cast<float>(1.0 / kRate);
+    vertical.push_back(v);
+    horizontal.push_back(h);
+    if (f.on_imu(syn.frame)) {
+      features.assign(f.window().features, f.window().features + ActivityFeatures::kFeatureCount);
+      start_us = f.window().t_start_us;
+    }
+  }
+  ASSERT_FALSE(features.empty());
+  const int first = static_cast<int>(std::llround(start_us * kRate / 1e6));
+  const double bin_hz = 25.0 / kN;
+  const char* channels[] = {"lin_vertical", "lin_horizontal"};
+  const std::vector<float>* signals[] = {&vertical, &horizontal};
+  for (int c = 0; c < 2; ++c) {
+    SCOPED_TRACE(channels[c]);
+    std::vector<float> points(kN);
+    for (int i = 0; i < kN; ++i) {
+      points[i] = 0.5f * ((*signals[c])[first + 2 * i] + (*signals[c])[first + 2 * i + 1]);
+    }
+    const std::vector<double> p = reference_power(points, kN);
+    double total = 0.0, hann_power = 0.0;
+    for (int k = 1; k <= kN / 2; ++k) total += p[k];
+    for (int n = 0; n < kN; ++n) hann_power += std::pow(0.5 * (1.0 - std::cos(2.0 * kPi * (n + 0.5) / kN)), 2);
+    for (int b = 0; b < ActivityFeatures::kBandCount; ++b) {
+      double band = 0.0;
+      for (int k = 1; k <= kN / 2; ++k) {
+        const double f_hz = k * bin_hz;
+        if (f_hz >= ActivityFeatures::kBandEdges_hz[b] && f_hz < ActivityFeatures::kBandEdges_hz[b + 1]) band += p[k];
+      }
+      const std::string name = std::string(channels[c]) + ".band" + std::to_string(b);
+      EXPECT_NEAR(features[index_of(name.c_str())], band / total, 1e-4) << name;
+    }
+    int peak = 2;  // the gait search, 0.6-3.5 Hz: bins 2..8
+    for (int k = 3; k <= 8; ++k) peak = p[k] > p[peak] ? k : peak;
+    EXPECT_FLOAT_EQ(features[index_of((std::string(channels[c]) + ".dominant_hz").c_str())],
+                    static_cast<float>(peak * bin_hz));
+    EXPECT_NEAR(features[index_of((std::string(channels[c]) + ".log_power").c_str())], std::log(total / hann_power),
+                1e-4);
+    EXPECT_NEAR(features[index_of((std::string(channels[c]) + ".peak_share").c_str())],
+                (p[peak - 1] + p[peak] + p[peak + 1]) / total, 1e-4);
+  }
+  // 1.9 Hz vertical, 3.3 Hz horizontal: the bins at 1.95 and 3.13 Hz.
+  EXPECT_FLOAT_EQ(features[index_of("lin_vertical.dominant_hz")], static_cast<float>(5 * bin_hz));
+  EXPECT_FLOAT_EQ(features[index_of("lin_horizontal.dominant_hz")], static_cast<float>(8 * bin_hz));
+}
+
+// A 1.8 Hz oscillation (a gait cadence) in a 2.56 s window at 50 Hz: 64
+// ticks span 1.28 s, bins of 0.78 Hz (1.56 or 2.34, at least 0.23 Hz off);
+// the means of tick pairs span the whole window, bins of 0.39 Hz, and read
+// 1.95 Hz, within half a bin.
+TEST(ActivityFeatures, DecimationTwoHalvesTheBinsOfTheDominantFrequency) {
+  const ActivityFeatures one(decimated(1)), two(decimated(2));
+  EXPECT_FLOAT_EQ(one.bin_hz(), 50.0f / kN);
+  EXPECT_FLOAT_EQ(two.bin_hz(), 25.0f / kN);
+  const int dominant = index_of("lin_vertical.dominant_hz");
+  const float coarse = last_window(50.0, 10.0, nullptr, decimated(1))[dominant];
+  const float fine = last_window(50.0, 10.0, nullptr, decimated(2))[dominant];
+  EXPECT_GT(std::fabs(coarse - 1.8f), 0.5f * two.bin_hz());
+  EXPECT_LE(std::fabs(fine - 1.8f), 0.5f * two.bin_hz());
+  EXPECT_NEAR(fine / two.bin_hz(), std::round(fine / two.bin_hz()), 1e-4);
+  // Still a walking window: the posture reference is set.
+  EXPECT_NEAR(last_window(50.0, 10.0, nullptr, decimated(2))[index_of("posture.tilt_from_gait")], 0.0, 1e-3);
+}
+
+// The setting out of range is 1; the hop is rounded to whole points (the
+// nearest, at least one) so that the points stay aligned with the windows;
+// fits() accepts only what configure keeps as it is; a window of fewer
+// points than the FFT is spanned whole.
+TEST(ActivityFeatures, SpectrumDecimationIsValidatedAndAlignsTheHop) {
+  for (const int d : {0, -1, 5, 1000}) {
+    const ActivityFeatures f(decimated(d));
+    EXPECT_EQ(f.settings().spectrum_decimation, 1) << d;
+    EXPECT_EQ(f.bin_hz(), ActivityFeatures().bin_hz()) << d;
+    EXPECT_FALSE(ActivityFeatures::fits(50.0f, 2.56f, 0.32f, d)) << d;
+  }
+  ActivityFeatureSettings s;
+  s.hop_s = 0.3f;  // 15 ticks at 50 Hz
+  s.window_s = 2.4f;
+  for (const auto& [d, hop_ticks] : {std::pair{1, 15}, {2, 16}, {3, 15}, {4, 16}}) {
+    s.spectrum_decimation = d;
+    const ActivityFeatures f(s);
+    EXPECT_EQ(f.hop_ticks(), hop_ticks) << d;
+    EXPECT_EQ(f.window_ticks() % d, 0) << d;
+    EXPECT_EQ(ActivityFeatures::fits(50.0f, s.window_s, s.hop_s, d), hop_ticks == 15) << d;
+  }
+  EXPECT_EQ(ActivityFeatures(decimated(4)).fft_span_points(), 32);  // 128 ticks / 4
+  s.spectrum_decimation = 2;
+  s.hop_s = 0.02f;  // one tick: rounded up to one point
+  EXPECT_EQ(ActivityFeatures(s).hop_ticks(), 2);
+  EXPECT_TRUE(ActivityFeatures::fits(50.0f, 2.56f, 0.32f, 2));
+}
+
+// A spsw-sized window (0.8 s, 40 ticks, every 0.1 s = 5 ticks at 50 Hz) with
+// decimation 2: hops of 6 ticks, the FFT over all of the window's points,
+// windows still evaluated and the gait search still in range.
+TEST(ActivityFeatures, ShortWindowsDecimateWhole) {
+  ActivityFeatureSettings s = decimated(2);
+  s.window_s = 0.8f;
+  s.hop_s = 0.1f;
+  const ActivityFeatures f(s);
+  EXPECT_EQ(f.hop_ticks(), 6);
+  EXPECT_EQ(f.fft_span_points(), f.window_ticks() / 2);
+  const std::vector<float> w = last_window(50.0, 5.0, nullptr, s, 3.0);
+  ASSERT_EQ(w.size(), static_cast<size_t>(ActivityFeatures::kFeatureCount));
+  const float dominant = w[index_of("lin_vertical.dominant_hz")];
+  EXPECT_GE(dominant, 0.6f);
+  EXPECT_LE(dominant, 3.5f);
+  EXPECT_NEAR(dominant, 3.0f, f.bin_hz());
 }
 
 TEST(ActivityFeatures, InputRateDoesNotMatter) {
