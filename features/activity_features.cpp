@@ -445,19 +445,22 @@ void ActivityFeatures::push_tick(const float* ch) {
       b.max[c] = x > b.max[c] ? x : b.max[c];
     }
   }
-  // A point is the mean of spectrum_decimation ticks (the tick itself at 1: the
-  // first tick is assigned, not added to 0, and times 1 exactly).
-  if (point_fill_ == 0) {
-    point_sum_[0] = ch[kLinVertical];
-    point_sum_[1] = ch[kLinHorizontal];
-  } else {
-    point_sum_[0] += ch[kLinVertical];
-    point_sum_[1] += ch[kLinHorizontal];
+  // A spectral point: the tick itself, or the mean of spectrum_decimation ticks.
+  float point_v = ch[kLinVertical], point_h = ch[kLinHorizontal];
+  bool point_done = true;
+  if (settings_.spectrum_decimation > 1) {
+    point_sum_[0] = point_fill_ == 0 ? point_v : point_sum_[0] + point_v;
+    point_sum_[1] = point_fill_ == 0 ? point_h : point_sum_[1] + point_h;
+    point_done = ++point_fill_ == settings_.spectrum_decimation;
+    if (point_done) {
+      point_fill_ = 0;
+      point_v = point_sum_[0] * inv_decimation_;
+      point_h = point_sum_[1] * inv_decimation_;
+    }
   }
-  if (++point_fill_ == settings_.spectrum_decimation) {
-    point_fill_ = 0;
-    spectral_ring_[0][ring_head_] = point_sum_[0] * inv_decimation_;
-    spectral_ring_[1][ring_head_] = point_sum_[1] * inv_decimation_;
+  if (point_done) {
+    spectral_ring_[0][ring_head_] = point_v;
+    spectral_ring_[1][ring_head_] = point_h;
     ring_head_ = ring_head_ + 1 == kRingPoints ? 0 : ring_head_ + 1;
   }
   if (n == block_ticks_) {

@@ -6,7 +6,8 @@
 // internal rate) and 100 Hz (spsw's), computed once and cycled; hapt-waist
 // (one window every 0.32 s) and spsw-phone (the default of `kinema events`,
 // 0.1 s hops, a window classified every second hop: one every 0.2 s), and
-// spsw-watch (the same windows). Counters: state bytes (ActivityFeatures,
+// spsw-watch (the same windows); hapt-waist's nets on features with spectrum
+// decimation 2. Counters: state bytes (ActivityFeatures,
 // ActivityClassifier) and the model's bytes.
 #include <benchmark/benchmark.h>
 
@@ -111,11 +112,19 @@ void BM_ActivitySpswModel100Hz(benchmark::State& s) { features_and_inference(s, 
 void BM_ActivitySpswWatchModel100Hz(benchmark::State& s) {
   features_and_inference(s, 100.0, models::spsw_watch::kModel);
 }
+// hapt-waist's nets on features with spectrum decimation 2 (the FFT over the
+// means of tick pairs, act17): the cost of the decimation, the same inference.
+void BM_ActivityHaptDecimated50Hz(benchmark::State& s) {
+  ActivityModel m = models::hapt_waist::kModel;
+  m.features.spectrum_decimation = 2;
+  features_and_inference(s, 50.0, m);
+}
 
 BENCHMARK(BM_ActivityHaptModel50Hz);
 BENCHMARK(BM_ActivityHaptModel100Hz);
 BENCHMARK(BM_ActivitySpswModel50Hz);
 BENCHMARK(BM_ActivitySpswModel100Hz);
 BENCHMARK(BM_ActivitySpswWatchModel100Hz);
+BENCHMARK(BM_ActivityHaptDecimated50Hz);
 
 }  // namespace
