@@ -142,7 +142,9 @@ struct ActivityFeatureSettings {
   /// to fold below rate / 2d (d = 2 at 50 Hz: 12.5-25 Hz, gain 0.71 to 0),
   /// in the top band (5-12 Hz) and the total power. The points are aligned
   /// with the hops: configure rounds the hop to a whole number of d ticks
-  /// (the nearest, at least d; at most kMaxWindowTicks).
+  /// (the nearest, at least d; at most kMaxWindowTicks). Measured for
+  /// hapt-waist's MLPs (d = 2, models/README.md "Spectra over the whole
+  /// window"): no gain over d = 1, so no shipped model uses it.
   int spectrum_decimation = 1;
 };
 
