@@ -6,7 +6,9 @@
 // Model file, one record per line, '#' lines are comments (kept verbatim):
 //   kinema-activity-model 1
 //   kind forest|boost|mlp
-//   features VERSION COUNT RATE_HZ WINDOW_S HOP_S
+//   features VERSION COUNT RATE_HZ WINDOW_S HOP_S [SPECTRUM_DECIMATION]
+//                            (the last written only when above 1; a file
+//                            without it reads as 1)
 //   labels N LABEL...
 //   decision CONFIRM_WINDOWS [STRIDE_HOPS] (optional; the classifier's
 //                            confirm_windows and the features' window_stride_hops)
