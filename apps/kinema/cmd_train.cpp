@@ -45,7 +45,7 @@ constexpr const char* kHelp =
     "         [--rate HZ] [--spectrum-decimation N] [--settle S] [--trees N] [--weak N]\n"
     "         [--depth N] [--stride N]\n"
     "         [--evidence LIST] [--class-weights] [--min-windows]\n"
-    "         [--fully-nested] [--no-lead-in]\n"
+    "         [--fully-nested] [--no-lead-in] [--confirm N] [--smooth N]\n"
     "         [--hidden N[,N]] [--mlp-iterations N] [--mlp-method rprop|backprop]\n"
     "         [--mlp-members K] [--seed N]\n"
     "         [--drop-features NAMES] [--max-files N]\n"

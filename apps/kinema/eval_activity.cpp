@@ -16,7 +16,8 @@ namespace kinema::cli {
 namespace {
 
 constexpr const char* kHelp =
-    "usage: kinema eval activity DIR --model FILE [--device NAME] [--settle S] [--json FILE]\n"
+    "usage: kinema eval activity DIR --model FILE [--device NAME] [--settle S] [--confirm N] [--smooth N]\n"
+    "                            [--json FILE]\n"
     "\n"
     "Runs the activity classifier with the model FILE over every recording in DIR\n"
     "(only those whose `# device:` is NAME with --device) and scores it row by row\n"
