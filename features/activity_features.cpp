@@ -240,8 +240,7 @@ bool ActivityFeatures::fits(float rate_hz, float window_s, float hop_s, int spec
 
 void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   settings_ = settings;
-  float rate_hz = positive_finite(settings.rate_hz) ? settings.rate_hz
-                                                                              : ActivityFeatureSettings{}.rate_hz;
+  float rate_hz = positive_finite(settings.rate_hz) ? settings.rate_hz : ActivityFeatureSettings{}.rate_hz;
   rate_hz = std::fmin(std::fmax(rate_hz, kMinRateHz), kMaxRateHz);
   settings_.rate_hz = rate_hz;
   tick_period_s_ = 1.0f / rate_hz;

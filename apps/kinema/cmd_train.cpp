@@ -465,6 +465,11 @@ int load_windows(const TrainOptions& o, TrainingData& d) {
   }
   std::map<std::string, int> label_index;
   for (size_t i = 0; i < d.labels.size(); ++i) label_index[d.labels[i]] = static_cast<int>(i);
+  // A label's class index, -1 for one outside the classes (or none).
+  const auto class_of = [&label_index](const std::string& label) {
+    const auto it = label_index.find(label);
+    return it == label_index.end() ? -1 : it->second;
+  };
   std::set<std::string> subjects;
   for (const FileData& f : d.files) subjects.insert(f.subject);
   d.subject_count = subjects.size();
@@ -476,16 +481,13 @@ int load_windows(const TrainOptions& o, TrainingData& d) {
     FileData& f = d.files[i];
     f.fold = subject_fold[f.subject];
     f.windows.feature_count = ActivityFeatures::kFeatureCount;
-    for (const std::string& label : f.truth.label) {
-      const auto it = label_index.find(label);
-      f.rows.push_back(it == label_index.end() ? -1 : it->second);
-    }
+    for (const std::string& label : f.truth.label) f.rows.push_back(class_of(label));
     for (const auto& w : raw[i]) {
-      const auto it = label_index.find(w.label);
-      f.sequence.push_back(it == label_index.end() ? -1 : it->second);
-      if (it == label_index.end()) continue;
+      const int c = class_of(w.label);
+      f.sequence.push_back(c);
+      if (c < 0) continue;
       f.windows.x.insert(f.windows.x.end(), w.features, w.features + ActivityFeatures::kFeatureCount);
-      f.windows.y.push_back(it->second);
+      f.windows.y.push_back(c);
     }
     total_windows += f.windows.rows();
   }
