@@ -1,10 +1,14 @@
 #include "classifiers/training/activity_model_file.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <set>
 #include <sstream>
+#include <type_traits>
 #include <utility>
 
 #include "features/activity_features.hpp"
@@ -41,15 +45,45 @@ std::string cfloat(float v) {
   return s + "f";
 }
 
+/// One number of the record as a T: an integer within T's range (a fraction
+/// stops the integer at its '.', which the next read or the end-of-record
+/// check refuses), a float finite once narrowed to T.
 template <typename T>
-bool read_n(std::istringstream& in, size_t n, std::vector<T>& out) {
-  out.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    double v;
-    if (!(in >> v)) return false;
-    out[i] = static_cast<T>(v);
+bool read_one(std::istringstream& in, T& out) {
+  if constexpr (std::is_integral_v<T>) {
+    long long v = 0;
+    if (!(in >> v) || v < static_cast<long long>(std::numeric_limits<T>::min()) ||
+        v > static_cast<long long>(std::numeric_limits<T>::max())) {
+      return false;
+    }
+    out = static_cast<T>(v);
+  } else {
+    double v = 0.0;
+    if (!(in >> v) || !std::isfinite(static_cast<T>(v))) return false;
+    out = static_cast<T>(v);
   }
   return true;
+}
+
+/// n numbers as T; the vector grows only with what the line holds, so a
+/// count that claims billions fails on the line's end, not on an allocation.
+template <typename T>
+bool read_n(std::istringstream& in, size_t n, std::vector<T>& out) {
+  out.clear();
+  for (size_t i = 0; i < n; ++i) {
+    T v{};
+    if (!read_one(in, v)) return false;
+    out.push_back(v);
+  }
+  return true;
+}
+
+/// What is left on a record's line after its fields ("" when nothing is).
+std::string rest_of(std::istringstream& in) {
+  in.clear();
+  std::string token;
+  in >> token;
+  return token;
 }
 
 }  // namespace
@@ -102,6 +136,9 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
     error = path + ":" + std::to_string(line_no) + ": " + why;
     return nullptr;
   };
+  // A record given twice would leave the first half-overwritten (the trees'
+  // nodes, say): refused, as is anything after a record's fields.
+  std::set<std::string> seen;
   while (std::getline(f, line)) {
     ++line_no;
     if (line.empty()) continue;
@@ -114,19 +151,21 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
     in >> key;
     if (!magic) {
       int version = 0;
-      if (key != kMagic || !(in >> version) || version != kFormatVersion) return fail("not a kinema activity model (version 1)");
+      if (key != kMagic || !(in >> version) || version != kFormatVersion || !rest_of(in).empty()) {
+        return fail("not a kinema activity model (version 1)");
+      }
       magic = true;
       continue;
     }
+    if (key != "node" && !seen.insert(key).second) return fail("second '" + key + "' record");
     if (key == "node") {
-      double feature, right, value;
-      if (pending_nodes == 0 || !(in >> feature >> right >> value)) return fail("bad or surplus 'node F R V'");
-      m->nodes.push_back(ActivityTreeNode{static_cast<int16_t>(feature), static_cast<uint16_t>(right),
-                                          static_cast<float>(value)});
+      ActivityTreeNode n{};
+      if (pending_nodes == 0 || !read_one(in, n.feature) || !read_one(in, n.right) || !read_one(in, n.value)) {
+        return fail("bad or surplus 'node F R V'");
+      }
+      m->nodes.push_back(n);
       --pending_nodes;
-      continue;
-    }
-    if (key == "kind") {
+    } else if (key == "kind") {
       std::string k;
       in >> k;
       if (k == "forest") m->kind = ActivityModelKind::kForest;
@@ -135,11 +174,16 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
       else return fail("unknown kind '" + k + "'");
     } else if (key == "features") {
       ActivityFeatureConfig& c = m->features;
-      if (!(in >> c.version >> c.feature_count >> c.rate_hz >> c.window_s >> c.hop_s)) return fail("bad features line");
+      if (!read_one(in, c.version) || !read_one(in, c.feature_count) || !read_one(in, c.rate_hz) ||
+          !read_one(in, c.window_s) || !read_one(in, c.hop_s)) {
+        return fail("bad features line");
+      }
       // Optional sixth field: the spectrum decimation (files before it: 1).
-      int decimation = 0;
-      if (in >> decimation) {
-        if (decimation < 1 || decimation > ActivityFeatures::kMaxSpectrumDecimation) {
+      if (const std::string d = rest_of(in); !d.empty()) {
+        std::istringstream field(d);
+        int decimation = 0;
+        if (!read_one(field, decimation) || !rest_of(field).empty() || decimation < 1 ||
+            decimation > ActivityFeatures::kMaxSpectrumDecimation) {
           return fail("bad features line (spectrum decimation 1.." +
                       std::to_string(ActivityFeatures::kMaxSpectrumDecimation) + ")");
         }
@@ -153,13 +197,13 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
         if (!(in >> l)) return fail("too few labels");
       }
     } else if (key == "decision") {
-      int confirm = 0;
-      if (!(in >> confirm) || confirm < 0 || confirm > 255) return fail("bad decision line");
-      m->confirm_windows = static_cast<uint8_t>(confirm);
-      int stride = 0;
-      if (in >> stride) {
-        if (stride < 1 || stride > 255) return fail("bad decision line");
-        m->window_stride_hops = static_cast<uint8_t>(stride);
+      if (!read_one(in, m->confirm_windows)) return fail("bad decision line");
+      // Optional second field: the window stride (files before it: 1).
+      if (const std::string st = rest_of(in); !st.empty()) {
+        std::istringstream field(st);
+        if (!read_one(field, m->window_stride_hops) || !rest_of(field).empty() || m->window_stride_hops < 1) {
+          return fail("bad decision line");
+        }
       }
     } else if (key == "prior") {
       if (m->labels.empty() || !read_n(in, m->labels.size(), m->class_prior)) return fail("bad prior (after labels)");
@@ -168,32 +212,30 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
         return fail("bad transitions (after labels)");
       }
     } else if (key == "evidence") {
-      if (!(in >> m->evidence_exponent) || !(m->evidence_exponent > 0.0f)) return fail("bad evidence exponent");
+      if (!read_one(in, m->evidence_exponent) || !(m->evidence_exponent > 0.0f)) return fail("bad evidence exponent");
     } else if (key == "class_weights") {
       if (m->labels.empty() || !read_n(in, m->labels.size(), m->class_weights)) {
         return fail("bad class_weights (after labels)");
       }
     } else if (key == "min_windows") {
-      std::vector<int> holds;
-      if (m->labels.empty() || !read_n(in, m->labels.size(), holds)) return fail("bad min_windows (after labels)");
-      for (int h : holds) {
-        if (h < 0 || h > UINT8_MAX) return fail("bad min_windows (0..255 windows)");
-        m->min_windows.push_back(static_cast<uint8_t>(h));
+      if (m->labels.empty() || !read_n(in, m->labels.size(), m->min_windows)) {
+        return fail("bad min_windows (after labels; 0.." + std::to_string(UINT8_MAX) + " windows)");
       }
     } else if (key == "lead_in") {
-      std::vector<int> classes;
-      if (m->labels.empty() || !read_n(in, m->labels.size(), classes)) return fail("bad lead_in (after labels)");
-      for (int p : classes) {
+      if (m->labels.empty() || !read_n(in, m->labels.size(), m->lead_in)) return fail("bad lead_in (after labels)");
+      for (int8_t p : m->lead_in) {
         if (p < ActivityModel::kNoLeadIn || p >= static_cast<int>(m->labels.size())) {
           return fail("bad lead_in (a label index or -1)");
         }
-        m->lead_in.push_back(static_cast<int8_t>(p));
       }
     } else if (key == "trees") {
       size_t trees = 0;
-      if (!(in >> trees >> pending_nodes) || trees == 0 || pending_nodes == 0) return fail("bad trees line");
+      // ActivityModel counts trees in 16 bits and nodes in 32.
+      if (!(in >> trees >> pending_nodes) || trees == 0 || trees > UINT16_MAX || pending_nodes == 0 ||
+          pending_nodes > UINT32_MAX) {
+        return fail("bad trees line");
+      }
       m->tree_offsets.resize(trees);
-      m->nodes.reserve(pending_nodes);
     } else if (key == "offsets") {
       if (!read_n(in, m->tree_offsets.size(), m->tree_offsets)) return fail("bad offsets");
     } else if (key == "classes") {
@@ -203,10 +245,10 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
       if (!(in >> layers) || layers == 0 || layers > static_cast<size_t>(kMaxMlpLayers)) return fail("bad mlp line");
       if (!read_n(in, layers + 1, m->layer_sizes)) return fail("bad layer sizes");
     } else if (key == "activation") {
-      if (!(in >> m->activation_alpha >> m->activation_beta)) return fail("bad activation");
+      if (!read_one(in, m->activation_alpha) || !read_one(in, m->activation_beta)) return fail("bad activation");
     } else if (key == "members") {
       int k = 0;
-      if (!(in >> k) || k < 1 || k > kMaxMlpMembers || !m->input_scale.empty()) {
+      if (!read_one(in, k) || k < 1 || k > kMaxMlpMembers || !m->input_scale.empty()) {
         return fail("bad members (1.." + std::to_string(kMaxMlpMembers) + ", before input_scale)");
       }
       m->mlp_members = static_cast<uint8_t>(k);
@@ -224,10 +266,13 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
       if (!read_n(in, n * members_of(*m), m->weights)) return fail("bad weights");
     } else if (key == "end") {
       ended = true;
-      break;
     } else {
       return fail("unknown record '" + key + "'");
     }
+    if (const std::string extra = rest_of(in); !extra.empty()) {
+      return fail("'" + extra + "' after the '" + key + "' record's fields");
+    }
+    if (ended) break;
   }
   // A directory opens as a stream and reads nothing; say what it is.
   if (f.bad()) return fail(std::string("read error (") + std::strerror(errno) + ")");

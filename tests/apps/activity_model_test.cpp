@@ -521,27 +521,50 @@ TEST(ActivityModelDroppedFeatures, MlpEnsembleIgnoresThem) { expect_dropped_feat
 
 TEST(ActivityModelFile, RejectsBrokenFiles) {
   const std::string path = temp_path("broken.kam");
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  std::fputs("kinema-activity-model 1\nkind forest\nlabels 2 a b\ntrees 1 3\noffsets 0\nnode 0 9 1\n", f);
-  std::fclose(f);
+  // The error for `text` written as the model file ("" when it loads).
+  const auto error_for = [&path](const char* text) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs(text, f);
+    std::fclose(f);
+    std::string error;
+    return load_activity_model(path, error) ? std::string() : error;
+  };
+  const std::string head = "kinema-activity-model 1\nkind forest\nlabels 2 a b\n";
+  EXPECT_NE(error_for((head + "trees 1 3\noffsets 0\nnode 0 9 1\n").c_str()).find("broken.kam"), std::string::npos);
+  // One class weight for two labels.
+  EXPECT_NE(error_for((head + "class_weights 1.5\n").c_str()).find("broken.kam:4: bad class_weights"), std::string::npos);
+  // A hold past what a byte holds.
+  EXPECT_NE(error_for((head + "min_windows 3 256\n").c_str()).find("broken.kam:4: bad min_windows"), std::string::npos);
+  // A lead-in past the labels, and one that is no integer.
+  EXPECT_NE(error_for((head + "lead_in -1 2\n").c_str()).find("broken.kam:4: bad lead_in"), std::string::npos);
+  EXPECT_NE(error_for((head + "lead_in -1 0.7\n").c_str()).find("broken.kam:4: '.7' after the 'lead_in'"),
+            std::string::npos);
+  // Anything after a record's fields is refused, not skipped: a sixth
+  // features field that is no decimation, a third decision field, a label
+  // count that says fewer labels than the line has.
+  EXPECT_NE(error_for("kinema-activity-model 1\nfeatures 6 105 50 2.56 0.08 x\n").find("broken.kam:2: bad features line"),
+            std::string::npos);
+  EXPECT_NE(error_for("kinema-activity-model 1\nfeatures 6 105 50 2.56 0.08 2 1\n")
+                .find("broken.kam:2: '1' after the 'features' record's fields"),
+            std::string::npos);
+  EXPECT_NE(error_for((head + "decision 1 2 3\n").c_str()).find("broken.kam:4: '3' after the 'decision'"),
+            std::string::npos);
+  EXPECT_NE(error_for("kinema-activity-model 1\nlabels 2 a b c\n").find("broken.kam:2: 'c' after the 'labels'"),
+            std::string::npos);
+  EXPECT_NE(error_for("kinema-activity-model 1 extra\n").find("broken.kam:1: not a kinema activity model"),
+            std::string::npos);
+  // A node whose feature index does not fit the node's 16 bits.
+  EXPECT_NE(error_for((head + "trees 1 1\noffsets 0\nnode 40000 0 1\n").c_str()).find("broken.kam:6: bad or surplus"),
+            std::string::npos);
+  // A record given twice.
+  EXPECT_NE(error_for((head + "labels 2 c d\n").c_str()).find("broken.kam:4: second 'labels' record"), std::string::npos);
+  // Counts that claim more than the line holds fail on the line, without
+  // allocating what they claim (64k x 64k weights per layer).
+  EXPECT_NE(error_for("kinema-activity-model 1\nkind mlp\nlabels 2 a b\nmlp 2 65535 65535 2\nweights 1 2 3\n")
+                .find("broken.kam:5: bad weights"),
+            std::string::npos);
+  EXPECT_NE(error_for((head + "trees 70000 3\n").c_str()).find("broken.kam:4: bad trees line"), std::string::npos);
   std::string error;
-  EXPECT_FALSE(load_activity_model(path, error));
-  EXPECT_NE(error.find("broken.kam"), std::string::npos);
-  f = std::fopen(path.c_str(), "w");  // one class weight for two labels
-  std::fputs("kinema-activity-model 1\nkind forest\nlabels 2 a b\nclass_weights 1.5\n", f);
-  std::fclose(f);
-  EXPECT_FALSE(load_activity_model(path, error));
-  EXPECT_NE(error.find("broken.kam:4: bad class_weights"), std::string::npos) << error;
-  f = std::fopen(path.c_str(), "w");  // a hold past what a byte holds
-  std::fputs("kinema-activity-model 1\nkind forest\nlabels 2 a b\nmin_windows 3 256\n", f);
-  std::fclose(f);
-  EXPECT_FALSE(load_activity_model(path, error));
-  EXPECT_NE(error.find("broken.kam:4: bad min_windows"), std::string::npos) << error;
-  f = std::fopen(path.c_str(), "w");  // a lead-in past the labels
-  std::fputs("kinema-activity-model 1\nkind forest\nlabels 2 a b\nlead_in -1 2\n", f);
-  std::fclose(f);
-  EXPECT_FALSE(load_activity_model(path, error));
-  EXPECT_NE(error.find("broken.kam:4: bad lead_in"), std::string::npos) << error;
   EXPECT_FALSE(load_activity_model(path + ".missing", error));
   // A directory opens but reads nothing: the reason, not "empty file".
   EXPECT_FALSE(load_activity_model(testing::TempDir(), error));
