@@ -64,6 +64,13 @@ if(KINEMA_FUZZ)
   add_executable(pipeline_fuzz_seeds fuzz/pipeline_fuzz_seeds.cpp)
   target_include_directories(pipeline_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(pipeline_fuzz_seeds PRIVATE drivers engine)
+  # The activity model file and the core running what it accepts (seeds:
+  # tests/fuzz/corpus/model/, a hand-written model of each kind).
+  add_executable(model_fuzz fuzz/model_fuzz.cpp)
+  target_include_directories(model_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(model_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize=vptr)
+  target_link_options(model_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(model_fuzz PRIVATE activity_training)
 endif()
 
 # The installed package is usable from another project (headers, config, kinema::engine).

@@ -127,6 +127,10 @@ std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, 
     error = path + ": cannot open";
     return nullptr;
   }
+  return load_activity_model(f, path, error);
+}
+
+std::unique_ptr<HostActivityModel> load_activity_model(std::istream& f, const std::string& path, std::string& error) {
   auto m = std::make_unique<HostActivityModel>();
   std::string line;
   int line_no = 0;

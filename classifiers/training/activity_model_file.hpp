@@ -35,6 +35,7 @@
 // Floats are written with 9 significant digits, which float round-trips.
 #pragma once
 #include <cstdint>
+#include <istream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -81,6 +82,8 @@ class HostActivityModel {
 /// Reads a model file; nullptr with `error` set when it is not one or does not
 /// pass activity_model_valid for the current features.
 std::unique_ptr<HostActivityModel> load_activity_model(const std::string& path, std::string& error);
+/// The same from an open stream; `name` stands for the file in `error`.
+std::unique_ptr<HostActivityModel> load_activity_model(std::istream& in, const std::string& name, std::string& error);
 bool save_activity_model(HostActivityModel& model, const std::string& path, std::string& error);
 /// C++ source defining `NAMESPACE::kModel` (a constexpr-initialised
 /// kinema::ActivityModel) and its arrays; for firmware and the default model.
