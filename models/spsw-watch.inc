@@ -4,7 +4,7 @@
 // dropped features (not used by the model): sway.yaw_rate_log_std,sway.yaw_wander_log_std,lin_vertical.skew,lin_vertical.positive_share,vertical_jerk.skew,posture.last_rise_m
 // cv rtrees, windows (5 folds by subject, settle 0.25 s): rows accuracy 0.9086, macro F1 0.8889; windows 0.8790
 // chosen: rtrees, windows (best row-by-row CV macro F1)
-// lead-ins (every file's labels, kinema train activity's rule, added in act18 to the trees above): standing_up after seated (155 of 155 segments after another class); turning after walking (310 of 310 segments after another class); none for seated sitting_down walking
+// lead-ins (every file's labels, kinema train activity's rule, added in act18 to the trees above): standing_up after seated (155 of 155 segments that follow a recording's first); turning after walking (310 of 310 segments that follow a recording's first); none for seated sitting_down walking
 #pragma once
 #include "classifiers/activity_model.hpp"
 

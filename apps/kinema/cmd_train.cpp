@@ -397,6 +397,9 @@ struct TrainingData {
     }
     return training::derive_lead_ins(rows, static_cast<int>(labels.size()));
   }
+  /// lead_ins_of(fold) for every fold, derived once (load_windows) for every
+  /// model type's fold models; empty with --no-lead-in.
+  std::vector<training::LeadIns> fold_lead_ins;
 };
 
 /// What derive_lead_ins found, one line: each class with a lead-in, with its
@@ -495,6 +498,12 @@ int load_windows(const TrainOptions& o, TrainingData& d) {
               "%d folds by subject; settle %.2f s\n",
               d.files.size(), d.subject_count, total_windows, o.config.window_s, o.config.hop_s, o.config.rate_hz,
               d.labels.size(), o.folds, o.settle_s);
+  if (o.lead_in) {
+    for (int fold = 0; fold < o.folds; ++fold) {
+      d.fold_lead_ins.push_back(d.lead_ins_of(fold));
+      std::printf("# fold %d lead-ins: %s\n", fold, lead_ins_text(d.fold_lead_ins.back(), d.labels).c_str());
+    }
+  }
   if (o.config.spectrum_decimation > 1) {
     const ActivityFeatures probe(o.fs);
     std::printf("# spectra on means of %d ticks: %d points (%.2f s), bins %.3f Hz\n",
@@ -620,9 +629,8 @@ TypeFolds train_folds(const TrainOptions& o, const TrainingData& d, training::Mo
       predict_fold(d, view, fold, t.oof);
       if (o.lead_in) {
         // From the training folds' labels, as the model's own from all of them.
-        const training::LeadIns lead_ins = d.lead_ins_of(fold);
+        const training::LeadIns& lead_ins = d.fold_lead_ins[static_cast<size_t>(fold)];
         if (lead_ins.any()) core->lead_in = lead_ins.lead_in;
-        std::printf("# fold %d lead-ins: %s\n", fold, lead_ins_text(lead_ins, d.labels).c_str());
       }
       t.fold_models[static_cast<size_t>(fold)] = std::move(core);
       rows_scored = true;
