@@ -136,7 +136,7 @@ void add_activity_mark(const ActivityClassifier& classifier, const Event& e, std
 }  // namespace
 
 bool run_activity(const std::string& path, const ActivityClassifierSettings& settings,
-                  std::vector<ActivityMark>& events, std::string& error) {
+                  std::vector<ActivityMark>& events, std::string& error, const cli::ReplayOptions& replay) {
   events.clear();
   log::LabelledLogReader reader;
   if (!open_reader(path, reader, error)) return false;
@@ -147,14 +147,14 @@ bool run_activity(const std::string& path, const ActivityClassifierSettings& set
   hooks.on_event = [&](const Event& e) {
     add_activity_mark(*classifier, e, events);
   };
-  cli::replay(reader, pipeline, hooks);
+  cli::replay(reader, pipeline, hooks, replay);
   cli::report_skipped_rows(reader);
   error = reader.error();
   return error.empty();
 }
 
 bool record_windows(const std::string& path, const ActivityFeatureSettings& settings,
-                    std::vector<RecordedWindow>& windows, std::string& error) {
+                    std::vector<RecordedWindow>& windows, std::string& error, const cli::ReplayOptions& replay) {
   windows.clear();
   log::LabelledLogReader reader;
   if (!open_reader(path, reader, error)) return false;
@@ -168,7 +168,7 @@ bool record_windows(const std::string& path, const ActivityFeatureSettings& sett
     row_t_us.push_back(row.t_us);
     row_label.emplace_back(row.label);
   };
-  cli::replay(reader, pipeline, hooks);
+  cli::replay(reader, pipeline, hooks, replay);
   if (!reader.error().empty()) {
     error = reader.error();
     return false;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/kinema/replay.hpp"
 #include "classifiers/activity_classifier.hpp"
 #include "features/activity_features.hpp"
 
@@ -36,8 +37,9 @@ struct ActivityMark {
 
 /// Runs the pipeline with an activity classifier over a recording; the
 /// ACTIVITY events in emission order. False with `error` when unreadable.
+/// `replay`: how the log is read (cli::ReplayOptions: the gyroscope left out).
 bool run_activity(const std::string& path, const ActivityClassifierSettings& settings,
-                  std::vector<ActivityMark>& events, std::string& error);
+                  std::vector<ActivityMark>& events, std::string& error, const cli::ReplayOptions& replay = {});
 
 /// Every window the features produce over a recording, with the label of the
 /// row in force at the window's centre (for training).
@@ -49,7 +51,7 @@ struct RecordedWindow {
   float features[ActivityFeatures::kFeatureCount];
 };
 bool record_windows(const std::string& path, const ActivityFeatureSettings& settings,
-                    std::vector<RecordedWindow>& windows, std::string& error);
+                    std::vector<RecordedWindow>& windows, std::string& error, const cli::ReplayOptions& replay = {});
 
 /// The ACTIVITY events an ActivityClassifier with `settings` gives on a
 /// recording whose classified windows are `windows` (recorded with the

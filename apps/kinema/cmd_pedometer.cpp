@@ -154,13 +154,16 @@ int cmd_pedometer(int argc, char** argv) {
     std::fprintf(stderr, "kinema pedometer: %s\n%s", usage_error.c_str(), kHelp);
     return kExitUsage;
   }
-  std::unique_ptr<training::HostActivityModel> model_file;
-  if (!take_activity_model(model_path, "kinema pedometer", settings, model_file)) return kExitBadInput;
   const std::string path = files.empty() ? "-" : files[0];
   log::LabelledLogReader reader;
   std::unique_ptr<source::SampleSource> dev;
   int input_code = kExitOk;
   if (!open_cli_input(device, path, "kinema pedometer", reader, dev, input_code)) return input_code;
+  // Every device kinema drives has a gyroscope; a log says by its columns.
+  std::unique_ptr<training::HostActivityModel> model_file;
+  if (!take_activity_model(model_path, dev != nullptr || reader.has_gyro(), "kinema pedometer", settings, model_file)) {
+    return kExitBadInput;
+  }
 
   const bool tty = !json && isatty(STDOUT_FILENO);
   const bool plain = !json && !tty;

@@ -45,7 +45,7 @@ constexpr const char* kHelp =
     "         [--rate HZ] [--spectrum-decimation N] [--settle S] [--trees N] [--weak N]\n"
     "         [--depth N] [--stride N]\n"
     "         [--evidence LIST] [--class-weights] [--min-windows]\n"
-    "         [--fully-nested] [--no-lead-in] [--confirm N] [--smooth N]\n"
+    "         [--fully-nested] [--no-lead-in] [--no-gyro] [--confirm N] [--smooth N]\n"
     "         [--hidden N[,N]] [--mlp-iterations N] [--mlp-method rprop|backprop]\n"
     "         [--mlp-members K] [--seed N]\n"
     "         [--drop-features NAMES] [--max-files N]\n"
@@ -114,6 +114,10 @@ constexpr const char* kHelp =
     "                    all of them for the model; the classifier then reports a\n"
     "                    stream that opens in the class as the lead-in up to the\n"
     "                    first window's centre\n"
+    "  --no-gyro         leave every file's gyroscope columns out, as an\n"
+    "                    accelerometer-only device would have recorded the motion:\n"
+    "                    a model for such devices (the model file's comments say so;\n"
+    "                    score it with `kinema eval activity --no-gyro`)\n"
     "  --drop-features NAMES  features (names as in the core, e.g.\n"
     "                    sway.yaw_rate_log_std) the model leaves out: trained on the\n"
     "                    others, it never reads them (features of another\n"
@@ -253,6 +257,7 @@ struct TrainOptions {
   std::vector<std::string> dropped;        ///< --drop-features, split
   bool class_weights = false, min_windows = false, fully_nested = false;
   bool lead_in = true;  ///< derive lead-in classes (not --no-lead-in)
+  cli::ReplayOptions replay;  ///< how every file is read (--no-gyro: drop_gyro)
   const char* nesting = " (nested)";  ///< how the tuned figures are labelled
   int folds = 5;
   size_t max_files = 0;  ///< 0: every file
@@ -272,6 +277,7 @@ int parse_options(Args& args, TrainOptions& o) {
   o.min_windows = args.flag("min-windows");
   o.fully_nested = args.flag("fully-nested");
   o.lead_in = !args.flag("no-lead-in");
+  o.replay.drop_gyro = args.flag("no-gyro");
   o.nesting = o.fully_nested ? " (fully nested)" : " (nested)";
   args.value("evidence", evidence_arg);
   args.value("out", o.out_path);
@@ -444,7 +450,7 @@ int load_windows(const TrainOptions& o, TrainingData& d) {
     if (!o.device.empty() && fd.truth.device != o.device) continue;
     fd.subject = fd.truth.subject.empty() ? p : fd.truth.subject;
     std::vector<eval::RecordedWindow> w;
-    if (!eval::record_windows(p, o.fs, w, error)) {
+    if (!eval::record_windows(p, o.fs, w, error, o.replay)) {
       std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
       return kExitBadInput;
     }
@@ -495,9 +501,9 @@ int load_windows(const TrainOptions& o, TrainingData& d) {
     total_windows += f.windows.rows();
   }
   std::printf("# %zu files, %zu subjects, %zu labelled windows (%.2f s every %.2f s at %g Hz), %zu classes, "
-              "%d folds by subject; settle %.2f s\n",
+              "%d folds by subject; settle %.2f s%s\n",
               d.files.size(), d.subject_count, total_windows, o.config.window_s, o.config.hop_s, o.config.rate_hz,
-              d.labels.size(), o.folds, o.settle_s);
+              d.labels.size(), o.folds, o.settle_s, o.replay.drop_gyro ? "; the gyroscope left out (--no-gyro)" : "");
   if (o.lead_in) {
     for (int fold = 0; fold < o.folds; ++fold) {
       d.fold_lead_ins.push_back(d.lead_ins_of(fold));
@@ -525,7 +531,7 @@ int load_classified_windows(const TrainOptions& o, TrainingData& d) {
   d.classified.assign(d.files.size(), {});
   for (size_t i = 0; i < d.files.size(); ++i) {
     std::string error;
-    if (!eval::record_windows(d.files[i].path, run_fs, d.classified[i], error)) {
+    if (!eval::record_windows(d.files[i].path, run_fs, d.classified[i], error, o.replay)) {
       std::fprintf(stderr, "kinema train activity: %s\n", error.c_str());
       return kExitBadInput;
     }
@@ -933,6 +939,9 @@ void add_comments(const TrainOptions& o, const TrainingData& d, const std::vecto
                 o.device.empty() ? "" : ", device ", o.device.c_str(), d.files.size(), d.subject_count,
                 window_count);
   core.comments.push_back(line);
+  if (o.replay.drop_gyro) {
+    core.comments.push_back("# inputs: the accelerometer alone (--no-gyro: the gyroscope columns left out), for devices without one");
+  }
   if (!o.dropped.empty()) core.comments.push_back("# dropped features (not used by the model): " + o.drop_arg);
   if (best.type == training::ModelType::kMlp) {
     std::string hidden;

@@ -17,7 +17,7 @@ namespace {
 
 constexpr const char* kHelp =
     "usage: kinema eval activity DIR --model FILE [--device NAME] [--settle S] [--confirm N] [--smooth N]\n"
-    "                            [--json FILE]\n"
+    "                            [--no-gyro] [--json FILE]\n"
     "\n"
     "Runs the activity classifier with the model FILE over every recording in DIR\n"
     "(only those whose `# device:` is NAME with --device) and scores it row by row\n"
@@ -25,7 +25,10 @@ constexpr const char* kHelp =
     "leaving out S seconds after each true change (default 2): accuracy, macro F1,\n"
     "per-class F1, confusion matrix, and the median decision latency (t_emit of the\n"
     "first event reporting a new true label, minus the change). --json FILE writes\n"
-    "the same as JSON. --confirm N, --smooth N override the classifier's hysteresis.\n";
+    "the same as JSON. --confirm N, --smooth N override the classifier's hysteresis.\n"
+    "--no-gyro leaves the gyroscope columns out, as an accelerometer-only device\n"
+    "would have recorded the motion (a model trained with `kinema train activity\n"
+    "--no-gyro`, or any model on such input).\n";
 
 }  // namespace
 
@@ -40,6 +43,8 @@ int eval_activity(Args& args) {
   args.number("settle", {0.0, 60.0, "s"}, settle_s);
   args.number("confirm", {1, 255, "", true}, cs.confirm_windows);
   args.number("smooth", {1, ActivityClassifier::kMaxSmoothingWindows, "", true}, cs.smoothing_windows);
+  ReplayOptions replay;
+  replay.drop_gyro = args.flag("no-gyro");
   const std::vector<std::string> pos = args.positional();
   if (!args.error().empty() || pos.size() != 1 || model_path.empty()) {
     std::fprintf(stderr, "kinema eval activity: %s\n%s",
@@ -69,7 +74,7 @@ int eval_activity(Args& args) {
     }
     if (!device.empty() && truth.device != device) continue;
     std::vector<eval::ActivityMark> events;
-    if (!eval::run_activity(path, cs, events, error)) {
+    if (!eval::run_activity(path, cs, events, error, replay)) {
       std::fprintf(stderr, "kinema eval activity: %s: skipped (%s)\n", path.c_str(), error.c_str());
       continue;
     }

@@ -51,7 +51,8 @@ void drain_events(Pipeline& pipeline, const std::function<void(const Event&)>& o
 
 }  // namespace
 
-void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHooks& hooks) {
+void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHooks& hooks,
+            const ReplayOptions& options) {
   const auto drain = [&] { drain_events(pipeline, hooks.on_event); };
   log::LogRow row;
   bool pending_mag = false;
@@ -70,8 +71,8 @@ void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHook
       ImuSample s;
       s.t_us = row.t_us;
       s.accel_mps2 = row.accel_mps2;
-      s.has_gyro = row.has_gyro;
-      if (row.has_gyro) s.gyro_rps = row.gyro_rps;
+      s.has_gyro = row.has_gyro && !options.drop_gyro;
+      if (s.has_gyro) s.gyro_rps = row.gyro_rps;
       if (row.has_mag) {
         s.has_mag = true;
         s.mag_ut = row.mag_ut;

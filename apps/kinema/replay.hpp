@@ -23,9 +23,18 @@ struct ReplayHooks {
   std::function<void(const Event& e)> on_event;
 };
 
+/// How a log is replayed, beyond its rows as written.
+struct ReplayOptions {
+  /// Leave the gyroscope columns out, as an accelerometer-only device would
+  /// have recorded the motion (`kinema train activity --no-gyro`: a model for
+  /// such devices; `kinema eval activity --no-gyro` scores it). Default false.
+  bool drop_gyro = false;
+};
+
 /// Reads every row of an open reader into the pipeline. Magnetometer readings
 /// in rows of their own ride on the next IMU sample.
-void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHooks& hooks);
+void replay(log::LabelledLogReader& reader, Pipeline& pipeline, const ReplayHooks& hooks,
+            const ReplayOptions& options = {});
 
 /// The reader's summary line on stderr ("NAME: N rows read, M skipped (first
 /// at line L: reason)") when it skipped rows: every command that reads a log,

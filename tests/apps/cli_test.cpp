@@ -414,6 +414,46 @@ TEST_F(CliTest, EventsOnStillLog) {
   EXPECT_TRUE(r.err.empty()) << r.err;
 }
 
+// Without --model the activity model follows the input's sensors: a log
+// without gyroscope columns gets the model trained without one
+// (models/spsw-phone-accel.kam), a log with them spsw-phone; the two give
+// different events on the same accelerometer-only walk, so the test tells
+// which one ran.
+TEST_F(CliTest, EventsPickTheDefaultActivityModelByTheInputsGyroscope) {
+  const fs::path with_gyro = simulate("walk_pocket --no-mag --baro-rate 0", "walk.csv");
+  // The same rows with the gyroscope columns left out.
+  const Table table = parse_csv(read_text(with_gyro));
+  const int gx = table.column("gx");
+  ASSERT_GE(gx, 0);
+  std::string text;
+  for (const std::string& line : split(read_text(with_gyro), '\n')) {
+    if (!line.empty() && line[0] == '#') text += line + "\n";
+  }
+  const auto row_text = [gx](const std::vector<std::string>& cells) {
+    std::string line;
+    for (size_t c = 0; c < cells.size(); ++c) {
+      if (static_cast<int>(c) >= gx && static_cast<int>(c) < gx + 3) continue;
+      line += (line.empty() ? "" : ",") + cells[c];
+    }
+    return line + "\n";
+  };
+  text += row_text(table.header);
+  for (const auto& row : table.rows) text += row_text(row);
+  const fs::path accel_only = path("walk_accel.csv");
+  write_text(accel_only, text);
+  const std::string models = std::string(KINEMA_SOURCE_DIR) + "/models/";
+  const auto activity = [&](const fs::path& log, const std::string& model) {
+    const std::string model_arg = model.empty() ? "" : "--model " + quoted(fs::path(models + model)) + " ";
+    const RunResult r = run("events --only ACTIVITY " + model_arg + quoted(log));
+    EXPECT_EQ(r.exit_code, kExitOk) << r.err;
+    return r.out;
+  };
+  const std::string accel_default = activity(accel_only, "");
+  ASSERT_NE(activity(accel_only, "spsw-phone-accel.kam"), activity(accel_only, "spsw-phone.kam"));
+  EXPECT_EQ(accel_default, activity(accel_only, "spsw-phone-accel.kam"));
+  EXPECT_EQ(activity(with_gyro, ""), activity(with_gyro, "spsw-phone.kam"));
+}
+
 TEST_F(CliTest, EventsOnlyFiltersClasses) {
   // rotate_x rests, turns and rests again: REST and MOTION both occur.
   const fs::path log = simulate("rotate_x", "rotate.csv");

@@ -50,7 +50,7 @@ constexpr double kHaptSettle_s = 2.0;   // the issue's settling times
 constexpr double kSpswSettle_s = 0.25;
 
 ActivityScore score_dir(const std::string& data, const std::string& model_name, const std::string& device,
-                        double settle_s) {
+                        double settle_s, const cli::ReplayOptions& replay = {}) {
   const std::string dir = std::string(KINEMA_DATA_DIR) + "/" + data;
   std::string error;
   auto model = training::load_activity_model(std::string(KINEMA_SOURCE_DIR) + "/models/" + model_name + ".kam", error);
@@ -64,7 +64,7 @@ ActivityScore score_dir(const std::string& data, const std::string& model_name, 
     EXPECT_TRUE(read_truth_rows(path, truth, error)) << error;
     if (!device.empty() && truth.device != device) continue;
     std::vector<ActivityMark> events;
-    EXPECT_TRUE(run_activity(path, cs, events, error)) << error;
+    EXPECT_TRUE(run_activity(path, cs, events, error, replay)) << error;
     score.add_file(truth, std::move(events), settle_s);
   }
   return score;
@@ -82,10 +82,11 @@ bool have(const std::string& data) {
 // (hapt-waist / spsw-phone / spsw-watch; hapt-waist 29 231 B before the
 // rise feature); since act18 (a pointer more in ActivityModel, the spsw
 // models' 5 lead-in bytes) 118 817 / 219 097 / 243 465 B, hapt-waist's four
-// MLPs since act14.
+// MLPs since act14; spsw-phone-accel (session 11) 223 829 B with 20 trees
+// (25 trees were 277-286 KB by seed: over the budget).
 TEST(ActivityEval, StateAndShippedModelsFitTheBudget) {
   EXPECT_LT(sizeof(ActivityClassifier), 8u * 1024u);
-  for (const char* name : {"hapt-waist", "spsw-phone", "spsw-watch"}) {
+  for (const char* name : {"hapt-waist", "spsw-phone", "spsw-watch", "spsw-phone-accel"}) {
     std::string error;
     auto model = training::load_activity_model(std::string(KINEMA_SOURCE_DIR) + "/models/" + name + ".kam", error);
     ASSERT_TRUE(model) << name << ": " << error;
@@ -108,6 +109,26 @@ TEST(ActivityEval, SpswPhone) {
   std::printf("%s", format_activity_report(s).c_str());
   EXPECT_GE(s.accuracy(), kSpswMinAccuracy);
   EXPECT_GE(s.macro_f1(), kSpswPhoneMinMacroF1);
+  EXPECT_LE(s.median_latency_s(), kSpswMaxMedianLatency_s);
+}
+
+// The default model for input without a gyroscope (spsw-phone-accel,
+// trained with the gyroscope columns left out) on the spsw phone files read
+// that way: 0.9663 / 0.9653 on its training subjects, latency 0.54 s (the
+// subject-wise CV: 0.8536 / 0.8475). spsw-phone on the same input: 0.6421 /
+// 0.5413, every rate it reads 0 (models/README.md, "Input without a
+// gyroscope").
+constexpr double kSpswPhoneAccelMinAccuracy = 0.965;
+constexpr double kSpswPhoneAccelMinMacroF1 = 0.964;
+
+TEST(ActivityEval, SpswPhoneWithoutItsGyroscope) {
+  if (!have("spsw")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/spsw";
+  cli::ReplayOptions accel_only;
+  accel_only.drop_gyro = true;
+  const ActivityScore s = score_dir("spsw", "spsw-phone-accel", "phone", kSpswSettle_s, accel_only);
+  std::printf("%s", format_activity_report(s).c_str());
+  EXPECT_GE(s.accuracy(), kSpswPhoneAccelMinAccuracy);
+  EXPECT_GE(s.macro_f1(), kSpswPhoneAccelMinMacroF1);
   EXPECT_LE(s.median_latency_s(), kSpswMaxMedianLatency_s);
 }
 
@@ -149,17 +170,19 @@ double walking_share(const std::string& data, const std::string& part, const Act
 // The default model of `kinema events` must know a walking phone in a
 // trouser pocket, whatever its orientation there (oxford-steps: other
 // people, phones and pockets than any model was trained on; every recording
-// is a walk; no gyroscope, so every gyroscope-fed feature reads 0: the
-// default model on accelerometer-only input). Measured: spsw-phone (the
-// default, act11's trees) 0.9384 (0.67 when it decoded with the spsw
-// transition filter; forests the spsw-phone command writes today 0.64-0.93
-// by seed: models/README.md, "The default model's draw"); hapt-waist 0 (its
-// device-frame posture features, fitted to one waist mount, read "lying").
-constexpr double kDefaultModelMinPocketWalkingShare = 0.93;
+// is a walk; no gyroscope, so the default is the one for input without one,
+// spsw-phone-accel since session 11). Measured: spsw-phone-accel 0.9019
+// (seeds 2 and 3 of its command 0.9174, 0.9053); before it spsw-phone, whose
+// gyroscope-fed features all read 0 here, 0.9384 with act11's trees, a draw
+// (0.67 when it decoded with the spsw transition filter; forests the
+// spsw-phone command writes today 0.64-0.93 by seed: models/README.md, "The
+// default model's draw"); hapt-waist 0 (its device-frame posture features,
+// fitted to one waist mount, read "lying").
+constexpr double kDefaultModelMinPocketWalkingShare = 0.90;
 
 TEST(ActivityEval, DefaultModelCallsAPocketPhoneWalking) {
   if (!have("oxford-steps")) GTEST_SKIP() << "no recordings in " << KINEMA_DATA_DIR << "/oxford-steps";
-  const double share = walking_share("oxford-steps", "Pocket", cli::default_activity_model());
+  const double share = walking_share("oxford-steps", "Pocket", cli::default_activity_model(/*has_gyro=*/false));
   std::printf("default model: walking in %.4f of the pocket rows\n", share);
   EXPECT_GE(share, kDefaultModelMinPocketWalkingShare);
 }
