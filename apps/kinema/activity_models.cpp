@@ -11,6 +11,10 @@ const ActivityModel& default_activity_model(bool has_gyro) {
   return has_gyro ? models::spsw_phone::kModel : models::spsw_phone_accel::kModel;
 }
 
+bool input_has_gyro(const log::LabelledLogReader& reader, const source::SampleSource* device) {
+  return device != nullptr || reader.has_gyro();
+}
+
 const ActivityModel* select_activity_model(const std::string& path, bool has_gyro,
                                            std::unique_ptr<training::HostActivityModel>& holder,
                                            std::string& error) {

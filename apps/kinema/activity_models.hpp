@@ -15,12 +15,18 @@
 #include "apps/embedded/motion_engine.hpp"
 #include "classifiers/activity_model.hpp"
 #include "classifiers/training/activity_model_file.hpp"
+#include "drivers/log/labelled_log.hpp"
+#include "drivers/source/sample_source.hpp"
 
 namespace kinema::cli {
 
 /// The built-in default model for input with a gyroscope or without one
 /// (constant data, as firmware holds it).
 const ActivityModel& default_activity_model(bool has_gyro = true);
+
+/// Whether a command's input has a gyroscope: every device kinema drives
+/// does (`device` set); a log, when it has the gx, gy, gz columns.
+bool input_has_gyro(const log::LabelledLogReader& reader, const source::SampleSource* device);
 
 /// `path` empty: the default for `has_gyro`. Else the file, kept alive by
 /// `holder`; nullptr with `error` when it cannot be loaded.

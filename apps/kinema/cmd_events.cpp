@@ -136,9 +136,9 @@ int cmd_events(int argc, char** argv) {
   settings.attitude.use_magnetometer = !six_axis;
   engine_settings.pipeline = settings;
   std::unique_ptr<training::HostActivityModel> model_file;
-  // Every device kinema drives has a gyroscope; a log says by its columns.
-  const bool has_gyro = dev != nullptr || reader.has_gyro();
-  if (!take_activity_model(model_path, has_gyro, "kinema events", engine_settings, model_file)) return kExitBadInput;
+  if (!take_activity_model(model_path, input_has_gyro(reader, dev.get()), "kinema events", engine_settings, model_file)) {
+    return kExitBadInput;
+  }
   // Detector state can be large for a stack; the host keeps the engine on the heap.
   auto engine = std::make_unique<MotionEngine>(engine_settings);
   Pipeline& pipeline = engine->pipeline();

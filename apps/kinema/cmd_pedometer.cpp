@@ -159,9 +159,8 @@ int cmd_pedometer(int argc, char** argv) {
   std::unique_ptr<source::SampleSource> dev;
   int input_code = kExitOk;
   if (!open_cli_input(device, path, "kinema pedometer", reader, dev, input_code)) return input_code;
-  // Every device kinema drives has a gyroscope; a log says by its columns.
   std::unique_ptr<training::HostActivityModel> model_file;
-  if (!take_activity_model(model_path, dev != nullptr || reader.has_gyro(), "kinema pedometer", settings, model_file)) {
+  if (!take_activity_model(model_path, input_has_gyro(reader, dev.get()), "kinema pedometer", settings, model_file)) {
     return kExitBadInput;
   }
 
