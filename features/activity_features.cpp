@@ -148,6 +148,9 @@ struct FeatureNames {
     join(text[i++], "lin_vertical", "positive_share");
     join(text[i++], "vertical_jerk", "skew");
     join(text[i++], "posture", "last_rise_m");
+    join(text[i++], "posture", "last_turn_x");
+    join(text[i++], "posture", "last_turn_y");
+    join(text[i++], "posture", "last_turn_z");
   }
   static void join(char* out, const char* a, const char* b) {
     int n = 0;
@@ -293,6 +296,7 @@ void ActivityFeatures::configure(const ActivityFeatureSettings& settings) {
   rise_still_hops_ = static_cast<int>(std::ceil(settings_.rise_still_s / hop_s - kRiseHopsSlack));
   if (rise_still_hops_ < 1) rise_still_hops_ = 1;
   rise_held_m_ = 0.0f;
+  turn_held_ = Vec3{};
   reset();
 }
 
@@ -503,6 +507,7 @@ void ActivityFeatures::update_rise(const Block& b) {
     // Longer than any transition: a walk (or a long fidget), which ends upright.
     if (rise_anchored_ && rise_span_s_ > settings_.rise_max_motion_s) {
       rise_held_m_ = settings_.rise_prior_m;
+      turn_held_ = Vec3{};
       rise_anchored_ = false;
     }
     return;
@@ -521,11 +526,18 @@ void ActivityFeatures::update_rise(const Block& b) {
     const float motion_s = span_s - hop_s;
     rise_candidate_valid_ = motion_s >= settings_.rise_min_motion_s && motion_s <= settings_.rise_max_motion_s;
   }
+  const Vec3 up{b.mean[kUpX], b.mean[kUpY], b.mean[kUpZ]};
   if (rise_still_run_ >= rise_still_hops_) {
-    if (rise_candidate_valid_) rise_held_m_ = rise_candidate_m_;
+    if (rise_candidate_valid_) {
+      rise_held_m_ = rise_candidate_m_;
+      // Taken once the still run is long enough: the fused up direction lags
+      // the transition's fast turn and has settled by then.
+      turn_held_ = up - rise_anchor_up_;
+    }
     rise_candidate_valid_ = false;
     // (Re-)anchor on the newest still hop.
     rise_anchored_ = true;
+    rise_anchor_up_ = up;
     rise_gravity_mps2_ = gravity_mps2;
     rise_speed_mps_ = 0.0f;
     rise_height_m_ = 0.0f;
@@ -632,6 +644,10 @@ void ActivityFeatures::compute_window() {
   out[2] = skewness(shape[kJ1], shape[kJ2], shape[kJ3], inv_total);
   out += kShapeFeatures;
   out[0] = rise_held_m_;
+  out += kRiseFeatures;
+  out[0] = turn_held_.x;
+  out[1] = turn_held_.y;
+  out[2] = turn_held_.z;
   const int64_t window_span_us = static_cast<int64_t>(window_ticks() - 1) * tick_period_us_;
   window_.t_end_us = last_tick_us_;
   window_.t_start_us = last_tick_us_ - window_span_us;

@@ -73,7 +73,7 @@ namespace kinema {
 
 /// Feature layout version: bump when the meaning or order of features changes
 /// (a model file records the version it was trained with).
-constexpr uint16_t kActivityFeatureVersion = 5;
+constexpr uint16_t kActivityFeatureVersion = 6;
 
 struct ActivityFeatureSettings {
   /// Internal (resampled) rate, Hz. Default 50 (HAPT's rate; half of spsw's).
@@ -212,10 +212,15 @@ class ActivityFeatures {
   /// Rise feature (see the header): the height change of the last posture
   /// transition, m (rise_prior_m after a walk, 0 before any).
   static constexpr int kRiseFeatures = 1;
+  /// Turn features (see the header): the change of the up direction in the
+  /// device frame (x, y, z; unit vectors' difference) over the last posture
+  /// transition, from the still period before it to the one after; 0 before
+  /// any and after a walk.
+  static constexpr int kTurnFeatures = 3;
   static constexpr float kNoReference = -1.0f;  ///< posture feature before any walking
   static constexpr int kFeatureCount = kChannelCount * kStatsPerChannel + kSpectralChannels * kSpectralPerChannel +
                                        kPostureFeatures + kGaitFeatures + kSwayFeatures + kShapeFeatures +
-                                       kRiseFeatures;
+                                       kRiseFeatures + kTurnFeatures;
 
   static constexpr int kFftSize = 64;          ///< points of the FFT (power of two)
   static constexpr int kMaxWindowTicks = 128;  ///< longest window, ticks
@@ -365,6 +370,8 @@ class ActivityFeatures {
   bool rise_candidate_valid_ = false;  ///< rise_candidate_m_ is a transition's
   float rise_candidate_m_ = 0.0f;     ///< height change of the motion the still run ends
   float rise_held_m_ = 0.0f;        ///< the feature
+  Vec3 rise_anchor_up_;             ///< up direction of the anchoring still hop (device frame)
+  Vec3 turn_held_;                  ///< the turn features: up change of the last transition
   int rise_still_hops_ = 1;         ///< rise_still_s in hops
 
   // Barometer vertical speed.

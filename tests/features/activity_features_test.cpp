@@ -545,20 +545,19 @@ TEST(ActivityFeatures, APostureTransitionRestartsTheSwayLevels) {
 /// path, Flash & Hogan 1985, while the device tilts by tilt_rad), or a walk
 /// (a 1.8 Hz, 2 m/s^2 vertical bounce). The specific force is gravity plus
 /// the vertical acceleration, turned with the device: only its magnitude
-/// carries the rise. Returns posture.last_rise_m at the end of each phase.
+/// carries the rise. Returns the features of the last window of each phase.
 struct RisePhase {
   enum Kind { kStill, kTransition, kWalk } kind;
   double duration_s;
   double rise_m = 0.0;
   double tilt_rad = 0.0;
 };
-std::vector<float> rise_after(const std::vector<RisePhase>& phases) {
+std::vector<std::vector<float>> features_after(const std::vector<RisePhase>& phases) {
   constexpr double kRate = 50.0, kG = 9.81;
   ActivityFeatures f;
-  const int rise = index_of("posture.last_rise_m");
   Synth syn;
-  std::vector<float> out;
-  float last = -100.0f;
+  std::vector<std::vector<float>> out;
+  std::vector<float> last(ActivityFeatures::kFeatureCount, -100.0f);
   double t0 = 0.0, tilt = 0.0;
   int i = 0;
   for (const RisePhase& p : phases) {
@@ -579,7 +578,7 @@ std::vector<float> rise_after(const std::vector<RisePhase>& phases) {
       syn.frame.gravity_device_mps2 = Vec3{0.0f, static_cast<float>(kG * std::sin(angle)), static_cast<float>(kG * std::cos(angle))};
       syn.frame.linear_accel_world_mps2 = Vec3{0.0f, 0.0f, static_cast<float>(a_up)};
       syn.frame.dt_s = static_cast<float>(1.0 / kRate);
-      if (f.on_imu(syn.frame)) last = f.window().features[rise];
+      if (f.on_imu(syn.frame)) last.assign(f.window().features, f.window().features + ActivityFeatures::kFeatureCount);
     }
     t0 += n / kRate;
     if (p.kind == RisePhase::kTransition) tilt += p.tilt_rad;
@@ -588,24 +587,36 @@ std::vector<float> rise_after(const std::vector<RisePhase>& phases) {
   return out;
 }
 
+/// One feature, by name, of each phase's last window.
+std::vector<float> feature_after(const std::vector<RisePhase>& phases, const char* name) {
+  const int index = index_of(name);
+  std::vector<float> out;
+  for (const std::vector<float>& features : features_after(phases)) out.push_back(features[static_cast<size_t>(index)]);
+  return out;
+}
+
+/// Sitting down, a shift on the seat, standing up and a walk (the rise and
+/// turn tests' stream).
+const std::vector<RisePhase> kSitStandWalk = {
+    {RisePhase::kStill, 6.0},                    // 0: standing, no transition yet
+    {RisePhase::kTransition, 1.2, -0.45, 0.35},  // sitting down (tilting 20 deg)
+    {RisePhase::kStill, 4.0},                    // 2: seated
+    {RisePhase::kStill, 20.0},                   // 3: still seated
+    {RisePhase::kTransition, 0.6, -0.15, 0.05},  // a shift on the seat: too short
+    {RisePhase::kStill, 4.0},                    // 5
+    {RisePhase::kTransition, 1.5, 0.45, -0.35},  // standing up
+    {RisePhase::kStill, 4.0},                    // 7: standing
+    {RisePhase::kWalk, 12.0},                    // 8: walking
+    {RisePhase::kStill, 4.0},                    // 9: standing after the walk
+};
+
 // Sitting down lowers the waist: the height change of the transition, from
 // the acceleration magnitude integrated twice between the still periods
 // around it, is held through the seated period whatever the device's tilt;
 // standing up gives it back; a walk holds the upright prior instead.
 TEST(ActivityFeatures, RiseHoldsTheLastTransitionsHeightChangeUntilAWalk) {
   const ActivityFeatureSettings defaults;
-  const std::vector<float> r = rise_after({
-      {RisePhase::kStill, 6.0},                          // 0: standing, no transition yet
-      {RisePhase::kTransition, 1.2, -0.45, 0.35},        // sitting down (tilting 20 deg)
-      {RisePhase::kStill, 4.0},                          // 2: seated
-      {RisePhase::kStill, 20.0},                         // 3: still seated
-      {RisePhase::kTransition, 0.6, -0.15, 0.05},        // a shift on the seat: too short
-      {RisePhase::kStill, 4.0},                          // 5
-      {RisePhase::kTransition, 1.5, 0.45, -0.35},        // standing up
-      {RisePhase::kStill, 4.0},                          // 7: standing
-      {RisePhase::kWalk, 12.0},                          // 8: walking
-      {RisePhase::kStill, 4.0},                          // 9: standing after the walk
-  });
+  const std::vector<float> r = feature_after(kSitStandWalk, "posture.last_rise_m");
   ASSERT_EQ(r.size(), 10u);
   EXPECT_EQ(r[0], 0.0f);
   EXPECT_NEAR(r[2], -0.45, 0.03);
@@ -614,6 +625,30 @@ TEST(ActivityFeatures, RiseHoldsTheLastTransitionsHeightChangeUntilAWalk) {
   EXPECT_NEAR(r[7], 0.45, 0.03);
   EXPECT_EQ(r[8], defaults.rise_prior_m);  // the walk is longer than any transition
   EXPECT_EQ(r[9], defaults.rise_prior_m);
+}
+
+// The same transitions turn the device: the up direction's change in the
+// device frame from the still period before each to the one after is held
+// through the next posture (sitting down tilts up from (0, 0, 1) to
+// (0, sin 0.35, cos 0.35); standing up turns it by -0.35 rad from where the
+// shift on the seat left it, 0.40 rad); the shift is too short to be a
+// transition, and a walk holds none (0).
+TEST(ActivityFeatures, TurnHoldsTheLastTransitionsChangeOfTheUpDirection) {
+  const std::vector<float> x = feature_after(kSitStandWalk, "posture.last_turn_x");
+  const std::vector<float> y = feature_after(kSitStandWalk, "posture.last_turn_y");
+  const std::vector<float> z = feature_after(kSitStandWalk, "posture.last_turn_z");
+  ASSERT_EQ(y.size(), 10u);
+  const float dy = static_cast<float>(std::sin(0.35)), dz = static_cast<float>(std::cos(0.35) - 1.0);
+  EXPECT_EQ(y[0], 0.0f);
+  EXPECT_NEAR(x[2], 0.0f, 1e-4f);
+  EXPECT_NEAR(y[2], dy, 0.01f);
+  EXPECT_NEAR(z[2], dz, 0.01f);
+  EXPECT_EQ(y[3], y[2]);  // held
+  EXPECT_EQ(y[5], y[2]);  // the shift is no transition
+  EXPECT_NEAR(y[7], std::sin(0.05) - std::sin(0.40), 0.01);
+  EXPECT_NEAR(z[7], std::cos(0.05) - std::cos(0.40), 0.01);
+  EXPECT_EQ(y[8], 0.0f);  // a walk: no transition's turn
+  EXPECT_EQ(y[9], 0.0f);
 }
 
 TEST(ActivityFeatures, LongHoleRestartsTheWindows) {
