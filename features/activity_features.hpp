@@ -53,7 +53,17 @@
 //     sit_to_stand +0.30 m (sd 0.11), stand_to_sit -0.15 m (sd 0.30),
 //     d' 2.0, the sign right for 81 of 86; held over the sitting and
 //     standing rows, d' 1.5 (models/README.md, "Height change of the last
-//     posture transition").
+//     posture transition");
+//   * turn: the same transition's change of the up direction in the device
+//     frame, from the still period before it to the one after (taken once
+//     the still run is long enough for the fused up direction to settle),
+//     held as the rise is (0 before any transition and after a walk). The
+//     absolute up direction carries each wearer's mount; the change over a
+//     transition cancels it. Measured on HAPT's waist phone over the
+//     labelled transitions (raw accelerometer, 1.5 s either side): the
+//     device y change is positive for 41 of 42 stand_to_sit, negative for
+//     43 of 44 sit_to_stand (d' about 3.7; the rise's sign: 81 of 86)
+//     (models/README.md, "Turn of the last posture transition").
 //
 // Time-domain statistics are kept per hop-long block with Welford's update
 // (Welford 1962; blocks merged as in Chan, Golub & LeVeque 1979), so that the

@@ -2,7 +2,7 @@
 // forest, 5 classes, 223829 bytes of model data.
 // trained on: ../shared/data/spsw, device phone, 155 files, 16 subjects, 16396 windows
 // inputs: the accelerometer alone (--no-gyro: the gyroscope columns left out), for devices without one
-// dropped features (not used by the model): sway.yaw_rate_log_std,sway.yaw_wander_log_std,lin_vertical.skew,lin_vertical.positive_share,vertical_jerk.skew,posture.last_rise_m
+// dropped features (not used by the model): sway.yaw_rate_log_std,sway.yaw_wander_log_std,lin_vertical.skew,lin_vertical.positive_share,vertical_jerk.skew,posture.last_rise_m,posture.last_turn_x,posture.last_turn_y,posture.last_turn_z
 // cv rtrees, windows (5 folds by subject, settle 0.25 s): rows accuracy 0.8536, macro F1 0.8475; windows 0.7966
 // chosen: rtrees, windows (best row-by-row CV macro F1)
 // lead-ins (every file's labels): standing_up after seated (155 of 155 segments that follow a recording's first); turning after walking (310 of 310 segments that follow a recording's first); none for seated sitting_down walking
@@ -3515,7 +3515,7 @@ inline constexpr kinema::ActivityTreeNode kNodes[] = {
 
 inline constexpr kinema::ActivityModel kModel = {
     kinema::ActivityModelKind::kForest,
-    {5, 105, 50.0f, 0.799999952f, 0.099999994f},
+    {6, 108, 50.0f, 0.799999952f, 0.099999994f},
     5, kLabels,
     20, kTreeOffsets, kNodes, 27932, nullptr,
     0, nullptr, nullptr, 0, nullptr, nullptr, 0.0f, 0.0f,

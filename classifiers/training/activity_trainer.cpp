@@ -100,6 +100,11 @@ class BoostModel final : public TrainedModel {
       b->setWeakCount(p.boost_weak_count);
       b->setMaxDepth(p.boost_max_depth);
       b->setUseSurrogates(false);
+      // No weight trimming (OpenCV's default 0.95 leaves out the samples
+      // whose weights fell below 5 % of the total): on well-separated data a
+      // node can then keep no weight at all, and OpenCV 4.6 asserts
+      // (tree.cpp calcValue, fabs(sumw) > 0) instead of training.
+      b->setWeightTrimRate(0.0);
       Mat responses(static_cast<int>(d.rows()), 1, CV_32S);
       for (size_t i = 0; i < d.rows(); ++i) responses.at<int>(static_cast<int>(i)) = d.y[i] == c ? 1 : 0;
       b->train(cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, responses));

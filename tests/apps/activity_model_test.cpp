@@ -360,23 +360,27 @@ TEST(ActivityModelFile, SpectrumDecimationRoundTripsAndOldFilesReadOne) {
   auto core = train_model(ModelType::kRTrees, make_set(400, 1), kClasses, quick_params())
                   ->export_model(kLabelText, config());
   ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
-  EXPECT_NE(read_text(path).find("\nfeatures 5 105 50 2.55999994 0.319999993\n"), std::string::npos);
+  // The version and count this build computes.
+  const std::string vc = std::to_string(kActivityFeatureVersion) + " " + std::to_string(ActivityFeatures::kFeatureCount);
+  const std::string vc_source = "{" + std::to_string(kActivityFeatureVersion) + ", " +
+                                std::to_string(ActivityFeatures::kFeatureCount) + ", ";
+  EXPECT_NE(read_text(path).find("\nfeatures " + vc + " 50 2.55999994 0.319999993\n"), std::string::npos);
   auto old = load_activity_model(path, error);
   ASSERT_TRUE(old) << error;
   EXPECT_EQ(activity_spectrum_decimation(old->features), 1);
   ActivityClassifierSettings cs;
   cs.model = &old->view();
   EXPECT_EQ(ActivityClassifier(cs).features().settings().spectrum_decimation, 1);
-  EXPECT_NE(activity_model_source(*old, "test_ns", "x.kam").find("{5, 105, 50.0f, 2.55999994f, 0.319999993f},"),
+  EXPECT_NE(activity_model_source(*old, "test_ns", "x.kam").find(vc_source + "50.0f, 2.55999994f, 0.319999993f},"),
             std::string::npos);
 
   core->features.spectrum_decimation = 2;
   ASSERT_TRUE(save_activity_model(*core, path, error)) << error;
-  EXPECT_NE(read_text(path).find("\nfeatures 5 105 50 2.55999994 0.319999993 2\n"), std::string::npos);
+  EXPECT_NE(read_text(path).find("\nfeatures " + vc + " 50 2.55999994 0.319999993 2\n"), std::string::npos);
   auto loaded = load_activity_model(path, error);
   ASSERT_TRUE(loaded) << error;
   EXPECT_EQ(activity_spectrum_decimation(loaded->features), 2);
-  EXPECT_NE(activity_model_source(*loaded, "test_ns", "x.kam").find("{5, 105, 50.0f, 2.55999994f, 0.319999993f, 2},"),
+  EXPECT_NE(activity_model_source(*loaded, "test_ns", "x.kam").find(vc_source + "50.0f, 2.55999994f, 0.319999993f, 2},"),
             std::string::npos);
   cs.model = &loaded->view();
   const ActivityClassifier classifier(cs);

@@ -25,7 +25,8 @@ namespace kinema::eval {
 namespace {
 
 // Regression floors: just below the figures measured (models/README.md).
-// Measured: HAPT 0.9978 / 0.9980 with act14's four staggered MLP members
+// Measured: HAPT 1.0000 / 1.0000 with session 11's four staggered MLP
+// members on the turn features, latency 1.88 s; 0.9978 / 0.9980 with act14's four staggered MLP members
 // (training subjects; 1 033 sitting rows read as standing), latency 1.80 s
 // (a change reaches the mean of the members' latest outputs one member a
 // window); 0.9998 / 0.9998 with the single MLP of act12 (training subjects;
@@ -82,7 +83,8 @@ bool have(const std::string& data) {
 // (hapt-waist / spsw-phone / spsw-watch; hapt-waist 29 231 B before the
 // rise feature); since act18 (a pointer more in ActivityModel, the spsw
 // models' 5 lead-in bytes) 118 817 / 219 097 / 243 465 B, hapt-waist's four
-// MLPs since act14; spsw-phone-accel (session 11) 223 829 B with 20 trees
+// MLPs since act14 (121 993 B with the turn features' three inputs more,
+// session 11, and the classifier 7 960 B); spsw-phone-accel (session 11) 223 829 B with 20 trees
 // (25 trees were 277-286 KB by seed: over the budget).
 TEST(ActivityEval, StateAndShippedModelsFitTheBudget) {
   EXPECT_LT(sizeof(ActivityClassifier), 8u * 1024u);
