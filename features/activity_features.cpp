@@ -526,8 +526,8 @@ void ActivityFeatures::update_rise(const Block& b) {
     const float motion_s = span_s - hop_s;
     rise_candidate_valid_ = motion_s >= settings_.rise_min_motion_s && motion_s <= settings_.rise_max_motion_s;
   }
-  const Vec3 up{b.mean[kUpX], b.mean[kUpY], b.mean[kUpZ]};
   if (rise_still_run_ >= rise_still_hops_) {
+    const Vec3 up{b.mean[kUpX], b.mean[kUpY], b.mean[kUpZ]};
     if (rise_candidate_valid_) {
       rise_held_m_ = rise_candidate_m_;
       // Taken once the still run is long enough: the fused up direction lags

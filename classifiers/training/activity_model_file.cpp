@@ -78,6 +78,12 @@ bool read_n(std::istringstream& in, size_t n, std::vector<T>& out) {
   return true;
 }
 
+/// Whether a record's line has nothing more (an optional last field absent).
+bool at_end(std::istringstream& in) {
+  in >> std::ws;
+  return in.eof();
+}
+
 /// What is left on a record's line after its fields ("" when nothing is).
 std::string rest_of(std::istringstream& in) {
   in.clear();
@@ -183,11 +189,10 @@ std::unique_ptr<HostActivityModel> load_activity_model(std::istream& f, const st
         return fail("bad features line");
       }
       // Optional sixth field: the spectrum decimation (files before it: 1).
-      if (const std::string d = rest_of(in); !d.empty()) {
-        std::istringstream field(d);
+      // (What follows a field is refused after the record, below.)
+      if (!at_end(in)) {
         int decimation = 0;
-        if (!read_one(field, decimation) || !rest_of(field).empty() || decimation < 1 ||
-            decimation > ActivityFeatures::kMaxSpectrumDecimation) {
+        if (!read_one(in, decimation) || decimation < 1 || decimation > ActivityFeatures::kMaxSpectrumDecimation) {
           return fail("bad features line (spectrum decimation 1.." +
                       std::to_string(ActivityFeatures::kMaxSpectrumDecimation) + ")");
         }
@@ -203,11 +208,8 @@ std::unique_ptr<HostActivityModel> load_activity_model(std::istream& f, const st
     } else if (key == "decision") {
       if (!read_one(in, m->confirm_windows)) return fail("bad decision line");
       // Optional second field: the window stride (files before it: 1).
-      if (const std::string st = rest_of(in); !st.empty()) {
-        std::istringstream field(st);
-        if (!read_one(field, m->window_stride_hops) || !rest_of(field).empty() || m->window_stride_hops < 1) {
-          return fail("bad decision line");
-        }
+      if (!at_end(in) && (!read_one(in, m->window_stride_hops) || m->window_stride_hops < 1)) {
+        return fail("bad decision line");
       }
     } else if (key == "prior") {
       if (m->labels.empty() || !read_n(in, m->labels.size(), m->class_prior)) return fail("bad prior (after labels)");
